@@ -1,0 +1,12 @@
+//! # pydy-runtime
+//!
+//! The thin runtime that turns generated equations of motion into results: the [`System`]
+//! trait that generated modules implement, ODE integrators (`ode`), linearization,
+//! controllability, LQR (`lqr`), simulation scenarios (`sim`) and visualization (`viz`).
+#![forbid(unsafe_code)]
+
+pub mod system;
+pub mod trajectory;
+
+pub use system::System;
+pub use trajectory::Trajectory;
