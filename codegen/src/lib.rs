@@ -7,3 +7,5 @@
 //! This crate is a build-dependency of anything that generates code, so it stays light:
 //! no linear-algebra or plotting crates.
 #![forbid(unsafe_code)]
+
+pub mod expr;

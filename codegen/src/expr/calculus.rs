@@ -1,0 +1,220 @@
+//! Memoized symbolic differentiation on the DAG.
+//!
+//! * [`Context::diff`]: `∂e/∂v` for a constant symbol or a dynamic symbol (or one of its
+//!   time derivatives), treated as an independent variable, as SymPy does when Kane's method
+//!   takes partial velocities `∂v/∂uᵣ`.
+//! * [`Context::diff_t`]: the total time derivative `de/dt`, by the chain rule through the
+//!   dynamic symbols: `d/dt q⁽ᵏ⁾(t) = q⁽ᵏ⁺¹⁾(t)`, `dt/dt = 1`, constants are constant.
+//!
+//! Rules: `d(Σ cᵢ tᵢ) = Σ cᵢ dtᵢ`; `d(c Π bᵢ^eᵢ) = Σᵢ c eᵢ bᵢ^(eᵢ−1) dbᵢ Π_{j≠i} bⱼ^eⱼ`;
+//! `d sin a = cos a da`, `d cos a = −sin a da`, `d tan a = (1 + tan² a) da`,
+//! `d exp a = exp a da`, `d log a = da / a`, `d √a = da / (2√a)`.
+//! Each node is differentiated once per variable (memo tables live in the [`Context`]),
+//! and the variable masks skip every subexpression that cannot contain the variable.
+
+use super::{Context, ExprError, ExprId, Func, Node, Rational};
+
+/// Which derivative is being taken.
+#[derive(Clone, Copy)]
+enum Wrt {
+    Var(ExprId),
+    Time,
+}
+
+impl Context {
+    /// `∂e/∂v` where `v` is a symbol or a dynamic symbol node.
+    pub fn diff(&mut self, e: ExprId, v: ExprId) -> Result<ExprId, ExprError> {
+        if !matches!(self.node(v), Node::Sym(_) | Node::Dyn { .. }) {
+            return Err(ExprError::NotAVariable);
+        }
+        Ok(self.derive(e, Wrt::Var(v)))
+    }
+
+    /// The total time derivative `de/dt`.
+    pub fn diff_t(&mut self, e: ExprId) -> ExprId {
+        self.derive(e, Wrt::Time)
+    }
+
+    fn memo_get(&self, e: ExprId, w: Wrt) -> Option<ExprId> {
+        match w {
+            Wrt::Var(v) => self.diff_memo.get(&(e, v)).copied(),
+            Wrt::Time => self.dt_memo.get(&e).copied(),
+        }
+    }
+
+    fn memo_put(&mut self, e: ExprId, w: Wrt, d: ExprId) {
+        match w {
+            Wrt::Var(v) => self.diff_memo.insert((e, v), d),
+            Wrt::Time => self.dt_memo.insert(e, d),
+        };
+    }
+
+    /// Cheap test that `e` is constant with respect to `w`.
+    fn trivially_constant(&self, e: ExprId, w: Wrt) -> bool {
+        match w {
+            Wrt::Var(v) => self.mask(e) & self.mask(v) == 0,
+            Wrt::Time => !self.depends_on_time(e),
+        }
+    }
+
+    fn derive(&mut self, root: ExprId, w: Wrt) -> ExprId {
+        if self.trivially_constant(root, w) {
+            return self.zero();
+        }
+        if let Some(d) = self.memo_get(root, w) {
+            return d;
+        }
+        // Children first, iteratively, so deep DAGs cannot overflow the stack.
+        for e in self.topo_order(&[root]) {
+            if self.memo_get(e, w).is_some() {
+                continue;
+            }
+            let d = if self.trivially_constant(e, w) {
+                self.zero()
+            } else {
+                self.derive_node(e, w)
+            };
+            self.memo_put(e, w, d);
+        }
+        self.memo_get(root, w).expect("root differentiated")
+    }
+
+    /// One differentiation rule; the derivatives of the children are already memoized.
+    fn derive_node(&mut self, e: ExprId, w: Wrt) -> ExprId {
+        let d = |ctx: &Context, c: ExprId| -> ExprId {
+            if ctx.trivially_constant(c, w) {
+                ctx.zero()
+            } else {
+                ctx.memo_get(c, w).expect("child differentiated first")
+            }
+        };
+        match self.node(e).clone() {
+            Node::Num(_) | Node::Poison => self.zero(),
+            Node::Sym(_) => match w {
+                Wrt::Var(v) if v == e => self.one(),
+                _ => self.zero(),
+            },
+            Node::Dyn { sym, order } => match w {
+                Wrt::Var(v) => {
+                    if v == e {
+                        self.one()
+                    } else {
+                        self.zero()
+                    }
+                }
+                Wrt::Time => self.dyn_derivative(sym, order + 1),
+            },
+            Node::Time => match w {
+                Wrt::Time => self.one(),
+                Wrt::Var(_) => self.zero(),
+            },
+            Node::Add { terms, .. } => {
+                let mut items = Vec::with_capacity(terms.len());
+                for &(t, c) in terms.iter() {
+                    let dt = d(self, t);
+                    if !self.is_zero(dt) {
+                        items.push(self.scale(dt, c));
+                    }
+                }
+                self.sum(items)
+            }
+            Node::Mul { coeff, factors } => {
+                let mut items = Vec::with_capacity(factors.len());
+                for (i, &(b, k)) in factors.iter().enumerate() {
+                    let db = d(self, b);
+                    if self.is_zero(db) {
+                        continue;
+                    }
+                    // c k b^(k−1) db Π_{j≠i} b_j^e_j
+                    let Ok(ck) = coeff.mul(Rational::int(k as i128)) else {
+                        return self.poison(ExprError::Overflow("a derivative"));
+                    };
+                    let mut parts = Vec::with_capacity(factors.len() + 1);
+                    parts.push(self.num(ck));
+                    parts.push(db);
+                    for (j, &(bj, kj)) in factors.iter().enumerate() {
+                        let kk = if i == j { kj - 1 } else { kj };
+                        if kk != 0 {
+                            parts.push(self.pow(bj, kk));
+                        }
+                    }
+                    items.push(self.product(parts));
+                }
+                self.sum(items)
+            }
+            Node::Fun(f, a) => {
+                let da = d(self, a);
+                let outer = match f {
+                    Func::Sin => self.cos(a),
+                    Func::Cos => {
+                        let s = self.sin(a);
+                        self.neg(s)
+                    }
+                    Func::Tan => {
+                        let t = self.tan(a);
+                        let t2 = self.pow(t, 2);
+                        let one = self.one();
+                        self.add(one, t2)
+                    }
+                    Func::Exp => e,
+                    Func::Log => self.pow(a, -1),
+                    Func::Sqrt => {
+                        let half = self.rational(1, 2);
+                        let inv = self.pow(e, -1);
+                        self.mul(half, inv)
+                    }
+                };
+                self.mul(outer, da)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn product_rule_and_chain_rule() {
+        let mut c = Context::new();
+        let x = c.symbol("x").unwrap();
+        let y = c.symbol("y").unwrap();
+        // d/dx (x^3 y sin x) = 3x^2 y sin x + x^3 y cos x
+        let x3 = c.pow(x, 3);
+        let sx = c.sin(x);
+        let e = c.product([x3, y, sx]);
+        let d = c.diff(e, x).unwrap();
+        let x2 = c.pow(x, 2);
+        let three = c.int(3);
+        let t1 = c.product([three, x2, y, sx]);
+        let cx = c.cos(x);
+        let t2 = c.product([x3, y, cx]);
+        let expect = c.add(t1, t2);
+        assert_eq!(d, expect);
+        let z = c.symbol("z").unwrap();
+        let dz = c.diff(e, z).unwrap();
+        assert!(c.is_zero(dz));
+    }
+
+    #[test]
+    fn time_derivative_goes_through_dynamic_symbols() {
+        let mut c = Context::new();
+        let q = c.dynamic_symbol("q").unwrap();
+        let l = c.symbol("l").unwrap();
+        // d/dt (l sin q) = l cos(q) q'
+        let s = c.sin(q);
+        let e = c.mul(l, s);
+        let d = c.diff_t(e);
+        let Node::Dyn { sym, .. } = *c.node(q) else {
+            unreachable!()
+        };
+        let qd = c.dyn_derivative(sym, 1);
+        let cq = c.cos(q);
+        let expect = c.product([l, cq, qd]);
+        assert_eq!(d, expect);
+        // Partial derivative with respect to q' treats q as independent.
+        let dd = c.diff(d, qd).unwrap();
+        let lc = c.mul(l, cq);
+        assert_eq!(dd, lc);
+    }
+}

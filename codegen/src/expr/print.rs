@@ -1,0 +1,328 @@
+//! Printing expressions as plain text, as SymPy source and as LaTeX.
+//!
+//! * [`Style::Text`]: readable, mechanics-style: dynamic symbols without `(t)`, time
+//!   derivatives with primes (`q1'`), powers as `**`.
+//! * [`Style::Sympy`]: text that `sympy.sympify` parses back to the same expression, given
+//!   the symbols: dynamic symbols as `q1(t)`, derivatives as `Derivative(q1(t), (t, k))`,
+//!   rationals as `1/2` (SymPy parses integer division of literals as a `Rational`).
+//! * [`Style::Latex`]: `\sin{\left(q_{1} \right)}`, `\dot{q}_{1}`, `\frac{…}{…}`.
+//!
+//! Printing is a tree walk, so its output grows with the *tree* size of an expression; it is
+//! meant for equations a person reads, not for code (the IR and the emitter handle that).
+
+use super::{Context, ExprId, Func, Node, Rational};
+
+/// Output syntax.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Style {
+    /// Readable text.
+    Text,
+    /// SymPy source (`sympify`-able).
+    Sympy,
+    /// LaTeX math.
+    Latex,
+}
+
+/// Binding strength, for parentheses.
+#[derive(Clone, Copy, PartialEq, PartialOrd)]
+enum Prec {
+    Add = 1,
+    Mul = 2,
+    Pow = 3,
+    Atom = 4,
+}
+
+impl Context {
+    /// Print `e` in the given style.
+    pub fn print(&self, e: ExprId, style: Style) -> String {
+        let mut s = String::new();
+        self.write(e, style, &mut s);
+        s
+    }
+
+    fn prec(&self, e: ExprId) -> Prec {
+        match self.node(e) {
+            Node::Add { .. } => Prec::Add,
+            Node::Mul { coeff, factors } => {
+                if coeff.is_one() && factors.len() == 1 && factors[0].1 > 0 {
+                    Prec::Pow
+                } else {
+                    Prec::Mul
+                }
+            }
+            Node::Num(r) => {
+                if r.is_negative() {
+                    Prec::Add
+                } else if r.is_integer() {
+                    Prec::Atom
+                } else {
+                    Prec::Mul
+                }
+            }
+            _ => Prec::Atom,
+        }
+    }
+
+    fn write_paren(&self, e: ExprId, min: Prec, style: Style, out: &mut String) {
+        if self.prec(e) < min {
+            out.push_str(if style == Style::Latex {
+                "\\left("
+            } else {
+                "("
+            });
+            self.write(e, style, out);
+            out.push_str(if style == Style::Latex {
+                "\\right)"
+            } else {
+                ")"
+            });
+        } else {
+            self.write(e, style, out);
+        }
+    }
+
+    fn write_symbol(&self, name: &str, style: Style, out: &mut String) {
+        if style != Style::Latex {
+            out.push_str(name);
+            return;
+        }
+        let split = name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+        let (stem, digits) = name.split_at(split);
+        const GREEK: [&str; 24] = [
+            "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa",
+            "lambda", "mu", "nu", "xi", "omicron", "pi", "rho", "sigma", "tau", "upsilon", "phi",
+            "chi", "psi", "omega",
+        ];
+        if GREEK.contains(&stem) {
+            out.push('\\');
+        }
+        out.push_str(&stem.replace('_', "\\_"));
+        if !digits.is_empty() {
+            out.push_str("_{");
+            out.push_str(digits);
+            out.push('}');
+        }
+    }
+
+    fn write_rational(&self, r: Rational, style: Style, out: &mut String) {
+        if r.is_integer() {
+            out.push_str(&r.numer().to_string());
+        } else if style == Style::Latex {
+            if r.is_negative() {
+                out.push('-');
+            }
+            out.push_str(&format!("\\frac{{{}}}{{{}}}", r.numer().abs(), r.denom()));
+        } else {
+            out.push_str(&format!("{}/{}", r.numer(), r.denom()));
+        }
+    }
+
+    fn write(&self, e: ExprId, style: Style, out: &mut String) {
+        match self.node(e) {
+            Node::Num(r) => self.write_rational(*r, style, out),
+            Node::Sym(s) => self.write_symbol(self.symbol_name(*s), style, out),
+            Node::Time => out.push('t'),
+            Node::Dyn { sym, order } => {
+                let name = self.symbol_name(*sym);
+                match style {
+                    Style::Text => {
+                        out.push_str(name);
+                        out.push_str(&"'".repeat(*order as usize));
+                    }
+                    Style::Sympy => match order {
+                        0 => out.push_str(&format!("{name}(t)")),
+                        1 => out.push_str(&format!("Derivative({name}(t), t)")),
+                        k => out.push_str(&format!("Derivative({name}(t), (t, {k}))")),
+                    },
+                    Style::Latex => {
+                        let acc = match order {
+                            0 => None,
+                            1 => Some("\\dot"),
+                            2 => Some("\\ddot"),
+                            3 => Some("\\dddot"),
+                            _ => None,
+                        };
+                        let mut sym = String::new();
+                        self.write_symbol(name, style, &mut sym);
+                        match (acc, order) {
+                            (None, 0) => out.push_str(&sym),
+                            (Some(a), _) => {
+                                // Accent the stem, keep the subscript outside: \dot{q}_{1}.
+                                let (stem, sub) = match sym.find("_{") {
+                                    Some(i) => sym.split_at(i),
+                                    None => (sym.as_str(), ""),
+                                };
+                                out.push_str(&format!("{a}{{{stem}}}{sub}"));
+                            }
+                            (None, k) => out.push_str(&format!("{sym}^{{({k})}}")),
+                        }
+                    }
+                }
+            }
+            Node::Add { constant, terms } => {
+                let mut first = true;
+                for &(t, c) in terms.iter() {
+                    let neg = c.is_negative();
+                    if first {
+                        if neg {
+                            out.push('-');
+                        }
+                    } else {
+                        out.push_str(if neg { " - " } else { " + " });
+                    }
+                    first = false;
+                    self.write_term(c.abs(), t, style, out);
+                }
+                if !constant.is_zero() {
+                    out.push_str(if constant.is_negative() { " - " } else { " + " });
+                    self.write_rational(constant.abs(), style, out);
+                }
+            }
+            Node::Mul { coeff, factors } => {
+                if coeff.is_negative() {
+                    out.push('-');
+                }
+                self.write_product(coeff.abs(), factors, style, out);
+            }
+            Node::Fun(f, a) => {
+                let name = f.name();
+                match style {
+                    Style::Latex => {
+                        if *f == Func::Sqrt {
+                            out.push_str("\\sqrt{");
+                            self.write(*a, style, out);
+                            out.push('}');
+                        } else {
+                            out.push_str(&format!("\\{name}{{\\left("));
+                            self.write(*a, style, out);
+                            out.push_str(" \\right)}");
+                        }
+                    }
+                    _ => {
+                        out.push_str(name);
+                        out.push('(');
+                        self.write(*a, style, out);
+                        out.push(')');
+                    }
+                }
+            }
+            Node::Poison => out.push_str("nan"),
+        }
+    }
+
+    /// `c · t` for `c > 0`, `t` a monomial.
+    fn write_term(&self, c: Rational, t: ExprId, style: Style, out: &mut String) {
+        match self.node(t) {
+            Node::Mul { coeff, factors } if coeff.is_one() => {
+                self.write_product(c, factors, style, out)
+            }
+            _ => self.write_product(c, &[(t, 1)], style, out),
+        }
+    }
+
+    /// `c · Π bᵢ^eᵢ` for `c > 0`: numerator factors, then the denominator.
+    fn write_product(
+        &self,
+        c: Rational,
+        factors: &[(ExprId, i32)],
+        style: Style,
+        out: &mut String,
+    ) {
+        let num: Vec<(ExprId, i32)> = factors.iter().copied().filter(|f| f.1 > 0).collect();
+        let den: Vec<(ExprId, i32)> = factors
+            .iter()
+            .copied()
+            .filter(|f| f.1 < 0)
+            .map(|(b, k)| (b, -k))
+            .collect();
+        let cn = Rational::int(c.numer());
+        let cd = Rational::int(c.denom());
+        if style == Style::Latex && !den.is_empty() || style == Style::Latex && !cd.is_one() {
+            out.push_str("\\frac{");
+            self.write_factors(cn, &num, style, out);
+            out.push_str("}{");
+            self.write_factors(cd, &den, style, out);
+            out.push('}');
+            return;
+        }
+        if style != Style::Latex && !cd.is_one() {
+            // Write the rational coefficient as one literal, e.g. 3/2*x.
+            let mut f = String::new();
+            self.write_factors(Rational::ONE, &num, style, &mut f);
+            out.push_str(&format!("{}/{}", cn.numer(), cd.numer()));
+            if !num.is_empty() {
+                out.push('*');
+                out.push_str(&f);
+            }
+        } else {
+            self.write_factors(cn, &num, style, out);
+        }
+        if !den.is_empty() {
+            out.push('/');
+            if den.len() == 1 && den[0].1 == 1 {
+                self.write_paren(den[0].0, Prec::Atom, style, out);
+            } else {
+                out.push('(');
+                self.write_factors(Rational::ONE, &den, style, out);
+                out.push(')');
+            }
+        }
+    }
+
+    fn write_factors(&self, c: Rational, fs: &[(ExprId, i32)], style: Style, out: &mut String) {
+        let sep = if style == Style::Latex { " " } else { "*" };
+        let mut first = true;
+        if !c.is_one() || fs.is_empty() {
+            self.write_rational(c, style, out);
+            first = false;
+        }
+        for &(b, k) in fs {
+            if !first {
+                out.push_str(sep);
+            }
+            first = false;
+            if k == 1 {
+                self.write_paren(b, Prec::Mul, style, out);
+            } else {
+                self.write_paren(b, Prec::Atom, style, out);
+                if style == Style::Latex {
+                    out.push_str(&format!("^{{{k}}}"));
+                } else {
+                    out.push_str(&format!("**{k}"));
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn prints_in_three_styles() {
+        let mut c = Context::new();
+        let m = c.symbol("m0").unwrap();
+        let q = c.dynamic_symbol("q1").unwrap();
+        let Node::Dyn { sym, .. } = *c.node(q) else {
+            unreachable!()
+        };
+        let qd = c.dyn_derivative(sym, 1);
+        let s = c.sin(q);
+        let half = c.rational(-1, 2);
+        let a = c.product([half, m, s]);
+        let e = c.add(a, qd);
+        let text = c.print(e, Style::Text);
+        assert!(text.contains("q1'") && text.contains("sin(q1)"), "{text}");
+        let sp = c.print(e, Style::Sympy);
+        assert!(
+            sp.contains("Derivative(q1(t), t)") && sp.contains("sin(q1(t))"),
+            "{sp}"
+        );
+        let tex = c.print(e, Style::Latex);
+        assert!(
+            tex.contains("\\dot{q}_{1}") && tex.contains("\\frac{"),
+            "{tex}"
+        );
+    }
+}
