@@ -30,10 +30,12 @@
 mod calculus;
 mod eval;
 pub mod hash;
+mod matrix;
 mod print;
 pub mod rational;
 
-pub use eval::Evaluator;
+pub use eval::{Evaluator, MissingValue};
+pub use matrix::Matrix;
 pub use print::Style;
 pub use rational::Rational;
 
