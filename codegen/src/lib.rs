@@ -10,3 +10,4 @@
 
 pub mod expr;
 pub mod mechanics;
+pub mod systems;

@@ -6,3 +6,6 @@
 mod eom;
 
 pub use eom::EquationsOfMotion;
+
+mod error;
+pub use error::MechanicsError;
