@@ -2,12 +2,22 @@
 //!
 //! The compiler half of pydy-rs: a hash-consed symbolic core ([`expr`]), a SymPy-style
 //! mechanics layer with Kane's method (`mechanics`), the model files (`model`), the
-//! straight-line IR (`ir`) and the Rust emitter (`emit`). See `ARCHITECTURE.md`.
+//! derived outputs ([`outputs`]), the straight-line IR ([`ir`]) and the Rust emitter
+//! ([`emit`]). See `ARCHITECTURE.md`.
 //!
 //! This crate is a build-dependency of anything that generates code, so it stays light:
 //! no linear-algebra or plotting crates.
 #![forbid(unsafe_code)]
 
+pub mod compile;
+pub mod emit;
+pub mod error;
 pub mod expr;
+pub mod ir;
 pub mod mechanics;
+pub mod outputs;
 pub mod systems;
+
+pub use compile::{CompiledModel, FnKind, compile};
+pub use emit::{EmitOptions, RuntimeImpl, Target, emit};
+pub use error::CodegenError;

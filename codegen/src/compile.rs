@@ -1,0 +1,385 @@
+//! From equations of motion to one optimized IR program per generated function.
+//!
+//! [`compile`] derives every contract output ([`crate::outputs`]), lowers each generated
+//! function's outputs into its own program ([`crate::ir::lower`]; `rhs` lowers `M` and
+//! `F_full` together and appends the `LDLᵀ` solve of [`crate::ir::ldlt`]) and runs the pass
+//! pipeline ([`crate::ir::optimize`]). The result, a [`CompiledModel`], is what the emitter
+//! writes and what the interpreter runs ([`CompiledModel::eval`]).
+
+use crate::emit::ident::{check_identifier, check_model_name};
+use crate::error::CodegenError;
+use crate::expr::{Context, ExprId, Matrix, Node};
+use crate::ir::{self, Args, Lowering, Output, PassStats, Program, Signature, interpret};
+use crate::mechanics::EquationsOfMotion;
+use crate::outputs::{Outputs, derive_outputs};
+
+/// A function argument of the generated code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Arg {
+    /// `q: &[f64; NQ]`
+    Q,
+    /// `u: &[f64; NU]`
+    U,
+    /// `x: &[f64; NX]` (`[q; u]`)
+    X,
+    /// `r: &[f64; NR]`
+    R,
+    /// `t: f64`
+    T,
+    /// `p: &[f64; NP]`
+    P,
+    /// `v: &[f64; NX]`
+    V,
+}
+
+/// The generated functions of the contract.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum FnKind {
+    /// `mass_matrix(q, p) -> [[f64; NU]; NU]`
+    MassMatrix,
+    /// `forcing(q, u, r, t, p) -> [f64; NU]`
+    Forcing,
+    /// `mass_matrix_full(x, p) -> [[f64; NX]; NX]`
+    MassMatrixFull,
+    /// `forcing_full(x, r, t, p) -> [f64; NX]`
+    ForcingFull,
+    /// `forcing_full_jacobian_x(x, r, t, p) -> [[f64; NX]; NX]`
+    ForcingFullJacobianX,
+    /// `forcing_full_jacobian_r(x, r, t, p) -> [[f64; NR]; NX]`
+    ForcingFullJacobianR,
+    /// `mass_matrix_full_times_jacobian_x(x, v, p) -> [[f64; NX]; NX]`
+    MassMatrixFullTimesJacobianX,
+    /// `rhs(t, x, r, p) -> [f64; NX]`
+    Rhs,
+    /// `total_energy(x, p) -> f64`
+    TotalEnergy,
+}
+
+impl FnKind {
+    /// Every kind, in emission order.
+    pub const ALL: [FnKind; 9] = [
+        FnKind::MassMatrix,
+        FnKind::Forcing,
+        FnKind::MassMatrixFull,
+        FnKind::ForcingFull,
+        FnKind::ForcingFullJacobianX,
+        FnKind::ForcingFullJacobianR,
+        FnKind::MassMatrixFullTimesJacobianX,
+        FnKind::Rhs,
+        FnKind::TotalEnergy,
+    ];
+
+    /// The generated function's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            FnKind::MassMatrix => "mass_matrix",
+            FnKind::Forcing => "forcing",
+            FnKind::MassMatrixFull => "mass_matrix_full",
+            FnKind::ForcingFull => "forcing_full",
+            FnKind::ForcingFullJacobianX => "forcing_full_jacobian_x",
+            FnKind::ForcingFullJacobianR => "forcing_full_jacobian_r",
+            FnKind::MassMatrixFullTimesJacobianX => "mass_matrix_full_times_jacobian_x",
+            FnKind::Rhs => "rhs",
+            FnKind::TotalEnergy => "total_energy",
+        }
+    }
+
+    /// The arguments, in order.
+    pub fn args(self) -> &'static [Arg] {
+        match self {
+            FnKind::MassMatrix => &[Arg::Q, Arg::P],
+            FnKind::Forcing => &[Arg::Q, Arg::U, Arg::R, Arg::T, Arg::P],
+            FnKind::MassMatrixFull | FnKind::TotalEnergy => &[Arg::X, Arg::P],
+            FnKind::ForcingFull | FnKind::ForcingFullJacobianX | FnKind::ForcingFullJacobianR => {
+                &[Arg::X, Arg::R, Arg::T, Arg::P]
+            }
+            FnKind::MassMatrixFullTimesJacobianX => &[Arg::X, Arg::V, Arg::P],
+            FnKind::Rhs => &[Arg::T, Arg::X, Arg::R, Arg::P],
+        }
+    }
+
+    /// Does the function take the full state `x` (rather than `q` and `u`)?
+    pub fn takes_x(self) -> bool {
+        self.args().contains(&Arg::X)
+    }
+}
+
+/// One generated function: its optimized program (one output) and the pass statistics.
+#[derive(Clone, Debug)]
+pub struct Function {
+    /// Which function.
+    pub kind: FnKind,
+    /// The optimized program.
+    pub program: Program,
+    /// Operation counts after lowering and after each pass.
+    pub stats: Vec<PassStats>,
+}
+
+/// Everything the emitter needs, and an interpreter for it.
+#[derive(Clone, Debug)]
+pub struct CompiledModel {
+    /// Model name (a validated Rust identifier).
+    pub name: String,
+    /// Parameter names, in order.
+    pub parameters: Vec<String>,
+    /// Coordinate names.
+    pub coordinates: Vec<String>,
+    /// Speed names.
+    pub speeds: Vec<String>,
+    /// Input names.
+    pub inputs: Vec<String>,
+    /// Default parameter values (finite).
+    pub default_parameters: Vec<f64>,
+    /// The functions, in [`FnKind::ALL`] order (`total_energy` only when known).
+    pub functions: Vec<Function>,
+    /// `mass_matrix_full` and `forcing_full` lowered and optimized as one program (for the
+    /// op-count report: what they cost together).
+    pub joint_full: Function,
+}
+
+fn atom_name(ctx: &Context, e: ExprId) -> String {
+    match ctx.node(e) {
+        Node::Sym(s) | Node::Dyn { sym: s, .. } => ctx.symbol_name(*s).to_string(),
+        _ => String::from("?"),
+    }
+}
+
+fn lower_one(
+    ctx: &Context,
+    sig: &Signature,
+    mats: &[(&Matrix, &str)],
+) -> Result<(Program, Vec<PassStats>), CodegenError> {
+    let mut l = Lowering::new(ctx, sig);
+    let mut outs = Vec::new();
+    for (m, name) in mats {
+        outs.push(l.matrix(m, name)?);
+    }
+    Ok(ir::optimize(l.finish(outs)))
+}
+
+/// The `rhs` program: `M_full ẋ = F_full` solved by blocks when `M_full` is block diagonal
+/// (an identity block is a copy), otherwise by one `LDLᵀ` of the whole `M_full`.
+fn lower_rhs(
+    ctx: &Context,
+    sig: &Signature,
+    o: &Outputs,
+) -> Result<(Program, Vec<PassStats>), CodegenError> {
+    let nq = o.q.len();
+    let nx = nq + o.u.len();
+    let m = &o.mass_matrix_full;
+    for i in 0..nx {
+        for j in 0..i {
+            if m.get(i, j) != m.get(j, i) {
+                return Err(CodegenError::Invalid(format!(
+                    "mass_matrix_full is not symmetric (entries ({i}, {j}) and ({j}, {i}) differ); rhs needs a symmetric positive definite M_full"
+                )));
+            }
+        }
+    }
+    let off_zero = (0..nq).all(|i| (nq..nx).all(|j| ctx.is_zero(m.get(i, j))));
+    let blocks: Vec<(usize, usize)> = if off_zero {
+        vec![(0, nq), (nq, nx)]
+    } else {
+        vec![(0, nx)]
+    };
+    let mut l = Lowering::new(ctx, sig);
+    let mut f = Vec::with_capacity(nx);
+    for i in 0..nx {
+        f.push(l.expr(o.forcing_full.get(i, 0), "forcing_full")?);
+    }
+    let mut xdot = Vec::with_capacity(nx);
+    for (lo, hi) in blocks {
+        let identity = (lo..hi).all(|i| {
+            (lo..hi).all(|j| m.get(i, j) == if i == j { ctx.one() } else { ctx.zero() })
+        });
+        if identity {
+            xdot.extend_from_slice(&f[lo..hi]);
+            continue;
+        }
+        let mut lower = Vec::with_capacity(hi - lo);
+        for i in lo..hi {
+            let mut row = Vec::with_capacity(i - lo + 1);
+            for j in lo..=i {
+                row.push(l.expr(m.get(i, j), "mass_matrix_full")?);
+            }
+            lower.push(row);
+        }
+        let y = ir::ldlt::solve(l.builder(), &lower, &f[lo..hi]);
+        xdot.extend(y);
+    }
+    let out = Output {
+        name: "rhs".into(),
+        rows: nx,
+        cols: 1,
+        data: xdot,
+    };
+    Ok(ir::optimize(l.finish(vec![out])))
+}
+
+fn check_names(what: &'static str, names: &[String]) -> Result<(), CodegenError> {
+    for n in names {
+        check_identifier(what, n)?;
+    }
+    Ok(())
+}
+
+/// Compile `eom` (see the module docs).
+pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledModel, CodegenError> {
+    check_model_name(&eom.name)?;
+    let o = derive_outputs(ctx, eom)?;
+    let parameters: Vec<String> = o.p.iter().map(|&e| atom_name(ctx, e)).collect();
+    let coordinates: Vec<String> = o.q.iter().map(|&e| atom_name(ctx, e)).collect();
+    let speeds: Vec<String> = o.u.iter().map(|&e| atom_name(ctx, e)).collect();
+    let inputs: Vec<String> = o.r.iter().map(|&e| atom_name(ctx, e)).collect();
+    check_names("parameter name", &parameters)?;
+    check_names("coordinate name", &coordinates)?;
+    check_names("speed name", &speeds)?;
+    check_names("input name", &inputs)?;
+    let mut all: Vec<&String> = parameters
+        .iter()
+        .chain(&coordinates)
+        .chain(&speeds)
+        .chain(&inputs)
+        .collect();
+    all.sort();
+    if let Some(w) = all.windows(2).find(|w| w[0] == w[1]) {
+        return Err(CodegenError::Invalid(format!("the name `{}` is used twice", w[0])));
+    }
+    for (name, &v) in parameters.iter().zip(&o.default_params) {
+        if !v.is_finite() {
+            return Err(CodegenError::NonFinite {
+                what: format!("the default value of parameter `{name}`"),
+                value: v,
+            });
+        }
+    }
+    let sig = Signature::of(&o);
+    let ctx = &*ctx;
+    let mut functions = Vec::new();
+    for kind in FnKind::ALL {
+        let (program, stats) = match kind {
+            FnKind::MassMatrix => lower_one(ctx, &sig, &[(&o.mass_matrix, kind.name())])?,
+            FnKind::Forcing => lower_one(ctx, &sig, &[(&o.forcing, kind.name())])?,
+            FnKind::MassMatrixFull => lower_one(ctx, &sig, &[(&o.mass_matrix_full, kind.name())])?,
+            FnKind::ForcingFull => lower_one(ctx, &sig, &[(&o.forcing_full, kind.name())])?,
+            FnKind::ForcingFullJacobianX => {
+                lower_one(ctx, &sig, &[(&o.forcing_full_jacobian_x, kind.name())])?
+            }
+            FnKind::ForcingFullJacobianR => {
+                lower_one(ctx, &sig, &[(&o.forcing_full_jacobian_r, kind.name())])?
+            }
+            FnKind::MassMatrixFullTimesJacobianX => lower_one(
+                ctx,
+                &sig,
+                &[(&o.mass_matrix_full_times_jacobian_x, kind.name())],
+            )?,
+            FnKind::Rhs => lower_rhs(ctx, &sig, &o)?,
+            FnKind::TotalEnergy => match &o.total_energy {
+                Some(e) => lower_one(ctx, &sig, &[(e, kind.name())])?,
+                None => continue,
+            },
+        };
+        functions.push(Function {
+            kind,
+            program,
+            stats,
+        });
+    }
+    let (program, stats) = lower_one(
+        ctx,
+        &sig,
+        &[
+            (&o.mass_matrix_full, "mass_matrix_full"),
+            (&o.forcing_full, "forcing_full"),
+        ],
+    )?;
+    let joint_full = Function {
+        kind: FnKind::MassMatrixFull,
+        program,
+        stats,
+    };
+    Ok(CompiledModel {
+        name: o.name.clone(),
+        parameters,
+        coordinates,
+        speeds,
+        inputs,
+        default_parameters: o.default_params.clone(),
+        functions,
+        joint_full,
+    })
+}
+
+impl CompiledModel {
+    /// Number of coordinates.
+    pub fn nq(&self) -> usize {
+        self.coordinates.len()
+    }
+    /// Number of speeds.
+    pub fn nu(&self) -> usize {
+        self.speeds.len()
+    }
+    /// Number of inputs.
+    pub fn nr(&self) -> usize {
+        self.inputs.len()
+    }
+    /// Number of parameters.
+    pub fn np(&self) -> usize {
+        self.parameters.len()
+    }
+    /// Length of the state.
+    pub fn nx(&self) -> usize {
+        self.nq() + self.nu()
+    }
+
+    /// The function of a kind, if generated.
+    pub fn function(&self, kind: FnKind) -> Option<&Function> {
+        self.functions.iter().find(|f| f.kind == kind)
+    }
+
+    /// Run a function through the interpreter. `x` is `[q; u]`; `v` is only read by
+    /// `mass_matrix_full_times_jacobian_x`. Returns the output row-major (`None` if the
+    /// function is not generated, i.e. `total_energy` without energies).
+    ///
+    /// # Panics
+    /// If a slice is shorter than the model needs.
+    pub fn eval(
+        &self,
+        kind: FnKind,
+        x: &[f64],
+        r: &[f64],
+        t: f64,
+        p: &[f64],
+        v: &[f64],
+    ) -> Option<Vec<f64>> {
+        let f = self.function(kind)?;
+        let nq = self.nq();
+        let args = Args {
+            q: &x[..nq],
+            u: &x[nq..],
+            r,
+            t,
+            p,
+            v,
+        };
+        Some(interpret(&f.program, &args).swap_remove(0))
+    }
+
+    /// A human-readable report: operation counts per function before and after each pass.
+    pub fn stats_report(&self) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::new();
+        let _ = writeln!(s, "model {}", self.name);
+        let all = self.functions.iter().map(|f| (f.kind.name(), f)).chain(Some((
+            "mass_matrix_full + forcing_full (joint)",
+            &self.joint_full,
+        )));
+        for (name, f) in all {
+            let _ = writeln!(s, "{name}:");
+            for st in &f.stats {
+                let _ = writeln!(s, "  {:<13} {}", st.pass, st.counts);
+            }
+        }
+        s
+    }
+}

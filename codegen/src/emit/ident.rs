@@ -1,0 +1,94 @@
+//! Validation of names that become Rust identifiers.
+//!
+//! Only plain ASCII identifiers are accepted (`[A-Za-z_][A-Za-z0-9_]*`, not `_` alone, not a
+//! keyword of any edition, reserved or not): no raw identifiers, no Unicode (so no
+//! look-alikes or bidirectional controls), nothing that could close a string, open a
+//! comment or start an attribute. Rejected values are reported escaped.
+
+use crate::error::CodegenError;
+
+/// Every strict, reserved and weak keyword of Rust 2015–2024 that cannot be a plain
+/// identifier, plus the reserved-for-future ones.
+const KEYWORDS: &[&str] = &[
+    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum",
+    "extern", "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod",
+    "move", "mut", "pub", "ref", "return", "self", "Self", "static", "struct", "super", "trait",
+    "true", "try", "type", "unsafe", "use", "where", "while", "abstract", "become", "box", "do",
+    "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "union",
+    "macro_rules", "raw", "safe",
+];
+
+/// Crate names a generated crate must not take.
+const RESERVED_CRATES: &[&str] = &["std", "core", "alloc", "proc_macro", "test", "build"];
+
+/// Is `s` a plain, non-keyword ASCII Rust identifier?
+pub fn is_identifier(s: &str) -> bool {
+    let mut chars = s.chars();
+    let Some(first) = chars.next() else {
+        return false;
+    };
+    (first.is_ascii_alphabetic() || first == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && s != "_"
+        && !KEYWORDS.contains(&s)
+}
+
+/// Check a name that becomes an identifier.
+pub fn check_identifier(what: &'static str, s: &str) -> Result<(), CodegenError> {
+    if is_identifier(s) && s.len() <= 64 {
+        Ok(())
+    } else {
+        Err(CodegenError::InvalidIdentifier {
+            what,
+            value: s.escape_default().to_string(),
+        })
+    }
+}
+
+/// Check a model name: an identifier that also works as a crate and module name.
+pub fn check_model_name(s: &str) -> Result<(), CodegenError> {
+    check_identifier("model name", s)?;
+    if RESERVED_CRATES.contains(&s) || s.starts_with("__") {
+        return Err(CodegenError::InvalidIdentifier {
+            what: "model name (reserved)",
+            value: s.to_string(),
+        });
+    }
+    Ok(())
+}
+
+/// `cart_pendulum_5` → `CartPendulum5`, if that is an identifier.
+pub fn camel_case(s: &str) -> Option<String> {
+    let mut out = String::new();
+    for part in s.split('_').filter(|p| !p.is_empty()) {
+        let mut cs = part.chars();
+        if let Some(c) = cs.next() {
+            out.push(c.to_ascii_uppercase());
+            out.extend(cs);
+        }
+    }
+    if out.starts_with(|c: char| c.is_ascii_digit()) {
+        out.insert(0, 'M');
+    }
+    is_identifier(&out).then_some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn identifiers() {
+        for ok in ["g", "m0", "cart_pendulum_5", "_x", "Q1"] {
+            assert!(is_identifier(ok), "{ok}");
+        }
+        for bad in [
+            "", "_", "0a", "fn", "self", "Self", "a-b", "a b", "a\"", "a/*", "#[x]", "mа",
+            "a\u{202e}", "r#fn", "x;use", "gen", "async",
+        ] {
+            assert!(!is_identifier(bad), "{bad:?}");
+        }
+        assert_eq!(camel_case("cart_pendulum_5").as_deref(), Some("CartPendulum5"));
+        assert_eq!(camel_case("self_").as_deref(), None);
+    }
+}

@@ -1,0 +1,101 @@
+//! The IR interpreter: runs a [`Program`] on `f64` inputs.
+//!
+//! It evaluates instructions in order with exactly the operations the emitter writes
+//! (`a + b`, `a.powi(k)`, `a.sin_cos()`, …), so a program checked here computes what the
+//! compiled code computes.
+
+use super::{Inst, Program, Var};
+use crate::expr::Func;
+
+/// The inputs of one evaluation; slices may be empty for inputs a program does not use.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Args<'a> {
+    /// Coordinates.
+    pub q: &'a [f64],
+    /// Speeds.
+    pub u: &'a [f64],
+    /// Inputs.
+    pub r: &'a [f64],
+    /// Time.
+    pub t: f64,
+    /// Parameters.
+    pub p: &'a [f64],
+    /// The vector of `mass_matrix_full_times_jacobian_x`.
+    pub v: &'a [f64],
+}
+
+/// An elementary function, as the emitted code calls it.
+pub fn call(f: Func, x: f64) -> f64 {
+    match f {
+        Func::Sin => x.sin(),
+        Func::Cos => x.cos(),
+        Func::Tan => x.tan(),
+        Func::Exp => x.exp(),
+        Func::Log => x.ln(),
+        Func::Sqrt => x.sqrt(),
+    }
+}
+
+/// A binary instruction on two values.
+pub fn eval_binary(inst: &Inst, a: f64, b: f64) -> f64 {
+    match inst {
+        Inst::Add(..) => a + b,
+        Inst::Sub(..) => a - b,
+        Inst::Mul(..) => a * b,
+        Inst::Div(..) => a / b,
+        _ => unreachable!("not a binary instruction"),
+    }
+}
+
+fn input(args: &Args<'_>, v: Var) -> f64 {
+    let get = |s: &[f64], i: usize, what: &str| -> f64 {
+        *s.get(i)
+            .unwrap_or_else(|| panic!("interpreter: missing input {what}[{i}]"))
+    };
+    match v {
+        Var::Q(i) => get(args.q, i, "q"),
+        Var::U(i) => get(args.u, i, "u"),
+        Var::R(i) => get(args.r, i, "r"),
+        Var::T => args.t,
+        Var::P(i) => get(args.p, i, "p"),
+        Var::V(i) => get(args.v, i, "v"),
+    }
+}
+
+/// Run `p`; returns each output's entries, row-major.
+///
+/// # Panics
+/// If an input the program reads is missing from `args`.
+pub fn interpret(p: &Program, args: &Args<'_>) -> Vec<Vec<f64>> {
+    let mut val = vec![0.0f64; p.insts.len()];
+    let mut cos_half = 0.0;
+    for (i, inst) in p.insts.iter().enumerate() {
+        let x = |j: &u32| val[*j as usize];
+        val[i] = match inst {
+            Inst::Input(v) => input(args, *v),
+            Inst::Const(c) => c.0,
+            Inst::Sum { constant, terms } => terms
+                .iter()
+                .fold(constant.0, |acc, (t, c)| acc + c.0 * x(t)),
+            Inst::Prod { coeff, factors } => factors
+                .iter()
+                .fold(coeff.0, |acc, (b, k)| acc * x(b).powi(*k)),
+            Inst::Add(a, b) | Inst::Sub(a, b) | Inst::Mul(a, b) | Inst::Div(a, b) => {
+                eval_binary(inst, x(a), x(b))
+            }
+            Inst::Neg(a) => -x(a),
+            Inst::Powi(a, k) => x(a).powi(*k),
+            Inst::Call(f, a) => call(*f, x(a)),
+            Inst::SinCos(a) => {
+                let (s, c) = x(a).sin_cos();
+                cos_half = c;
+                s
+            }
+            Inst::CosOf(_) => cos_half,
+        };
+    }
+    p.outputs
+        .iter()
+        .map(|o| o.data.iter().map(|&v| val[v as usize]).collect())
+        .collect()
+}

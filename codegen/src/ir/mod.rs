@@ -1,0 +1,379 @@
+//! The straight-line IR: one SSA program per generated function.
+//!
+//! A [`Program`] is a list of instructions ([`Inst`]); instruction `i` defines value `i`
+//! ([`Val`]) and refers only to earlier values. Its [`Output`]s are matrices of values. There
+//! are no branches, loops or memory: inputs → temporaries → outputs.
+//!
+//! The pipeline ([`optimize`]) is a sequence of passes, one per file, each documented there:
+//!
+//! 1. [`lower`]: the expression DAG (n-ary sums and products, exact coefficients) becomes
+//!    n-ary [`Inst::Sum`]/[`Inst::Prod`] instructions, one per DAG node reachable from the
+//!    outputs (the DAG's own sharing is kept); the `rhs` program appends an `LDLᵀ` solve.
+//! 2. [`partial_sums`]: common partial sums and products: a sum (product) that contains all
+//!    terms (factors) of another one is rewritten to reuse it (suffix sums of masses become
+//!    an incremental chain).
+//! 3. [`linearize`]: n-ary instructions become binary ones (`+ − × ÷`, `powi`).
+//! 4. [`fold`]: constant folding and the identities `x·1`, `x·0`, `x+0`, `x·(−1) = −x`.
+//! 5. [`negation`]: negations pushed outward and folded into subtractions.
+//! 6. [`powers`]: small integer powers as multiplications.
+//! 7. [`sin_cos`]: `sin a` and `cos a` of the same `a` computed by one `sin_cos`.
+//! 8. [`cse`]: value numbering with commutative operands (`a+b = b+a`).
+//! 9. [`dce`]: instructions no output depends on are removed.
+//!
+//! Every pass rebuilds the program through a [`Builder`], which interns instructions, so
+//! structurally equal instructions are merged everywhere (CSE is also an invariant of every
+//! pass). The [`interp`]reter runs any program, before or after any pass; the emitter writes
+//! exactly the optimized program, so what the tests check through the interpreter is what
+//! gets compiled.
+
+pub mod cse;
+pub mod dce;
+pub mod fold;
+pub mod interp;
+pub mod ldlt;
+pub mod linearize;
+pub mod lower;
+pub mod negation;
+pub mod partial_sums;
+pub mod powers;
+pub mod sin_cos;
+mod stats;
+
+pub use interp::{Args, interpret};
+pub use lower::{Lowering, Signature};
+pub use stats::{OpCounts, PassStats};
+
+use crate::expr::Func;
+use crate::expr::hash::FxHashMap;
+use std::hash::{Hash, Hasher};
+
+/// A value: the index of the instruction that defines it.
+pub type Val = u32;
+
+/// An `f64` compared and hashed by its bits (the IR never holds NaN).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct F64(pub f64);
+
+impl Eq for F64 {}
+impl Hash for F64 {
+    fn hash<H: Hasher>(&self, h: &mut H) {
+        self.0.to_bits().hash(h);
+    }
+}
+
+/// A function input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Var {
+    /// Coordinate `q[i]` (`x[i]` in the full forms).
+    Q(usize),
+    /// Speed `u[i]` (`x[nq + i]` in the full forms).
+    U(usize),
+    /// Input `r[i]`.
+    R(usize),
+    /// Time `t`.
+    T,
+    /// Parameter `p[i]`.
+    P(usize),
+    /// The vector `v[i]` of `mass_matrix_full_times_jacobian_x`.
+    V(usize),
+}
+
+/// One instruction; it defines the value with its own index.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Inst {
+    /// A function input.
+    Input(Var),
+    /// A finite constant.
+    Const(F64),
+    /// `constant + Σ coeff·term` (before [`linearize`]).
+    Sum {
+        /// The constant part.
+        constant: F64,
+        /// `(term, coefficient)` pairs.
+        terms: Vec<(Val, F64)>,
+    },
+    /// `coeff · Π base^exp` (before [`linearize`]).
+    Prod {
+        /// The numeric factor.
+        coeff: F64,
+        /// `(base, exponent)` pairs.
+        factors: Vec<(Val, i32)>,
+    },
+    /// `a + b`
+    Add(Val, Val),
+    /// `a − b`
+    Sub(Val, Val),
+    /// `a · b`
+    Mul(Val, Val),
+    /// `a / b`
+    Div(Val, Val),
+    /// `−a`
+    Neg(Val),
+    /// `a^k` for an integer `k` (`powi`).
+    Powi(Val, i32),
+    /// An elementary function.
+    Call(Func, Val),
+    /// `sin a`, computed together with `cos a` by the [`Inst::CosOf`] that must follow it.
+    SinCos(Val),
+    /// The cosine half of the [`Inst::SinCos`] defining the given value, which is the
+    /// instruction right before this one.
+    CosOf(Val),
+}
+
+impl Inst {
+    /// The operands, in order.
+    pub fn operands(&self) -> Vec<Val> {
+        match self {
+            Inst::Input(_) | Inst::Const(_) => Vec::new(),
+            Inst::Sum { terms, .. } => terms.iter().map(|t| t.0).collect(),
+            Inst::Prod { factors, .. } => factors.iter().map(|f| f.0).collect(),
+            Inst::Add(a, b) | Inst::Sub(a, b) | Inst::Mul(a, b) | Inst::Div(a, b) => vec![*a, *b],
+            Inst::Neg(a) | Inst::Powi(a, _) | Inst::Call(_, a) | Inst::SinCos(a) => vec![*a],
+            // The cosine is computed by the SinCos; it depends on it, not on its argument.
+            Inst::CosOf(s) => vec![*s],
+        }
+    }
+
+    /// The same instruction with every operand mapped by `f`.
+    pub fn map(&self, f: impl Fn(Val) -> Val) -> Inst {
+        match self {
+            Inst::Input(v) => Inst::Input(*v),
+            Inst::Const(c) => Inst::Const(*c),
+            Inst::Sum { constant, terms } => Inst::Sum {
+                constant: *constant,
+                terms: terms.iter().map(|&(t, c)| (f(t), c)).collect(),
+            },
+            Inst::Prod { coeff, factors } => Inst::Prod {
+                coeff: *coeff,
+                factors: factors.iter().map(|&(b, k)| (f(b), k)).collect(),
+            },
+            Inst::Add(a, b) => Inst::Add(f(*a), f(*b)),
+            Inst::Sub(a, b) => Inst::Sub(f(*a), f(*b)),
+            Inst::Mul(a, b) => Inst::Mul(f(*a), f(*b)),
+            Inst::Div(a, b) => Inst::Div(f(*a), f(*b)),
+            Inst::Neg(a) => Inst::Neg(f(*a)),
+            Inst::Powi(a, k) => Inst::Powi(f(*a), *k),
+            Inst::Call(g, a) => Inst::Call(*g, f(*a)),
+            Inst::SinCos(a) => Inst::SinCos(f(*a)),
+            Inst::CosOf(s) => Inst::CosOf(f(*s)),
+        }
+    }
+
+    /// Is this a leaf the emitter writes in place (an input or a constant)?
+    pub fn is_leaf(&self) -> bool {
+        matches!(self, Inst::Input(_) | Inst::Const(_))
+    }
+}
+
+/// A named output matrix, row-major.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Output {
+    /// The output's name (for stats and errors).
+    pub name: String,
+    /// Number of rows.
+    pub rows: usize,
+    /// Number of columns.
+    pub cols: usize,
+    /// `rows · cols` values, row-major.
+    pub data: Vec<Val>,
+}
+
+/// A straight-line SSA program.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Program {
+    /// Instructions; instruction `i` defines value `i`.
+    pub insts: Vec<Inst>,
+    /// The outputs.
+    pub outputs: Vec<Output>,
+}
+
+impl Program {
+    /// How many times each value is used as an operand or an output entry.
+    pub fn use_counts(&self) -> Vec<u32> {
+        let mut uses = vec![0u32; self.insts.len()];
+        for inst in &self.insts {
+            for a in inst.operands() {
+                uses[a as usize] += 1;
+            }
+        }
+        for o in &self.outputs {
+            for &v in &o.data {
+                uses[v as usize] += 1;
+            }
+        }
+        uses
+    }
+
+    /// Operation counts of the instructions reachable from the outputs.
+    pub fn op_counts(&self) -> OpCounts {
+        OpCounts::of(self)
+    }
+
+    /// Check the SSA invariants: operands defined before use, `CosOf` right after its
+    /// `SinCos`, finite constants, outputs in range and of the right size.
+    pub fn validate(&self) -> Result<(), String> {
+        for (i, inst) in self.insts.iter().enumerate() {
+            for a in inst.operands() {
+                if a as usize >= i {
+                    return Err(format!("instruction {i} uses value {a} before it is defined"));
+                }
+            }
+            match inst {
+                Inst::CosOf(s) => {
+                    if *s as usize + 1 != i || !matches!(self.insts[*s as usize], Inst::SinCos(_))
+                    {
+                        return Err(format!("CosOf at {i} does not follow its SinCos"));
+                    }
+                }
+                Inst::SinCos(_) => {
+                    if !matches!(self.insts.get(i + 1), Some(Inst::CosOf(s)) if *s as usize == i) {
+                        return Err(format!("SinCos at {i} is not followed by its CosOf"));
+                    }
+                }
+                Inst::Const(c) if !c.0.is_finite() => {
+                    return Err(format!("constant {} at {i} is not finite", c.0));
+                }
+                _ => {}
+            }
+        }
+        for o in &self.outputs {
+            if o.data.len() != o.rows * o.cols {
+                return Err(format!("output {} has the wrong size", o.name));
+            }
+            if o.data.iter().any(|&v| v as usize >= self.insts.len()) {
+                return Err(format!("output {} refers to an undefined value", o.name));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Builds a program, interning instructions so that equal instructions get one value.
+#[derive(Default)]
+pub struct Builder {
+    insts: Vec<Inst>,
+    memo: FxHashMap<Inst, Val>,
+}
+
+impl Builder {
+    /// An empty builder.
+    pub fn new() -> Builder {
+        Builder::default()
+    }
+
+    /// The instruction defining `v`.
+    pub fn inst(&self, v: Val) -> &Inst {
+        &self.insts[v as usize]
+    }
+
+    /// The constant value of `v`, if it is a constant.
+    pub fn as_const(&self, v: Val) -> Option<f64> {
+        match self.inst(v) {
+            Inst::Const(c) => Some(c.0),
+            _ => None,
+        }
+    }
+
+    /// Intern `inst` (a `SinCos` must be pushed with [`Builder::sin_cos`]).
+    pub fn push(&mut self, inst: Inst) -> Val {
+        debug_assert!(!matches!(inst, Inst::SinCos(_) | Inst::CosOf(_)));
+        if let Some(&v) = self.memo.get(&inst) {
+            return v;
+        }
+        let v = self.insts.len() as Val;
+        self.insts.push(inst.clone());
+        self.memo.insert(inst, v);
+        v
+    }
+
+    /// The constant `c` (must be finite).
+    pub fn constant(&mut self, c: f64) -> Val {
+        // −0.0 and 0.0 are one constant.
+        let c = if c == 0.0 { 0.0 } else { c };
+        self.push(Inst::Const(F64(c)))
+    }
+
+    /// `(sin a, cos a)` by one `sin_cos`.
+    pub fn sin_cos(&mut self, a: Val) -> (Val, Val) {
+        if let Some(&s) = self.memo.get(&Inst::SinCos(a)) {
+            return (s, s + 1);
+        }
+        let s = self.insts.len() as Val;
+        self.insts.push(Inst::SinCos(a));
+        self.insts.push(Inst::CosOf(s));
+        self.memo.insert(Inst::SinCos(a), s);
+        (s, s + 1)
+    }
+
+    /// Finish with the given outputs.
+    pub fn finish(self, outputs: Vec<Output>) -> Program {
+        Program {
+            insts: self.insts,
+            outputs,
+        }
+    }
+
+    /// Number of instructions so far.
+    pub fn len(&self) -> usize {
+        self.insts.len()
+    }
+
+    /// Whether no instruction was pushed yet.
+    pub fn is_empty(&self) -> bool {
+        self.insts.is_empty()
+    }
+}
+
+/// Rebuild `p` instruction by instruction: `rewrite(builder, inst_with_mapped_operands)`
+/// returns the new value of each old one. `SinCos`/`CosOf` pairs are copied as pairs.
+pub fn rebuild(p: &Program, mut rewrite: impl FnMut(&mut Builder, Inst) -> Val) -> Program {
+    let mut b = Builder::new();
+    let mut map: Vec<Val> = Vec::with_capacity(p.insts.len());
+    for inst in &p.insts {
+        let m = inst.map(|a| map[a as usize]);
+        let v = match m {
+            Inst::SinCos(a) => b.sin_cos(a).0,
+            Inst::CosOf(s) => s + 1,
+            other => rewrite(&mut b, other),
+        };
+        map.push(v);
+    }
+    let outputs = remap_outputs(&p.outputs, &map);
+    b.finish(outputs)
+}
+
+pub(crate) fn remap_outputs(outputs: &[Output], map: &[Val]) -> Vec<Output> {
+    outputs
+        .iter()
+        .map(|o| Output {
+            name: o.name.clone(),
+            rows: o.rows,
+            cols: o.cols,
+            data: o.data.iter().map(|&v| map[v as usize]).collect(),
+        })
+        .collect()
+}
+
+/// Run the whole pipeline on a lowered program; returns the optimized program and the
+/// operation counts after lowering and after each pass.
+pub fn optimize(p: Program) -> (Program, Vec<PassStats>) {
+    let mut stats = vec![PassStats::new("lower", &p)];
+    let passes: [(&str, fn(&Program) -> Program); 9] = [
+        ("partial_sums", partial_sums::run),
+        ("linearize", linearize::run),
+        ("fold", fold::run),
+        ("negation", negation::run),
+        ("powers", powers::run),
+        ("fold", fold::run),
+        ("sin_cos", sin_cos::run),
+        ("cse", cse::run),
+        ("dce", dce::run),
+    ];
+    let mut p = dce::run(&p);
+    for (name, pass) in passes {
+        p = pass(&p);
+        debug_assert_eq!(p.validate(), Ok(()), "after {name}");
+        stats.push(PassStats::new(name, &p));
+    }
+    (p, stats)
+}

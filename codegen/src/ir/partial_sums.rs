@@ -1,0 +1,189 @@
+//! Common partial sums and products.
+//!
+//! The DAG shares equal subexpressions, but not a sum that is *part of* another sum: in the
+//! cart pendulum every mass-matrix entry carries a suffix sum of masses
+//! `S_k = m_k + m_{k+1} + … + m_n`, and each `S_k` is a separate node. This pass rewrites
+//! every n-ary [`Inst::Sum`] `A` as `A = B₁ + B₂ + … + rest`, where the `Bᵢ` are existing sums
+//! (constant part zero, at least two terms) whose terms, with the same coefficients, are
+//! pairwise disjoint subsets of `A`'s terms, chosen greedily largest first. Then
+//! `S_k = S_{k+1} + m_k` costs one addition: the suffix sums are computed incrementally.
+//! Products are treated the same way (`A = c · B₁ · … · rest` for existing coefficient-free
+//! products `Bᵢ` whose factors, with the same exponents, are in `A`).
+//!
+//! Candidates are found with an inverted index from `(term, coefficient)` to the sums that
+//! contain it, counting hits per candidate (a candidate is a subset when every one of its
+//! terms is hit); the scan is capped per instruction so the pass stays near-linear.
+//! A `B` defined after `A` is moved before it (its terms are `A`'s, so they are defined
+//! earlier), which keeps the program a valid schedule.
+
+use super::{Builder, F64, Inst, Program, Val, remap_outputs};
+use crate::expr::hash::{FxHashMap, FxHashSet};
+
+/// Upper bound on posting-list entries scanned per search.
+const SCAN_BUDGET: usize = 50_000;
+
+/// A set-like view of an n-ary instruction: `(operand, coefficient-or-exponent bits)`.
+fn items(inst: &Inst) -> Option<Vec<(Val, u64)>> {
+    match inst {
+        Inst::Sum { terms, .. } => Some(terms.iter().map(|&(t, c)| (t, c.0.to_bits())).collect()),
+        Inst::Prod { factors, .. } => Some(
+            factors
+                .iter()
+                .map(|&(b, k)| (b, k as i64 as u64))
+                .collect(),
+        ),
+        _ => None,
+    }
+}
+
+/// Can `inst` be reused inside a larger instruction of its kind?
+fn reusable(inst: &Inst) -> bool {
+    match inst {
+        Inst::Sum { constant, terms } => constant.0 == 0.0 && terms.len() >= 2,
+        Inst::Prod { coeff, factors } => coeff.0 == 1.0 && factors.len() >= 2,
+        _ => false,
+    }
+}
+
+struct Index {
+    /// Separate postings for sums (`false`) and products (`true`).
+    postings: FxHashMap<(bool, Val, u64), Vec<Val>>,
+    size: FxHashMap<Val, usize>,
+}
+
+impl Index {
+    fn build(p: &Program) -> Index {
+        let mut postings: FxHashMap<(bool, Val, u64), Vec<Val>> = FxHashMap::default();
+        let mut size = FxHashMap::default();
+        for (i, inst) in p.insts.iter().enumerate() {
+            if !reusable(inst) {
+                continue;
+            }
+            let is_prod = matches!(inst, Inst::Prod { .. });
+            let it = items(inst).expect("n-ary");
+            size.insert(i as Val, it.len());
+            for (v, k) in it {
+                postings.entry((is_prod, v, k)).or_default().push(i as Val);
+            }
+        }
+        Index { postings, size }
+    }
+}
+
+struct Rewriter<'a> {
+    p: &'a Program,
+    index: Index,
+    b: Builder,
+    map: Vec<Option<Val>>,
+}
+
+impl Rewriter<'_> {
+    fn emit(&mut self, old: Val) -> Val {
+        if let Some(v) = self.map[old as usize] {
+            return v;
+        }
+        let inst = &self.p.insts[old as usize];
+        let new = match inst {
+            Inst::Sum { .. } | Inst::Prod { .. } => self.emit_nary(old),
+            Inst::SinCos(a) => {
+                let a = self.emit(*a);
+                let (s, c) = self.b.sin_cos(a);
+                self.map[old as usize + 1] = Some(c);
+                s
+            }
+            Inst::CosOf(s) => self.emit(*s) + 1,
+            other => {
+                let m = other.map(|a| self.map[a as usize].expect("operand emitted"));
+                self.b.push(m)
+            }
+        };
+        self.map[old as usize] = Some(new);
+        new
+    }
+
+    fn emit_nary(&mut self, old: Val) -> Val {
+        let inst = self.p.insts[old as usize].clone();
+        let (chosen, rest) = decompose(&self.index, self.p, old, &inst);
+        let parts: Vec<Val> = chosen.iter().map(|&c| self.emit(c)).collect();
+        match inst {
+            Inst::Sum { constant, .. } => {
+                let mut terms: Vec<(Val, F64)> = parts.iter().map(|&v| (v, F64(1.0))).collect();
+                for (t, bits) in rest {
+                    terms.push((self.emit(t), F64(f64::from_bits(bits))));
+                }
+                self.b.push(Inst::Sum { constant, terms })
+            }
+            Inst::Prod { coeff, .. } => {
+                let mut factors: Vec<(Val, i32)> = parts.iter().map(|&v| (v, 1)).collect();
+                for (f, bits) in rest {
+                    factors.push((self.emit(f), bits as i64 as i32));
+                }
+                self.b.push(Inst::Prod { coeff, factors })
+            }
+            _ => unreachable!(),
+        }
+    }
+}
+
+/// [`Index::decompose`], with the items of chosen candidates read from the program.
+fn decompose(index: &Index, p: &Program, a: Val, inst: &Inst) -> (Vec<Val>, Vec<(Val, u64)>) {
+    let is_prod = matches!(inst, Inst::Prod { .. });
+    let all = items(inst).expect("n-ary");
+    let n = all.len();
+    let mut remaining: FxHashSet<(Val, u64)> = all.iter().copied().collect();
+    let mut chosen = Vec::new();
+    while remaining.len() >= 2 {
+        let mut hits: FxHashMap<Val, usize> = FxHashMap::default();
+        let mut scanned = 0;
+        for key in &all {
+            if !remaining.contains(key) {
+                continue;
+            }
+            if let Some(list) = index.postings.get(&(is_prod, key.0, key.1)) {
+                scanned += list.len();
+                if scanned > SCAN_BUDGET {
+                    break;
+                }
+                for &c in list {
+                    if c != a {
+                        *hits.entry(c).or_default() += 1;
+                    }
+                }
+            }
+        }
+        let best = hits
+            .iter()
+            .filter(|&(c, &h)| {
+                let s = index.size[c];
+                h == s && s < n
+            })
+            .map(|(&c, _)| (index.size[&c], std::cmp::Reverse(c)))
+            .max();
+        let Some((_, std::cmp::Reverse(c))) = best else {
+            break;
+        };
+        chosen.push(c);
+        for key in items(&p.insts[c as usize]).expect("n-ary") {
+            remaining.remove(&key);
+        }
+    }
+    let rest = all.into_iter().filter(|x| remaining.contains(x)).collect();
+    (chosen, rest)
+}
+
+/// Run the pass.
+pub fn run(p: &Program) -> Program {
+    let index = Index::build(p);
+    let mut r = Rewriter {
+        p,
+        index,
+        b: Builder::new(),
+        map: vec![None; p.insts.len()],
+    };
+    for i in 0..p.insts.len() {
+        r.emit(i as Val);
+    }
+    let map: Vec<Val> = r.map.iter().map(|v| v.expect("every value emitted")).collect();
+    let outputs = remap_outputs(&p.outputs, &map);
+    r.b.finish(outputs)
+}

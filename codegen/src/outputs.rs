@@ -1,0 +1,162 @@
+//! Every output of the generated-code contract, as expression matrices on the DAG.
+//!
+//! From an [`EquationsOfMotion`] (`M`, `f`, `M_full`, `F_full` over `x = [q; u]`), derive
+//!
+//! * `forcing_full_jacobian_x = ∂F_full/∂x` (`nx × nx`, entry `(i, j)` = `∂F_full,i/∂x_j`),
+//! * `forcing_full_jacobian_r = ∂F_full/∂r` (`nx × nr`),
+//! * `mass_matrix_full_times_jacobian_x = ∂(M_full(x)·v)/∂x` (`nx × nx`) with `v` a vector of
+//!   fresh constant symbols, so that linearization `A = M⁻¹(∂F/∂x − ∂(M v)/∂x|_{v = ẋ})` is
+//!   exact at any operating point, not only at equilibria,
+//! * `total_energy = T + V` when the mechanics layer provides the energies.
+//!
+//! All derivatives are symbolic and memoized on the DAG ([`Context::diff`]): each node is
+//! differentiated once per variable, and subexpressions free of a variable are skipped by
+//! their variable masks.
+
+use crate::error::CodegenError;
+use crate::expr::{Context, ExprId, Matrix, Node};
+use crate::mechanics::EquationsOfMotion;
+
+/// The contract outputs of one model, plus the atoms they are functions of.
+#[derive(Clone, Debug)]
+pub struct Outputs {
+    /// Model name.
+    pub name: String,
+    /// Coordinates `q` (dynamic symbols).
+    pub q: Vec<ExprId>,
+    /// Speeds `u` (dynamic symbols).
+    pub u: Vec<ExprId>,
+    /// Inputs `r`.
+    pub r: Vec<ExprId>,
+    /// Parameters `p`.
+    pub p: Vec<ExprId>,
+    /// The fresh symbols `v` of `mass_matrix_full_times_jacobian_x`.
+    pub v: Vec<ExprId>,
+    /// Default parameter values.
+    pub default_params: Vec<f64>,
+    /// `M(q)`, `nu × nu`.
+    pub mass_matrix: Matrix,
+    /// `f(q, u, r, t)`, `nu × 1`.
+    pub forcing: Matrix,
+    /// `M_full(x)`, `nx × nx`.
+    pub mass_matrix_full: Matrix,
+    /// `F_full(x, r, t)`, `nx × 1`.
+    pub forcing_full: Matrix,
+    /// `∂F_full/∂x`, `nx × nx`.
+    pub forcing_full_jacobian_x: Matrix,
+    /// `∂F_full/∂r`, `nx × nr`.
+    pub forcing_full_jacobian_r: Matrix,
+    /// `∂(M_full(x)·v)/∂x`, `nx × nx`.
+    pub mass_matrix_full_times_jacobian_x: Matrix,
+    /// `T + V`, `1 × 1`, if known.
+    pub total_energy: Option<Matrix>,
+}
+
+impl Outputs {
+    /// `[q; u]`, the state atoms.
+    pub fn x(&self) -> Vec<ExprId> {
+        self.q.iter().chain(&self.u).copied().collect()
+    }
+}
+
+fn check_shape(what: &str, m: &Matrix, rows: usize, cols: usize) -> Result<(), CodegenError> {
+    if m.rows != rows || m.cols != cols || m.data.len() != rows * cols {
+        return Err(CodegenError::Invalid(format!(
+            "{what} is {}×{} ({} entries), expected {rows}×{cols}",
+            m.rows,
+            m.cols,
+            m.data.len()
+        )));
+    }
+    Ok(())
+}
+
+/// A fresh constant symbol that no model can name (`·` is not an identifier character).
+fn fresh_symbol(ctx: &mut Context, base: &str) -> Result<ExprId, CodegenError> {
+    for k in 0.. {
+        let name = if k == 0 {
+            format!("·{base}")
+        } else {
+            format!("·{base}·{k}")
+        };
+        if ctx.lookup_symbol(&name).is_none() {
+            return Ok(ctx.symbol(&name)?);
+        }
+    }
+    unreachable!()
+}
+
+/// Derive every contract output of `eom` (see the module docs).
+pub fn derive_outputs(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<Outputs, CodegenError> {
+    ctx.check()?;
+    let (nq, nu) = (eom.q.len(), eom.u.len());
+    let nx = nq + nu;
+    check_shape("mass_matrix", &eom.mass_matrix, nu, nu)?;
+    check_shape("forcing", &eom.forcing, nu, 1)?;
+    check_shape("mass_matrix_full", &eom.mass_matrix_full, nx, nx)?;
+    check_shape("forcing_full", &eom.forcing_full, nx, 1)?;
+    if eom.default_params.len() != eom.params.len() {
+        return Err(CodegenError::Invalid(format!(
+            "{} parameters but {} default values",
+            eom.params.len(),
+            eom.default_params.len()
+        )));
+    }
+    for (what, atoms) in [("coordinate", &eom.q), ("speed", &eom.u), ("input", &eom.r)] {
+        for &a in atoms.iter() {
+            if !matches!(ctx.node(a), Node::Dyn { order: 0, .. }) {
+                return Err(CodegenError::Invalid(format!(
+                    "a {what} is not a dynamic symbol"
+                )));
+            }
+        }
+    }
+    for &a in &eom.params {
+        if !matches!(ctx.node(a), Node::Sym(_)) {
+            return Err(CodegenError::Invalid(
+                "a parameter is not a constant symbol".into(),
+            ));
+        }
+    }
+    let x: Vec<ExprId> = eom.q.iter().chain(&eom.u).copied().collect();
+    let jx = eom.forcing_full.jacobian(ctx, &x)?;
+    let jr = eom.forcing_full.jacobian(ctx, &eom.r)?;
+    let mut v = Vec::with_capacity(nx);
+    for i in 0..nx {
+        v.push(fresh_symbol(ctx, &format!("v{i}"))?);
+    }
+    let mut mv = Vec::with_capacity(nx);
+    for i in 0..nx {
+        let mut terms = Vec::with_capacity(nx);
+        for (j, &vj) in v.iter().enumerate() {
+            let m = eom.mass_matrix_full.get(i, j);
+            if !ctx.is_zero(m) {
+                terms.push(ctx.mul(m, vj));
+            }
+        }
+        mv.push(ctx.sum(terms));
+    }
+    let mvj = Matrix::column(mv).jacobian(ctx, &x)?;
+    let total_energy = eom.energy.map(|(t, v)| {
+        let e = ctx.add(t, v);
+        Matrix::column(vec![e])
+    });
+    ctx.check()?;
+    Ok(Outputs {
+        name: eom.name.clone(),
+        q: eom.q.clone(),
+        u: eom.u.clone(),
+        r: eom.r.clone(),
+        p: eom.params.clone(),
+        v,
+        default_params: eom.default_params.clone(),
+        mass_matrix: eom.mass_matrix.clone(),
+        forcing: eom.forcing.clone(),
+        mass_matrix_full: eom.mass_matrix_full.clone(),
+        forcing_full: eom.forcing_full.clone(),
+        forcing_full_jacobian_x: jx,
+        forcing_full_jacobian_r: jr,
+        mass_matrix_full_times_jacobian_x: mvj,
+        total_energy,
+    })
+}
