@@ -126,7 +126,7 @@ impl Context {
                         continue;
                     }
                     // c k b^(k−1) db Π_{j≠i} b_j^e_j
-                    let Ok(ck) = coeff.mul(Rational::int(k as i128)) else {
+                    let Ok(ck) = coeff.checked_mul(Rational::int(k as i128)) else {
                         return self.poison(ExprError::Overflow("a derivative"));
                     };
                     let mut parts = Vec::with_capacity(factors.len() + 1);

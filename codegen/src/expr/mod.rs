@@ -390,6 +390,15 @@ impl Context {
         }
     }
 
+    /// The numeric coefficient of `e`: `c` for a number or a product `c·Π…`, else 1.
+    pub fn coefficient(&self, e: ExprId) -> Rational {
+        match self.node(e) {
+            Node::Num(r) => *r,
+            Node::Mul { coeff, .. } => *coeff,
+            _ => Rational::ONE,
+        }
+    }
+
     /// Is `e` the number zero?
     pub fn is_zero(&self, e: ExprId) -> bool {
         e == self.zero()
@@ -435,7 +444,7 @@ impl Context {
         for e in items {
             match self.node(e) {
                 Node::Poison => return e,
-                Node::Num(r) => match constant.add(*r) {
+                Node::Num(r) => match constant.checked_add(*r) {
                     Ok(c) => constant = c,
                     Err(_) => return self.poison(ExprError::Overflow("a sum")),
                 },
@@ -443,7 +452,7 @@ impl Context {
                     constant: c,
                     terms: ts,
                 } => {
-                    match constant.add(*c) {
+                    match constant.checked_add(*c) {
                         Ok(c) => constant = c,
                         Err(_) => return self.poison(ExprError::Overflow("a sum")),
                     }
@@ -465,7 +474,7 @@ impl Context {
         let mut merged: Vec<(ExprId, Rational)> = Vec::with_capacity(terms.len());
         for (t, c) in terms {
             match merged.last_mut() {
-                Some(last) if last.0 == t => match last.1.add(c) {
+                Some(last) if last.0 == t => match last.1.checked_add(c) {
                     Ok(s) => last.1 = s,
                     Err(_) => return self.poison(ExprError::Overflow("a sum")),
                 },
@@ -524,7 +533,7 @@ impl Context {
         for e in items {
             match self.node(e) {
                 Node::Poison => return e,
-                Node::Num(r) => match coeff.mul(*r) {
+                Node::Num(r) => match coeff.checked_mul(*r) {
                     Ok(c) => coeff = c,
                     Err(_) => return self.poison(ExprError::Overflow("a product")),
                 },
@@ -532,7 +541,7 @@ impl Context {
                     coeff: c,
                     factors: fs,
                 } => {
-                    match coeff.mul(*c) {
+                    match coeff.checked_mul(*c) {
                         Ok(k) => coeff = k,
                         Err(_) => return self.poison(ExprError::Overflow("a product")),
                     }
@@ -571,12 +580,12 @@ impl Context {
             // A number times a sum is distributed.
             if let Node::Add { constant, terms } = self.node(b) {
                 let (constant, terms) = (*constant, terms.clone());
-                let Ok(k) = constant.mul(coeff) else {
+                let Ok(k) = constant.checked_mul(coeff) else {
                     return self.poison(ExprError::Overflow("a product"));
                 };
                 let mut scaled = Vec::with_capacity(terms.len());
                 for &(t, c) in terms.iter() {
-                    match c.mul(coeff) {
+                    match c.checked_mul(coeff) {
                         Ok(s) => scaled.push((t, s)),
                         Err(_) => return self.poison(ExprError::Overflow("a product")),
                     }
@@ -585,7 +594,7 @@ impl Context {
             }
         }
         let factors = merged.into_boxed_slice();
-        if !coeff.is_one() && !(factors.len() == 1 && factors[0].1 == 1) {
+        if !(coeff.is_one() || factors.len() == 1 && factors[0].1 == 1) {
             // Make sure the coefficient-free monomial exists, so sums can split terms.
             self.intern_node(Node::Mul {
                 coeff: Rational::ONE,
@@ -720,7 +729,9 @@ impl Context {
     /// Every node reachable from `roots`, children before parents (a topological order),
     /// each once.
     pub fn topo_order(&self, roots: &[ExprId]) -> Vec<ExprId> {
-        let mut seen = vec![false; self.nodes.len()];
+        // A hash set, not a bitmap over the arena: this is called for many small
+        // subexpressions of a large arena, and must cost what it visits.
+        let mut seen: hash::FxHashSet<ExprId> = hash::FxHashSet::default();
         let mut order = Vec::new();
         let mut stack: Vec<(ExprId, bool)> = roots.iter().rev().map(|&r| (r, false)).collect();
         while let Some((e, expanded)) = stack.pop() {
@@ -728,16 +739,18 @@ impl Context {
                 order.push(e);
                 continue;
             }
-            if seen[e.index()] {
+            if !seen.insert(e) {
                 continue;
             }
-            seen[e.index()] = true;
             stack.push((e, true));
-            for c in self.children(e).into_iter().rev() {
-                if !seen[c.index()] {
-                    stack.push((c, false));
-                }
+            let before = stack.len();
+            match self.node(e) {
+                Node::Add { terms, .. } => stack.extend(terms.iter().map(|t| (t.0, false))),
+                Node::Mul { factors, .. } => stack.extend(factors.iter().map(|f| (f.0, false))),
+                Node::Fun(_, a) => stack.push((*a, false)),
+                _ => {}
             }
+            stack[before..].reverse();
         }
         order
     }

@@ -237,7 +237,7 @@ impl Context {
             .collect();
         let cn = Rational::int(c.numer());
         let cd = Rational::int(c.denom());
-        if style == Style::Latex && !den.is_empty() || style == Style::Latex && !cd.is_one() {
+        if style == Style::Latex && (!den.is_empty() || !cd.is_one()) {
             out.push_str("\\frac{");
             self.write_factors(cn, &num, style, out);
             out.push_str("}{");

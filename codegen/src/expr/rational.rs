@@ -82,7 +82,7 @@ impl Rational {
     }
 
     /// `-self`.
-    pub fn neg(self) -> Result<Rational, Overflow> {
+    pub fn checked_neg(self) -> Result<Rational, Overflow> {
         Ok(Rational {
             num: self.num.checked_neg().ok_or(Overflow)?,
             den: self.den,
@@ -98,7 +98,7 @@ impl Rational {
     }
 
     /// `self + o`.
-    pub fn add(self, o: Rational) -> Result<Rational, Overflow> {
+    pub fn checked_add(self, o: Rational) -> Result<Rational, Overflow> {
         if self.den == o.den {
             return Rational::new(self.num.checked_add(o.num).ok_or(Overflow)?, self.den);
         }
@@ -110,12 +110,12 @@ impl Rational {
     }
 
     /// `self - o`.
-    pub fn sub(self, o: Rational) -> Result<Rational, Overflow> {
-        self.add(o.neg()?)
+    pub fn checked_sub(self, o: Rational) -> Result<Rational, Overflow> {
+        self.checked_add(o.checked_neg()?)
     }
 
     /// `self * o`.
-    pub fn mul(self, o: Rational) -> Result<Rational, Overflow> {
+    pub fn checked_mul(self, o: Rational) -> Result<Rational, Overflow> {
         let g1 = gcd(self.num, o.den).max(1);
         let g2 = gcd(o.num, self.den).max(1);
         let n = (self.num / g1).checked_mul(o.num / g2).ok_or(Overflow)?;
@@ -129,8 +129,8 @@ impl Rational {
     }
 
     /// `self / o`; fails for `o = 0`.
-    pub fn div(self, o: Rational) -> Result<Rational, Overflow> {
-        self.mul(o.recip()?)
+    pub fn checked_div(self, o: Rational) -> Result<Rational, Overflow> {
+        self.checked_mul(o.recip()?)
     }
 
     /// `self^e` for an integer exponent (`0^negative` fails).
@@ -140,11 +140,11 @@ impl Rational {
         let mut acc = Rational::ONE;
         while k > 0 {
             if k & 1 == 1 {
-                acc = acc.mul(base)?;
+                acc = acc.checked_mul(base)?;
             }
             k >>= 1;
             if k > 0 {
-                base = base.mul(base)?;
+                base = base.checked_mul(base)?;
             }
         }
         Ok(acc)
@@ -198,17 +198,17 @@ mod tests {
     fn arithmetic_is_exact() {
         let a = Rational::new(1, 3).unwrap();
         let b = Rational::new(1, 6).unwrap();
-        assert_eq!(a.add(b).unwrap(), Rational::new(1, 2).unwrap());
-        assert_eq!(a.mul(b).unwrap(), Rational::new(1, 18).unwrap());
-        assert_eq!(a.div(b).unwrap(), Rational::int(2));
+        assert_eq!(a.checked_add(b).unwrap(), Rational::new(1, 2).unwrap());
+        assert_eq!(a.checked_mul(b).unwrap(), Rational::new(1, 18).unwrap());
+        assert_eq!(a.checked_div(b).unwrap(), Rational::int(2));
         assert_eq!(b.pow(-2).unwrap(), Rational::int(36));
     }
 
     #[test]
     fn overflow_is_an_error_not_a_wrap() {
         let big = Rational::int(i128::MAX / 2 + 1);
-        assert_eq!(big.add(big), Err(Overflow));
-        assert_eq!(big.mul(Rational::int(3)), Err(Overflow));
+        assert_eq!(big.checked_add(big), Err(Overflow));
+        assert_eq!(big.checked_mul(Rational::int(3)), Err(Overflow));
         assert_eq!(Rational::int(2).pow(200), Err(Overflow));
         assert_eq!(Rational::ZERO.recip(), Err(Overflow));
     }

@@ -126,6 +126,71 @@ pub fn collect_linear(ctx: &mut Context, terms: Vec<ExprId>, syms: &FxHashSet<Ex
     ctx.sum(other)
 }
 
+/// `Σ mᵢ·tᵢ + Σ rest`, grouping the pairs `(mᵢ, tᵢ)` by the monomial of `tᵢ`:
+/// `Σ_t c_t t (Σ_{i: tᵢ = c_t t} mᵢ)`. Equivalent to building every product and calling
+/// [`collect_linear`], without interning the products first (which costs O(n³) nodes for
+/// the chain's mass matrix).
+fn collect_pairs(
+    ctx: &mut Context,
+    pairs: Vec<(ExprId, ExprId)>,
+    rest: Vec<ExprId>,
+    syms: &FxHashSet<ExprId>,
+) -> ExprId {
+    let mut index: FxHashMap<ExprId, usize> = FxHashMap::default();
+    let mut groups: Vec<(ExprId, Vec<(ExprId, Rational)>)> = Vec::new();
+    let mut out = rest;
+    for (m, t) in pairs {
+        let (c, mono) = match ctx.node(t) {
+            Node::Num(r) => (*r, ctx.one()),
+            _ => {
+                // Split off the numeric coefficient: t = c·mono.
+                let k = ctx.coefficient(t);
+                let mono = if k.is_one() {
+                    t
+                } else {
+                    ctx.scale(t, k.recip().unwrap_or(Rational::ONE))
+                };
+                (k, mono)
+            }
+        };
+        let g = *index.entry(mono).or_insert_with(|| {
+            groups.push((mono, Vec::new()));
+            groups.len() - 1
+        });
+        groups[g].1.push((m, c));
+    }
+    for (mono, members) in groups {
+        let c0 = members[0].1;
+        let term = if members.iter().all(|m| m.1 == c0) {
+            let ms = ctx.sum(members.iter().map(|m| m.0));
+            let k = ctx.num(c0);
+            ctx.product([k, mono, ms])
+        } else {
+            let parts: Vec<ExprId> = members.iter().map(|&(m, c)| ctx.scale(m, c)).collect();
+            let ms = ctx.sum(parts);
+            ctx.mul(mono, ms)
+        };
+        out.push(term);
+    }
+    collect_linear(ctx, out, syms)
+}
+
+/// `m·t` as a pair to collect if `m` is a mass symbol, else as a built product.
+fn push_weighted(
+    ctx: &mut Context,
+    masses: &FxHashSet<ExprId>,
+    m: ExprId,
+    t: ExprId,
+    pairs: &mut Vec<(ExprId, ExprId)>,
+    terms: &mut Vec<ExprId>,
+) {
+    if masses.contains(&m) {
+        pairs.push((m, t));
+    } else {
+        terms.push(ctx.mul(m, t));
+    }
+}
+
 /// Per body: velocity-level data after the kinematic substitution.
 struct BodyKinematics {
     mass: ExprId,
@@ -329,24 +394,26 @@ impl KanesMethod {
         let mut nonmm = Vec::with_capacity(nu);
         for r in 0..nu {
             for s in r..nu {
+                let mut pairs = Vec::new();
                 let mut terms = Vec::new();
                 for k in &kin {
                     for t in world.dot_terms(ctx, &k.partial_v[r], &k.partial_v[s])? {
-                        terms.push(ctx.mul(k.mass, t));
+                        push_weighted(ctx, &masses, k.mass, t, &mut pairs, &mut terms);
                     }
                     if let Some(rot) = &k.rot {
                         let iws = mat_vec3(ctx, &rot.inertia, rot.partial_w[s]);
                         terms.extend(dot3_terms(ctx, rot.partial_w[r], iws));
                     }
                 }
-                let e = collect_linear(ctx, terms, &masses);
+                let e = collect_pairs(ctx, pairs, terms, &masses);
                 mm.set(r, s, e);
                 mm.set(s, r, e);
             }
+            let mut pairs = Vec::new();
             let mut terms = Vec::new();
             for k in &kin {
                 for t in world.dot_terms(ctx, &k.partial_v[r], &k.acc0)? {
-                    terms.push(ctx.mul(k.mass, t));
+                    push_weighted(ctx, &masses, k.mass, t, &mut pairs, &mut terms);
                 }
                 if let Some(rot) = &k.rot {
                     // I·α⁰ + ω × (I·ω)
@@ -357,7 +424,7 @@ impl KanesMethod {
                     terms.extend(dot3_terms(ctx, rot.partial_w[r], tot));
                 }
             }
-            nonmm.push(collect_linear(ctx, terms, &masses));
+            nonmm.push(collect_pairs(ctx, pairs, terms, &masses));
         }
 
         // ---- assemble ----
