@@ -557,6 +557,39 @@ impl Context {
         if coeff.is_zero() {
             return self.zero();
         }
+        // Sum factors are made primitive (first term's coefficient 1) with their content
+        // moved into the coefficient, so that (−x − y)·z and −1·(x + y)·z, or (2x + 2y)·z and
+        // 2·(x + y)·z, are one node whatever the grouping.
+        let mut coeff = coeff;
+        for f in factors.iter_mut() {
+            let Node::Add { constant, terms } = self.node(f.0) else {
+                continue;
+            };
+            let content = terms[0].1;
+            if content.is_one() {
+                continue;
+            }
+            let (constant, terms) = (*constant, terms.clone());
+            let Ok(inv) = content.recip() else {
+                return self.poison(ExprError::DivisionByZero("a product"));
+            };
+            let Ok(k) = constant.checked_mul(inv) else {
+                return self.poison(ExprError::Overflow("a product"));
+            };
+            let mut scaled = Vec::with_capacity(terms.len());
+            for &(t, c) in terms.iter() {
+                match c.checked_mul(inv) {
+                    Ok(x) => scaled.push((t, x)),
+                    Err(_) => return self.poison(ExprError::Overflow("a product")),
+                }
+            }
+            let prim = self.sum_from_terms(k, scaled);
+            match content.pow(f.1).and_then(|p| coeff.checked_mul(p)) {
+                Ok(c) => coeff = c,
+                Err(_) => return self.poison(ExprError::Overflow("a product")),
+            }
+            *f = (prim, f.1);
+        }
         factors.sort_unstable_by_key(|f| f.0);
         let mut merged: Vec<(ExprId, i32)> = Vec::with_capacity(factors.len());
         for (b, e) in factors {
