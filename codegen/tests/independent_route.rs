@@ -71,7 +71,11 @@ fn mass_matrix_equals_sum_of_point_jacobian_products() {
                 ev.set(&c, p, rng.uniform(0.1, 2.0));
             }
             for &qi in &q {
-                ev.set(&c, qi, rng.uniform(-3.14, 3.14));
+                ev.set(
+                    &c,
+                    qi,
+                    rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+                );
             }
             let a = ev.eval(&c, &hand).unwrap();
             let b = ev.eval(&c, &eom.mass_matrix.data).unwrap();
