@@ -7,6 +7,7 @@
 
 pub mod system;
 pub mod trajectory;
+pub mod viz;
 
 pub use system::System;
 pub use trajectory::Trajectory;

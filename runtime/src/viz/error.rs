@@ -1,0 +1,119 @@
+//! The error type of the viz module and the atomic file writer.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Errors of plotting, animation and file writing. Every variant that concerns a file names it.
+#[derive(Debug, thiserror::Error)]
+pub enum VizError {
+    /// Creating, writing or renaming a file failed.
+    #[error("cannot write {}: {source}", path.display())]
+    Io {
+        /// The file that was being written.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The drawing library or an image encoder failed.
+    #[error("cannot draw {}: {message}", path.display())]
+    Draw {
+        /// The file that was being drawn.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+    /// The file extension names no supported format.
+    #[error("cannot write {}: unsupported format (expected {expected})", path.display())]
+    Format {
+        /// The file that was asked for.
+        path: PathBuf,
+        /// The supported extensions.
+        expected: &'static str,
+    },
+    /// The trajectory cannot be drawn (empty, ragged, non-finite, decreasing times, ...).
+    #[error("invalid trajectory: {0}")]
+    Trajectory(String),
+    /// The scene or its options are inconsistent (wrong number of lengths, zero size, ...).
+    #[error("invalid scene: {0}")]
+    Scene(String),
+}
+
+impl VizError {
+    /// Attaches `path` to an error that was produced without one (drawing into memory).
+    pub(crate) fn at(self, path: &Path) -> Self {
+        match self {
+            VizError::Draw { message, .. } => VizError::Draw {
+                path: path.to_path_buf(),
+                message,
+            },
+            VizError::Io { source, .. } => VizError::Io {
+                path: path.to_path_buf(),
+                source,
+            },
+            other => other,
+        }
+    }
+
+    /// A drawing error not yet tied to a file.
+    pub(crate) fn draw(message: impl std::fmt::Display) -> Self {
+        VizError::Draw {
+            path: PathBuf::new(),
+            message: message.to_string(),
+        }
+    }
+}
+
+/// Writes `path` atomically: `write` fills a temporary file in the same directory, which is
+/// flushed, synced and renamed over `path` only if `write` succeeds. On any error the temporary
+/// file is removed and `path` is left as it was, so a reader never sees a half-written file.
+pub fn write_atomically<F>(path: &Path, write: F) -> Result<(), VizError>
+where
+    F: FnOnce(&mut BufWriter<File>) -> Result<(), VizError>,
+{
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let io = |source| VizError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let name = path
+        .file_name()
+        .ok_or_else(|| io(std::io::Error::other("not a file name")))?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}-{}",
+        name.to_string_lossy(),
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let result = (|| {
+        let file = File::create(&tmp).map_err(io)?;
+        let mut w = BufWriter::new(file);
+        write(&mut w).map_err(|e| e.at(path))?;
+        let file = w.into_inner().map_err(|e| io(e.into_error()))?;
+        file.sync_all().map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(io)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// Writes all of `bytes` to `w`, mapping I/O errors to [`VizError::Io`] (path filled in later).
+pub(crate) fn write_all(w: &mut impl Write, bytes: &[u8]) -> Result<(), VizError> {
+    w.write_all(bytes).map_err(io_err)
+}
+
+/// An I/O error whose path [`write_atomically`] fills in.
+pub(crate) fn io_err(source: std::io::Error) -> VizError {
+    VizError::Io {
+        path: PathBuf::new(),
+        source,
+    }
+}
