@@ -13,7 +13,7 @@
 //! blended with white), so the output is deterministic and small.
 
 use super::error::{VizError, write_atomically};
-use super::plot::{check_size, encode_png, extension};
+use super::plot::{SUPERSAMPLE, check_size, downsample, encode_png, extension};
 use super::register_fonts;
 use super::scene::{Bounds, Scene, SceneGeometry};
 use crate::Trajectory;
@@ -99,7 +99,11 @@ pub fn write_trajectory_gif(
 
 /// Writes every frame of `scene` as one animated, looping GIF (timing from the frames' times;
 /// build the scene with [`animation_scene`] for a fixed frame rate). Written atomically.
-pub fn write_gif(path: impl AsRef<Path>, scene: &Scene, opts: &AnimationOptions) -> Result<(), VizError> {
+pub fn write_gif(
+    path: impl AsRef<Path>,
+    scene: &Scene,
+    opts: &AnimationOptions,
+) -> Result<(), VizError> {
     write_gif_with_progress(path, scene, opts, |_, _| {})
 }
 
@@ -154,7 +158,11 @@ pub fn write_gif_with_progress(
 
 /// Renders frame `index` of `scene` as RGB pixels (`3 * width * height` bytes, row-major), with
 /// the axes fitted to the whole scene.
-pub fn render_frame_rgb(scene: &Scene, index: usize, opts: &AnimationOptions) -> Result<Vec<u8>, VizError> {
+pub fn render_frame_rgb(
+    scene: &Scene,
+    index: usize,
+    opts: &AnimationOptions,
+) -> Result<Vec<u8>, VizError> {
     if index >= scene.frames.len() {
         return Err(VizError::Scene(format!(
             "frame {index} requested, the scene has {}",
@@ -182,17 +190,35 @@ pub fn write_frame_png(
     write_atomically(path, |w| encode_png(w, &rgb, opts.width, opts.height))
 }
 
-/// Draws frames of one scene: the static background (grid, axes, ground) is drawn once.
+/// The region drawn for `scene`: its bounds, the wheels and the ground line below the cart,
+/// and a 6 % margin (before fitting to a viewport's aspect ratio).
+pub(crate) fn view_extent(scene: &Scene) -> Bounds {
+    let mut b = scene.bounds();
+    if scene.frames.iter().any(|f| f.cart_x.is_some()) {
+        b.y_min = b.y_min.min(ground_y(scene));
+    }
+    let size = (b.x_max - b.x_min).max(b.y_max - b.y_min);
+    b.padded(0.06 * size)
+}
+
+/// Height of the ground line: under the cart's wheels.
+pub(crate) fn ground_y(scene: &Scene) -> f64 {
+    -0.8 * scene.style.cart_height
+}
+
+/// Draws frames of one scene: the static background (grid, axes, ground) is drawn once. Frames
+/// are drawn [`SUPERSAMPLE`] times larger and averaged down, for antialiased shapes.
 struct Renderer<'a> {
     scene: &'a Scene,
+    /// Output size.
     width: u32,
     height: u32,
     view: Bounds,
     background: Vec<u8>,
 }
 
-const MARGIN_TOP: u32 = 8;
-const MARGIN_RIGHT: u32 = 12;
+const MARGIN_TOP: u32 = 12;
+const MARGIN_RIGHT: u32 = 16;
 const X_LABELS: u32 = 26;
 const Y_LABELS: u32 = 44;
 
@@ -201,44 +227,45 @@ impl<'a> Renderer<'a> {
         register_fonts();
         check_size(opts.width, opts.height)?;
         let (width, height) = (opts.width, opts.height);
-        let pw = width.saturating_sub(MARGIN_RIGHT + Y_LABELS).max(1) as f64;
-        let ph = height.saturating_sub(MARGIN_TOP + X_LABELS).max(1) as f64;
-        let s = scene.style;
-        let mut b = scene.bounds();
-        if scene.frames.iter().any(|f| f.cart_x.is_some()) {
-            // Wheels below the cart and the ground line.
-            b.y_min = b.y_min.min(-0.5 * s.cart_height - 0.3 * s.cart_height);
-        }
-        let size = (b.x_max - b.x_min).max(b.y_max - b.y_min);
-        let view = b.padded(0.06 * size).with_aspect(pw / ph);
+        let k = SUPERSAMPLE;
+        let (big_w, big_h) = (width * k, height * k);
+        let pw = big_w.saturating_sub(k * (MARGIN_RIGHT + Y_LABELS)).max(1) as f64;
+        let ph = big_h.saturating_sub(k * (MARGIN_TOP + X_LABELS)).max(1) as f64;
+        let view = view_extent(scene).with_aspect(pw / ph);
         let mut r = Renderer {
             scene,
             width,
             height,
             view,
-            background: vec![255; 3 * width as usize * height as usize],
+            background: vec![255; 3 * big_w as usize * big_h as usize],
         };
         let mut bg = std::mem::take(&mut r.background);
         {
-            let root = BitMapBackend::with_buffer(&mut bg, (width, height)).into_drawing_area();
+            let root = BitMapBackend::with_buffer(&mut bg, (big_w, big_h)).into_drawing_area();
             root.fill(&BACKGROUND).map_err(VizError::draw)?;
             let mut chart = r.chart(&root)?;
             chart
                 .configure_mesh()
-                .label_style(("sans-serif", 11).into_font().color(&RGBColor(90, 90, 90)))
-                .bold_line_style(RGBColor(225, 225, 225))
-                .light_line_style(RGBColor(243, 243, 243))
-                .axis_style(RGBColor(160, 160, 160))
+                .label_style(
+                    ("sans-serif", 11 * k)
+                        .into_font()
+                        .color(&RGBColor(90, 90, 90)),
+                )
+                .set_all_tick_mark_size(4 * k)
+                .bold_line_style(RGBColor(225, 225, 225).stroke_width(k))
+                .light_line_style(RGBColor(245, 245, 245).stroke_width(k))
+                .max_light_lines(4)
+                .axis_style(RGBColor(160, 160, 160).stroke_width(k))
                 .x_labels(7)
                 .y_labels(6)
                 .draw()
                 .map_err(VizError::draw)?;
             if scene.frames.iter().any(|f| f.cart_x.is_some()) {
-                let y = -0.5 * s.cart_height - 0.3 * s.cart_height;
+                let y = ground_y(scene);
                 chart
                     .draw_series(std::iter::once(PathElement::new(
                         vec![(view.x_min, y), (view.x_max, y)],
-                        GROUND.stroke_width(2),
+                        GROUND.stroke_width(2 * k),
                     )))
                     .map_err(VizError::draw)?;
             }
@@ -253,12 +280,16 @@ impl<'a> Renderer<'a> {
         &self,
         root: &'b DrawingArea<DB, Shift>,
     ) -> Result<ChartContext<'b, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>, VizError> {
+        let k = SUPERSAMPLE;
         ChartBuilder::on(root)
-            .margin_top(MARGIN_TOP)
-            .margin_right(MARGIN_RIGHT)
-            .x_label_area_size(X_LABELS)
-            .y_label_area_size(Y_LABELS)
-            .build_cartesian_2d(self.view.x_min..self.view.x_max, self.view.y_min..self.view.y_max)
+            .margin_top(k * MARGIN_TOP)
+            .margin_right(k * MARGIN_RIGHT)
+            .x_label_area_size(k * X_LABELS)
+            .y_label_area_size(k * Y_LABELS)
+            .build_cartesian_2d(
+                self.view.x_min..self.view.x_max,
+                self.view.y_min..self.view.y_max,
+            )
             .map_err(VizError::draw)
     }
 
@@ -266,9 +297,12 @@ impl<'a> Renderer<'a> {
     fn render(&self, k: usize) -> Result<Vec<u8>, VizError> {
         let frame = &self.scene.frames[k];
         let s = self.scene.style;
+        let k = SUPERSAMPLE;
+        let ki = k as i32;
         let mut buf = self.background.clone();
         {
-            let root = BitMapBackend::with_buffer(&mut buf, (self.width, self.height)).into_drawing_area();
+            let size = (self.width * k, self.height * k);
+            let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
             let mut chart = self.chart(&root)?;
             let (px, py) = chart.plotting_area().get_pixel_range();
             let scale = (px.end - px.start) as f64 / (self.view.x_max - self.view.x_min);
@@ -279,44 +313,53 @@ impl<'a> Renderer<'a> {
                 let wheel_r = 0.3 * s.cart_height;
                 for wx in [cx - 0.6 * hw, cx + 0.6 * hw] {
                     chart
-                        .draw_series(std::iter::once(Circle::new((wx, -hh), pixels(wheel_r), WHEEL.filled())))
+                        .draw_series(std::iter::once(Circle::new(
+                            (wx, -hh),
+                            pixels(wheel_r),
+                            WHEEL.filled(),
+                        )))
                         .map_err(err)?;
                 }
                 let corners = [(cx - hw, -hh), (cx + hw, hh)];
                 chart
                     .draw_series([
                         Rectangle::new(corners, CART_FILL.filled()),
-                        Rectangle::new(corners, CART_EDGE.stroke_width(2)),
+                        Rectangle::new(corners, CART_EDGE.stroke_width(2 * k)),
                     ])
                     .map_err(err)?;
             }
             let pts: Vec<(f64, f64)> = frame.points.iter().map(|p| (p[0], p[1])).collect();
             if pts.len() > 1 {
-                let width = pixels(0.012 * s.cart_width.max(s.bob_radius * 8.0)).clamp(2, 6) as u32;
+                let width = pixels(0.012 * s.cart_width.max(s.bob_radius * 8.0))
+                    .clamp(3 * ki, 6 * ki) as u32;
                 chart
-                    .draw_series(std::iter::once(PathElement::new(pts.clone(), LINK.stroke_width(width))))
+                    .draw_series(std::iter::once(PathElement::new(
+                        pts.clone(),
+                        LINK.stroke_width(width),
+                    )))
                     .map_err(err)?;
             }
             if let Some(&p0) = pts.first() {
                 chart
-                    .draw_series(std::iter::once(Circle::new(p0, 3, LINK.filled())))
+                    .draw_series(std::iter::once(Circle::new(p0, 3 * ki, LINK.filled())))
                     .map_err(err)?;
             }
-            let r = pixels(s.bob_radius).max(3);
+            let r = pixels(s.bob_radius).max(3 * ki);
             for &p in pts.iter().skip(1) {
                 chart
                     .draw_series([
                         Circle::new(p, r, BOB_FILL.filled()),
-                        Circle::new(p, r, BOB_EDGE.stroke_width(1)),
+                        Circle::new(p, r, BOB_EDGE.stroke_width(k)),
                     ])
                     .map_err(err)?;
             }
-            let font = ("sans-serif", 15).into_font().color(&BLACK);
-            root.draw_text(&format!("t = {:.2} s", frame.t), &font, (px.start + 8, py.start + 6))
+            let font = ("sans-serif", 15 * k).into_font().color(&BLACK);
+            let corner = (px.start + 8 * ki, py.start + 6 * ki);
+            root.draw_text(&format!("t = {:.2} s", frame.t), &font, corner)
                 .map_err(err)?;
             root.present().map_err(err)?;
         }
-        Ok(buf)
+        Ok(downsample(&buf, self.width, self.height, k))
     }
 }
 
@@ -348,7 +391,11 @@ impl Palette {
         for r in 0..5u32 {
             for g in 0..5u32 {
                 for b in 0..5u32 {
-                    colors.push([(r * 255 / 4) as u8, (g * 255 / 4) as u8, (b * 255 / 4) as u8]);
+                    colors.push([
+                        (r * 255 / 4) as u8,
+                        (g * 255 / 4) as u8,
+                        (b * 255 / 4) as u8,
+                    ]);
                 }
             }
         }
@@ -398,7 +445,10 @@ impl Quantizer<'_> {
                 Some((lc, li)) if lc == c => li,
                 _ => {
                     let palette = self.palette;
-                    let i = *self.cache.entry(c).or_insert_with(|| Self::nearest(palette, c));
+                    let i = *self
+                        .cache
+                        .entry(c)
+                        .or_insert_with(|| Self::nearest(palette, c));
                     last = Some((c, i));
                     i
                 }

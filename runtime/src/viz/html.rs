@@ -1,1 +1,151 @@
-//! HTML viewer.
+//! One self-contained HTML page that plays a [`Scene`] and shows the state plots.
+//!
+//! Nothing is loaded from outside the file: the viewer's JavaScript (`viewer.js`, ~200 lines)
+//! and the data (scene frames, bounds, plot layout) are inline, the plots are the SVG of
+//! [`plot`](super::plot), and the scene is drawn on a `<canvas>`. Stable element ids, for users
+//! and browser tests: `#play` (play/pause button), `#slider` (time slider), `#speed` (playback
+//! speed select), `#time` (time readout), `#scene` (the canvas), `#plots` (the SVG's container).
+//! `window.pydyViewer = { play(), pause(), seek(t), currentTime() }` drives it from scripts.
+
+use super::animate::{frame_times, ground_y, view_extent};
+use super::error::{VizError, write_all, write_atomically};
+use super::plot::{PlotOptions, state_plot_svg};
+use super::scene::{Scene, SceneGeometry};
+use crate::Trajectory;
+use serde_json::json;
+use std::path::Path;
+
+/// The viewer's script, inlined into every page.
+const VIEWER_JS: &str = include_str!("viewer.js");
+
+/// Most scene frames stored in a page; longer trajectories are resampled at 100 frames/s.
+const MAX_FRAMES: usize = 4000;
+
+/// Page title and sizes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HtmlOptions {
+    /// Page title and heading.
+    pub title: String,
+    /// Canvas width in pixels.
+    pub scene_width: u32,
+    /// Canvas height in pixels.
+    pub scene_height: u32,
+    /// The state plot below the scene.
+    pub plot: PlotOptions,
+}
+
+impl Default for HtmlOptions {
+    /// "pydy-rs simulation", a 640 × 400 canvas and the default plot.
+    fn default() -> Self {
+        HtmlOptions {
+            title: "pydy-rs simulation".into(),
+            scene_width: 640,
+            scene_height: 400,
+            plot: PlotOptions::default(),
+        }
+    }
+}
+
+/// Writes the viewer page for `traj` drawn through `geometry` to `path`, atomically.
+pub fn write_html(
+    path: impl AsRef<Path>,
+    traj: &Trajectory,
+    geometry: &impl SceneGeometry,
+    opts: &HtmlOptions,
+) -> Result<(), VizError> {
+    let path = path.as_ref();
+    let page = html_page(traj, geometry, opts).map_err(|e| e.at(path))?;
+    write_atomically(path, |w| write_all(w, page.as_bytes()))
+}
+
+/// The viewer page as a string.
+pub fn html_page(
+    traj: &Trajectory,
+    geometry: &impl SceneGeometry,
+    opts: &HtmlOptions,
+) -> Result<String, VizError> {
+    traj.validate()?;
+    let scene = if traj.t.len() <= MAX_FRAMES {
+        Scene::from_trajectory(geometry, traj)?
+    } else {
+        let times = frame_times(traj.t[0], traj.t[traj.t.len() - 1], 100.0);
+        Scene::at_times(geometry, traj, &times)?
+    };
+    let (svg, layout) = state_plot_svg(traj, &opts.plot)?;
+    let svg = match svg.find("<svg") {
+        Some(i) => &svg[i..],
+        None => svg.as_str(),
+    };
+    // Six significant-enough decimals keep the page small (micrometres, microseconds).
+    let round = |v: f64| (v * 1e6).round() / 1e6;
+    let b = view_extent(&scene);
+    let has_cart = scene.frames.iter().all(|f| f.cart_x.is_some());
+    let data = json!({
+        "t": scene.frames.iter().map(|f| round(f.t)).collect::<Vec<_>>(),
+        "cart": has_cart.then(|| scene.frames.iter().map(|f| round(f.cart_x.unwrap_or(0.0))).collect::<Vec<_>>()),
+        "points": scene.frames.iter().map(|f| f.points.iter().flat_map(|p| [round(p[0]), round(p[1])]).collect::<Vec<_>>()).collect::<Vec<_>>(),
+        "style": {
+            "cart_width": scene.style.cart_width,
+            "cart_height": scene.style.cart_height,
+            "bob_radius": scene.style.bob_radius,
+        },
+        "bounds": { "x_min": b.x_min, "x_max": b.x_max, "y_min": b.y_min, "y_max": b.y_max },
+        "ground_y": ground_y(&scene),
+        "plot": { "t_range": [layout.t_range.0, layout.t_range.1], "panels": layout.panels },
+    });
+    // Inside <script>, "</" could end the element early; JSON allows "<\/" for it.
+    let data = data.to_string().replace("</", "<\\/");
+    let title = escape_html(&opts.title);
+    let (w, h) = (opts.scene_width, opts.scene_height);
+    let t_end = traj.t[traj.t.len() - 1] - traj.t[0];
+    Ok(format!(
+        r#"<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>{title}</title>
+<style>
+body {{ font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 960px; padding: 0 1em; color: #222; }}
+h1 {{ font-size: 1.4em; }}
+#scene {{ border: 1px solid #ccc; display: block; max-width: 100%; }}
+.controls {{ display: flex; align-items: center; gap: 0.8em; margin: 0.6em 0 1.4em; flex-wrap: wrap; }}
+#slider {{ flex: 1; min-width: 200px; }}
+#play {{ min-width: 5em; }}
+#time {{ font-variant-numeric: tabular-nums; min-width: 7em; }}
+#plots svg {{ max-width: 100%; height: auto; }}
+</style>
+</head>
+<body>
+<h1>{title}</h1>
+<canvas id="scene" width="{w}" height="{h}"></canvas>
+<div class="controls">
+<button id="play" type="button">Play</button>
+<input id="slider" type="range" min="0" max="1000" step="1" value="0" aria-label="time">
+<span id="time">t = 0.00 s</span>
+<label>Speed <select id="speed">
+<option value="0.1">0.1×</option><option value="0.25">0.25×</option><option value="0.5">0.5×</option>
+<option value="1" selected>1×</option><option value="2">2×</option><option value="4">4×</option>
+</select></label>
+</div>
+<p>Simulated {t_end:.2} s, {frames} frames. Times in seconds, lengths in metres.</p>
+<div id="plots">
+{svg}
+</div>
+<script id="pydy-data" type="application/json">{data}</script>
+<script>
+{VIEWER_JS}</script>
+</body>
+</html>
+"#,
+        frames = scene.frames.len(),
+    ))
+}
+
+/// Escapes text for HTML element content and attribute values.
+fn escape_html(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}

@@ -21,14 +21,22 @@ impl Trajectory {
             return bad("no samples".into());
         }
         if self.t.len() != self.x.len() {
-            return bad(format!("{} times but {} states", self.t.len(), self.x.len()));
+            return bad(format!(
+                "{} times but {} states",
+                self.t.len(),
+                self.x.len()
+            ));
         }
         if self.nq > self.nx() {
             return bad(format!("nq = {} exceeds nx = {}", self.nq, self.nx()));
         }
         for (k, (t, row)) in self.t.iter().zip(&self.x).enumerate() {
             if row.len() != self.nx() {
-                return bad(format!("state {k} has {} values, expected {}", row.len(), self.nx()));
+                return bad(format!(
+                    "state {k} has {} values, expected {}",
+                    row.len(),
+                    self.nx()
+                ));
             }
             if !t.is_finite() {
                 return bad(format!("time {k} is not finite"));

@@ -79,35 +79,72 @@ pub fn write_state_plot(
 }
 
 /// The state plot as an SVG document, with the panels' layout.
-pub fn state_plot_svg(traj: &Trajectory, opts: &PlotOptions) -> Result<(String, PlotLayout), VizError> {
+pub fn state_plot_svg(
+    traj: &Trajectory,
+    opts: &PlotOptions,
+) -> Result<(String, PlotLayout), VizError> {
     check_size(opts.width, opts.height)?;
     let mut svg = String::new();
     let layout = {
         let root = SVGBackend::with_string(&mut svg, (opts.width, opts.height)).into_drawing_area();
-        let layout = draw_state_plot(&root, traj, opts)?;
+        let layout = draw_state_plot(&root, traj, opts, 1)?;
         root.present().map_err(VizError::draw)?;
         layout
     };
     Ok((svg, layout))
 }
 
-/// The state plot as RGB pixels, row-major, `3 * width * height` bytes.
+/// The state plot as RGB pixels, row-major, `3 * width * height` bytes. Drawn at twice the
+/// size and averaged down ([`SUPERSAMPLE`]), so lines and circles are antialiased.
 pub fn state_plot_rgb(traj: &Trajectory, opts: &PlotOptions) -> Result<Vec<u8>, VizError> {
     check_size(opts.width, opts.height)?;
-    let mut buf = vec![255u8; 3 * opts.width as usize * opts.height as usize];
+    let (w, h) = (opts.width * SUPERSAMPLE, opts.height * SUPERSAMPLE);
+    let mut buf = vec![255u8; 3 * w as usize * h as usize];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (opts.width, opts.height)).into_drawing_area();
-        draw_state_plot(&root, traj, opts)?;
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        draw_state_plot(&root, traj, opts, SUPERSAMPLE)?;
         root.present().map_err(VizError::draw)?;
     }
-    Ok(buf)
+    Ok(downsample(&buf, opts.width, opts.height, SUPERSAMPLE))
 }
 
-/// Draws both panels onto `root`.
+/// Bitmaps are drawn this many times larger in each direction and averaged down: plotters'
+/// bitmap backend does not antialias lines and shapes.
+pub(crate) const SUPERSAMPLE: u32 = 2;
+
+/// Averages `k × k` blocks of an RGB image of `k·width × k·height` pixels.
+pub(crate) fn downsample(rgb: &[u8], width: u32, height: u32, k: u32) -> Vec<u8> {
+    let (w, h, k) = (width as usize, height as usize, k as usize);
+    let big_w = w * k;
+    let mut out = vec![0u8; 3 * w * h];
+    let area = (k * k) as u32;
+    for y in 0..h {
+        for x in 0..w {
+            let mut sum = [0u32; 3];
+            for dy in 0..k {
+                let row = (y * k + dy) * big_w;
+                for dx in 0..k {
+                    let i = 3 * (row + x * k + dx);
+                    sum[0] += rgb[i] as u32;
+                    sum[1] += rgb[i + 1] as u32;
+                    sum[2] += rgb[i + 2] as u32;
+                }
+            }
+            let o = 3 * (y * w + x);
+            for c in 0..3 {
+                out[o + c] = ((sum[c] + area / 2) / area) as u8;
+            }
+        }
+    }
+    out
+}
+
+/// Draws both panels onto `root`, every size (fonts, margins, strokes) multiplied by `k`.
 fn draw_state_plot<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     traj: &Trajectory,
     opts: &PlotOptions,
+    k: u32,
 ) -> Result<PlotLayout, VizError> {
     register_fonts();
     traj.validate()?;
@@ -115,7 +152,11 @@ fn draw_state_plot<DB: DrawingBackend>(
     let body = if opts.title.is_empty() {
         root.clone()
     } else {
-        root.titled(&opts.title, ("sans-serif", 22).into_font().color(&BLACK))
+        root.margin(10 * k, 0, 0, 0)
+            .titled(
+                &opts.title,
+                ("sans-serif", 22 * k).into_font().color(&BLACK),
+            )
             .map_err(VizError::draw)?
     };
     let (t0, t1) = (traj.t[0], traj.t[traj.t.len() - 1]);
@@ -128,7 +169,16 @@ fn draw_state_plot<DB: DrawingBackend>(
     ];
     let mut rects = Vec::new();
     for (area, (caption, y_desc, columns)) in panels.iter().zip(specs) {
-        rects.push(draw_panel(root, area, traj, t_range.clone(), caption, y_desc, columns)?);
+        let rect = draw_panel(
+            root,
+            area,
+            traj,
+            t_range.clone(),
+            (caption, y_desc),
+            columns,
+            k,
+        )?;
+        rects.push(rect.map(|v| v / k as i32));
     }
     Ok(PlotLayout {
         t_range: (t_range.start, t_range.end),
@@ -142,57 +192,81 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     traj: &Trajectory,
     t_range: Range<f64>,
-    caption: &str,
-    y_desc: &str,
+    (caption, y_desc): (&str, &str),
     columns: Range<usize>,
+    k: u32,
 ) -> Result<[i32; 4], VizError> {
+    let ki = k as i32;
     let y_range = value_range(traj, columns.clone());
-    let legend_width = 20 + 9 * columns.clone().map(|i| traj.names[i].len()).max().unwrap_or(2) as u32;
+    let legend_width = k * 34
+        + k * 9
+            * columns
+                .clone()
+                .map(|i| traj.names[i].len())
+                .max()
+                .unwrap_or(2) as u32;
     let mut chart = ChartBuilder::on(area)
-        .caption(caption, ("sans-serif", 18))
-        .margin(8)
-        .margin_right(16 + legend_width)
-        .x_label_area_size(42)
-        .y_label_area_size(64)
+        .caption(caption, ("sans-serif", 18 * k))
+        .margin(8 * k)
+        .margin_right(16 * k + legend_width)
+        .x_label_area_size(42 * k)
+        .y_label_area_size(64 * k)
         .build_cartesian_2d(t_range, y_range)
         .map_err(VizError::draw)?;
     chart
         .configure_mesh()
         .x_desc("Time [s]")
         .y_desc(y_desc)
-        .label_style(("sans-serif", 13))
-        .axis_desc_style(("sans-serif", 14))
-        .bold_line_style(RGBColor(220, 220, 220))
-        .light_line_style(RGBColor(240, 240, 240))
+        .label_style(("sans-serif", 13 * k))
+        .axis_desc_style(("sans-serif", 14 * k))
+        .set_all_tick_mark_size(5 * k)
+        .axis_style(BLACK.stroke_width(k))
+        .bold_line_style(RGBColor(220, 220, 220).stroke_width(k))
+        .light_line_style(RGBColor(245, 245, 245).stroke_width(k))
+        .max_light_lines(4)
         .draw()
         .map_err(VizError::draw)?;
-    for (k, i) in columns.clone().enumerate() {
-        let color = TAB10[k % TAB10.len()];
+    for (n, i) in columns.clone().enumerate() {
+        let color = TAB10[n % TAB10.len()];
         let series = traj.t.iter().zip(&traj.x).map(|(&t, row)| (t, row[i]));
         chart
-            .draw_series(LineSeries::new(series, color.stroke_width(2)))
+            .draw_series(LineSeries::new(series, color.stroke_width(2 * k)))
             .map_err(VizError::draw)?;
     }
     // Legend in the right margin, in absolute pixel coordinates.
     let (px, py) = chart.plotting_area().get_pixel_range();
     let count = columns.len().max(1) as i32;
-    let step = 20.min((py.end - py.start - 12) / count).max(8);
-    let (x, mut y) = (px.end + 12, py.start + 6);
-    let font = ("sans-serif", 14.min(step + 2)).into_font().color(&BLACK);
+    let step = (20 * ki)
+        .min((py.end - py.start - 12 * ki) / count)
+        .max(8 * ki);
+    let (x, mut y) = (px.end + 12 * ki, py.start + 6 * ki);
+    let font = ("sans-serif", (14 * ki).min(step + 2 * ki))
+        .into_font()
+        .color(&BLACK);
     root.draw(&Rectangle::new(
-        [(x - 6, y - 4), (x + legend_width as i32, y + step * count)],
-        RGBColor(200, 200, 200).stroke_width(1),
+        [
+            (x - 6 * ki, y - 4 * ki),
+            (x + legend_width as i32, y + step * count),
+        ],
+        RGBColor(200, 200, 200).stroke_width(k),
     ))
     .map_err(VizError::draw)?;
-    for (k, i) in columns.enumerate() {
-        let color = TAB10[k % TAB10.len()];
+    for (n, i) in columns.enumerate() {
+        let color = TAB10[n % TAB10.len()];
         let mid = y + step / 2;
-        root.draw(&PathElement::new(vec![(x, mid), (x + 18, mid)], color.stroke_width(3)))
-            .map_err(VizError::draw)?;
-        root.draw_text(&traj.names[i], &font.clone().pos(plotters::style::text_anchor::Pos::new(
-            plotters::style::text_anchor::HPos::Left,
-            plotters::style::text_anchor::VPos::Center,
-        )), (x + 24, mid))
+        root.draw(&PathElement::new(
+            vec![(x, mid), (x + 18 * ki, mid)],
+            color.stroke_width(3 * k),
+        ))
+        .map_err(VizError::draw)?;
+        root.draw_text(
+            &traj.names[i],
+            &font.clone().pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Left,
+                plotters::style::text_anchor::VPos::Center,
+            )),
+            (x + 24 * ki, mid),
+        )
         .map_err(VizError::draw)?;
         y += step;
     }
@@ -218,7 +292,8 @@ fn value_range(traj: &Trajectory, columns: Range<usize>) -> Range<f64> {
 
 /// The lower-cased extension of `path`.
 pub(crate) fn extension(path: &Path) -> Option<String> {
-    path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase())
+    path.extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
 }
 
 /// Rejects empty images and images too large for the encoders (GIF is limited to 65535).

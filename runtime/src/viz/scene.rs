@@ -60,8 +60,15 @@ impl Bounds {
     /// result mapped onto a `aspect`-shaped viewport, one unit is as long in x as in y.
     pub fn with_aspect(self, aspect: f64) -> Self {
         let (w, h) = (self.x_max - self.x_min, self.y_max - self.y_min);
-        let (cx, cy) = (0.5 * (self.x_min + self.x_max), 0.5 * (self.y_min + self.y_max));
-        let (w, h) = if w / h < aspect { (h * aspect, h) } else { (w, w / aspect) };
+        let (cx, cy) = (
+            0.5 * (self.x_min + self.x_max),
+            0.5 * (self.y_min + self.y_max),
+        );
+        let (w, h) = if w / h < aspect {
+            (h * aspect, h)
+        } else {
+            (w, w / aspect)
+        };
         Bounds {
             x_min: cx - 0.5 * w,
             x_max: cx + 0.5 * w,
@@ -94,7 +101,10 @@ pub struct Scene {
 
 impl Scene {
     /// The scene at the trajectory's own sample times.
-    pub fn from_trajectory(geometry: &impl SceneGeometry, traj: &Trajectory) -> Result<Scene, VizError> {
+    pub fn from_trajectory(
+        geometry: &impl SceneGeometry,
+        traj: &Trajectory,
+    ) -> Result<Scene, VizError> {
         Scene::at_times(geometry, traj, &traj.t)
     }
 
@@ -108,7 +118,9 @@ impl Scene {
         geometry.check(traj)?;
         let style = geometry.style();
         if !(style.cart_width >= 0.0 && style.cart_height >= 0.0 && style.bob_radius >= 0.0) {
-            return Err(VizError::Scene(format!("negative or NaN sizes in {style:?}")));
+            return Err(VizError::Scene(format!(
+                "negative or NaN sizes in {style:?}"
+            )));
         }
         let frames = times
             .iter()
@@ -143,7 +155,12 @@ impl Scene {
             }
         }
         if !b.x_min.is_finite() {
-            return Bounds { x_min: -1.0, x_max: 1.0, y_min: -1.0, y_max: 1.0 };
+            return Bounds {
+                x_min: -1.0,
+                x_max: 1.0,
+                y_min: -1.0,
+                y_max: 1.0,
+            };
         }
         let size = (b.x_max - b.x_min).max(b.y_max - b.y_min);
         let pad = if size > 0.0 { 0.0 } else { 0.5 };
@@ -166,7 +183,11 @@ impl CartPendulumScene {
     /// and bobs of radius `0.035 L`, `L` the total length (`1` if it is not positive).
     pub fn new(lengths: &[f64]) -> Self {
         let total: f64 = lengths.iter().map(|l| l.abs()).sum();
-        let l = if total > 0.0 && total.is_finite() { total } else { 1.0 };
+        let l = if total > 0.0 && total.is_finite() {
+            total
+        } else {
+            1.0
+        };
         CartPendulumScene {
             lengths: lengths.to_vec(),
             style: SceneStyle {

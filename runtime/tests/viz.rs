@@ -1,0 +1,459 @@
+//! Tests of `pydy_runtime::viz`: every output format is rendered from a synthetic trajectory
+//! and decoded or parsed back; the HTML viewer is exercised in headless Chromium when present.
+#![cfg(feature = "viz")]
+
+use pydy_runtime::Trajectory;
+use pydy_runtime::viz::animate::{self, AnimationOptions};
+use pydy_runtime::viz::html::{self, HtmlOptions};
+use pydy_runtime::viz::plot::{self, PlotOptions};
+use pydy_runtime::viz::{CartPendulumScene, SceneGeometry, VizError};
+use std::f64::consts::FRAC_PI_2;
+use std::path::PathBuf;
+
+/// An analytically damped swing of a two-link cart pendulum over `[0, t_end]`, `k` samples:
+/// q0 = 0.3 e^{-0.2t} sin 2t, q1 = π/2 + 1.2 e^{-0.3t} cos 3t, q2 = π/2 + 1.6 e^{-0.3t} cos(4t + 0.5),
+/// and u = q̇ exactly.
+fn damped_swing(t_end: f64, k: usize) -> Trajectory {
+    let mut t = Vec::new();
+    let mut x = Vec::new();
+    for i in 0..k {
+        let s = t_end * i as f64 / (k - 1) as f64;
+        let (e2, e3) = ((-0.2 * s).exp(), (-0.3 * s).exp());
+        let q = [
+            0.3 * e2 * (2.0 * s).sin(),
+            FRAC_PI_2 + 1.2 * e3 * (3.0 * s).cos(),
+            FRAC_PI_2 + 1.6 * e3 * (4.0 * s + 0.5).cos(),
+        ];
+        let u = [
+            0.3 * e2 * (2.0 * (2.0 * s).cos() - 0.2 * (2.0 * s).sin()),
+            1.2 * e3 * (-3.0 * (3.0 * s).sin() - 0.3 * (3.0 * s).cos()),
+            1.6 * e3 * (-4.0 * (4.0 * s + 0.5).sin() - 0.3 * (4.0 * s + 0.5).cos()),
+        ];
+        t.push(s);
+        x.push(q.iter().chain(&u).copied().collect());
+    }
+    Trajectory {
+        names: ["q0", "q1", "q2", "u0", "u1", "u2"]
+            .map(String::from)
+            .to_vec(),
+        nq: 3,
+        t,
+        x,
+    }
+}
+
+const LENGTHS: [f64; 2] = [0.5, 0.4];
+
+/// A fresh output directory under cargo's target tmp dir (kept for inspection).
+fn out_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("viz")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Decodes a PNG file into (width, height, RGB(A) bytes).
+fn decode_png(path: &std::path::Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+/// Proves the state plot writes a valid PNG of the requested size with more than a couple of
+/// colours (lines and text drawn, not a blank canvas), and an SVG that parses as XML and has
+/// both panel captions and every legend entry as text.
+#[test]
+fn state_plot_png_and_svg() {
+    let traj = damped_swing(4.0, 401);
+    let dir = out_dir("plot");
+    let opts = PlotOptions::default();
+    let png_path = dir.join("states.png");
+    plot::write_state_plot(&png_path, &traj, &opts).unwrap();
+    let (w, h, rgb) = decode_png(&png_path);
+    assert_eq!((w, h), (opts.width, opts.height));
+    let colours: std::collections::HashSet<&[u8]> = rgb.chunks(3).collect();
+    assert!(
+        colours.len() > 20,
+        "only {} colours: nothing drawn?",
+        colours.len()
+    );
+
+    let svg_path = dir.join("states.svg");
+    plot::write_state_plot(&svg_path, &traj, &opts).unwrap();
+    let text = std::fs::read_to_string(&svg_path).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("SVG parses as XML");
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    let texts: Vec<&str> = doc.descendants().filter_map(|n| n.text()).collect();
+    for needle in [
+        "Generalized coordinates",
+        "Generalized speeds",
+        "Time [s]",
+        "q0",
+        "q2",
+        "u0",
+        "u2",
+    ] {
+        assert!(
+            texts.iter().any(|t| t.contains(needle)),
+            "SVG lacks text {needle:?}"
+        );
+    }
+}
+
+/// Proves the GIF has ceil(T · 30) + 1 frames of the requested size and that its delays add up
+/// to the simulated time (30 frames per second of simulated time, exactly on average), and that
+/// the pendulum moves (frames differ).
+#[test]
+fn gif_frame_count_size_and_timing() {
+    let t_end = 2.5;
+    let traj = damped_swing(t_end, 251);
+    let dir = out_dir("gif");
+    let path = dir.join("swing.gif");
+    let opts = AnimationOptions::default();
+    let frames =
+        animate::write_trajectory_gif(&path, &traj, &CartPendulumScene::new(&LENGTHS), &opts)
+            .unwrap();
+    let expected = (t_end * 30.0_f64).ceil() as usize + 1;
+    assert_eq!(frames, expected);
+
+    let mut decoder = gif::DecodeOptions::new();
+    decoder.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = decoder
+        .read_info(std::fs::File::open(&path).unwrap())
+        .unwrap();
+    assert_eq!(
+        (decoder.width() as u32, decoder.height() as u32),
+        (opts.width, opts.height)
+    );
+    let (mut count, mut delays, mut distinct) =
+        (0usize, Vec::new(), std::collections::HashSet::new());
+    while let Some(frame) = decoder.read_next_frame().unwrap() {
+        assert_eq!(
+            (frame.width as u32, frame.height as u32),
+            (opts.width, opts.height)
+        );
+        count += 1;
+        delays.push(frame.delay as u32);
+        distinct.insert(frame.buffer.to_vec());
+    }
+    assert_eq!(count, expected);
+    // All but the last frame's delay span the simulated time, in hundredths of a second.
+    let shown: u32 = delays[..count - 1].iter().sum();
+    assert_eq!(shown, (t_end * 100.0).round() as u32);
+    assert!(delays.iter().all(|&d| d == 3 || d == 4), "{delays:?}");
+    assert!(
+        distinct.len() > count / 2,
+        "frames should differ as the pendulum swings"
+    );
+}
+
+/// Proves a single frame renders to a PNG of the configured (non-default) size, and that the
+/// equal-aspect fitting keeps every bob inside the picture: the bob colour appears in the frame.
+#[test]
+fn single_frame_png() {
+    let traj = damped_swing(3.0, 301);
+    let dir = out_dir("frame");
+    let scene = CartPendulumScene::from_trajectory(&traj, &LENGTHS).unwrap();
+    let opts = AnimationOptions {
+        width: 640,
+        height: 400,
+        ..AnimationOptions::default()
+    };
+    let path = dir.join("frame.png");
+    animate::write_frame_png(&path, &scene, 0, &opts).unwrap();
+    let (w, h, rgb) = decode_png(&path);
+    assert_eq!((w, h), (640, 400));
+    let bob = rgb.chunks(3).filter(|p| p == &[0xd6, 0x27, 0x28]).count();
+    assert!(bob > 100, "bobs not drawn ({bob} pixels)");
+    // Asking for a frame beyond the scene is an error, not a panic.
+    assert!(animate::render_frame_rgb(&scene, scene.frames.len(), &opts).is_err());
+}
+
+/// Proves the cart-pendulum geometry: cart at (q0, 0) and each bob at the previous point plus
+/// l (cos q, sin q); upright links (q = π/2) stack vertically.
+#[test]
+fn cart_pendulum_geometry() {
+    let g = CartPendulumScene::new(&[1.0, 2.0]);
+    let f = g.frame(0.0, &[0.5, FRAC_PI_2, 0.0, 0.0, 0.0, 0.0]);
+    assert_eq!(f.cart_x, Some(0.5));
+    let expect = [[0.5, 0.0], [0.5, 1.0], [2.5, 1.0]];
+    for (p, e) in f.points.iter().zip(expect) {
+        assert!(
+            (p[0] - e[0]).abs() < 1e-12 && (p[1] - e[1]).abs() < 1e-12,
+            "{p:?} vs {e:?}"
+        );
+    }
+    // Wrong number of lengths for the trajectory is a typed error.
+    let err = CartPendulumScene::from_trajectory(&damped_swing(1.0, 11), &[1.0]).unwrap_err();
+    assert!(matches!(err, VizError::Scene(_)), "{err}");
+}
+
+/// Proves the frame times are t0 + k/30 then t_end: ceil(T·30) + 1 of them.
+#[test]
+fn frame_times_cover_the_span() {
+    let times = animate::frame_times(0.0, 10.0, 30.0);
+    assert_eq!(times.len(), 301);
+    assert_eq!(*times.last().unwrap(), 10.0);
+    let times = animate::frame_times(0.0, 1.01, 30.0);
+    assert_eq!(times.len(), 32);
+    assert!((times[30] - 1.0).abs() < 1e-12 && times[31] == 1.01);
+    assert_eq!(animate::frame_times(2.0, 2.0, 30.0), vec![2.0]);
+}
+
+/// Proves linear interpolation of the state, clamped outside the span.
+#[test]
+fn state_at_interpolates() {
+    let traj = Trajectory {
+        names: vec!["q0".into(), "u0".into()],
+        nq: 1,
+        t: vec![0.0, 1.0, 3.0],
+        x: vec![vec![0.0, 1.0], vec![1.0, 1.0], vec![5.0, 3.0]],
+    };
+    assert_eq!(traj.state_at(-1.0), vec![0.0, 1.0]);
+    assert_eq!(traj.state_at(0.5), vec![0.5, 1.0]);
+    assert_eq!(traj.state_at(2.0), vec![3.0, 2.0]);
+    assert_eq!(traj.state_at(9.0), vec![5.0, 3.0]);
+}
+
+/// Proves the CSV has a header and one row per sample that reads back to the same numbers, and
+/// the JSON has names, t and x of the right shapes.
+#[test]
+fn csv_and_json_writers() {
+    let traj = damped_swing(1.0, 101);
+    let dir = out_dir("io");
+    traj.write_csv_file(dir.join("t.csv")).unwrap();
+    let csv = std::fs::read_to_string(dir.join("t.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next().unwrap(), "t,q0,q1,q2,u0,u1,u2");
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 101);
+    assert_eq!(rows[37][0], traj.t[37]);
+    assert_eq!(&rows[37][1..], &traj.x[37][..]);
+
+    traj.write_json_file(dir.join("t.json")).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("t.json")).unwrap()).unwrap();
+    assert_eq!(v["names"].as_array().unwrap().len(), 6);
+    assert_eq!(v["t"].as_array().unwrap().len(), 101);
+    assert_eq!(v["x"][100].as_array().unwrap().len(), 6);
+    assert_eq!(v["x"][5][2].as_f64().unwrap(), traj.x[5][2]);
+}
+
+/// Proves failures are typed errors naming the path and leave no file (or temporary) behind:
+/// a bad extension, a missing directory, and an invalid (non-finite) trajectory.
+#[test]
+fn errors_name_the_path_and_leave_nothing() {
+    let traj = damped_swing(1.0, 11);
+    let dir = out_dir("errors");
+    let bad = dir.join("plot.jpg");
+    let err = plot::write_state_plot(&bad, &traj, &PlotOptions::default()).unwrap_err();
+    assert!(
+        matches!(err, VizError::Format { .. }) && err.to_string().contains("plot.jpg"),
+        "{err}"
+    );
+
+    let missing = dir.join("no/such/dir/plot.svg");
+    let err = plot::write_state_plot(&missing, &traj, &PlotOptions::default()).unwrap_err();
+    assert!(
+        matches!(err, VizError::Io { .. }) && err.to_string().contains("plot.svg"),
+        "{err}"
+    );
+
+    let mut broken = traj.clone();
+    broken.x[3][1] = f64::NAN;
+    let err = animate::write_trajectory_gif(
+        dir.join("a.gif"),
+        &broken,
+        &CartPendulumScene::new(&LENGTHS),
+        &AnimationOptions::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(err, VizError::Trajectory(_)), "{err}");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "files left behind"
+    );
+}
+
+/// Writes the viewer page for the damped swing and returns its path.
+fn write_viewer(dir: &std::path::Path) -> PathBuf {
+    let traj = damped_swing(3.0, 301);
+    let path = dir.join("viewer.html");
+    let opts = HtmlOptions {
+        title: "Damped <swing> & test".into(),
+        ..HtmlOptions::default()
+    };
+    html::write_html(&path, &traj, &CartPendulumScene::new(&LENGTHS), &opts).unwrap();
+    path
+}
+
+/// Proves the page is self-contained (no src/href attribute, no URL other than the SVG XML
+/// namespace), has the ids the browser tests and users rely on, escapes the title, and that its
+/// inline data parses as JSON with one frame per sample.
+#[test]
+fn html_is_self_contained() {
+    let dir = out_dir("html");
+    let page = std::fs::read_to_string(write_viewer(&dir)).unwrap();
+    for id in [
+        "play",
+        "slider",
+        "speed",
+        "time",
+        "scene",
+        "plots",
+        "pydy-data",
+    ] {
+        assert!(page.contains(&format!("id=\"{id}\"")), "missing #{id}");
+    }
+    assert!(page.contains("Damped &lt;swing&gt; &amp; test"));
+    for attr in ["src=", "href=", "@import", "url("] {
+        assert!(
+            !page.contains(attr),
+            "page references something outside itself: {attr}"
+        );
+    }
+    for url in page.match_indices("http") {
+        let rest = &page[url.0..];
+        assert!(
+            rest.starts_with("http://www.w3.org/"),
+            "unexpected URL: {}",
+            &rest[..rest.len().min(60)]
+        );
+    }
+    let start = page
+        .find("<script id=\"pydy-data\" type=\"application/json\">")
+        .unwrap();
+    let json = &page[start..];
+    let json = &json[json.find('>').unwrap() + 1..json.find("</script>").unwrap()];
+    let data: serde_json::Value = serde_json::from_str(json).unwrap();
+    assert_eq!(data["t"].as_array().unwrap().len(), 301);
+    assert_eq!(data["points"][0].as_array().unwrap().len(), 6);
+    assert_eq!(data["plot"]["panels"].as_array().unwrap().len(), 2);
+}
+
+/// Proves, in headless Chromium when it is installed, that the page runs without console
+/// errors, that `pydyViewer.play()` advances time, that seeking changes the drawn scene and the
+/// slider, and that pause stops time. A screenshot is written next to the page. Skipped with a
+/// message when `/usr/bin/chromium` is missing.
+#[test]
+fn html_viewer_in_chromium() {
+    let chromium = std::path::Path::new("/usr/bin/chromium");
+    if !chromium.exists() {
+        eprintln!(
+            "SKIPPED html_viewer_in_chromium: /usr/bin/chromium not found (apt-get install -y chromium)"
+        );
+        return;
+    }
+    let dir = out_dir("chromium");
+    let page = write_viewer(&dir);
+    // A test harness appended to a copy of the page: it drives the viewer and writes the
+    // verdict into the DOM, which --dump-dom prints.
+    let harness = r#"<script>
+(async function () {
+  const out = [];
+  const check = (ok, what) => out.push((ok ? "PASS " : "FAIL ") + what);
+  const v = window.pydyViewer;
+  const canvas = document.getElementById("scene");
+  const pixels = () => canvas.toDataURL();
+  const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+  check(v && typeof v.play === "function", "pydyViewer exists");
+  const before = pixels();
+  v.seek(1.5);
+  check(Math.abs(v.currentTime() - 1.5) < 1e-9, "seek sets time");
+  check(pixels() !== before, "seek redraws the scene");
+  check(document.getElementById("slider").value === "500", "slider follows seek: " + document.getElementById("slider").value);
+  check(document.getElementById("time").textContent === "t = 1.50 s", "time label");
+  const slider = document.getElementById("slider");
+  const atSeek = pixels();
+  slider.value = "900";
+  slider.dispatchEvent(new Event("input"));
+  check(Math.abs(v.currentTime() - 2.7) < 1e-9, "slider moves time: " + v.currentTime());
+  check(pixels() !== atSeek, "slider moves the scene");
+  v.seek(0);
+  v.play();
+  await sleep(600);
+  // Headless virtual time runs few animation frames, so only require progress.
+  check(v.currentTime() > 0, "play advances time: " + v.currentTime());
+  check(document.getElementById("play").textContent === "Pause", "button shows Pause while playing");
+  v.pause();
+  const paused = v.currentTime();
+  await sleep(200);
+  check(v.currentTime() === paused, "pause stops time");
+  const res = document.createElement("pre");
+  res.id = "test-result";
+  res.textContent = out.join("\n") + "\nDONE";
+  document.body.appendChild(res);
+})();
+</script></body>"#;
+    let text = std::fs::read_to_string(&page)
+        .unwrap()
+        .replace("</body>", harness);
+    let test_page = dir.join("viewer-test.html");
+    std::fs::write(&test_page, text).unwrap();
+    let profile = dir.join("profile");
+    let args = |extra: &[&str]| {
+        let mut cmd = std::process::Command::new(chromium);
+        cmd.args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--disable-extensions",
+            "--enable-logging=stderr",
+            "--v=0",
+            "--window-size=1000,1400",
+            "--virtual-time-budget=5000",
+        ]);
+        cmd.arg(format!("--user-data-dir={}", profile.display()));
+        cmd.args(extra);
+        cmd
+    };
+    let url = format!("file://{}", test_page.display());
+    let out = args(&["--dump-dom", &url]).output().expect("chromium runs");
+    let dom = String::from_utf8_lossy(&out.stdout);
+    let log = String::from_utf8_lossy(&out.stderr);
+    let console: Vec<&str> = log
+        .lines()
+        .filter(|l| l.contains("CONSOLE") || l.contains("Uncaught"))
+        .collect();
+    assert!(
+        console.is_empty(),
+        "console messages:\n{}",
+        console.join("\n")
+    );
+    let result = dom
+        .split("<pre id=\"test-result\">")
+        .nth(1)
+        .unwrap_or_else(|| panic!("harness did not finish; stderr:\n{log}"));
+    let result = &result[..result.find("</pre>").unwrap()];
+    eprintln!("{result}");
+    assert!(
+        result.contains("DONE") && !result.contains("FAIL"),
+        "{result}"
+    );
+
+    let shot = dir.join("viewer.png");
+    let page_url = format!("file://{}", page.display());
+    let out = args(&[&format!("--screenshot={}", shot.display()), &page_url])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (w, h, _) = decode_png(&shot);
+    assert_eq!((w, h), (1000, 1400));
+}
