@@ -121,25 +121,37 @@ fn gif_frame_count_size_and_timing() {
     let expected = (t_end * 30.0_f64).ceil() as usize + 1;
     assert_eq!(frames, expected);
 
+    // Decode and composite: frames after the first are changed rectangles over the previous.
     let mut decoder = gif::DecodeOptions::new();
     decoder.set_color_output(gif::ColorOutput::RGBA);
     let mut decoder = decoder
         .read_info(std::fs::File::open(&path).unwrap())
         .unwrap();
-    assert_eq!(
-        (decoder.width() as u32, decoder.height() as u32),
-        (opts.width, opts.height)
-    );
+    let (w, h) = (decoder.width() as usize, decoder.height() as usize);
+    assert_eq!((w as u32, h as u32), (opts.width, opts.height));
+    let mut canvas = vec![0u8; 4 * w * h];
     let (mut count, mut delays, mut distinct) =
         (0usize, Vec::new(), std::collections::HashSet::new());
     while let Some(frame) = decoder.read_next_frame().unwrap() {
-        assert_eq!(
-            (frame.width as u32, frame.height as u32),
-            (opts.width, opts.height)
-        );
+        if count == 0 {
+            assert_eq!(
+                (frame.width as usize, frame.height as usize),
+                (w, h),
+                "first frame is whole"
+            );
+        }
+        for y in 0..frame.height as usize {
+            for x in 0..frame.width as usize {
+                let s = 4 * (y * frame.width as usize + x);
+                if frame.buffer[s + 3] != 0 {
+                    let d = 4 * ((y + frame.top as usize) * w + x + frame.left as usize);
+                    canvas[d..d + 4].copy_from_slice(&frame.buffer[s..s + 4]);
+                }
+            }
+        }
         count += 1;
         delays.push(frame.delay as u32);
-        distinct.insert(frame.buffer.to_vec());
+        distinct.insert(canvas.clone());
     }
     assert_eq!(count, expected);
     // All but the last frame's delay span the simulated time, in hundredths of a second.
@@ -149,6 +161,23 @@ fn gif_frame_count_size_and_timing() {
     assert!(
         distinct.len() > count / 2,
         "frames should differ as the pendulum swings"
+    );
+    // The composited last frame is the rendered last frame, up to palette rounding.
+    let scene = animate::animation_scene(&traj, &CartPendulumScene::new(&LENGTHS), 30.0).unwrap();
+    let rgb = animate::render_frame_rgb(&scene, count - 1, &opts).unwrap();
+    let diff: u64 = rgb
+        .chunks(3)
+        .zip(canvas.chunks(4))
+        .map(|(a, b)| {
+            (0..3)
+                .map(|c| (a[c] as i64 - b[c] as i64).unsigned_abs())
+                .sum::<u64>()
+        })
+        .sum();
+    let mean = diff as f64 / (3 * w * h) as f64;
+    assert!(
+        mean < 2.0,
+        "GIF differs from the rendering by {mean} per channel on average"
     );
 }
 

@@ -10,7 +10,8 @@
 //! `round(100 (t[k+1] - t[0])) - round(100 (t[k] - t[0]))` hundredths: at 30 frames per second
 //! the delays run 3, 4, 3, 3, 4, 3, … and the animation keeps simulated time exactly on average.
 //! Colours are mapped to one fixed global palette (greys, a colour cube and the scene's colours
-//! blended with white), so the output is deterministic and small.
+//! blended with white), so the output is deterministic; after the first frame only the changed
+//! rectangle is stored, with unchanged pixels transparent, which keeps files small.
 
 use super::error::{VizError, write_atomically};
 use super::plot::{SUPERSAMPLE, check_size, downsample, encode_png, extension};
@@ -135,21 +136,27 @@ pub fn write_gif_with_progress(
         let cs = |t: f64| (100.0 * (t - t0)).round() as i64;
         let n = scene.frames.len();
         let default_delay = (100.0 / opts.fps.max(1e-3)).round().max(1.0) as i64;
+        let mut previous: Option<Vec<u8>> = None;
         for k in 0..n {
-            let rgb = renderer.render(k)?;
+            let indices = quant.indices(&renderer.render(k)?);
             let delay = if k + 1 < n {
                 cs(scene.frames[k + 1].t) - cs(scene.frames[k].t)
             } else {
                 default_delay
             };
-            let frame = gif::Frame {
-                width: w,
-                height: h,
-                delay: delay.clamp(1, u16::MAX as i64) as u16,
-                buffer: quant.indices(&rgb).into(),
-                ..gif::Frame::default()
+            let mut frame = match &previous {
+                None => gif::Frame {
+                    width: w,
+                    height: h,
+                    buffer: indices.as_slice().into(),
+                    ..gif::Frame::default()
+                },
+                Some(prev) => delta_frame(prev, &indices, w, h),
             };
+            frame.delay = delay.clamp(1, u16::MAX as i64) as u16;
+            frame.dispose = gif::DisposalMethod::Keep;
             enc.write_frame(&frame).map_err(gif_err)?;
+            previous = Some(indices);
             progress(k + 1, n);
         }
         Ok(())
@@ -363,6 +370,65 @@ impl<'a> Renderer<'a> {
     }
 }
 
+/// Palette index of pixels that a delta frame leaves as they were.
+const TRANSPARENT: u8 = 255;
+
+/// The part of `next` that differs from `prev` (both `w × h` palette indices): the bounding
+/// box of the changed pixels, unchanged pixels inside it transparent (they compress to almost
+/// nothing). An unchanged frame becomes one transparent pixel, so every frame keeps its delay.
+fn delta_frame(prev: &[u8], next: &[u8], w: u16, h: u16) -> gif::Frame<'static> {
+    let (wu, hu) = (w as usize, h as usize);
+    let (mut x0, mut x1, mut y0, mut y1) = (wu, 0, hu, 0);
+    for y in 0..hu {
+        let row = y * wu..(y + 1) * wu;
+        let (a, b) = (&prev[row.clone()], &next[row]);
+        if a == b {
+            continue;
+        }
+        let first = a.iter().zip(b).position(|(p, q)| p != q).unwrap_or(0);
+        let last = wu
+            - 1
+            - a.iter()
+                .rev()
+                .zip(b.iter().rev())
+                .position(|(p, q)| p != q)
+                .unwrap_or(0);
+        x0 = x0.min(first);
+        x1 = x1.max(last);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if x0 > x1 {
+        return gif::Frame {
+            width: 1,
+            height: 1,
+            transparent: Some(TRANSPARENT),
+            buffer: vec![TRANSPARENT].into(),
+            ..gif::Frame::default()
+        };
+    }
+    let mut buffer = Vec::with_capacity((x1 - x0 + 1) * (y1 - y0 + 1));
+    for y in y0..=y1 {
+        for x in x0..=x1 {
+            let i = y * wu + x;
+            buffer.push(if prev[i] == next[i] {
+                TRANSPARENT
+            } else {
+                next[i]
+            });
+        }
+    }
+    gif::Frame {
+        left: x0 as u16,
+        top: y0 as u16,
+        width: (x1 - x0 + 1) as u16,
+        height: (y1 - y0 + 1) as u16,
+        transparent: Some(TRANSPARENT),
+        buffer: buffer.into(),
+        ..gif::Frame::default()
+    }
+}
+
 /// The fixed global GIF palette.
 struct Palette {
     rgb: Vec<u8>,
@@ -399,7 +465,8 @@ impl Palette {
                 }
             }
         }
-        colors.truncate(256);
+        // The last entry is reserved for "unchanged" (transparent) pixels of delta frames.
+        colors.truncate(TRANSPARENT as usize);
         while colors.len() < 256 {
             colors.push([255, 255, 255]);
         }
