@@ -60,7 +60,7 @@ const WHEEL: RGBColor = RGBColor(40, 40, 40);
 /// frame shows the final state.
 pub fn frame_times(t0: f64, t1: f64, fps: f64) -> Vec<f64> {
     let span = t1 - t0;
-    if !(span > 0.0) || !(fps > 0.0) {
+    if span.is_nan() || fps.is_nan() || span <= 0.0 || fps <= 0.0 {
         return vec![t0];
     }
     let n = (span * fps - 1e-9).ceil().max(1.0) as usize;

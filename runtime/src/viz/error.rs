@@ -1,7 +1,7 @@
 //! The error type of the viz module and the atomic file writer.
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -58,6 +58,7 @@ impl VizError {
     }
 
     /// A drawing error not yet tied to a file.
+    #[cfg(feature = "viz")]
     pub(crate) fn draw(message: impl std::fmt::Display) -> Self {
         VizError::Draw {
             path: PathBuf::new(),
@@ -106,7 +107,8 @@ where
 }
 
 /// Writes all of `bytes` to `w`, mapping I/O errors to [`VizError::Io`] (path filled in later).
-pub(crate) fn write_all(w: &mut impl Write, bytes: &[u8]) -> Result<(), VizError> {
+#[cfg(feature = "viz")]
+pub(crate) fn write_all(w: &mut impl std::io::Write, bytes: &[u8]) -> Result<(), VizError> {
     w.write_all(bytes).map_err(io_err)
 }
 
