@@ -214,7 +214,7 @@ pub(crate) fn ground_y(scene: &Scene) -> f64 {
 }
 
 /// Draws frames of one scene: the static background (grid, axes, ground) is drawn once. Frames
-/// are drawn [`SUPERSAMPLE`] times larger and averaged down, for antialiased shapes.
+/// are drawn `SUPERSAMPLE` times larger and averaged down, for antialiased shapes.
 struct Renderer<'a> {
     scene: &'a Scene,
     /// Output size.

@@ -95,7 +95,7 @@ pub fn state_plot_svg(
 }
 
 /// The state plot as RGB pixels, row-major, `3 * width * height` bytes. Drawn at twice the
-/// size and averaged down ([`SUPERSAMPLE`]), so lines and circles are antialiased.
+/// size and averaged down, so lines and circles are antialiased.
 pub fn state_plot_rgb(traj: &Trajectory, opts: &PlotOptions) -> Result<Vec<u8>, VizError> {
     check_size(opts.width, opts.height)?;
     let (w, h) = (opts.width * SUPERSAMPLE, opts.height * SUPERSAMPLE);

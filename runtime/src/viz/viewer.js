@@ -18,10 +18,14 @@
 
   // The frame at time t: cart position and chain points, linear between stored frames.
   function frameAt(t) {
-    let hi = 1;
-    while (hi < n - 1 && times[hi] < t) hi++;
-    const lo = Math.max(hi - 1, 0);
-    hi = Math.min(hi, n - 1);
+    // Binary search for the first stored time ≥ t (hi), clamped to [1, n - 1].
+    let lo = 0;
+    let hi = n - 1;
+    while (hi - lo > 1) {
+      const mid = (lo + hi) >> 1;
+      if (times[mid] < t) lo = mid;
+      else hi = mid;
+    }
     const span = times[hi] - times[lo];
     const s = span > 0 ? Math.min(Math.max((t - times[lo]) / span, 0), 1) : 0;
     const mix = (a, b) => a + s * (b - a);
@@ -95,6 +99,10 @@
       else ctx.lineTo(X(f.pts[i]), Y(f.pts[i + 1]));
     }
     ctx.stroke();
+    ctx.fillStyle = "#323232";
+    ctx.beginPath();
+    ctx.arc(X(f.pts[0]), Y(f.pts[1]), 3, 0, 2 * Math.PI);
+    ctx.fill();
     ctx.fillStyle = "#d62728";
     ctx.strokeStyle = "#6e1414";
     ctx.lineWidth = 1;
