@@ -119,3 +119,32 @@ pub(crate) fn io_err(source: std::io::Error) -> VizError {
         source,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Proves a writer that fails half-way leaves the previous file untouched and no temporary
+    /// file behind, and that the error names the target path.
+    #[cfg(feature = "viz")]
+    #[test]
+    fn failed_write_keeps_the_old_file() {
+        let dir = std::env::temp_dir().join(format!("pydy-viz-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("out.txt");
+        write_atomically(&path, |w| write_all(w, b"old")).unwrap();
+        let err = write_atomically(&path, |w| {
+            write_all(w, b"half a new fi")?;
+            Err(io_err(std::io::Error::other("disk on fire")))
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("out.txt"), "{err}");
+        assert_eq!(std::fs::read(&path).unwrap(), b"old");
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("out.txt")]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

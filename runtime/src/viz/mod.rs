@@ -17,6 +17,29 @@
 //! Files are never left half written: each is written to a temporary file in the same directory
 //! and renamed into place (see [`write_atomically`]).
 //!
+//! ```no_run
+//! # fn main() -> Result<(), pydy_runtime::viz::VizError> {
+//! use pydy_runtime::Trajectory;
+//! use pydy_runtime::viz::{CartPendulumScene, animate, html, plot};
+//!
+//! // A trajectory of the 2-link cart pendulum (x = [q0, q1, q2, u0, u1, u2]).
+//! let traj = Trajectory {
+//!     names: ["q0", "q1", "q2", "u0", "u1", "u2"].map(String::from).to_vec(),
+//!     nq: 3,
+//!     t: vec![0.0, 1.0],
+//!     x: vec![vec![0.0, 1.6, 1.5, 0.0, 0.0, 0.0], vec![0.1, 1.5, 1.7, 0.0, 0.0, 0.0]],
+//! };
+//! let geometry = CartPendulumScene::new(&[0.2, 0.2]); // link lengths l0, l1
+//! plot::write_state_plot("states.svg", &traj, &plot::PlotOptions::default())?;
+//! let frames = animate::write_trajectory_gif("motion.gif", &traj, &geometry, &Default::default())?;
+//! assert_eq!(frames, 31); // 30 frames per second of simulated time, plus the final state
+//! let scene = animate::animation_scene(&traj, &geometry, 30.0)?;
+//! animate::write_frame_png("last.png", &scene, scene.frames.len() - 1, &Default::default())?;
+//! html::write_html("viewer.html", &traj, &geometry, &html::HtmlOptions::default())?;
+//! traj.write_csv_file("trajectory.csv")?;
+//! # Ok(()) }
+//! ```
+//!
 //! [plotters]: https://docs.rs/plotters
 
 mod error;

@@ -228,7 +228,7 @@ fn draw_panel<DB: DrawingBackend>(
         .map_err(VizError::draw)?;
     for (n, i) in columns.clone().enumerate() {
         let color = TAB10[n % TAB10.len()];
-        let series = traj.t.iter().zip(&traj.x).map(|(&t, row)| (t, row[i]));
+        let series = plotted_samples(traj.t.len()).map(|j| (traj.t[j], traj.x[j][i]));
         chart
             .draw_series(LineSeries::new(series, color.stroke_width(2 * k)))
             .map_err(VizError::draw)?;
@@ -271,6 +271,19 @@ fn draw_panel<DB: DrawingBackend>(
         y += step;
     }
     Ok([px.start, px.end, py.start, py.end])
+}
+
+/// Most samples drawn per line: longer trajectories are drawn at every `ceil(len / MAX)`-th
+/// sample (and the last), which keeps SVG files small and is invisible at plot resolution.
+const MAX_PLOTTED_SAMPLES: usize = 4000;
+
+/// Indices of the samples drawn for a trajectory of `len` samples.
+fn plotted_samples(len: usize) -> impl Iterator<Item = usize> {
+    let stride = len.div_ceil(MAX_PLOTTED_SAMPLES).max(1);
+    let last = len.saturating_sub(1);
+    (0..len)
+        .step_by(stride)
+        .chain((last % stride != 0).then_some(last))
 }
 
 /// The range of the given state components over the trajectory, padded by 5 % (or by 1 if
@@ -325,5 +338,22 @@ fn png_err(e: png::EncodingError) -> VizError {
     match e {
         png::EncodingError::IoError(source) => super::error::io_err(source),
         other => VizError::draw(other),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::plotted_samples;
+
+    /// Proves decimation keeps short trajectories whole and always keeps the first and last
+    /// sample of long ones, with at most `MAX_PLOTTED_SAMPLES + 1` points.
+    #[test]
+    fn decimation_keeps_the_ends() {
+        assert_eq!(plotted_samples(5).collect::<Vec<_>>(), vec![0, 1, 2, 3, 4]);
+        assert_eq!(plotted_samples(0).count(), 0);
+        let long: Vec<usize> = plotted_samples(10_001).collect();
+        assert_eq!((long[0], *long.last().unwrap()), (0, 10_000));
+        assert!(long.len() <= super::MAX_PLOTTED_SAMPLES + 1);
+        assert!(long.windows(2).all(|w| w[1] > w[0]));
     }
 }
