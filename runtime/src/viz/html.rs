@@ -5,7 +5,8 @@
 //! [`plot`](super::plot), and the scene is drawn on a `<canvas>`. Stable element ids, for users
 //! and browser tests: `#play` (play/pause button), `#slider` (time slider), `#speed` (playback
 //! speed select), `#time` (time readout), `#scene` (the canvas), `#plots` (the SVG's container).
-//! `window.pydyViewer = { play(), pause(), seek(t), currentTime() }` drives it from scripts.
+//! `window.pydyViewer = { play(), pause(), seek(t), currentTime() }` drives it from scripts; the
+//! space bar toggles play/pause. Playback stops at the end; Play then restarts from the start.
 
 use super::animate::{frame_times, ground_y, view_extent};
 use super::error::{VizError, write_all, write_atomically};
@@ -108,7 +109,7 @@ pub fn html_page(
 <style>
 body {{ font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 960px; padding: 0 1em; color: #222; }}
 h1 {{ font-size: 1.4em; }}
-#scene {{ border: 1px solid #ccc; display: block; max-width: 100%; }}
+#scene {{ border: 1px solid #ccc; display: block; max-width: 100%; height: auto; }}
 .controls {{ display: flex; align-items: center; gap: 0.8em; margin: 0.6em 0 1.4em; flex-wrap: wrap; }}
 #slider {{ flex: 1; min-width: 200px; }}
 #play {{ min-width: 5em; }}

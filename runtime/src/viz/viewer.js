@@ -4,6 +4,14 @@
   const data = JSON.parse(document.getElementById("pydy-data").textContent);
   const canvas = document.getElementById("scene");
   const ctx = canvas.getContext("2d");
+  // Draw at the device's pixel density; all drawing below is in CSS pixels.
+  const cssWidth = canvas.width;
+  const cssHeight = canvas.height;
+  const dpr = window.devicePixelRatio || 1;
+  canvas.style.width = cssWidth + "px";
+  canvas.width = Math.round(cssWidth * dpr);
+  canvas.height = Math.round(cssHeight * dpr);
+  ctx.scale(canvas.width / cssWidth, canvas.height / cssHeight);
   const playButton = document.getElementById("play");
   const slider = document.getElementById("slider");
   const speed = document.getElementById("speed");
@@ -43,8 +51,8 @@
   }
 
   function draw() {
-    const w = canvas.width;
-    const h = canvas.height;
+    const w = cssWidth;
+    const h = cssHeight;
     const b = data.bounds;
     const scale = Math.min(w / (b.x_max - b.x_min), h / (b.y_max - b.y_min));
     const ox = (w - scale * (b.x_max - b.x_min)) / 2;
@@ -174,6 +182,13 @@
 
   playButton.addEventListener("click", () => (playing ? pause() : play()));
   slider.addEventListener("input", () => seek(t0 + ((t1 - t0) * Number(slider.value)) / Number(slider.max)));
+  document.addEventListener("keydown", (e) => {
+    if (e.key === " " && e.target === document.body) {
+      e.preventDefault();
+      if (playing) pause();
+      else play();
+    }
+  });
   window.pydyViewer = { play, pause, seek, currentTime: () => time };
   draw();
 })();
