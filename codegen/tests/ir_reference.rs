@@ -73,7 +73,16 @@ fn op_counts_report() {
         let model = compile(&mut ctx, &eom).unwrap();
         let total = model.joint_full.stats.last().unwrap().counts;
         eprintln!("n = {n}: M_full + F_full (hand-built model): {total}");
-        if n == 2 {
+    }
+    for n in [1usize, 2, 5, 10, 20] {
+        let mut ctx = Context::new();
+        let Ok(eom) = pydy_codegen::systems::cart_pendulum(&mut ctx, n) else {
+            return;
+        };
+        let model = compile(&mut ctx, &eom).unwrap();
+        let total = model.joint_full.stats.last().unwrap().counts;
+        eprintln!("n = {n}: M_full + F_full (Kane): {total}");
+        if n == 5 {
             eprintln!("{}", model.stats_report());
         }
     }

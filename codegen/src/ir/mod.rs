@@ -12,6 +12,7 @@
 //! 2. [`partial_sums`]: common partial sums and products: a sum (product) that contains all
 //!    terms (factors) of another one is rewritten to reuse it (suffix sums of masses become
 //!    an incremental chain).
+//!    Then [`factor`]: common factors pulled out of sums (greedy multivariate Horner).
 //! 3. [`linearize`]: n-ary instructions become binary ones (`+ − × ÷`, `powi`).
 //! 4. [`fold`]: constant folding and the identities `x·1`, `x·0`, `x+0`, `x·(−1) = −x`.
 //! 5. [`negation`]: negations pushed outward and folded into subtractions.
@@ -28,6 +29,7 @@
 
 pub mod cse;
 pub mod dce;
+pub mod factor;
 pub mod fold;
 pub mod interp;
 pub mod ldlt;
@@ -358,8 +360,10 @@ pub(crate) fn remap_outputs(outputs: &[Output], map: &[Val]) -> Vec<Output> {
 /// operation counts after lowering and after each pass.
 pub fn optimize(p: Program) -> (Program, Vec<PassStats>) {
     let mut stats = vec![PassStats::new("lower", &p)];
-    let passes: [(&str, fn(&Program) -> Program); 9] = [
+    let passes: [(&str, fn(&Program) -> Program); 11] = [
         ("partial_sums", partial_sums::run),
+        ("factor", factor::run),
+        ("dce", dce::run),
         ("linearize", linearize::run),
         ("fold", fold::run),
         ("negation", negation::run),
