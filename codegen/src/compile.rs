@@ -189,9 +189,8 @@ fn lower_rhs(
     }
     let mut xdot = Vec::with_capacity(nx);
     for (lo, hi) in blocks {
-        let identity = (lo..hi).all(|i| {
-            (lo..hi).all(|j| m.get(i, j) == if i == j { ctx.one() } else { ctx.zero() })
-        });
+        let identity = (lo..hi)
+            .all(|i| (lo..hi).all(|j| m.get(i, j) == if i == j { ctx.one() } else { ctx.zero() }));
         if identity {
             xdot.extend_from_slice(&f[lo..hi]);
             continue;
@@ -243,7 +242,10 @@ pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledMod
         .collect();
     all.sort();
     if let Some(w) = all.windows(2).find(|w| w[0] == w[1]) {
-        return Err(CodegenError::Invalid(format!("the name `{}` is used twice", w[0])));
+        return Err(CodegenError::Invalid(format!(
+            "the name `{}` is used twice",
+            w[0]
+        )));
     }
     for (name, &v) in parameters.iter().zip(&o.default_params) {
         if !v.is_finite() {
@@ -370,10 +372,14 @@ impl CompiledModel {
         use std::fmt::Write as _;
         let mut s = String::new();
         let _ = writeln!(s, "model {}", self.name);
-        let all = self.functions.iter().map(|f| (f.kind.name(), f)).chain(Some((
-            "mass_matrix_full + forcing_full (joint)",
-            &self.joint_full,
-        )));
+        let all = self
+            .functions
+            .iter()
+            .map(|f| (f.kind.name(), f))
+            .chain(Some((
+                "mass_matrix_full + forcing_full (joint)",
+                &self.joint_full,
+            )));
         for (name, f) in all {
             let _ = writeln!(s, "{name}:");
             for st in &f.stats {

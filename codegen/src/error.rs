@@ -14,7 +14,9 @@ pub enum CodegenError {
     #[error(transparent)]
     Mechanics(#[from] MechanicsError),
     /// An output contains a symbol that is not an input of the generated function.
-    #[error("output `{output}` depends on `{symbol}`, which is not a coordinate, speed, input, parameter or `t`")]
+    #[error(
+        "output `{output}` depends on `{symbol}`, which is not a coordinate, speed, input, parameter or `t`"
+    )]
     UnboundSymbol {
         /// The output being lowered.
         output: String,
@@ -22,7 +24,9 @@ pub enum CodegenError {
         symbol: String,
     },
     /// A name that must become a Rust identifier is not a valid one.
-    #[error("{what} `{value}` is not a valid Rust identifier (ASCII letters, digits and `_`, not starting with a digit, not a keyword)")]
+    #[error(
+        "{what} `{value}` is not a valid Rust identifier (ASCII letters, digits and `_`, not starting with a digit, not a keyword)"
+    )]
     InvalidIdentifier {
         /// What the name is (model name, parameter, …).
         what: &'static str,

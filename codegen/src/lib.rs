@@ -9,7 +9,9 @@
 //! no linear-algebra or plotting crates.
 #![forbid(unsafe_code)]
 
+pub mod build;
 pub mod compile;
+pub mod crate_writer;
 pub mod emit;
 pub mod error;
 pub mod expr;
@@ -17,7 +19,10 @@ pub mod ir;
 pub mod mechanics;
 pub mod outputs;
 pub mod systems;
+pub mod write;
 
+pub use build::{Build, from_model_file};
 pub use compile::{CompiledModel, FnKind, compile};
+pub use crate_writer::{CrateOptions, RuntimeDependency, write_crate, write_crate_from_equations};
 pub use emit::{EmitOptions, RuntimeImpl, Target, emit};
 pub use error::CodegenError;

@@ -11,7 +11,9 @@ use pydy_codegen::expr::Context;
 use pydy_codegen::{FnKind, compile};
 use support::*;
 
-fn check_against_reference(make: &dyn Fn(&mut Context, usize) -> Option<pydy_codegen::mechanics::EquationsOfMotion>) {
+fn check_against_reference(
+    make: &dyn Fn(&mut Context, usize) -> Option<pydy_codegen::mechanics::EquationsOfMotion>,
+) {
     let cases = reference_cases();
     for n in 1..=8 {
         let mut ctx = Context::new();
@@ -28,13 +30,28 @@ fn check_against_reference(make: &dyn Fn(&mut Context, usize) -> Option<pydy_cod
                 ("F_full", ev(FnKind::ForcingFull), &c.f_full, 1e-12, 0.0),
                 ("M", ev(FnKind::MassMatrix), &c.m, 1e-12, 0.0),
                 ("F", ev(FnKind::Forcing), &c.forcing, 1e-12, 0.0),
-                ("dF_full_dx", ev(FnKind::ForcingFullJacobianX), &c.jx, 1e-12, 0.0),
-                ("dF_full_df", ev(FnKind::ForcingFullJacobianR), &c.jr, 1e-12, 0.0),
+                (
+                    "dF_full_dx",
+                    ev(FnKind::ForcingFullJacobianX),
+                    &c.jx,
+                    1e-12,
+                    0.0,
+                ),
+                (
+                    "dF_full_df",
+                    ev(FnKind::ForcingFullJacobianR),
+                    &c.jr,
+                    1e-12,
+                    0.0,
+                ),
                 ("xdot", ev(FnKind::Rhs), &c.xdot, 1e-11, 1.0),
             ];
             for (what, got, want, tol, floor) in checks {
                 let e = rel_err(&got, want, floor);
-                assert!(e <= tol, "n = {n}: {what} error {e:e} > {tol:e}\n got {got:?}\nwant {want:?}");
+                assert!(
+                    e <= tol,
+                    "n = {n}: {what} error {e:e} > {tol:e}\n got {got:?}\nwant {want:?}"
+                );
             }
         }
     }

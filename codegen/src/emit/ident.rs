@@ -10,12 +10,62 @@ use crate::error::CodegenError;
 /// Every strict, reserved and weak keyword of Rust 2015–2024 that cannot be a plain
 /// identifier, plus the reserved-for-future ones.
 const KEYWORDS: &[&str] = &[
-    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum",
-    "extern", "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod",
-    "move", "mut", "pub", "ref", "return", "self", "Self", "static", "struct", "super", "trait",
-    "true", "try", "type", "unsafe", "use", "where", "while", "abstract", "become", "box", "do",
-    "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "union",
-    "macro_rules", "raw", "safe",
+    "as",
+    "async",
+    "await",
+    "break",
+    "const",
+    "continue",
+    "crate",
+    "dyn",
+    "else",
+    "enum",
+    "extern",
+    "false",
+    "fn",
+    "for",
+    "gen",
+    "if",
+    "impl",
+    "in",
+    "let",
+    "loop",
+    "match",
+    "mod",
+    "move",
+    "mut",
+    "pub",
+    "ref",
+    "return",
+    "self",
+    "Self",
+    "static",
+    "struct",
+    "super",
+    "trait",
+    "true",
+    "try",
+    "type",
+    "unsafe",
+    "use",
+    "where",
+    "while",
+    "abstract",
+    "become",
+    "box",
+    "do",
+    "final",
+    "macro",
+    "override",
+    "priv",
+    "typeof",
+    "unsized",
+    "virtual",
+    "yield",
+    "union",
+    "macro_rules",
+    "raw",
+    "safe",
 ];
 
 /// Crate names a generated crate must not take.
@@ -83,12 +133,30 @@ mod tests {
             assert!(is_identifier(ok), "{ok}");
         }
         for bad in [
-            "", "_", "0a", "fn", "self", "Self", "a-b", "a b", "a\"", "a/*", "#[x]", "mа",
-            "a\u{202e}", "r#fn", "x;use", "gen", "async",
+            "",
+            "_",
+            "0a",
+            "fn",
+            "self",
+            "Self",
+            "a-b",
+            "a b",
+            "a\"",
+            "a/*",
+            "#[x]",
+            "mа",
+            "a\u{202e}",
+            "r#fn",
+            "x;use",
+            "gen",
+            "async",
         ] {
             assert!(!is_identifier(bad), "{bad:?}");
         }
-        assert_eq!(camel_case("cart_pendulum_5").as_deref(), Some("CartPendulum5"));
+        assert_eq!(
+            camel_case("cart_pendulum_5").as_deref(),
+            Some("CartPendulum5")
+        );
         assert_eq!(camel_case("self_").as_deref(), None);
     }
 }

@@ -19,7 +19,11 @@ pub fn simplify(b: &mut Builder, inst: Inst) -> Val {
             if c(b, x).is_some() && c(b, y).is_some() =>
         {
             let r = eval_binary(&inst, c(b, x).unwrap(), c(b, y).unwrap());
-            if r.is_finite() { b.constant(r) } else { b.push(inst) }
+            if r.is_finite() {
+                b.constant(r)
+            } else {
+                b.push(inst)
+            }
         }
         Inst::Sub(x, y) if x == y => b.constant(0.0),
         Inst::Div(x, y) if x == y => b.constant(1.0),
@@ -40,11 +44,19 @@ pub fn simplify(b: &mut Builder, inst: Inst) -> Val {
         Inst::Powi(x, 1) => x,
         Inst::Powi(x, k) if c(b, x).is_some() => {
             let r = c(b, x).unwrap().powi(k);
-            if r.is_finite() { b.constant(r) } else { b.push(inst) }
+            if r.is_finite() {
+                b.constant(r)
+            } else {
+                b.push(inst)
+            }
         }
         Inst::Call(f, x) if c(b, x).is_some() => {
             let r = call(f, c(b, x).unwrap());
-            if r.is_finite() { b.constant(r) } else { b.push(inst) }
+            if r.is_finite() {
+                b.constant(r)
+            } else {
+                b.push(inst)
+            }
         }
         other => b.push(other),
     }

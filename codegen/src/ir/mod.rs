@@ -217,13 +217,14 @@ impl Program {
         for (i, inst) in self.insts.iter().enumerate() {
             for a in inst.operands() {
                 if a as usize >= i {
-                    return Err(format!("instruction {i} uses value {a} before it is defined"));
+                    return Err(format!(
+                        "instruction {i} uses value {a} before it is defined"
+                    ));
                 }
             }
             match inst {
                 Inst::CosOf(s) => {
-                    if *s as usize + 1 != i || !matches!(self.insts[*s as usize], Inst::SinCos(_))
-                    {
+                    if *s as usize + 1 != i || !matches!(self.insts[*s as usize], Inst::SinCos(_)) {
                         return Err(format!("CosOf at {i} does not follow its SinCos"));
                     }
                 }

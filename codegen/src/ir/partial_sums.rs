@@ -26,12 +26,9 @@ const SCAN_BUDGET: usize = 50_000;
 fn items(inst: &Inst) -> Option<Vec<(Val, u64)>> {
     match inst {
         Inst::Sum { terms, .. } => Some(terms.iter().map(|&(t, c)| (t, c.0.to_bits())).collect()),
-        Inst::Prod { factors, .. } => Some(
-            factors
-                .iter()
-                .map(|&(b, k)| (b, k as i64 as u64))
-                .collect(),
-        ),
+        Inst::Prod { factors, .. } => {
+            Some(factors.iter().map(|&(b, k)| (b, k as i64 as u64)).collect())
+        }
         _ => None,
     }
 }
@@ -183,7 +180,11 @@ pub fn run(p: &Program) -> Program {
     for i in 0..p.insts.len() {
         r.emit(i as Val);
     }
-    let map: Vec<Val> = r.map.iter().map(|v| v.expect("every value emitted")).collect();
+    let map: Vec<Val> = r
+        .map
+        .iter()
+        .map(|v| v.expect("every value emitted"))
+        .collect();
     let outputs = remap_outputs(&p.outputs, &map);
     r.b.finish(outputs)
 }

@@ -19,8 +19,12 @@ pub fn seed_params(n: usize) -> Vec<f64> {
 /// The n-link cart pendulum, by hand.
 pub fn hand_cart_pendulum(ctx: &mut Context, n: usize) -> EquationsOfMotion {
     let g = ctx.symbol("g").unwrap();
-    let m: Vec<ExprId> = (0..=n).map(|i| ctx.symbol(&format!("m{i}")).unwrap()).collect();
-    let l: Vec<ExprId> = (0..n).map(|i| ctx.symbol(&format!("l{i}")).unwrap()).collect();
+    let m: Vec<ExprId> = (0..=n)
+        .map(|i| ctx.symbol(&format!("m{i}")).unwrap())
+        .collect();
+    let l: Vec<ExprId> = (0..n)
+        .map(|i| ctx.symbol(&format!("l{i}")).unwrap())
+        .collect();
     let q: Vec<ExprId> = (0..=n)
         .map(|i| ctx.dynamic_symbol(&format!("q{i}")).unwrap())
         .collect();
@@ -152,7 +156,10 @@ fn flat(v: &serde_json::Value) -> Vec<f64> {
 
 /// The public reference cases (tests/data/reference_public.json of the workspace).
 pub fn reference_cases() -> Vec<Case> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/reference_public.json");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/data/reference_public.json"
+    );
     let text = std::fs::read_to_string(path).expect("reference data");
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["cases"]

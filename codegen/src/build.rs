@@ -1,0 +1,145 @@
+//! The build-script API: generate model modules into `OUT_DIR`, the way `prost-build` and
+//! `bindgen` do.
+//!
+//! ```no_run
+//! // build.rs
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     pydy_codegen::Build::new()
+//!         .cart_pendulum(5)                 // or .model("models/cart_pendulum_5.toml")
+//!         .write_to_out_dir()?;
+//!     Ok(())
+//! }
+//! // src/lib.rs:
+//! // pub mod cart_pendulum_5 { include!(concat!(env!("OUT_DIR"), "/cart_pendulum_5.rs")); }
+//! ```
+//! Each model becomes `<out_dir>/<name>.rs`, written atomically and only when its content
+//! changed ([`crate::write::write_if_changed`]); for model files `cargo:rerun-if-changed`
+//! lines are printed when running under cargo.
+
+use crate::compile::compile;
+use crate::emit::{EmitOptions, RuntimeImpl, emit};
+use crate::error::CodegenError;
+use crate::expr::Context;
+use crate::mechanics::EquationsOfMotion;
+use crate::write::write_if_changed;
+use std::path::{Path, PathBuf};
+
+enum Source {
+    File(PathBuf),
+    Links(usize),
+    Equations(Box<(Context, EquationsOfMotion)>),
+}
+
+/// A set of models to generate (see the module docs).
+#[derive(Default)]
+pub struct Build {
+    sources: Vec<Source>,
+    out_dir: Option<PathBuf>,
+    options: EmitOptions,
+    cargo: Option<bool>,
+}
+
+/// Read a model file and derive its equations of motion.
+///
+/// This is the hook into the model-file layer (`crate::model`, TOML).
+pub fn from_model_file(path: &Path) -> Result<(Context, EquationsOfMotion), CodegenError> {
+    Err(CodegenError::Model(format!(
+        "{}: model files are not supported by this build of pydy-codegen yet",
+        path.display()
+    )))
+}
+
+impl Build {
+    /// No models yet; the output goes to `OUT_DIR` unless [`Build::out_dir`] is set.
+    pub fn new() -> Build {
+        Build::default()
+    }
+
+    /// Add a model file (TOML).
+    pub fn model(mut self, path: impl AsRef<Path>) -> Build {
+        self.sources.push(Source::File(path.as_ref().to_path_buf()));
+        self
+    }
+
+    /// Add the seed's `links`-link cart pendulum (`cart_pendulum_<links>`, seed parameters).
+    pub fn cart_pendulum(mut self, links: usize) -> Build {
+        self.sources.push(Source::Links(links));
+        self
+    }
+
+    /// Add equations of motion built in Rust (with the context that owns them).
+    pub fn equations(mut self, ctx: Context, eom: EquationsOfMotion) -> Build {
+        self.sources.push(Source::Equations(Box::new((ctx, eom))));
+        self
+    }
+
+    /// Where to write (default: the `OUT_DIR` environment variable).
+    pub fn out_dir(mut self, dir: impl AsRef<Path>) -> Build {
+        self.out_dir = Some(dir.as_ref().to_path_buf());
+        self
+    }
+
+    /// Emit an `impl pydy_runtime::System` (when the crate depends on pydy-runtime).
+    pub fn runtime(mut self, runtime: RuntimeImpl) -> Build {
+        self.options.runtime = runtime;
+        self
+    }
+
+    /// Statements per emitted function before it is split (default 1000).
+    pub fn chunk_statements(mut self, n: usize) -> Build {
+        self.options.chunk_statements = n.max(1);
+        self
+    }
+
+    /// Print `cargo:rerun-if-changed` lines (default: when `OUT_DIR` is set, i.e. under
+    /// cargo).
+    pub fn cargo_metadata(mut self, on: bool) -> Build {
+        self.cargo = Some(on);
+        self
+    }
+
+    /// Generate every model; returns the written (or unchanged) paths, one per model.
+    pub fn write(self) -> Result<Vec<PathBuf>, CodegenError> {
+        let out_dir = match &self.out_dir {
+            Some(d) => d.clone(),
+            None => std::env::var_os("OUT_DIR")
+                .map(PathBuf::from)
+                .ok_or_else(|| {
+                    CodegenError::Model(
+                        "OUT_DIR is not set: call out_dir() outside build scripts".into(),
+                    )
+                })?,
+        };
+        let cargo = self.cargo.unwrap_or(std::env::var_os("OUT_DIR").is_some());
+        std::fs::create_dir_all(&out_dir).map_err(|e| CodegenError::io(&out_dir, e))?;
+        let mut written = Vec::new();
+        for src in self.sources {
+            let (mut ctx, eom) = match src {
+                Source::File(path) => {
+                    if cargo {
+                        println!("cargo:rerun-if-changed={}", path.display());
+                    }
+                    from_model_file(&path)?
+                }
+                Source::Links(n) => {
+                    let mut ctx = Context::new();
+                    let eom = crate::systems::cart_pendulum(&mut ctx, n)?;
+                    (ctx, eom)
+                }
+                Source::Equations(b) => *b,
+            };
+            let model = compile(&mut ctx, &eom)?;
+            let code = emit(&model, &self.options)?;
+            let path = out_dir.join(format!("{}.rs", model.name));
+            write_if_changed(&path, code.as_bytes())?;
+            written.push(path);
+        }
+        Ok(written)
+    }
+
+    /// [`Build::write`] into `OUT_DIR`, ignoring any [`Build::out_dir`].
+    pub fn write_to_out_dir(mut self) -> Result<Vec<PathBuf>, CodegenError> {
+        self.out_dir = None;
+        self.write()
+    }
+}

@@ -1,0 +1,217 @@
+//! End to end through cargo: write generated crates (n = 3, normally and split into small
+//! chunks), build a client crate that depends on them by path, run it, and check that the
+//! compiled functions give bit-for-bit what the IR interpreter gives. Also: the generated
+//! crate passes `cargo clippy -- -D warnings` (with and without the `runtime` feature) and
+//! builds with `RUSTFLAGS=-D warnings`; emission is deterministic.
+
+mod support;
+
+use pydy_codegen::expr::Context;
+use pydy_codegen::{CrateOptions, FnKind, RuntimeDependency, compile, write_crate};
+use std::path::Path;
+use std::process::Command;
+
+fn model(n: usize, name: &str) -> pydy_codegen::CompiledModel {
+    let mut ctx = Context::new();
+    let mut eom = pydy_codegen::systems::cart_pendulum(&mut ctx, n).unwrap();
+    eom.name = name.to_string();
+    compile(&mut ctx, &eom).unwrap()
+}
+
+fn cargo(dir: &Path, target: &Path, args: &[&str], rustflags: &str) {
+    let out = Command::new(env!("CARGO"))
+        .arg(args[0])
+        .arg("--offline")
+        .args(&args[1..])
+        .current_dir(dir)
+        .env("CARGO_TARGET_DIR", target)
+        .env("RUSTFLAGS", rustflags)
+        .env_remove("CARGO_ENCODED_RUSTFLAGS")
+        .output()
+        .expect("cargo runs");
+    assert!(
+        out.status.success(),
+        "cargo {args:?} in {} failed:\n{}",
+        dir.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+const X: [f64; 8] = [0.1, -0.7, 1.3, 0.4, 0.5, -1.1, 0.9, 0.2];
+const R: [f64; 1] = [0.3];
+const V: [f64; 8] = [0.2, 0.1, -0.3, 0.5, 0.7, -0.2, 0.4, 1.0];
+
+#[test]
+fn written_crate_builds_from_a_client_and_matches_the_interpreter() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path();
+    let target = root.join("target");
+    let plain = model(3, "cart_pendulum_3");
+    let chunked = model(3, "cart_pendulum_3_chunked");
+    let runtime = Path::new(env!("CARGO_MANIFEST_DIR")).join("../runtime");
+    write_crate(
+        &root.join("cart_pendulum_3"),
+        &plain,
+        &CrateOptions {
+            runtime: Some(RuntimeDependency::Path(runtime.canonicalize().unwrap())),
+            ..CrateOptions::default()
+        },
+    )
+    .unwrap();
+    write_crate(
+        &root.join("chunked"),
+        &chunked,
+        &CrateOptions {
+            chunk_statements: 7,
+            ..CrateOptions::default()
+        },
+    )
+    .unwrap();
+    // Refuses a directory it did not write.
+    let foreign = root.join("foreign");
+    std::fs::create_dir_all(&foreign).unwrap();
+    std::fs::write(foreign.join("keep.txt"), "mine").unwrap();
+    assert!(write_crate(&foreign, &plain, &CrateOptions::default()).is_err());
+    assert_eq!(
+        std::fs::read_to_string(foreign.join("keep.txt")).unwrap(),
+        "mine"
+    );
+    assert!(!foreign.join("Cargo.toml").exists());
+    // Rewriting an unchanged crate touches nothing.
+    let lib = root.join("cart_pendulum_3/src/lib.rs");
+    let before = std::fs::metadata(&lib).unwrap().modified().unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    write_crate(
+        &root.join("cart_pendulum_3"),
+        &plain,
+        &CrateOptions {
+            runtime: Some(RuntimeDependency::Path(runtime.canonicalize().unwrap())),
+            ..CrateOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(std::fs::metadata(&lib).unwrap().modified().unwrap(), before);
+
+    let client = root.join("client");
+    std::fs::create_dir_all(client.join("src")).unwrap();
+    std::fs::write(
+        client.join("Cargo.toml"),
+        "[package]\nname = \"client\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
+         [dependencies]\ncart_pendulum_3 = { path = \"../cart_pendulum_3\" }\n\
+         cart_pendulum_3_chunked = { path = \"../chunked\" }\n\n[workspace]\n",
+    )
+    .unwrap();
+    let main = format!(
+        r#"
+const X: [f64; 8] = {X:?};
+const R: [f64; 1] = {R:?};
+const V: [f64; 8] = {V:?};
+macro_rules! dump {{
+    ($m:ident) => {{{{
+        use $m as m;
+        let p = m::DEFAULT_PARAMETERS;
+        let q: [f64; m::NQ] = X[..4].try_into().unwrap();
+        let u: [f64; m::NU] = X[4..].try_into().unwrap();
+        println!("mass_matrix {{:?}}", m::mass_matrix(&q, &p).concat());
+        println!("forcing {{:?}}", m::forcing(&q, &u, &R, 0.0, &p));
+        println!("mass_matrix_full {{:?}}", m::mass_matrix_full(&X, &p).concat());
+        println!("forcing_full {{:?}}", m::forcing_full(&X, &R, 0.0, &p));
+        println!("forcing_full_jacobian_x {{:?}}", m::forcing_full_jacobian_x(&X, &R, 0.0, &p).concat());
+        println!("forcing_full_jacobian_r {{:?}}", m::forcing_full_jacobian_r(&X, &R, 0.0, &p).concat());
+        println!("mass_matrix_full_times_jacobian_x {{:?}}", m::mass_matrix_full_times_jacobian_x(&X, &V, &p).concat());
+        println!("rhs {{:?}}", m::rhs(0.0, &X, &R, &p));
+        println!("total_energy {{:?}}", [m::total_energy(&X, &p)]);
+    }}}};
+}}
+fn main() {{
+    dump!(cart_pendulum_3);
+    dump!(cart_pendulum_3_chunked);
+}}
+"#
+    );
+    std::fs::write(client.join("src/main.rs"), main).unwrap();
+    cargo(&client, &target, &["build", "-q"], "-D warnings");
+    let exe = target.join("debug/client");
+    let out = Command::new(exe).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 18);
+    let p = plain.default_parameters.clone();
+    for (k, m) in [(0, &plain), (1, &chunked)] {
+        for (i, kind) in FnKind::ALL.iter().enumerate() {
+            let want = m.eval(*kind, &X, &R, 0.0, &p, &V).unwrap();
+            let want = format!("{} {:?}", kind.name(), want);
+            assert_eq!(
+                lines[k * 9 + i],
+                want,
+                "compiled vs interpreted {}",
+                kind.name()
+            );
+        }
+    }
+    // The generated crate is clippy-clean, with and without the runtime impl.
+    cargo(
+        &root.join("cart_pendulum_3"),
+        &target,
+        &["clippy", "-q", "--all-targets", "--", "-D", "warnings"],
+        "",
+    );
+    cargo(
+        &root.join("cart_pendulum_3"),
+        &target,
+        &[
+            "clippy",
+            "-q",
+            "--features",
+            "runtime",
+            "--",
+            "-D",
+            "warnings",
+        ],
+        "",
+    );
+    cargo(
+        &root.join("chunked"),
+        &target,
+        &["clippy", "-q", "--", "-D", "warnings"],
+        "",
+    );
+}
+
+#[test]
+fn emission_is_deterministic() {
+    for n in [1usize, 4] {
+        let a = pydy_codegen::emit(&model(n, "m"), &Default::default()).unwrap();
+        let b = pydy_codegen::emit(&model(n, "m"), &Default::default()).unwrap();
+        assert_eq!(a, b);
+        assert!(a.starts_with("// @generated by pydy-codegen"));
+        assert!(a.contains("generated, do not edit"));
+    }
+}
+
+#[test]
+fn hostile_names_are_rejected() {
+    for bad in [
+        "x\"; }",
+        "a/*",
+        "#[cfg(x)]",
+        "use_std::process",
+        "fn",
+        "cart\u{202e}",
+        "саrt",
+        "",
+        "std",
+        "1abc",
+    ] {
+        let mut ctx = Context::new();
+        let mut eom = pydy_codegen::systems::cart_pendulum(&mut ctx, 1).unwrap();
+        eom.name = bad.to_string();
+        let r = compile(&mut ctx, &eom);
+        if bad == "use_std::process" {
+            assert!(r.is_err());
+        } else {
+            assert!(r.is_err(), "{bad:?} accepted");
+        }
+    }
+}
