@@ -156,10 +156,12 @@ fn flat(v: &serde_json::Value) -> Vec<f64> {
 
 /// The public reference cases (tests/data/reference_public.json of the workspace).
 pub fn reference_cases() -> Vec<Case> {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../tests/data/reference_public.json"
-    );
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = [root.join("tests/data"), root.join("../tests/data")]
+        .into_iter()
+        .map(|d| d.join("reference_public.json"))
+        .find(|p| p.is_file())
+        .expect("tests/data/reference_public.json in the workspace");
     let text = std::fs::read_to_string(path).expect("reference data");
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["cases"]
