@@ -222,21 +222,21 @@ impl Program {
                     ));
                 }
             }
-            match inst {
-                Inst::CosOf(s) => {
-                    if *s as usize + 1 != i || !matches!(self.insts[*s as usize], Inst::SinCos(_)) {
-                        return Err(format!("CosOf at {i} does not follow its SinCos"));
-                    }
-                }
+            let bad = match inst {
+                Inst::CosOf(s) => (*s as usize + 1 != i
+                    || !matches!(self.insts[*s as usize], Inst::SinCos(_)))
+                .then(|| format!("CosOf at {i} does not follow its SinCos")),
                 Inst::SinCos(_) => {
-                    if !matches!(self.insts.get(i + 1), Some(Inst::CosOf(s)) if *s as usize == i) {
-                        return Err(format!("SinCos at {i} is not followed by its CosOf"));
-                    }
+                    (!matches!(self.insts.get(i + 1), Some(Inst::CosOf(s)) if *s as usize == i))
+                        .then(|| format!("SinCos at {i} is not followed by its CosOf"))
                 }
                 Inst::Const(c) if !c.0.is_finite() => {
-                    return Err(format!("constant {} at {i} is not finite", c.0));
+                    Some(format!("constant {} at {i} is not finite", c.0))
                 }
-                _ => {}
+                _ => None,
+            };
+            if let Some(e) = bad {
+                return Err(e);
             }
         }
         for o in &self.outputs {
@@ -357,11 +357,14 @@ pub(crate) fn remap_outputs(outputs: &[Output], map: &[Val]) -> Vec<Output> {
         .collect()
 }
 
+/// A pass: a program in, a rewritten program out.
+pub type Pass = fn(&Program) -> Program;
+
 /// Run the whole pipeline on a lowered program; returns the optimized program and the
 /// operation counts after lowering and after each pass.
 pub fn optimize(p: Program) -> (Program, Vec<PassStats>) {
     let mut stats = vec![PassStats::new("lower", &p)];
-    let passes: [(&str, fn(&Program) -> Program); 11] = [
+    let passes: [(&str, Pass); 11] = [
         ("partial_sums", partial_sums::run),
         ("factor", factor::run),
         ("dce", dce::run),
