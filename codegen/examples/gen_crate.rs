@@ -7,7 +7,13 @@ fn main() {
     let t0 = std::time::Instant::now();
     let mut ctx = Context::new();
     let eom = pydy_codegen::systems::cart_pendulum(&mut ctx, n).unwrap();
+    let t1 = std::time::Instant::now();
     let model = pydy_codegen::compile(&mut ctx, &eom).unwrap();
+    eprintln!(
+        "derive {:.2} s, compile {:.2} s",
+        (t1 - t0).as_secs_f64(),
+        t1.elapsed().as_secs_f64()
+    );
     pydy_codegen::write_crate(std::path::Path::new(&dir), &model, &Default::default()).unwrap();
     eprintln!("wrote {dir} in {:.2} s", t0.elapsed().as_secs_f64());
 }

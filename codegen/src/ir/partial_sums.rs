@@ -10,9 +10,10 @@
 //! Products are treated the same way (`A = c · B₁ · … · rest` for existing coefficient-free
 //! products `Bᵢ` whose factors, with the same exponents, are in `A`).
 //!
-//! Candidates are found with an inverted index from `(term, coefficient)` to the sums that
-//! contain it, counting hits per candidate (a candidate is a subset when every one of its
-//! terms is hit); the scan is capped per instruction so the pass stays near-linear.
+//! Candidates are found with an index that files every sum under its rarest
+//! `(term, coefficient)`: a subset of `A` has its rarest term in `A`, so the lists of `A`'s
+//! terms hold every candidate, and each is checked against `A`'s term set. The scan is capped
+//! per instruction so the pass stays near-linear.
 //! A `B` defined after `A` is moved before it (its terms are `A`'s, so they are defined
 //! earlier), which keeps the program a valid schedule.
 
@@ -20,7 +21,7 @@ use super::{Builder, F64, Inst, Program, Val, remap_outputs};
 use crate::expr::hash::{FxHashMap, FxHashSet};
 
 /// Upper bound on posting-list entries scanned per search.
-const SCAN_BUDGET: usize = 50_000;
+const SCAN_BUDGET: usize = 4_000;
 
 /// A set-like view of an n-ary instruction: `(operand, coefficient-or-exponent bits)`.
 fn items(inst: &Inst) -> Option<Vec<(Val, u64)>> {
@@ -43,14 +44,25 @@ fn reusable(inst: &Inst) -> bool {
 }
 
 struct Index {
-    /// Separate postings for sums (`false`) and products (`true`).
-    postings: FxHashMap<(bool, Val, u64), Vec<Val>>,
+    /// Each reusable instruction, filed under its rarest `(kind, operand, exponent)` key:
+    /// a subset of `A` must have its rarest key in `A`, so scanning the lists of `A`'s keys
+    /// finds every candidate, each list entry at most once.
+    by_rarest: FxHashMap<(bool, Val, u64), Vec<Val>>,
     size: FxHashMap<Val, usize>,
 }
 
 impl Index {
     fn build(p: &Program) -> Index {
-        let mut postings: FxHashMap<(bool, Val, u64), Vec<Val>> = FxHashMap::default();
+        let mut freq: FxHashMap<(bool, Val, u64), usize> = FxHashMap::default();
+        for inst in &p.insts {
+            if reusable(inst) {
+                let is_prod = matches!(inst, Inst::Prod { .. });
+                for (v, k) in items(inst).expect("n-ary") {
+                    *freq.entry((is_prod, v, k)).or_default() += 1;
+                }
+            }
+        }
+        let mut by_rarest: FxHashMap<(bool, Val, u64), Vec<Val>> = FxHashMap::default();
         let mut size = FxHashMap::default();
         for (i, inst) in p.insts.iter().enumerate() {
             if !reusable(inst) {
@@ -59,11 +71,17 @@ impl Index {
             let is_prod = matches!(inst, Inst::Prod { .. });
             let it = items(inst).expect("n-ary");
             size.insert(i as Val, it.len());
-            for (v, k) in it {
-                postings.entry((is_prod, v, k)).or_default().push(i as Val);
-            }
+            let rarest = it
+                .iter()
+                .map(|&(v, k)| (freq[&(is_prod, v, k)], v, k))
+                .min()
+                .expect("at least two items");
+            by_rarest
+                .entry((is_prod, rarest.1, rarest.2))
+                .or_default()
+                .push(i as Val);
         }
-        Index { postings, size }
+        Index { by_rarest, size }
     }
 }
 
@@ -122,7 +140,8 @@ impl Rewriter<'_> {
     }
 }
 
-/// [`Index::decompose`], with the items of chosen candidates read from the program.
+/// Disjoint existing subsets covering part of instruction `a`, largest first (ties to the
+/// lowest value), and the items left over.
 fn decompose(index: &Index, p: &Program, a: Val, inst: &Inst) -> (Vec<Val>, Vec<(Val, u64)>) {
     let is_prod = matches!(inst, Inst::Prod { .. });
     let all = items(inst).expect("n-ary");
@@ -130,32 +149,37 @@ fn decompose(index: &Index, p: &Program, a: Val, inst: &Inst) -> (Vec<Val>, Vec<
     let mut remaining: FxHashSet<(Val, u64)> = all.iter().copied().collect();
     let mut chosen = Vec::new();
     while remaining.len() >= 2 {
-        let mut hits: FxHashMap<Val, usize> = FxHashMap::default();
+        let mut best: Option<(usize, std::cmp::Reverse<Val>)> = None;
         let mut scanned = 0;
-        for key in &all {
+        'keys: for key in &all {
             if !remaining.contains(key) {
                 continue;
             }
-            if let Some(list) = index.postings.get(&(is_prod, key.0, key.1)) {
-                scanned += list.len();
+            let Some(list) = index.by_rarest.get(&(is_prod, key.0, key.1)) else {
+                continue;
+            };
+            for &c in list {
+                scanned += 1;
                 if scanned > SCAN_BUDGET {
-                    break;
+                    break 'keys;
                 }
-                for &c in list {
-                    if c != a {
-                        *hits.entry(c).or_default() += 1;
-                    }
+                let s = index.size[&c];
+                if c == a || s >= n || s > remaining.len() {
+                    continue;
+                }
+                let cand = (s, std::cmp::Reverse(c));
+                if best.is_some_and(|b| b >= cand) {
+                    continue;
+                }
+                let fits = items(&p.insts[c as usize])
+                    .expect("n-ary")
+                    .iter()
+                    .all(|k| remaining.contains(k));
+                if fits {
+                    best = Some(cand);
                 }
             }
         }
-        let best = hits
-            .iter()
-            .filter(|&(c, &h)| {
-                let s = index.size[c];
-                h == s && s < n
-            })
-            .map(|(&c, _)| (index.size[&c], std::cmp::Reverse(c)))
-            .max();
         let Some((_, std::cmp::Reverse(c))) = best else {
             break;
         };
