@@ -5,6 +5,7 @@
 //! controllability, LQR (`lqr`), simulation scenarios (`sim`) and visualization (`viz`).
 #![forbid(unsafe_code)]
 
+pub mod ode;
 pub mod system;
 pub mod trajectory;
 
