@@ -6,6 +6,7 @@
 #![forbid(unsafe_code)]
 
 pub mod ode;
+pub mod sim;
 pub mod system;
 pub mod trajectory;
 

@@ -139,7 +139,10 @@ impl OdeRhs for StiffLinear {
 }
 
 fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 /// Least-squares slope of `y` against `x`.
@@ -194,8 +197,14 @@ fn dopri5_order_of_convergence() {
     for e in 4..=11 {
         let tol = 10f64.powi(-e);
         let mut f = Oscillator { w: 1.0 };
-        let s = dopri5::solve(&mut f, 0.0, &[1.0, 0.0], &[10.0], &Options::with_tol(tol, tol))
-            .unwrap();
+        let s = dopri5::solve(
+            &mut f,
+            0.0,
+            &[1.0, 0.0],
+            &[10.0],
+            &Options::with_tol(tol, tol),
+        )
+        .unwrap();
         let err = max_abs_diff(s.last(), &f.exact(10.0));
         lt.push(tol.ln());
         le.push(err.ln());
@@ -247,8 +256,14 @@ fn radau5_order_of_convergence() {
     for e in 5..=11 {
         let tol = 10f64.powi(-e);
         let mut f = Oscillator { w: 1.0 };
-        let s = radau5::solve(&mut f, 0.0, &[1.0, 0.0], &[10.0], &Options::with_tol(tol, tol))
-            .unwrap();
+        let s = radau5::solve(
+            &mut f,
+            0.0,
+            &[1.0, 0.0],
+            &[10.0],
+            &Options::with_tol(tol, tol),
+        )
+        .unwrap();
         ln.push((s.stats.steps as f64).ln());
         le.push(max_abs_diff(s.last(), &f.exact(10.0)).ln());
     }
@@ -276,7 +291,10 @@ fn dopri5_dense_output() {
         .fold(0.0, f64::max);
     eprintln!("dense {dense_err:e} vs step {step_err:e}; {:?}", one.stats);
     assert!(dense_err < 5e-9, "{dense_err}");
-    assert!(dense_err < 10.0 * step_err.max(1e-10), "{dense_err} vs {step_err}");
+    assert!(
+        dense_err < 10.0 * step_err.max(1e-10),
+        "{dense_err} vs {step_err}"
+    );
 }
 
 /// Radau5's collocation-polynomial output agrees with its step values in the same way.
@@ -365,7 +383,10 @@ fn brusselator_reference() {
         max_abs_diff(d.last(), &BRUSS_REF_20),
         max_abs_diff(r.last(), &BRUSS_REF_20),
     );
-    eprintln!("brusselator: dopri5 {ed:e} {:?}; radau5 {er:e} {:?}", d.stats, r.stats);
+    eprintln!(
+        "brusselator: dopri5 {ed:e} {:?}; radau5 {er:e} {:?}",
+        d.stats, r.stats
+    );
     assert!(ed < 1e-8, "{ed:e}");
     assert!(er < 1e-7, "{er:e}");
 }
@@ -389,7 +410,10 @@ fn van_der_pol_stiff_reference() {
             (y[0] - VDP_REF_2000[0]).abs() / VDP_REF_2000[0].abs(),
             (y[1] - VDP_REF_2000[1]).abs() / VDP_REF_2000[1].abs(),
         ];
-        eprintln!("vdpol (analytic J: {analytic_jac}): rel err {rel:?}, {:?}", s.stats);
+        eprintln!(
+            "vdpol (analytic J: {analytic_jac}): rel err {rel:?}, {:?}",
+            s.stats
+        );
         assert!(rel[0] < 1e-6 && rel[1] < 1e-6, "{rel:?}");
         assert!(s.stats.steps < 5000, "{:?}", s.stats);
     }
@@ -427,11 +451,19 @@ fn robertson_stiff_reference() {
         assert!(rel < 1e-7, "component {i}: {rel:e}");
     }
     let y40 = s.state(0);
-    for (i, r) in [0.715_827_068_719_3, 9.185_534_764_746e-6, 0.284_163_745_729_2]
-        .iter()
-        .enumerate()
+    for (i, r) in [
+        0.715_827_068_719_3,
+        9.185_534_764_746e-6,
+        0.284_163_745_729_2,
+    ]
+    .iter()
+    .enumerate()
     {
-        assert!((y40[i] - r).abs() / r < 1e-8, "t=40 component {i}: {}", y40[i]);
+        assert!(
+            (y40[i] - r).abs() / r < 1e-8,
+            "t=40 component {i}: {}",
+            y40[i]
+        );
     }
     assert!(s.stats.steps < 2000, "{:?}", s.stats);
 }
@@ -465,8 +497,15 @@ fn nan_rhs_is_reported() {
             dx[0] = x[1];
             dx[1] = if t > 0.5 { f64::NAN } else { -x[0] };
         });
-        let e = ode::solve(method, &mut f, 0.0, &[1.0, 0.0], &[1.0], &Options::default())
-            .unwrap_err();
+        let e = ode::solve(
+            method,
+            &mut f,
+            0.0,
+            &[1.0, 0.0],
+            &[1.0],
+            &Options::default(),
+        )
+        .unwrap_err();
         eprintln!("{method:?}: {e}");
         match e {
             OdeError::NonFinite { t, state_norm } => {
@@ -633,9 +672,14 @@ mod cross_check {
             mu: 1000.0,
             analytic_jac: true,
         };
-        let ours =
-            radau5::solve(&mut f, 0.0, &[2.0, 0.0], &t_eval, &Options::with_tol(1e-8, 1e-8))
-                .unwrap();
+        let ours = radau5::solve(
+            &mut f,
+            0.0,
+            &[2.0, 0.0],
+            &t_eval,
+            &Options::with_tol(1e-8, 1e-8),
+        )
+        .unwrap();
         eprintln!(
             "vdpol 1e-8: ours {:?}; theirs accepted {} rejected {} fevals {} jac {} lu {}",
             ours.stats,
@@ -647,8 +691,13 @@ mod cross_check {
         );
         for k in 0..ours.len() {
             let d = max_abs_diff(ours.state(k), &theirs.y[k]);
-            assert!(d < 1e-4, "t = {}: {d:e} ({:?} vs {:?})", ours.t[k], ours.state(k), theirs.y[k]);
+            assert!(
+                d < 1e-4,
+                "t = {}: {d:e} ({:?} vs {:?})",
+                ours.t[k],
+                ours.state(k),
+                theirs.y[k]
+            );
         }
     }
 }
-

@@ -172,22 +172,22 @@ pub fn solve<F: OdeRhs + ?Sized>(
         }
         f.rhs(t + C5 * h, x1, k5);
         for i in 0..n {
-            ysti[i] = x[i]
-                + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            ysti[i] =
+                x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
         }
         let t_new = if last { t_end } else { t + h };
         f.rhs(t_new, ysti, k6);
         for i in 0..n {
-            x1[i] = x[i]
-                + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+            x1[i] =
+                x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
         }
         f.rhs(t_new, x1, k7);
         sol.stats.rhs_evals += 6;
 
         // Error estimate.
         for i in 0..n {
-            errv[i] = h
-                * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            errv[i] =
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         }
         let err = super::error_norm(errv, x, x1, rtol, atol);
 
@@ -221,12 +221,7 @@ pub fn solve<F: OdeRhs + ?Sized>(
                 r3[i] = bspl;
                 r4[i] = ydiff - h * k7[i] - bspl;
                 r5[i] = h
-                    * (D1 * k1[i]
-                        + D3 * k3[i]
-                        + D4 * k4[i]
-                        + D5 * k5[i]
-                        + D6 * k6[i]
-                        + D7 * k7[i]);
+                    * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
             }
             let t_old = t;
             t = t_new;

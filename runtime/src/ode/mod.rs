@@ -23,7 +23,7 @@
 //! `‖e‖ = sqrt(1/n Σ (eᵢ / skᵢ)²)`, `skᵢ = atol + rtol · max(|x₀ᵢ|, |x₁ᵢ|)`.
 
 pub mod dopri5;
-mod lu;
+pub(crate) mod lu;
 pub mod radau5;
 pub mod rk4;
 
@@ -238,7 +238,10 @@ impl Solution {
     }
     /// The states as one `Vec` per output time.
     pub fn rows(&self) -> Vec<Vec<f64>> {
-        self.x.chunks(self.dim.max(1)).map(<[f64]>::to_vec).collect()
+        self.x
+            .chunks(self.dim.max(1))
+            .map(<[f64]>::to_vec)
+            .collect()
     }
 }
 

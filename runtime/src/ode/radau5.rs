@@ -45,8 +45,8 @@
 use nalgebra::Complex;
 
 use super::{
-    OdeError, OdeRhs, Options, Solution, all_finite, check_problem, emit_outputs, initial_step,
-    lu, norm2,
+    OdeError, OdeRhs, Options, Solution, all_finite, check_problem, emit_outputs, initial_step, lu,
+    norm2,
 };
 
 // Transformation matrix T and its inverse (RADAU5's values, to 20 digits).
@@ -375,7 +375,11 @@ pub fn solve<F: OdeRhs + ?Sized>(
             }
             if newt > 1 && newt < NIT {
                 let thq = dyno / dynold;
-                theta = if newt == 2 { thq } else { (thq * thqold).sqrt() };
+                theta = if newt == 2 {
+                    thq
+                } else {
+                    (thq * thqold).sqrt()
+                };
                 thqold = thq;
                 if theta < 0.99 {
                     faccon = theta / (1.0 - theta);
@@ -462,7 +466,8 @@ pub fn solve<F: OdeRhs + ?Sized>(
             first = false;
             sol.stats.steps += 1;
             if sol.stats.steps > 1 {
-                let facgus = ((hacc / h) * (err * err / erracc).powf(0.25) / SAFE).clamp(FACR, FACL);
+                let facgus =
+                    ((hacc / h) * (err * err / erracc).powf(0.25) / SAFE).clamp(FACR, FACL);
                 quot = quot.max(facgus);
                 hnew = h / quot;
             }

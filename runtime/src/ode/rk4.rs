@@ -45,8 +45,16 @@ pub fn solve<F: OdeRhs + ?Sized>(
     let mut work = vec![0.0; 8 * n];
     let mut chunks = work.chunks_mut(n.max(1));
     let mut next = || chunks.next().expect("8 chunks");
-    let (x, x1, k1, k2, k3, k4, xt, f_new) =
-        (next(), next(), next(), next(), next(), next(), next(), next());
+    let (x, x1, k1, k2, k3, k4, xt, f_new) = (
+        next(),
+        next(),
+        next(),
+        next(),
+        next(),
+        next(),
+        next(),
+        next(),
+    );
     let mut out_buf = vec![0.0; n];
 
     x.copy_from_slice(x0);
@@ -168,7 +176,16 @@ mod tests {
         let dp = |t: f64| 3.0 * t * t - 2.0;
         let mut out = [0.0];
         for &t in &[0.0, 0.1, 0.25, 0.4, 0.5] {
-            hermite(0.0, 0.5, &[p(0.0)], &[dp(0.0)], &[p(0.5)], &[dp(0.5)], t, &mut out);
+            hermite(
+                0.0,
+                0.5,
+                &[p(0.0)],
+                &[dp(0.0)],
+                &[p(0.5)],
+                &[dp(0.5)],
+                t,
+                &mut out,
+            );
             assert!((out[0] - p(t)).abs() < 1e-15);
         }
     }
