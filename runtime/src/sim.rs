@@ -267,7 +267,7 @@ impl<S: System + ?Sized, C: Controller> OdeRhs for ClosedLoop<'_, S, C> {
 
     fn accept_step(&mut self, t: f64, x: &[f64]) -> bool {
         let dev = self.deviation(x);
-        if !(dev <= self.limit) {
+        if dev.is_nan() || dev > self.limit {
             self.diverged = Some((t, dev));
             return false;
         }

@@ -2,6 +2,9 @@
 //! standard test problems of Hairer, Nørsett & Wanner with published reference solutions, error
 //! handling, and a cross-check against an independent crate (`differential-equations`).
 
+// Published constants (periods, initial values, references) are kept to all quoted digits.
+#![allow(clippy::excessive_precision)]
+
 use pydy_runtime::ode::{self, Method, OdeError, OdeRhs, Options, dopri5, radau5, rk4};
 
 // ---------------------------------------------------------------- problems
@@ -601,13 +604,13 @@ mod cross_check {
             &Options::with_tol(1e-11, 1e-11),
         )
         .unwrap();
-        for k in 1..ours.len() {
-            let theirs = IVP::ode(&DeBruss, 0.0, t_eval[k], [1.5, 3.0])
+        for (k, &tk) in t_eval.iter().enumerate().skip(1) {
+            let theirs = IVP::ode(&DeBruss, 0.0, tk, [1.5, 3.0])
                 .method(ExplicitRungeKutta::dop853().rtol(1e-11).atol(1e-11))
                 .solve()
                 .unwrap();
             let (t_last, y_last) = theirs.last().unwrap();
-            assert!((t_last - t_eval[k]).abs() < 1e-12);
+            assert!((t_last - tk).abs() < 1e-12);
             let d = max_abs_diff(ours.state(k), y_last);
             assert!(d < 1e-9, "t = {}: {d:e}", ours.t[k]);
         }

@@ -56,8 +56,8 @@ pub(crate) fn solve<T: ComplexField<RealField = f64> + Copy>(
     piv: &[usize],
     b: &mut [T],
 ) {
-    for k in 0..n {
-        b.swap(k, piv[k]);
+    for (k, &p) in piv.iter().enumerate().take(n) {
+        b.swap(k, p);
     }
     for i in 0..n {
         let mut s = b[i];

@@ -120,7 +120,7 @@ impl Options {
         {
             return bad("h0 must be finite and > 0");
         }
-        if !(self.h_max > 0.0) {
+        if self.h_max.is_nan() || self.h_max <= 0.0 {
             return bad("h_max must be > 0");
         }
         Ok(())

@@ -42,6 +42,9 @@
 //! [`OdeRhs::jacobian`] if it returns `true`, else forward differences with increments
 //! `δⱼ = √(ε·max(10⁻⁵, |xⱼ|))` (n extra evaluations of `f`).
 
+// RADAU5's 20-digit constants are kept verbatim (the compiler rounds them to f64).
+#![allow(clippy::excessive_precision)]
+
 use nalgebra::Complex;
 
 use super::{
