@@ -22,8 +22,8 @@
 //! `forcing_full_jacobian_r` and `mass_matrix_full_times_jacobian_x` and one LU factorization
 //! of `M_full`; otherwise the integrator falls back to finite differences.
 //!
-//! Divergence: after every accepted step the deviation `‖x − x_ref‖₂` (or `‖x‖₂` without a
-//! reference) is compared with [`Simulation::divergence_limit`]; past it, or if it is not
+//! Divergence: after every accepted step the deviation `‖x − x_ref‖₂` (the reference being
+//! [`Simulation::x_ref`], else the controller's, else none and `‖x‖₂`) is compared with [`Simulation::divergence_limit`]; past it, or if it is not
 //! finite, the run stops with [`SimError::Diverged`] giving the time, the deviation, the state
 //! norm and the step.
 
@@ -40,6 +40,11 @@ pub trait Controller {
     /// (implicit integration then uses finite differences).
     fn jacobian_x(&mut self, _t: f64, _x: &[f64], _out: &mut [f64]) -> bool {
         false
+    }
+    /// The state the controller regulates to, if any; the divergence check measures the
+    /// deviation from it when [`Simulation::x_ref`] is not set.
+    fn reference(&self) -> Option<&[f64]> {
+        None
     }
     /// Checks the controller against the system's sizes.
     fn validate(&self, _nx: usize, _nr: usize) -> Result<(), String> {
@@ -117,6 +122,9 @@ impl Controller for LinearFeedback {
             *o = -k;
         }
         true
+    }
+    fn reference(&self) -> Option<&[f64]> {
+        Some(&self.x_ref)
     }
     fn validate(&self, nx: usize, nr: usize) -> Result<(), String> {
         if self.x_ref.len() != nx || self.k.len() != nr * nx || self.r_ref.len() != nr {
@@ -336,7 +344,8 @@ pub struct Simulation {
     pub h_max: f64,
     /// Largest allowed `‖x − x_ref‖₂` (or `‖x‖₂` without `x_ref`).
     pub divergence_limit: f64,
-    /// Reference for the divergence check.
+    /// Reference for the divergence check; `None` uses the controller's
+    /// [`Controller::reference`] if it has one (as [`LinearFeedback`] does), else `‖x‖₂`.
     pub x_ref: Option<Vec<f64>>,
     /// Use the model's Jacobians for Radau5 when the controller knows `∂r/∂x` (default `true`);
     /// `false` forces finite differences.
@@ -447,8 +456,12 @@ impl Simulation {
             (None, Some(&t)) => t,
             (None, None) => return bad("t_eval is empty".into()),
         };
+        let x_ref = self
+            .x_ref
+            .clone()
+            .or_else(|| controller.reference().map(<[f64]>::to_vec));
         let mut cl = ClosedLoop::new(sys, p, controller)
-            .with_divergence_limit(self.divergence_limit, self.x_ref.clone())
+            .with_divergence_limit(self.divergence_limit, x_ref)
             .with_analytic_jacobian(self.analytic_jacobian);
         cl.t_last = t0;
         let result = ode::solve(self.method, &mut cl, t0, x0, &self.t_eval, &self.options());

@@ -424,3 +424,38 @@ fn trajectory_shape_and_invalid_input() {
         &[0.0]
     )));
 }
+
+/// A stiff closed loop, like the seed's LQR loop (poles near −3000): a gain placing the poles
+/// at −2, −3, −4, −3000. Radau5 with the exact closed-loop Jacobian follows the slow dynamics
+/// with a step size set by accuracy, Dopri5 is stability-limited (h ≲ 3.3/3000), so Radau5
+/// needs far fewer steps (measured: see the printed stats) and both converge to upright. The
+/// divergence reference comes from the `LinearFeedback` controller (no `x_ref` given).
+#[test]
+fn stiff_closed_loop_radau5_vs_dopri5() {
+    let sys = CartPendulum1;
+    let p = sys.default_parameters();
+    let (a, b) = linearize_upright(&p);
+    let k = place(&a, &b, [-2.0, -3.0, -4.0, -3000.0]);
+    let x0 = [0.1, FRAC_PI_2 + 0.2, 0.0, 0.0];
+    let mut stats = vec![];
+    for method in [Method::Dopri5, Method::Radau5] {
+        let sim = Simulation::linspace(0.0, 10.0, 1001)
+            .method(method)
+            .tolerances(1e-8, 1e-8)
+            .divergence(10.0, None);
+        let (traj, st) = sim
+            .run(&sys, &p, &x0, LinearFeedback::new(k.clone(), X_UP.to_vec()))
+            .unwrap();
+        let xf = traj.x.last().unwrap();
+        let dev = xf
+            .iter()
+            .zip(&X_UP)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        eprintln!("stiff loop {method:?}: final deviation {dev:.3e}, {st:?}");
+        assert!(dev < 1e-6, "{method:?}: {dev:e}");
+        stats.push(st);
+    }
+    assert!(stats[0].steps > 5000, "{:?}", stats[0]);
+    assert!(stats[1].steps * 10 < stats[0].steps, "{:?}", stats[1]);
+}

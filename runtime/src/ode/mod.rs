@@ -10,7 +10,7 @@
 //! `t_eval` (non-decreasing, all `≥ t0`; integration runs to the last of them). The adaptive
 //! methods never shorten a step to hit an output time: outputs come from the method's dense
 //! output, as with SciPy's `odeint` time array. The only shortened step is the last, which ends
-//! exactly at `t_eval.last()`.
+//! exactly at `t_eval.last()`. Integration runs forward in time only.
 //!
 //! Errors are typed ([`OdeError`]) and every loop is bounded: the step count by
 //! [`Options::max_steps`], the step size from below by the floating-point resolution of `t`
