@@ -19,7 +19,8 @@
 //! ```
 //!
 //! exactly as in Hairer's `DOPRI5` (after a rejection the step may not grow). The first step
-//! comes from Hairer's starting-step algorithm ([`super::initial_step`]).
+//! comes from Hairer's starting-step algorithm (HNW I, §II.4, "Starting step size"), which
+//! [`super::radau5`] shares.
 //!
 //! # Dense output (HNW I, §II.6, the continuous extension of order 4 of Dormand & Prince)
 //!

@@ -24,9 +24,11 @@
 //!
 //! # Error estimate and step-size control (HNW II, §IV.8, (8.19)–(8.25))
 //!
-//! `err = E₁⁻¹ (f(tₙ, xₙ) + (e₁z₁ + e₂z₂ + e₃z₃)/h)` (`e = γ̂₀·(−13−7√6, −13+7√6, −1)/3`-type
-//! constants of the embedded order-3 formula); after a rejection or at the first step the
-//! filtered estimate `E₁⁻¹(f(tₙ, xₙ + err) + …)` is used. The new step is
+//! The embedded order-3 formula gives
+//! `err = E₁⁻¹ (f(tₙ, xₙ) + (d₁z₁ + d₂z₂ + d₃z₃)/h)` with
+//! `d = (−(13 + 7√6)/3, (−13 + 7√6)/3, −1/3)`; the multiplication by `E₁⁻¹` filters the stiff
+//! components (HNW II (8.20)). After a rejection or at the first step, if `‖err‖ ≥ 1`, the
+//! estimate is improved once more as `E₁⁻¹ (f(tₙ, xₙ + err) + (d·z)/h)` (HNW II (8.21)). The new step is
 //! `h_new = h / clamp(err^(1/4) / fac, 1/8, 5)`, `fac = min(0.9, 0.9(2·nit+1)/(newt + 2·nit))`,
 //! combined with Gustafsson's predictive controller `(h/hₙ₋₁)(err²/errₙ₋₁)^(1/4)` (HNW II
 //! (8.25)). As in `RADAU5`, the user's tolerances are mapped to the error estimate's order:
