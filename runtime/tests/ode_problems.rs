@@ -660,9 +660,10 @@ mod cross_check {
         }
     }
 
-    /// Van der Pol μ = 1000: our Radau5 and the other crate's Radau5 (both 1e-8) agree at 11
-    /// output times in [0, 2000] to 1e-4 absolute (away from the jumps the solutions are
-    /// smooth; output times are not at jumps), and both are near the Test Set reference.
+    /// Van der Pol μ = 1000: our Radau5 and the other crate's Radau5 (both at 1e-8) agree at 11
+    /// output times in [0, 2000] to 1e-4 absolute (bounded by the other crate's accuracy:
+    /// measured at t = 2000 against the Test Set reference, ours is 6e-8 off with 713 steps,
+    /// theirs 1.2e-6 with 383 steps), and ours is within 1e-6 of the reference.
     #[test]
     fn van_der_pol_vs_differential_equations() {
         let t_eval = linspace(0.0, 2000.0, 11);
@@ -692,6 +693,12 @@ mod cross_check {
             theirs.evals.jacobian,
             theirs.evals.decompositions
         );
+        eprintln!(
+            "vdpol 1e-8 at t=2000 vs reference: ours {:e}, theirs {:e}",
+            max_abs_diff(ours.last(), &VDP_REF_2000),
+            max_abs_diff(theirs.y.last().unwrap(), &VDP_REF_2000)
+        );
+        assert!(max_abs_diff(ours.last(), &VDP_REF_2000) < 1e-6);
         for k in 0..ours.len() {
             let d = max_abs_diff(ours.state(k), &theirs.y[k]);
             assert!(
