@@ -142,6 +142,68 @@ pub fn solve<F: OdeRhs + ?Sized>(
     Ok(sol)
 }
 
+/// A single-step RK4 integrator with preallocated stages, for real-time loops that advance
+/// the state one fixed step at a time (no allocation per step).
+#[derive(Debug, Clone)]
+pub struct Rk4Stepper {
+    k1: Vec<f64>,
+    k2: Vec<f64>,
+    k3: Vec<f64>,
+    k4: Vec<f64>,
+    xt: Vec<f64>,
+}
+
+impl Rk4Stepper {
+    /// Work storage for states of length `dim`.
+    pub fn new(dim: usize) -> Self {
+        Self {
+            k1: vec![0.0; dim],
+            k2: vec![0.0; dim],
+            k3: vec![0.0; dim],
+            k4: vec![0.0; dim],
+            xt: vec![0.0; dim],
+        }
+    }
+
+    /// Advances `x` in place from `t` to `t + h` (four evaluations of `f`). Returns
+    /// [`OdeError::NonFinite`] (leaving `x` unchanged) if a stage or the result is not finite.
+    pub fn step<F: OdeRhs + ?Sized>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        x: &mut [f64],
+        h: f64,
+    ) -> Result<(), OdeError> {
+        let n = x.len();
+        let h2 = 0.5 * h;
+        f.rhs(t, x, &mut self.k1);
+        for i in 0..n {
+            self.xt[i] = x[i] + h2 * self.k1[i];
+        }
+        f.rhs(t + h2, &self.xt, &mut self.k2);
+        for i in 0..n {
+            self.xt[i] = x[i] + h2 * self.k2[i];
+        }
+        f.rhs(t + h2, &self.xt, &mut self.k3);
+        for i in 0..n {
+            self.xt[i] = x[i] + h * self.k3[i];
+        }
+        f.rhs(t + h, &self.xt, &mut self.k4);
+        for i in 0..n {
+            self.xt[i] =
+                x[i] + h / 6.0 * (self.k1[i] + 2.0 * (self.k2[i] + self.k3[i]) + self.k4[i]);
+        }
+        if !all_finite(&self.xt) {
+            return Err(OdeError::NonFinite {
+                t,
+                state_norm: norm2(x),
+            });
+        }
+        x.copy_from_slice(&self.xt);
+        Ok(())
+    }
+}
+
 /// Cubic Hermite interpolation on `[t0, t0 + h]` with values `x0, x1` and slopes `f0, f1`:
 /// `x(t0 + θh) = (1−θ)x₀ + θx₁ + θ(θ−1)((1−2θ)(x₁−x₀) + (θ−1)h f₀ + θ h f₁)`.
 #[allow(clippy::too_many_arguments)]
@@ -188,6 +250,35 @@ mod tests {
             );
             assert!((out[0] - p(t)).abs() < 1e-15);
         }
+    }
+
+    /// The stepper and `solve` agree to rounding over 100 steps (solve recomputes each step
+    /// size from the grid, so the two may differ in the last bit), and a non-finite step
+    /// leaves the state untouched.
+    #[test]
+    fn stepper_matches_solve() {
+        let mut f = FnRhs::new(2, |_t, x: &[f64], dx: &mut [f64]| {
+            dx[0] = x[1];
+            dx[1] = -x[0].sin();
+        });
+        let s = solve(&mut f, 0.0, &[1.0, 0.0], &[1.0], 0.01, 1000).unwrap();
+        let mut st = Rk4Stepper::new(2);
+        let mut x = [1.0, 0.0];
+        for k in 0..100 {
+            st.step(&mut f, k as f64 * 0.01, &mut x, 0.01).unwrap();
+        }
+        assert!(max_diff(&x, s.last()) < 1e-15);
+        let mut bad = FnRhs::new(1, |_t, _x: &[f64], dx: &mut [f64]| dx[0] = f64::NAN);
+        let mut x = [1.0];
+        assert!(Rk4Stepper::new(1).step(&mut bad, 0.0, &mut x, 0.1).is_err());
+        assert_eq!(x, [1.0]);
+    }
+
+    fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
     }
 
     /// RK4 integrates polynomials of degree ≤ 4 in t exactly (order 4): ẋ = 4t³.
