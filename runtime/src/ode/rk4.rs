@@ -167,6 +167,8 @@ impl Rk4Stepper {
 
     /// Advances `x` in place from `t` to `t + h` (four evaluations of `f`). Returns
     /// [`OdeError::NonFinite`] (leaving `x` unchanged) if a stage or the result is not finite.
+    // Index loops over several parallel slices read like the formulas.
+    #[allow(clippy::needless_range_loop)]
     pub fn step<F: OdeRhs + ?Sized>(
         &mut self,
         f: &mut F,
