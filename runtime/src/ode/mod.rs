@@ -75,7 +75,7 @@ impl<F: FnMut(f64, &[f64], &mut [f64])> OdeRhs for FnRhs<F> {
 pub struct Options {
     /// Relative tolerance.
     pub rtol: f64,
-    /// Absolute tolerance.
+    /// Absolute tolerance (> 0).
     pub atol: f64,
     /// Initial step size; `None` selects it automatically (Hairer's algorithm, HNW I §II.4).
     pub h0: Option<f64>,
@@ -112,8 +112,9 @@ impl Options {
         if !(self.rtol.is_finite() && self.rtol > 0.0) {
             return bad("rtol must be finite and > 0");
         }
-        if !(self.atol.is_finite() && self.atol >= 0.0) {
-            return bad("atol must be finite and >= 0");
+        if !(self.atol.is_finite() && self.atol > 0.0) {
+            // atol = 0 makes the error weights vanish where a component is exactly zero.
+            return bad("atol must be finite and > 0");
         }
         if let Some(h0) = self.h0
             && !(h0.is_finite() && h0 > 0.0)

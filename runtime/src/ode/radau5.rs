@@ -540,7 +540,8 @@ pub fn solve<F: OdeRhs + ?Sized>(
                 hnew = hnew.min(h);
             }
             reject = false;
-            if x + hnew / QUOT1 >= t_end {
+            // (1.01: never leave a remainder step that is tiny compared with h.)
+            if x + 1.01 * hnew / QUOT1 >= t_end {
                 h = t_end - x;
                 last = true;
             } else {
