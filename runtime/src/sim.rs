@@ -512,3 +512,21 @@ impl Simulation {
         self.run(sys, p, x0, ConstantInput(r.to_vec()))
     }
 }
+
+/// Largest relative change of the total mechanical energy along a trajectory,
+/// `max_k |E(x_k) − E(x_0)| / |E(x_0)|` (a diagnostic for conservative open-loop runs), or
+/// `None` if the model does not provide [`System::total_energy`] or the trajectory is empty.
+/// If `E(x_0) = 0` the absolute change is returned.
+pub fn energy_drift<S: System + ?Sized>(sys: &S, p: &[f64], traj: &Trajectory) -> Option<f64> {
+    let e0 = sys.total_energy(traj.x.first()?, p)?;
+    let scale = if e0 == 0.0 { 1.0 } else { e0.abs() };
+    let mut drift: f64 = 0.0;
+    for x in &traj.x {
+        let d = (sys.total_energy(x, p)? - e0).abs() / scale;
+        if d.is_nan() {
+            return Some(f64::NAN);
+        }
+        drift = drift.max(d);
+    }
+    Some(drift)
+}

@@ -7,7 +7,9 @@ use std::f64::consts::FRAC_PI_2;
 use nalgebra::{Matrix4, Vector4};
 use pydy_runtime::System;
 use pydy_runtime::ode::{Method, OdeError, OdeRhs};
-use pydy_runtime::sim::{ClosedLoop, ConstantInput, LinearFeedback, SimError, Simulation};
+use pydy_runtime::sim::{
+    ClosedLoop, ConstantInput, LinearFeedback, SimError, Simulation, energy_drift,
+};
 
 /// Cart (mass m0, position q0) with a pendulum (bob m1 at distance l0, absolute angle q1 from
 /// the x axis; upright is q1 = π/2), gravity −g ŷ, force f on the cart. Lagrange's equations:
@@ -272,6 +274,7 @@ fn open_loop_energy_conserved() {
             .iter()
             .map(|x| (sys.total_energy(x, &p).unwrap() - e0).abs() / e0.abs())
             .fold(0.0, f64::max);
+        assert_eq!(energy_drift(&sys, &p, &traj), Some(drift));
         eprintln!("{method:?} at {tol:e}: energy drift {drift:.3e}, {stats:?}");
         assert!(drift < bound, "{method:?}: {drift:e}");
         // The motion is not trivial: the pendulum angle sweeps more than a radian.
