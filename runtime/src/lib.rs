@@ -5,6 +5,8 @@
 //! controllability, LQR (`lqr`), simulation scenarios (`sim`) and visualization (`viz`).
 #![forbid(unsafe_code)]
 
+pub mod ode;
+pub mod sim;
 pub mod system;
 pub mod trajectory;
 pub mod viz;
