@@ -5,6 +5,12 @@
 //! controllability, LQR (`lqr`), simulation scenarios (`sim`) and visualization (`viz`).
 #![forbid(unsafe_code)]
 
+pub mod care;
+pub mod ctrb;
+pub mod eig;
+pub mod linearize;
+pub mod lqr;
+pub mod lyapunov;
 pub mod system;
 pub mod trajectory;
 

@@ -1,0 +1,69 @@
+//! Eigenvalues of a real square matrix, with a bounded iteration count.
+//!
+//! nalgebra's `complex_eigenvalues` runs its implicit double-shift QR iteration without an
+//! iteration limit and without balancing. Here the matrix is first balanced (a diagonal
+//! similarity `D⁻¹ A D` by powers of two, Parlett & Reinsch 1969, as in LAPACK's `gebal`;
+//! it does not change the eigenvalues but makes them better conditioned for badly scaled
+//! matrices), then reduced to real Schur form `A = U T Uᵀ` (`T` quasi-upper-triangular with
+//! 1×1 blocks for real eigenvalues and 2×2 blocks for complex-conjugate pairs) with at most
+//! `100·n` QR sweeps; failure to converge is reported as `None`, never a hang.
+
+use nalgebra::{Complex, DMatrix, Schur};
+
+/// Maximum number of implicit double-shift QR sweeps allowed for an `n × n` matrix.
+pub(crate) fn schur_max_iterations(n: usize) -> usize {
+    100 * n.max(10)
+}
+
+/// Real Schur decomposition `(U, T)` with `A = U T Uᵀ`, or `None` if the QR iteration does
+/// not converge (or the input is not finite).
+pub(crate) fn real_schur(a: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+    if a.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let n = a.nrows();
+    Schur::try_new(a.clone(), f64::EPSILON, schur_max_iterations(n)).map(|s| s.unpack())
+}
+
+/// All eigenvalues of the square matrix `a`, in the order the Schur form delivers them
+/// (complex pairs adjacent, positive imaginary part first). `None` if the QR iteration
+/// fails to converge or `a` has non-finite entries.
+pub fn eigenvalues(a: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    assert!(a.is_square(), "eigenvalues of a non-square matrix");
+    let n = a.nrows();
+    if n == 0 {
+        return Some(Vec::new());
+    }
+    if a.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let mut m = a.clone();
+    if m.iter().any(|v| *v != 0.0) {
+        let _ = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
+    }
+    let s = Schur::try_new(m, f64::EPSILON, schur_max_iterations(n))?;
+    Some(s.complex_eigenvalues().iter().copied().collect())
+}
+
+/// Sort eigenvalues by real part, then imaginary part (NumPy's `lexsort((imag, real))`, the
+/// order of the reference data).
+pub fn sort_eigenvalues(ev: &mut [Complex<f64>]) {
+    ev.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A rotation generator plus a real eigenvalue: eigenvalues ±i and 2 are found exactly
+    /// (to rounding), which proves the 2×2-block handling and the ordering helper.
+    #[test]
+    fn rotation_and_real() {
+        let a = DMatrix::from_row_slice(3, 3, &[0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 2.0]);
+        let mut ev = eigenvalues(&a).unwrap();
+        sort_eigenvalues(&mut ev);
+        assert!((ev[0] - Complex::new(0.0, -1.0)).norm() < 1e-14);
+        assert!((ev[1] - Complex::new(0.0, 1.0)).norm() < 1e-14);
+        assert!((ev[2] - Complex::new(2.0, 0.0)).norm() < 1e-14);
+    }
+}
