@@ -51,7 +51,10 @@
 //!    small. Computing `𝓡` directly (rather than Kleinman's original `A_cᵀ X⁺ + X⁺ A_c =
 //!    −Q̂ − X G X`) keeps the correction accurate when `‖X‖` is large. A step is kept only if
 //!    it lowers the residual; at most [`CareOptions::max_newton_steps`] steps.
-//! 5. **Checks.** The relative residual
+//! 5. **Fallback.** If the sign iteration fails or its refined result fails the checks, the
+//!    solver tries Newton–Kleinman from Bass's stabilizing feedback (see `bass_newton`); this
+//!    solves CAREX #11, whose Hamiltonian eigenvalues lie `5.6·10⁻⁹` from the imaginary axis.
+//! 6. **Checks.** The relative residual
 //!    `‖𝓡(X)‖_F / (‖Âᵀ X‖_F + ‖X Â‖_F + ‖X G X‖_F + ‖Q̂‖_F)`
 //!    must be below [`CareOptions::max_relative_residual`], and every eigenvalue of
 //!    `Â − G X` must have a negative real part; otherwise an error, never a wrong `X`.
@@ -112,6 +115,17 @@ pub struct CareSolution {
     pub sign_iterations: usize,
     /// Number of Newton–Kleinman steps kept.
     pub newton_steps: usize,
+    /// Which route produced `X`.
+    pub method: CareMethod,
+}
+
+/// How [`care_with_options`] obtained its solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CareMethod {
+    /// Matrix sign function, then Newton–Kleinman refinement (the normal route).
+    SignFunction,
+    /// The sign iteration failed; Newton–Kleinman from Bass's stabilizing feedback.
+    BassNewtonKleinman,
 }
 
 /// Solve `Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q = 0` (stabilizing solution) with default options.
@@ -306,17 +320,50 @@ pub fn care_with_options(
             residual_max_abs: 0.0,
             sign_iterations: 0,
             newton_steps: 0,
+            method: CareMethod::SignFunction,
         });
     }
-    let (x0, sign_iterations) = sign_function_solution(&p.a_hat, &p.g, &p.q_hat, opts)?;
-    let (_, residual_sign) = riccati_residual(&p.a_hat, &p.g, &p.q_hat, &x0);
-    let (x, newton_steps) = newton_kleinman_refine(&p.a_hat, &p.g, &p.q_hat, x0, opts);
-    let (res, residual) = riccati_residual(&p.a_hat, &p.g, &p.q_hat, &x);
+    // Primary route: sign function + Newton refinement.
+    let first_error = match sign_function_solution(&p.a_hat, &p.g, &p.q_hat, opts) {
+        Ok((x0, sign_iterations)) => {
+            let (_, residual_sign) = riccati_residual(&p.a_hat, &p.g, &p.q_hat, &x0);
+            let (x, newton_steps) = newton_kleinman_refine(&p.a_hat, &p.g, &p.q_hat, x0, opts);
+            match finish(&p, x, opts) {
+                Ok(mut sol) => {
+                    sol.residual_sign = residual_sign;
+                    sol.sign_iterations = sign_iterations;
+                    sol.newton_steps = newton_steps;
+                    return Ok(sol);
+                }
+                Err(e) => e,
+            }
+        }
+        Err(e) => e,
+    };
+    // Fallback: Newton–Kleinman from Bass's stabilizing gain (see `bass_newton`); if it does
+    // not produce a solution that passes the checks either, report the first error.
+    match bass_newton(&p.a_hat, &p.g, &p.q_hat, opts) {
+        Ok((x, steps)) => match finish(&p, x, opts) {
+            Ok(mut sol) => {
+                sol.method = CareMethod::BassNewtonKleinman;
+                sol.newton_steps = steps;
+                sol.residual_sign = f64::NAN;
+                Ok(sol)
+            }
+            Err(_) => Err(first_error),
+        },
+        Err(_) => Err(first_error),
+    }
+}
+
+/// Step 5: the checks, and `K`; fills the residuals and eigenvalues.
+fn finish(p: &Prepared, x: DMatrix<f64>, opts: &CareOptions) -> Result<CareSolution, LqrError> {
     if x.iter().any(|v| !v.is_finite()) {
         return Err(LqrError::NoStabilizingSolution {
             reason: "the computed X is not finite".into(),
         });
     }
+    let (res, residual) = riccati_residual(&p.a_hat, &p.g, &p.q_hat, &x);
     let acl = &p.a_hat - &p.g * &x;
     let mut eigs = eigenvalues(&acl).ok_or(LqrError::EigenvaluesFailed)?;
     crate::eig::sort_eigenvalues(&mut eigs);
@@ -338,11 +385,95 @@ pub fn care_with_options(
         k,
         closed_loop_eigs: eigs,
         residual,
-        residual_sign,
+        residual_sign: residual,
         residual_max_abs: res.amax(),
-        sign_iterations,
-        newton_steps,
+        sign_iterations: 0,
+        newton_steps: 0,
+        method: CareMethod::SignFunction,
     })
+}
+
+/// Fallback when the sign iteration fails (Hamiltonian eigenvalues so close to the imaginary
+/// axis that rounding moves them across it, e.g. CAREX #11 with eigenvalues `±5.6·10⁻⁹ ± i`):
+/// Newton–Kleinman from a stabilizing start.
+///
+/// The start is Bass's stabilizing feedback (Armstrong 1975, "An extension of Bass' algorithm
+/// for stabilizing linear continuous constant systems", IEEE TAC 20): with
+/// `β > max Re λ(Â)` (so `−(Â + βI)` is stable) solve
+/// `(Â + βI) Z + Z (Â + βI)ᵀ = 2 G`; for controllable `(Â, B)`, `Z > 0` and
+/// `(Â − G Z⁻¹) Z + Z (Â − G Z⁻¹)ᵀ = −2βZ`, so `Â − G Z⁻¹` is stable. The first Kleinman
+/// step from the gain `R⁻¹BᵀZ⁻¹` is the Newton step from `P₀ = Z⁻¹`; then up to 60 Newton
+/// steps (defect-correction form), stopped once three steps in a row fail to improve the
+/// best residual. Near-imaginary closed-loop poles make the convergence
+/// linear rather than quadratic, hence the generous step count. Returns the iterate with the
+/// smallest residual and the number of steps.
+fn bass_newton(
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    _opts: &CareOptions,
+) -> Result<(DMatrix<f64>, usize), LqrError> {
+    let n = a.nrows();
+    let eigs = eigenvalues(a).ok_or(LqrError::EigenvaluesFailed)?;
+    let max_re = eigs.iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max);
+    let beta = max_re.max(0.0) + 1e-2 * a.norm().max(1.0);
+    let mut ab = a.clone();
+    for i in 0..n {
+        ab[(i, i)] += beta;
+    }
+    // our Lyapunov solver does Mᵀ Z + Z M = C; take M = (Â + βI)ᵀ
+    let z = solve_continuous_lyapunov(&ab.transpose(), &(g * 2.0)).map_err(|e| {
+        LqrError::NoStabilizingSolution {
+            reason: format!("Bass stabilization failed: {e}"),
+        }
+    })?;
+    let z = symmetrize(&z);
+    let p0 = z
+        .clone()
+        .cholesky()
+        .map(|c| c.inverse())
+        .ok_or_else(|| LqrError::NoStabilizingSolution {
+            reason: "Bass Gramian not positive definite: (A, B) is not controllable".into(),
+        })?;
+    let mut x = symmetrize(&p0);
+    let mut best: Option<(f64, DMatrix<f64>)> = None;
+    let mut steps = 0;
+    let mut since_best = 0;
+    for _ in 0..60 {
+        let (res, rel) = riccati_residual(a, g, q, &x);
+        if best.as_ref().is_none_or(|(r, _)| rel < *r) {
+            best = Some((rel, x.clone()));
+            since_best = 0;
+        } else {
+            since_best += 1;
+        }
+        // linear convergence near a double root: keep going while the residual improves
+        if rel == 0.0 || since_best >= 3 {
+            break;
+        }
+        let acl = a - g * &x;
+        let Ok(delta) = solve_continuous_lyapunov(&acl, &(-&res)) else {
+            break;
+        };
+        let x_new = symmetrize(&(&x + &delta));
+        if x_new.iter().any(|v| !v.is_finite()) {
+            break;
+        }
+        steps += 1;
+        let small = delta.norm() <= 1e-15 * x_new.norm();
+        x = x_new;
+        if small {
+            let (_, rel) = riccati_residual(a, g, q, &x);
+            if best.as_ref().is_none_or(|(r, _)| rel < *r) {
+                best = Some((rel, x.clone()));
+            }
+            break;
+        }
+    }
+    best.map(|(_, x)| (x, steps))
+        .ok_or_else(|| LqrError::NoStabilizingSolution {
+            reason: "Newton–Kleinman produced no finite iterate".into(),
+        })
 }
 
 /// Largest power of two not above `v` (for exact scaling); `v > 0`.

@@ -3,6 +3,9 @@
 //! R. H. Bartels and G. W. Stewart, "Solution of the matrix equation AX + XB = C",
 //! Comm. ACM 15 (1972) 820–826.
 //!
+//! 0. Balancing `A = D Ã D⁻¹` (`D` diagonal, powers of two, Parlett–Reinsch): with
+//!    `X̃ = D X D` the equation becomes `Ãᵀ X̃ + X̃ Ã = D C D`, exactly (no rounding), and
+//!    the Schur form of the balanced `Ã` is more accurate for badly scaled `A`.
 //! 1. Real Schur form `A = U T Uᵀ` (`T` quasi-upper-triangular, 1×1 and 2×2 diagonal blocks).
 //! 2. With `Y = Uᵀ X U` and `Ĉ = Uᵀ C U` the equation becomes `Tᵀ Y + Y T = Ĉ`.
 //!    Partition `Y` like the diagonal blocks of `T`. Block `(i, j)` satisfies
@@ -63,10 +66,19 @@ pub fn solve_continuous_lyapunov(
     if n == 0 {
         return Ok(DMatrix::zeros(0, 0));
     }
-    let (u, t) = real_schur(a).ok_or(LyapunovError::SchurFailed)?;
-    let ch = u.transpose() * c * &u;
+    let mut ab = a.clone();
+    let d = if ab.iter().any(|v| *v != 0.0) && ab.iter().all(|v| v.is_finite()) {
+        nalgebra::linalg::balancing::balance_parlett_reinsch(&mut ab)
+    } else {
+        nalgebra::DVector::from_element(n, 1.0)
+    };
+    // D C D
+    let cb = DMatrix::from_fn(n, n, |i, j| d[i] * c[(i, j)] * d[j]);
+    let (u, t) = real_schur(&ab).ok_or(LyapunovError::SchurFailed)?;
+    let ch = u.transpose() * cb * &u;
     let y = solve_quasi_triangular(&t, &ch)?;
-    let mut x = &u * y * u.transpose();
+    let xb = &u * y * u.transpose();
+    let mut x = DMatrix::from_fn(n, n, |i, j| xb[(i, j)] / (d[i] * d[j]));
     let symmetric = (c - c.transpose()).amax() <= 8.0 * f64::EPSILON * c.amax();
     if symmetric {
         x = (&x + x.transpose()) * 0.5;
