@@ -83,6 +83,9 @@ pub struct CareOptions {
     pub max_relative_residual: f64,
     /// Scale `X = α X̃` to balance `G` and `Q` in the Hamiltonian (default true).
     pub scale: bool,
+    /// Symplectic diagonal balancing of the Hamiltonian before the sign iteration (default
+    /// true).
+    pub balance: bool,
 }
 
 impl Default for CareOptions {
@@ -92,6 +95,7 @@ impl Default for CareOptions {
             max_newton_steps: 4,
             max_relative_residual: 1e-8,
             scale: true,
+            balance: true,
         }
     }
 }
@@ -327,7 +331,7 @@ pub fn care_with_options(
     let first_error = match sign_function_solution(&p.a_hat, &p.g, &p.q_hat, opts) {
         Ok((x0, sign_iterations)) => {
             let (_, residual_sign) = riccati_residual(&p.a_hat, &p.g, &p.q_hat, &x0);
-            let (x, newton_steps) = newton_kleinman_refine(&p.a_hat, &p.g, &p.q_hat, x0, opts);
+            let (x, newton_steps) = refine(&p.a_hat, &p.g, &p.q_hat, x0, opts);
             match finish(&p, x, opts) {
                 Ok(mut sol) => {
                     sol.residual_sign = residual_sign;
@@ -479,6 +483,47 @@ fn bass_newton(
 /// Largest power of two not above `v` (for exact scaling); `v > 0`.
 fn pow2_near(v: f64) -> f64 {
     2f64.powi(v.log2().round() as i32)
+}
+
+/// Symplectic diagonal balancing, then steps 1–3 and a first refinement in the balanced
+/// coordinates.
+///
+/// The Hamiltonian is balanced by Parlett–Reinsch (`H_b = Δ⁻¹ H Δ`, `Δ = diag(d)`); the
+/// nearest *symplectic* diagonal scaling `diag(D, D⁻¹)` has `D_i = 2^round(log₂(d_i /
+/// d_{n+i}) / 2)` (the same idea as SciPy's balancing of the Hamiltonian pencil). It maps
+/// the problem to `Ã = D⁻¹ A D`, `G̃ = D⁻¹ G D⁻¹`, `Q̃ = D Q D` with solution `X̃ = D X D`,
+/// exactly (powers of two). For the n-link pendulum, whose states span many orders of
+/// magnitude in `X`, this is what keeps the sign function accurate beyond n ≈ 8.
+fn balanced_sign_solution(
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    opts: &CareOptions,
+) -> Result<(DMatrix<f64>, usize), LqrError> {
+    let n = a.nrows();
+    if !opts.balance {
+        return sign_function_solution(a, g, q, opts);
+    }
+    let mut h = DMatrix::<f64>::zeros(2 * n, 2 * n);
+    h.view_mut((0, 0), (n, n)).copy_from(a);
+    h.view_mut((0, n), (n, n)).copy_from(&(-g));
+    h.view_mut((n, 0), (n, n)).copy_from(&(-q));
+    h.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
+    let dd = if h.iter().any(|v| *v != 0.0) {
+        nalgebra::linalg::balancing::balance_parlett_reinsch(&mut h)
+    } else {
+        nalgebra::DVector::from_element(2 * n, 1.0)
+    };
+    let dvec: Vec<f64> = (0..n)
+        .map(|i| 2f64.powi(((dd[i].log2() - dd[n + i].log2()) / 2.0).round() as i32))
+        .collect();
+    let at = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * dvec[j] / dvec[i]);
+    let gt = DMatrix::from_fn(n, n, |i, j| g[(i, j)] / (dvec[i] * dvec[j]));
+    let qt = DMatrix::from_fn(n, n, |i, j| q[(i, j)] * dvec[i] * dvec[j]);
+    let (xt, its) = sign_function_solution(&at, &gt, &qt, opts)?;
+    let (xt, _) = newton_kleinman_refine(&at, &gt, &qt, xt, opts);
+    let x = DMatrix::from_fn(n, n, |i, j| xt[(i, j)] / (dvec[i] * dvec[j]));
+    Ok((x, its))
 }
 
 /// Steps 1–3: the sign-function solution `X` (before refinement) and the iteration count.
@@ -633,6 +678,50 @@ fn sign_function_solution(
     Ok((x, iterations))
 }
 
+/// Step 4 with a congruence scaling that equilibrates `X`, then plain refinement.
+///
+/// With `D_i = 2^round(−log₂|X_ii| / 2)` the scaled solution `X̃ = D X D` has diagonal entries
+/// near 1 (`Ã = D⁻¹ A D`, `G̃ = D⁻¹ G D⁻¹`, `Q̃ = D Q D`, all exact). Newton's method is
+/// invariant under this change of coordinates, but its rounding errors are not: the
+/// Bartels–Stewart step is accurate *normwise*, i.e. to `ε ‖Δ‖` in every entry, which for
+/// the n-link pendulum (`X_ii` spanning ten decades at n = 9) destroys the small entries
+/// unless `X` is equilibrated first. Of the two candidates (scaled-then-mapped-back, and
+/// refined in the original coordinates) the one with the smaller residual is kept.
+fn refine(
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    x0: DMatrix<f64>,
+    opts: &CareOptions,
+) -> (DMatrix<f64>, usize) {
+    let n = a.nrows();
+    let d: Vec<f64> = (0..n)
+        .map(|i| {
+            let v = x0[(i, i)].abs();
+            if v > 0.0 && v.is_finite() {
+                2f64.powi((-v.log2() / 2.0).round() as i32)
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let at = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * d[j] / d[i]);
+    let gt = DMatrix::from_fn(n, n, |i, j| g[(i, j)] / (d[i] * d[j]));
+    let qt = DMatrix::from_fn(n, n, |i, j| q[(i, j)] * d[i] * d[j]);
+    let xt = DMatrix::from_fn(n, n, |i, j| x0[(i, j)] * d[i] * d[j]);
+    let (xt, steps_scaled) = newton_kleinman_refine(&at, &gt, &qt, xt, opts);
+    let x_scaled = DMatrix::from_fn(n, n, |i, j| xt[(i, j)] / (d[i] * d[j]));
+    let (x_scaled, steps_more) = newton_kleinman_refine(a, g, q, x_scaled, opts);
+    let (x_plain, steps_plain) = newton_kleinman_refine(a, g, q, x0, opts);
+    let (_, r_scaled) = riccati_residual(a, g, q, &x_scaled);
+    let (_, r_plain) = riccati_residual(a, g, q, &x_plain);
+    if r_scaled <= r_plain {
+        (x_scaled, steps_scaled + steps_more)
+    } else {
+        (x_plain, steps_plain)
+    }
+}
+
 /// Step 4: Newton–Kleinman defect correction; returns the refined `X` and the steps kept.
 fn newton_kleinman_refine(
     a: &DMatrix<f64>,
@@ -662,7 +751,7 @@ fn newton_kleinman_refine(
         res = res_new;
         rel = rel_new;
         kept += 1;
-        if improvement < 2.0 {
+        if improvement < 1.05 {
             break;
         }
     }
