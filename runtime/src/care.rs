@@ -239,15 +239,20 @@ pub(crate) fn prepare(
         });
     }
     let r = symmetrize(r);
-    let chol = r.clone().cholesky().ok_or_else(|| LqrError::RNotPositiveDefinite {
-        reason: "Cholesky factorization of R failed (R has a non-positive eigenvalue)".into(),
-    })?;
+    let chol = r
+        .clone()
+        .cholesky()
+        .ok_or_else(|| LqrError::RNotPositiveDefinite {
+            reason: "Cholesky factorization of R failed (R has a non-positive eigenvalue)".into(),
+        })?;
     // Reject numerically singular R too: condition estimate from the Cholesky diagonal.
     let l = chol.l();
     let (dmin, dmax) = l
         .diagonal()
         .iter()
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &d| (lo.min(d), hi.max(d)));
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &d| {
+            (lo.min(d), hi.max(d))
+        });
     if m > 0 && dmin <= dmax * 1e-7 {
         // cond(R) ≈ (dmax/dmin)² > 1e14
         return Err(LqrError::RNotPositiveDefinite {
@@ -299,7 +304,11 @@ pub(crate) fn riccati_residual(
     let res = &atx + &xa - &xgx + q;
     let res = symmetrize(&res);
     let denom = atx.norm() + xa.norm() + xgx.norm() + q.norm();
-    let rel = if denom == 0.0 { 0.0 } else { res.norm() / denom };
+    let rel = if denom == 0.0 {
+        0.0
+    } else {
+        res.norm() / denom
+    };
     (res, rel)
 }
 
@@ -328,7 +337,7 @@ pub fn care_with_options(
         });
     }
     // Primary route: sign function + Newton refinement.
-    let first_error = match sign_function_solution(&p.a_hat, &p.g, &p.q_hat, opts) {
+    let first_error = match balanced_sign_solution(&p.a_hat, &p.g, &p.q_hat, opts) {
         Ok((x0, sign_iterations)) => {
             let (_, residual_sign) = riccati_residual(&p.a_hat, &p.g, &p.q_hat, &x0);
             let (x, newton_steps) = refine(&p.a_hat, &p.g, &p.q_hat, x0, opts);
@@ -432,13 +441,11 @@ fn bass_newton(
         }
     })?;
     let z = symmetrize(&z);
-    let p0 = z
-        .clone()
-        .cholesky()
-        .map(|c| c.inverse())
-        .ok_or_else(|| LqrError::NoStabilizingSolution {
+    let p0 = z.clone().cholesky().map(|c| c.inverse()).ok_or_else(|| {
+        LqrError::NoStabilizingSolution {
             reason: "Bass Gramian not positive definite: (A, B) is not controllable".into(),
-        })?;
+        }
+    })?;
     let mut x = symmetrize(&p0);
     let mut best: Option<(f64, DMatrix<f64>)> = None;
     let mut steps = 0;
@@ -597,8 +604,10 @@ fn sign_function_solution(
         let mut jvj = DMatrix::<f64>::zeros(n2, n2);
         jvj.view_mut((0, 0), (n, n))
             .copy_from(&(-v.view((n, n), (n, n))));
-        jvj.view_mut((0, n), (n, n)).copy_from(&v.view((n, 0), (n, n)));
-        jvj.view_mut((n, 0), (n, n)).copy_from(&v.view((0, n), (n, n)));
+        jvj.view_mut((0, n), (n, n))
+            .copy_from(&v.view((n, 0), (n, n)));
+        jvj.view_mut((n, 0), (n, n))
+            .copy_from(&v.view((0, n), (n, n)));
         jvj.view_mut((n, n), (n, n))
             .copy_from(&(-v.view((0, 0), (n, n))));
         let mut w_new = (&w / c + jvj * c) * 0.5;
@@ -656,7 +665,10 @@ fn sign_function_solution(
     let qr = lhs.qr();
     let rr = qr.r();
     let dmax = rr.diagonal().amax();
-    let dmin = rr.diagonal().iter().fold(f64::INFINITY, |m, d| m.min(d.abs()));
+    let dmin = rr
+        .diagonal()
+        .iter()
+        .fold(f64::INFINITY, |m, d| m.min(d.abs()));
     if dmax == 0.0 || dmin <= dmax * (n2 as f64) * f64::EPSILON {
         return Err(LqrError::NoStabilizingSolution {
             reason: format!(

@@ -99,7 +99,8 @@ pub fn ctrb_matrix(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
 }
 
 fn singular_values(m: DMatrix<f64>) -> Result<Vec<f64>, CtrbError> {
-    let svd = nalgebra::SVD::try_new(m, false, false, f64::EPSILON, 0).ok_or(CtrbError::NoConvergence)?;
+    let svd =
+        nalgebra::SVD::try_new(m, false, false, f64::EPSILON, 0).ok_or(CtrbError::NoConvergence)?;
     Ok(svd.singular_values.iter().copied().collect())
 }
 
@@ -120,7 +121,11 @@ pub fn controllability(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<Controllabi
     }
     // --- raw Kalman matrix (comparison only) ---
     let c = ctrb_matrix(a, b);
-    let sv = if n > 0 && m > 0 { singular_values(c)? } else { vec![] };
+    let sv = if n > 0 && m > 0 {
+        singular_values(c)?
+    } else {
+        vec![]
+    };
     let smax = sv.first().copied().unwrap_or(0.0);
     let naive_tol = smax * (n.max(n * m) as f64) * f64::EPSILON;
     let ctrb_rank_naive = sv.iter().filter(|&&s| s > naive_tol).count();
@@ -147,7 +152,10 @@ pub fn controllability(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<Controllabi
             }
             let svd = nalgebra::SVD::try_new(h, false, false, f64::EPSILON, 0)
                 .ok_or(CtrbError::NoConvergence)?;
-            svd.singular_values.iter().copied().fold(f64::INFINITY, f64::min)
+            svd.singular_values
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min)
         };
         if s < pbh_min {
             pbh_min = s;
@@ -157,7 +165,11 @@ pub fn controllability(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<Controllabi
     if n == 0 {
         pbh_min = 0.0;
     }
-    let pbh_rel = if ab_norm > 0.0 { pbh_min / ab_norm } else { 0.0 };
+    let pbh_rel = if ab_norm > 0.0 {
+        pbh_min / ab_norm
+    } else {
+        0.0
+    };
 
     // --- staircase ---
     let scale = a.norm().max(b.norm());

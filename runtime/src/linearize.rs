@@ -54,7 +54,9 @@ pub enum LinearizeError {
         expected: String,
     },
     /// `M_full` is singular at the operating point.
-    #[error("linearize: the mass matrix is singular at the operating point (pivot ratio {pivot_ratio:.3e})")]
+    #[error(
+        "linearize: the mass matrix is singular at the operating point (pivot ratio {pivot_ratio:.3e})"
+    )]
     SingularMassMatrix { pivot_ratio: f64 },
     /// The model produced NaN or infinite values.
     #[error("linearize: {what} has non-finite entries at the operating point")]
@@ -85,7 +87,9 @@ fn check(
 }
 
 /// LU of `M` with a singularity check.
-fn factor_mass(m: &DMatrix<f64>) -> Result<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, LinearizeError> {
+fn factor_mass(
+    m: &DMatrix<f64>,
+) -> Result<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, LinearizeError> {
     let n = m.nrows();
     let lu = m.clone().lu();
     let u = lu.u();
@@ -125,8 +129,12 @@ pub fn linearize_from_parts(
     if let Some(d) = dmv_dx {
         rhs_a -= d;
     }
-    let a = lu.solve(&rhs_a).ok_or(LinearizeError::SingularMassMatrix { pivot_ratio: 0.0 })?;
-    let b = lu.solve(df_dr).ok_or(LinearizeError::SingularMassMatrix { pivot_ratio: 0.0 })?;
+    let a = lu
+        .solve(&rhs_a)
+        .ok_or(LinearizeError::SingularMassMatrix { pivot_ratio: 0.0 })?;
+    let b = lu
+        .solve(df_dr)
+        .ok_or(LinearizeError::SingularMassMatrix { pivot_ratio: 0.0 })?;
     if a.iter().chain(b.iter()).any(|v| !v.is_finite()) {
         return Err(LinearizeError::NonFinite { what: "A or B" });
     }
@@ -142,7 +150,11 @@ pub fn linearize<S: System + ?Sized>(
     p: &[f64],
 ) -> Result<LinearModel, LinearizeError> {
     let (nx, nr, np) = (sys.nx(), sys.nr(), sys.np());
-    for (what, got, expected) in [("x0", x0.len(), nx), ("r0", r0.len(), nr), ("p", p.len(), np)] {
+    for (what, got, expected) in [
+        ("x0", x0.len(), nx),
+        ("r0", r0.len(), nr),
+        ("p", p.len(), np),
+    ] {
         if got != expected {
             return Err(LinearizeError::Dimensions {
                 what,

@@ -51,16 +51,22 @@ pub enum LqrError {
     )]
     QNotPositiveSemidefinite { min_eigenvalue: f64 },
     /// The matrix-sign iteration on the Hamiltonian did not converge.
-    #[error("(A, B) not stabilizable or Hamiltonian has imaginary-axis eigenvalues: {reason} (after {iterations} sign iterations)")]
+    #[error(
+        "(A, B) not stabilizable or Hamiltonian has imaginary-axis eigenvalues: {reason} (after {iterations} sign iterations)"
+    )]
     SignNotConverged { iterations: usize, reason: String },
     /// The stable invariant subspace does not define a stabilizing solution.
     #[error("no stabilizing solution: {reason}")]
     NoStabilizingSolution { reason: String },
     /// The computed closed loop `A − B K` is not asymptotically stable.
-    #[error("the computed solution is not stabilizing: closed-loop eigenvalue with real part {max_real_part:.3e} ≥ 0 ((A, B) not stabilizable?)")]
+    #[error(
+        "the computed solution is not stabilizing: closed-loop eigenvalue with real part {max_real_part:.3e} ≥ 0 ((A, B) not stabilizable?)"
+    )]
     NotStabilizing { max_real_part: f64 },
     /// The Riccati residual is above tolerance even after refinement.
-    #[error("CARE solution inaccurate: relative residual {relative_residual:.3e} > {tolerance:.1e} (the problem is too ill-conditioned for this solver)")]
+    #[error(
+        "CARE solution inaccurate: relative residual {relative_residual:.3e} > {tolerance:.1e} (the problem is too ill-conditioned for this solver)"
+    )]
     Inaccurate {
         relative_residual: f64,
         tolerance: f64,

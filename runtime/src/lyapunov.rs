@@ -104,7 +104,10 @@ fn diagonal_blocks(t: &DMatrix<f64>) -> Vec<(usize, usize)> {
 }
 
 /// Solve `Tᵀ Y + Y T = C` with `T` quasi-upper-triangular.
-fn solve_quasi_triangular(t: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<DMatrix<f64>, LyapunovError> {
+fn solve_quasi_triangular(
+    t: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+) -> Result<DMatrix<f64>, LyapunovError> {
     let n = t.nrows();
     let blocks = diagonal_blocks(t);
     let mut y = DMatrix::<f64>::zeros(n, n);
@@ -215,7 +218,9 @@ mod tests {
     fn pseudo_random(n: usize, seed: u64) -> DMatrix<f64> {
         let mut s = seed;
         DMatrix::from_fn(n, n, |_, _| {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         })
     }
@@ -231,7 +236,11 @@ mod tests {
         let x = solve_continuous_lyapunov(&a, &c).unwrap();
         let res = a.transpose() * &x + &x * &a - &c;
         let scale = a.norm() * x.norm() + c.norm();
-        assert!(res.norm() <= 1e-12 * scale, "residual {}", res.norm() / scale);
+        assert!(
+            res.norm() <= 1e-12 * scale,
+            "residual {}",
+            res.norm() / scale
+        );
     }
 
     /// A with eigenvalues ±i: λ + λ̄ = 0, so the equation is singular and must say so.
@@ -239,6 +248,9 @@ mod tests {
     fn singular_is_reported() {
         let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, 0.0]);
         let c = DMatrix::identity(2, 2);
-        assert_eq!(solve_continuous_lyapunov(&a, &c), Err(LyapunovError::Singular));
+        assert_eq!(
+            solve_continuous_lyapunov(&a, &c),
+            Err(LyapunovError::Singular)
+        );
     }
 }

@@ -30,7 +30,13 @@ fn mat(v: &Value) -> DMatrix<f64> {
         .as_array()
         .unwrap()
         .iter()
-        .map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect())
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
         .collect();
     let (nr, nc) = (rows.len(), rows[0].len());
     DMatrix::from_fn(nr, nc, |i, j| rows[i][j])
@@ -90,8 +96,10 @@ fn run_case(c: &Value) -> Result<(), String> {
                 sol.residual, sol.method, sol.sign_iterations, sol.newton_steps
             );
             if let Some(d) = need {
-                if !(max_abs < 1.5 * 10f64.powi(-(d as i32))) {
-                    return Err(format!("case {j}: max|res| {max_abs:.3e} fails decimal={d}"));
+                if max_abs.is_nan() || max_abs >= 1.5 * 10f64.powi(-(d as i32)) {
+                    return Err(format!(
+                        "case {j}: max|res| {max_abs:.3e} fails decimal={d}"
+                    ));
                 }
             }
             Ok(())

@@ -38,13 +38,23 @@ fn mat(v: &Value) -> DMatrix<f64> {
         .as_array()
         .unwrap()
         .iter()
-        .map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect())
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
         .collect();
     DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
 }
 
 fn vecf(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
 
 fn params_from(n: usize, v: &Value) -> Vec<f64> {
@@ -69,7 +79,10 @@ fn eval_matrix(nx: usize, nc: usize, f: impl FnOnce(&mut [f64])) -> DMatrix<f64>
 /// (1) The hand model is SymPy's model (M_full, F_full, Jacobians at relative 1e-12).
 #[test]
 fn hand_model_matches_sympy() {
-    let d = read(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/reference_public.json"));
+    let d = read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/data/reference_public.json"
+    ));
     let mut worst: f64 = 0.0;
     for c in d["cases"].as_array().unwrap() {
         let n = c["n"].as_u64().unwrap() as usize;
@@ -101,7 +114,10 @@ fn hand_model_matches_sympy() {
 /// (2) A, B at the upright equilibrium equal SymPy's `linearize` for n = 1..6 (relative 1e-10).
 #[test]
 fn upright_equilibrium_matches_sympy_linearize() {
-    let d = read(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/lqr_reference.json"));
+    let d = read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/data/lqr_reference.json"
+    ));
     for c in d["cases"].as_array().unwrap() {
         let n = c["n"].as_u64().unwrap() as usize;
         let sys = CartPendulum { n };
@@ -110,13 +126,24 @@ fn upright_equilibrium_matches_sympy_linearize() {
         let x0 = vecf(&c["x_eq"]);
         let lin = linearize(&sys, &x0, &[0.0], 0.0, &p).unwrap();
         let (ea, eb) = (rel(&lin.a, &mat(&c["A"])), rel(&lin.b, &mat(&c["B"])));
-        println!("n = {n}: A relative difference {ea:.2e}, B {eb:.2e}, |ẋ0| = {:.1e}", lin.xdot0.amax());
-        assert!(ea <= 1e-10 && eb <= 1e-10, "n = {n}: A {ea:.3e}, B {eb:.3e}");
+        println!(
+            "n = {n}: A relative difference {ea:.2e}, B {eb:.2e}, |ẋ0| = {:.1e}",
+            lin.xdot0.amax()
+        );
+        assert!(
+            ea <= 1e-10 && eb <= 1e-10,
+            "n = {n}: A {ea:.3e}, B {eb:.3e}"
+        );
     }
 }
 
 /// Central differences of `rhs` in x and r.
-fn fd_jacobians(sys: &CartPendulum, x: &[f64], r: &[f64], p: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
+fn fd_jacobians(
+    sys: &CartPendulum,
+    x: &[f64],
+    r: &[f64],
+    p: &[f64],
+) -> (DMatrix<f64>, DMatrix<f64>) {
     let nx = x.len();
     let h = 1e-5;
     let mut a = DMatrix::zeros(nx, nx);
@@ -141,8 +168,16 @@ fn fd_jacobians(sys: &CartPendulum, x: &[f64], r: &[f64], p: &[f64]) -> (DMatrix
 /// is what makes it agree.
 #[test]
 fn off_equilibrium_matches_finite_differences() {
-    let d = read(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/reference_public.json"));
-    for c in d["cases"].as_array().unwrap().iter().filter(|c| c["index"] == 0) {
+    let d = read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/data/reference_public.json"
+    ));
+    for c in d["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["index"] == 0)
+    {
         let n = c["n"].as_u64().unwrap() as usize;
         let sys = CartPendulum { n };
         let p = params_from(n, &c["params"]);
@@ -159,13 +194,23 @@ fn off_equilibrium_matches_finite_differences() {
         let fr = eval_matrix(nx, 1, |o| sys.forcing_full_jacobian_r(&x, &r, 0.0, &p, o));
         let (a_wrong, _) = linearize_from_parts(&m, &fx, None, &fr).unwrap();
         let e_wrong = rel(&a_wrong, &a_fd);
-        println!("n = {n}: A vs FD {ea:.2e}, B vs FD {eb:.2e}; without the d(Mv)/dx term {e_wrong:.2e}");
+        println!(
+            "n = {n}: A vs FD {ea:.2e}, B vs FD {eb:.2e}; without the d(Mv)/dx term {e_wrong:.2e}"
+        );
         assert!(ea <= 1e-6 && eb <= 1e-6, "n = {n}: A {ea:.3e}, B {eb:.3e}");
-        assert!(e_wrong > 1e-3, "n = {n}: the d(Mv)/dx term should matter off equilibrium");
+        assert!(
+            e_wrong > 1e-3,
+            "n = {n}: the d(Mv)/dx term should matter off equilibrium"
+        );
         // xdot0 really is M⁻¹F
         let mut xd = vec![0.0; nx];
         sys.rhs(0.0, &x, &r, &p, &mut xd);
-        assert!(lin.xdot0.iter().zip(&xd).all(|(a, b)| (a - b).abs() <= 1e-12 * b.abs().max(1.0)));
+        assert!(
+            lin.xdot0
+                .iter()
+                .zip(&xd)
+                .all(|(a, b)| (a - b).abs() <= 1e-12 * b.abs().max(1.0))
+        );
     }
 }
 

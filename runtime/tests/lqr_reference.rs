@@ -14,7 +14,10 @@ use pydy_runtime::lqr::lqr;
 use serde_json::Value;
 
 fn load() -> Value {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/lqr_reference.json");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/data/lqr_reference.json"
+    );
     // Python's json writes NaN / Infinity (in simulation diagnostics we do not use); make it
     // valid JSON first.
     let text = std::fs::read_to_string(path)
@@ -30,20 +33,33 @@ fn mat(v: &Value) -> DMatrix<f64> {
         .as_array()
         .unwrap()
         .iter()
-        .map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect())
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
         .collect();
     let (nr, nc) = (rows.len(), rows[0].len());
     DMatrix::from_fn(nr, nc, |i, j| rows[i][j])
 }
 
 fn vec_f(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
 
 fn eigs(v: &Value) -> Vec<Complex<f64>> {
     let re = vec_f(&v["re"]);
     let im = vec_f(&v["im"]);
-    re.iter().zip(&im).map(|(&r, &i)| Complex::new(r, i)).collect()
+    re.iter()
+        .zip(&im)
+        .map(|(&r, &i)| Complex::new(r, i))
+        .collect()
 }
 
 /// Normwise relative difference `max|a − b| / max|b|`.
@@ -114,7 +130,9 @@ fn residual(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, x: &DMatrix<f6
 #[test]
 fn lqr_matches_python_control_and_scipy() {
     let d = load();
-    println!("  n |  resid ours (ones)  resid SciPy (ones) |  resid ours (I)  resid SciPy (I) | relK1     relX1     relKI     relXI     eig1 fwd  eigI fwd  eig1 bwd  eigI bwd");
+    println!(
+        "  n |  resid ours (ones)  resid SciPy (ones) |  resid ours (I)  resid SciPy (I) | relK1     relX1     relKI     relXI     eig1 fwd  eigI fwd  eig1 bwd  eigI bwd"
+    );
     for case in d["cases"].as_array().unwrap() {
         let n = case["n"].as_u64().unwrap() as usize;
         let a = mat(&case["A"]);
@@ -145,12 +163,32 @@ fn lqr_matches_python_control_and_scipy() {
         let si = residual(&a, &b, &qi, &xi_ref);
         println!(
             "{n:3} | {:18.3e} {:18.3e} | {:15.3e} {:15.3e} | {rk1:.2e}  {rx1:.2e}  {rki:.2e}  {rxi:.2e}  {e1:.2e}  {ei:.2e}  {b1:.2e}  {bi:.2e}   (sign its {}/{}, newton {}/{})",
-            l1.residual, s1, li.residual, si, l1.sign_iterations, li.sign_iterations, l1.newton_steps, li.newton_steps
+            l1.residual,
+            s1,
+            li.residual,
+            si,
+            l1.sign_iterations,
+            li.sign_iterations,
+            l1.newton_steps,
+            li.newton_steps
         );
-        for (what, v) in [("K ones", rk1), ("X ones", rx1), ("K I", rki), ("X I", rxi), ("eig ones (backward)", b1), ("eig I (backward)", bi)] {
-            assert!(v <= tol, "n = {n}: {what} relative difference {v:.3e} > {tol:.0e}");
+        for (what, v) in [
+            ("K ones", rk1),
+            ("X ones", rx1),
+            ("K I", rki),
+            ("X I", rxi),
+            ("eig ones (backward)", b1),
+            ("eig I (backward)", bi),
+        ] {
+            assert!(
+                v <= tol,
+                "n = {n}: {what} relative difference {v:.3e} > {tol:.0e}"
+            );
         }
-        assert!(l1.residual <= 1e-12 && li.residual <= 1e-12, "n = {n}: residual above 1e-12");
+        assert!(
+            l1.residual <= 1e-12 && li.residual <= 1e-12,
+            "n = {n}: residual above 1e-12"
+        );
     }
 }
 
@@ -174,7 +212,16 @@ fn controllability_matches_reference() {
         let rank_ref = case["ctrb_rank"].as_u64().unwrap() as usize;
         println!(
             "n = {n}: staircase rank {}/{} (blocks {:?}, margin {:.3e}), PBH min σ {:.6e} (ref {:.6e}), rel {:.6e} (ref {:.6e}) at λ = {:.4}, naive Kalman rank {} (ref {rank_ref}), σ_min/σ_max of Kalman matrix {:.2e}",
-            c.rank, c.n, c.staircase_blocks, c.staircase_margin, c.pbh_min_singular_value, pbh, c.pbh_min_singular_value_rel, pbh_rel, c.pbh_worst_eigenvalue, c.ctrb_rank_naive,
+            c.rank,
+            c.n,
+            c.staircase_blocks,
+            c.staircase_margin,
+            c.pbh_min_singular_value,
+            pbh,
+            c.pbh_min_singular_value_rel,
+            pbh_rel,
+            c.pbh_worst_eigenvalue,
+            c.ctrb_rank_naive,
             c.ctrb_singular_values.last().unwrap() / c.ctrb_singular_values[0]
         );
         assert!(c.controllable && c.rank == c.n);
@@ -237,18 +284,28 @@ fn riccati_residual_n1_to_10() {
             l.k.amax(),
             l.sign_iterations,
             l.newton_steps,
-            l.closed_loop_eigs.iter().map(|e| e.re).fold(f64::MIN, f64::max)
+            l.closed_loop_eigs
+                .iter()
+                .map(|e| e.re)
+                .fold(f64::MIN, f64::max)
         );
         if n <= LIMIT {
             worst = worst.max(l.residual);
         }
         let rows = |m: &DMatrix<f64>| -> Vec<Vec<f64>> {
-            (0..m.nrows()).map(|i| m.row(i).iter().copied().collect()).collect()
+            (0..m.nrows())
+                .map(|i| m.row(i).iter().copied().collect())
+                .collect()
         };
-        dump.push(serde_json::json!({"n": n, "A": rows(&lin.a), "B": rows(&lin.b), "X": rows(&l.x)}));
+        dump.push(
+            serde_json::json!({"n": n, "A": rows(&lin.a), "B": rows(&lin.b), "X": rows(&l.x)}),
+        );
     }
     if let Ok(path) = std::env::var("PYDY_DUMP_AB") {
         std::fs::write(path, serde_json::to_string(&dump).unwrap()).unwrap();
     }
-    assert!(worst <= 1e-12, "worst relative residual (n ≤ {LIMIT}) {worst:.3e} > 1e-12");
+    assert!(
+        worst <= 1e-12,
+        "worst relative residual (n ≤ {LIMIT}) {worst:.3e} > 1e-12"
+    );
 }

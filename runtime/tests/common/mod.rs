@@ -1,6 +1,7 @@
 //! Shared by the integration tests: a hand-written n-link cart pendulum [`System`] (see
 //! `linearize.rs` for what it is and how it is validated against SymPy).
-#![allow(dead_code)]
+// index loops mirror the formulas (bob i, links j ≤ i)
+#![allow(dead_code, clippy::needless_range_loop)]
 
 use nalgebra::{Complex, ComplexField, DMatrix};
 use pydy_runtime::System;
@@ -191,4 +192,3 @@ pub fn seed_params(n: usize) -> Vec<f64> {
     }
     p
 }
-
