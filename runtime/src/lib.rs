@@ -12,6 +12,7 @@ pub mod linearize;
 pub mod lqr;
 pub mod lyapunov;
 pub mod ode;
+pub mod scenario;
 pub mod sim;
 pub mod system;
 pub mod trajectory;

@@ -1,0 +1,197 @@
+//! The seed notebook's experiments, one library call each.
+//!
+//! * [`open_loop`]: release the system from a state with no input and watch it fall; the
+//!   total energy `T + V` is conserved (the system is undamped), so its drift measures the
+//!   integration error.
+//! * [`design_lqr`]: linearize about an equilibrium `(x_eq, r_eq)`,
+//!   `δẋ = A δx + B δr` (see [`crate::linearize`]), check controllability (staircase and
+//!   PBH, see [`crate::ctrb`]) and solve the LQR problem `min ∫ δxᵀQδx + δrᵀRδr dt` for
+//!   `δr = −K δx` (see [`crate::lqr`]).
+//! * [`closed_loop`]: simulate the nonlinear system under `r = r_eq + K (x_eq − x)`.
+//!
+//! For the cart pendulum, [`cart_pendulum_upright`] is the equilibrium (`q0 = 0`,
+//! `qᵢ = π/2`, `u = 0`) and [`cart_pendulum_start`] the seed's initial states
+//! (`qᵢ = π/2` and every speed equal to a given value: 1e-3 open loop, 1 closed loop).
+
+use nalgebra::DMatrix;
+
+use crate::ctrb::{Controllability, CtrbError, controllability};
+use crate::linearize::{LinearModel, LinearizeError, linearize};
+use crate::lqr::{Lqr, LqrError, lqr};
+use crate::ode::{Method, Stats};
+use crate::sim::{LinearFeedback, SimError, Simulation, energy_drift};
+use crate::system::System;
+use crate::trajectory::Trajectory;
+
+/// Why a scenario failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// Linearization failed.
+    #[error(transparent)]
+    Linearize(#[from] LinearizeError),
+    /// The controllability analysis failed.
+    #[error(transparent)]
+    Controllability(#[from] CtrbError),
+    /// The LQR design failed.
+    #[error(transparent)]
+    Lqr(#[from] LqrError),
+    /// The simulation failed (diverged, or the integrator gave up).
+    #[error(transparent)]
+    Simulation(#[from] SimError),
+    /// A weight matrix or state has the wrong size.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// The LQR state weight.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StateWeight {
+    /// The all-ones matrix (the seed's `Q`).
+    Ones,
+    /// The identity.
+    Identity,
+    /// A full `nx × nx` matrix, row-major.
+    Matrix(Vec<Vec<f64>>),
+}
+
+impl StateWeight {
+    /// The `nx × nx` matrix.
+    pub fn matrix(&self, nx: usize) -> Result<DMatrix<f64>, ScenarioError> {
+        Ok(match self {
+            StateWeight::Ones => DMatrix::from_element(nx, nx, 1.0),
+            StateWeight::Identity => DMatrix::identity(nx, nx),
+            StateWeight::Matrix(rows) => {
+                if rows.len() != nx || rows.iter().any(|r| r.len() != nx) {
+                    return Err(ScenarioError::Invalid(format!(
+                        "controller q must be {nx} × {nx} for this model"
+                    )));
+                }
+                DMatrix::from_fn(nx, nx, |i, j| rows[i][j])
+            }
+        })
+    }
+}
+
+/// The cart pendulum's upright equilibrium for `nq = n + 1` coordinates:
+/// `q0 = 0`, `q1..qn = π/2`, `u = 0`.
+pub fn cart_pendulum_upright(nq: usize) -> Vec<f64> {
+    let mut x = vec![0.0; 2 * nq];
+    for q in x.iter_mut().take(nq).skip(1) {
+        *q = std::f64::consts::FRAC_PI_2;
+    }
+    x
+}
+
+/// The seed's initial states: upright angles, cart at 0, every speed equal to `speed`
+/// (1e-3 for the open loop, 1 for the closed loop).
+pub fn cart_pendulum_start(nq: usize, speed: f64) -> Vec<f64> {
+    let mut x = cart_pendulum_upright(nq);
+    for u in x.iter_mut().skip(nq) {
+        *u = speed;
+    }
+    x
+}
+
+/// An open-loop run and its energy diagnostic.
+#[derive(Debug, Clone)]
+pub struct OpenLoop {
+    /// The trajectory.
+    pub trajectory: Trajectory,
+    /// Integrator work.
+    pub stats: Stats,
+    /// `T + V` at the start, if the model provides its energy.
+    pub energy_initial: Option<f64>,
+    /// `max_t |E(t) − E(0)| / |E(0)|` over the output times, if the model provides energy.
+    pub energy_drift: Option<f64>,
+}
+
+/// Simulate with all inputs zero (see the module docs).
+pub fn open_loop<S: System + ?Sized>(
+    sys: &S,
+    p: &[f64],
+    x0: &[f64],
+    sim: &Simulation,
+) -> Result<OpenLoop, ScenarioError> {
+    let r = vec![0.0; sys.nr()];
+    let (trajectory, stats) = sim.run_open_loop(sys, p, x0, &r)?;
+    let energy_initial = sys.total_energy(x0, p);
+    let energy_drift = energy_drift(sys, p, &trajectory);
+    Ok(OpenLoop {
+        trajectory,
+        stats,
+        energy_initial,
+        energy_drift,
+    })
+}
+
+/// An LQR design about an equilibrium.
+#[derive(Debug, Clone)]
+pub struct LqrDesign {
+    /// `A`, `B` and the operating point.
+    pub linear: LinearModel,
+    /// The controllability analysis of `(A, B)`.
+    pub controllability: Controllability,
+    /// Gain, Riccati solution, closed-loop poles and residual.
+    pub lqr: Lqr,
+}
+
+impl LqrDesign {
+    /// The feedback `r = r_eq + K (x_eq − x)` for simulation.
+    pub fn feedback(&self) -> LinearFeedback {
+        let (nr, nx) = self.lqr.k.shape();
+        let k: Vec<f64> = (0..nr)
+            .flat_map(|i| (0..nx).map(move |j| (i, j)))
+            .map(|(i, j)| self.lqr.k[(i, j)])
+            .collect();
+        let mut fb = LinearFeedback::new(k, self.linear.x0.iter().copied().collect());
+        fb.r_ref = self.linear.r0.iter().copied().collect();
+        fb
+    }
+
+    /// `K` as rows (`nr × nx`).
+    pub fn gain_rows(&self) -> Vec<Vec<f64>> {
+        let k = &self.lqr.k;
+        (0..k.nrows())
+            .map(|i| (0..k.ncols()).map(|j| k[(i, j)]).collect())
+            .collect()
+    }
+}
+
+/// Linearize at `(x_eq, r_eq)`, check controllability and design the LQR gain (see the
+/// module docs). Fails if `(A, B)` is not stabilizable or the weights are not admissible.
+pub fn design_lqr<S: System + ?Sized>(
+    sys: &S,
+    p: &[f64],
+    x_eq: &[f64],
+    r_eq: &[f64],
+    q: &StateWeight,
+    r: &DMatrix<f64>,
+) -> Result<LqrDesign, ScenarioError> {
+    let linear = linearize(sys, x_eq, r_eq, 0.0, p)?;
+    let controllability = controllability(&linear.a, &linear.b)?;
+    let qm = q.matrix(sys.nx())?;
+    let lqr = lqr(&linear.a, &linear.b, &qm, r)?;
+    Ok(LqrDesign {
+        linear,
+        controllability,
+        lqr,
+    })
+}
+
+/// Simulate the closed loop `r = r_eq + K (x_eq − x)` from `x0`.
+pub fn closed_loop<S: System + ?Sized>(
+    sys: &S,
+    p: &[f64],
+    design: &LqrDesign,
+    x0: &[f64],
+    sim: &Simulation,
+) -> Result<(Trajectory, Stats), ScenarioError> {
+    Ok(sim.run(sys, p, x0, design.feedback())?)
+}
+
+/// The integrator this crate recommends for the seed's closed loop: Radau IIA with the
+/// exact closed-loop Jacobian. The LQR closed loop is stiff (fast poles near −3000 at
+/// n = 5), so an explicit method's step is bounded by stability, not accuracy.
+pub fn recommended_closed_loop_method() -> Method {
+    Method::Radau5
+}
