@@ -51,9 +51,12 @@
 //!    small. Computing `𝓡` directly (rather than Kleinman's original `A_cᵀ X⁺ + X⁺ A_c =
 //!    −Q̂ − X G X`) keeps the correction accurate when `‖X‖` is large. A step is kept only if
 //!    it lowers the residual; at most [`CareOptions::max_newton_steps`] steps.
-//! 5. **Fallback.** If the sign iteration fails or its refined result fails the checks, the
-//!    solver tries Newton–Kleinman from Bass's stabilizing feedback (see `bass_newton`); this
-//!    solves CAREX #11, whose Hamiltonian eigenvalues lie `5.6·10⁻⁹` from the imaginary axis.
+//! 5. **Escalation and fallback.** If the refined residual is above
+//!    [`CareOptions::escalate_above`] (1e-12) or the `f64` route fails, and `n ≤ 64`, steps
+//!    1–4 are redone with the sign function in double-double arithmetic ([`crate::dd`]; the
+//!    9- and 10-link pendulum need it). If that fails too, the solver tries Newton–Kleinman
+//!    from Bass's stabilizing feedback (see `bass_newton`); this solves CAREX #11, whose
+//!    Hamiltonian eigenvalues lie `5.6·10⁻⁹` from the imaginary axis.
 //! 6. **Checks.** The relative residual
 //!    `‖𝓡(X)‖_F / (‖Âᵀ X‖_F + ‖X Â‖_F + ‖X G X‖_F + ‖Q̂‖_F)`
 //!    must be below [`CareOptions::max_relative_residual`], and every eigenvalue of
@@ -86,6 +89,12 @@ pub struct CareOptions {
     /// Symplectic diagonal balancing of the Hamiltonian before the sign iteration (default
     /// true).
     pub balance: bool,
+    /// If the `f64` route ends with a relative residual above this (default 1e-12, the
+    /// project's accuracy target), retry with the double-double sign function.
+    pub escalate_above: f64,
+    /// Largest `n` for which the double-double route is tried (default 64; it costs about
+    /// 20× the `f64` sign iteration).
+    pub double_double_max_n: usize,
 }
 
 impl Default for CareOptions {
@@ -96,6 +105,8 @@ impl Default for CareOptions {
             max_relative_residual: 1e-8,
             scale: true,
             balance: true,
+            escalate_above: 1e-12,
+            double_double_max_n: 64,
         }
     }
 }
@@ -130,6 +141,9 @@ pub enum CareMethod {
     SignFunction,
     /// The sign iteration failed; Newton–Kleinman from Bass's stabilizing feedback.
     BassNewtonKleinman,
+    /// The `f64` result missed [`CareOptions::escalate_above`] (or failed); the sign
+    /// function was recomputed in double-double arithmetic, then refined.
+    DoubleDoubleSign,
 }
 
 /// Solve `Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q = 0` (stabilizing solution) with default options.
@@ -337,7 +351,8 @@ pub fn care_with_options(
         });
     }
     // Primary route: sign function + Newton refinement.
-    let first_error = match balanced_sign_solution(&p.a_hat, &p.g, &p.q_hat, opts) {
+    let use_dd = n <= opts.double_double_max_n;
+    let first_error = match balanced_sign_solution(&p.a_hat, &p.g, &p.q_hat, opts, false) {
         Ok((x0, sign_iterations)) => {
             let (_, residual_sign) = riccati_residual(&p.a_hat, &p.g, &p.q_hat, &x0);
             let (x, newton_steps) = refine(&p.a_hat, &p.g, &p.q_hat, x0, opts);
@@ -346,6 +361,13 @@ pub fn care_with_options(
                     sol.residual_sign = residual_sign;
                     sol.sign_iterations = sign_iterations;
                     sol.newton_steps = newton_steps;
+                    if sol.residual > opts.escalate_above && use_dd {
+                        if let Some(better) = double_double_route(&p, opts) {
+                            if better.residual < sol.residual {
+                                return Ok(better);
+                            }
+                        }
+                    }
                     return Ok(sol);
                 }
                 Err(e) => e,
@@ -353,6 +375,11 @@ pub fn care_with_options(
         }
         Err(e) => e,
     };
+    if use_dd {
+        if let Some(sol) = double_double_route(&p, opts) {
+            return Ok(sol);
+        }
+    }
     // Fallback: Newton–Kleinman from Bass's stabilizing gain (see `bass_newton`); if it does
     // not produce a solution that passes the checks either, report the first error.
     match bass_newton(&p.a_hat, &p.g, &p.q_hat, opts) {
@@ -367,6 +394,19 @@ pub fn care_with_options(
         },
         Err(_) => Err(first_error),
     }
+}
+
+/// The sign function in double-double (see [`crate::dd`]), then the usual refinement and
+/// checks; `None` if any of it fails.
+fn double_double_route(p: &Prepared, opts: &CareOptions) -> Option<CareSolution> {
+    let (x0, _) = balanced_sign_solution(&p.a_hat, &p.g, &p.q_hat, opts, true).ok()?;
+    let (_, residual_sign) = riccati_residual(&p.a_hat, &p.g, &p.q_hat, &x0);
+    let (x, steps) = refine(&p.a_hat, &p.g, &p.q_hat, x0, opts);
+    let mut sol = finish(p, x, opts).ok()?;
+    sol.method = CareMethod::DoubleDoubleSign;
+    sol.residual_sign = residual_sign;
+    sol.newton_steps = steps;
+    Some(sol)
 }
 
 /// Step 5: the checks, and `K`; fills the residuals and eigenvalues.
@@ -506,10 +546,11 @@ fn balanced_sign_solution(
     g: &DMatrix<f64>,
     q: &DMatrix<f64>,
     opts: &CareOptions,
+    double_double: bool,
 ) -> Result<(DMatrix<f64>, usize), LqrError> {
     let n = a.nrows();
     if !opts.balance {
-        return sign_function_solution(a, g, q, opts);
+        return sign_function_solution(a, g, q, opts, double_double);
     }
     let mut h = DMatrix::<f64>::zeros(2 * n, 2 * n);
     h.view_mut((0, 0), (n, n)).copy_from(a);
@@ -527,8 +568,14 @@ fn balanced_sign_solution(
     let at = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * dvec[j] / dvec[i]);
     let gt = DMatrix::from_fn(n, n, |i, j| g[(i, j)] / (dvec[i] * dvec[j]));
     let qt = DMatrix::from_fn(n, n, |i, j| q[(i, j)] * dvec[i] * dvec[j]);
-    let (xt, its) = sign_function_solution(&at, &gt, &qt, opts)?;
-    let (xt, _) = newton_kleinman_refine(&at, &gt, &qt, xt, opts);
+    let (xt, its) = sign_function_solution(&at, &gt, &qt, opts, double_double)?;
+    // (the double-double result is already accurate; a balanced-coordinates f64 step could
+    // only trade accuracy between entries)
+    let xt = if double_double {
+        xt
+    } else {
+        newton_kleinman_refine(&at, &gt, &qt, xt, opts).0
+    };
     let x = DMatrix::from_fn(n, n, |i, j| xt[(i, j)] / (dvec[i] * dvec[j]));
     Ok((x, its))
 }
@@ -539,6 +586,7 @@ fn sign_function_solution(
     g: &DMatrix<f64>,
     q: &DMatrix<f64>,
     opts: &CareOptions,
+    dd: bool,
 ) -> Result<(DMatrix<f64>, usize), LqrError> {
     let n = a.nrows();
     let (gn, qn) = (g.norm(), q.norm());
@@ -550,6 +598,14 @@ fn sign_function_solution(
     // scaled problem: G̃ = αG, Q̃ = Q/α (exact: α is a power of two)
     let gs = g * alpha;
     let qs = q / alpha;
+    if dd {
+        return crate::dd::sign_solution_dd(a, &gs, &qs, opts.max_sign_iterations)
+            .map(|x| (x * alpha, 0))
+            .ok_or_else(|| LqrError::SignNotConverged {
+                iterations: opts.max_sign_iterations,
+                reason: "double-double sign iteration failed".into(),
+            });
+    }
     // W = J H = [[-Q̃, -Aᵀ], [-A, G̃]]
     let n2 = 2 * n;
     let mut w = DMatrix::<f64>::zeros(n2, n2);

@@ -7,6 +7,7 @@
 
 pub mod care;
 pub mod ctrb;
+mod dd;
 pub mod eig;
 pub mod linearize;
 pub mod lqr;

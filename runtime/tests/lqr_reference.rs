@@ -246,9 +246,8 @@ mod common;
 #[test]
 fn riccati_residual_n1_to_10() {
     use pydy_runtime::linearize::linearize;
-    // the 1e-12 target is asserted up to this n; beyond it the f64 sign function is not
-    // accurate enough (see the report printed for n = 9, 10)
-    const LIMIT: usize = 8;
+    // the 1e-12 target is asserted for every n here (n = 9, 10 take the double-double route)
+    const LIMIT: usize = 10;
     let mut dump = Vec::new();
     let mut worst = 0.0f64;
     for n in 1..=10usize {
