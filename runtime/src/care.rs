@@ -57,10 +57,12 @@
 //!    9- and 10-link pendulum need it). If that fails too, the solver tries Newton–Kleinman
 //!    from Bass's stabilizing feedback (see `bass_newton`); this solves CAREX #11, whose
 //!    Hamiltonian eigenvalues lie `5.6·10⁻⁹` from the imaginary axis.
-//! 6. **Checks.** The relative residual
+//! 6. **Checks.** Every closed-loop eigenvalue must satisfy `Re λ < −10 n ε ‖Â − G X‖_F`
+//!    (distinguishably stable, not on the imaginary axis to rounding), and the relative
+//!    residual
 //!    `‖𝓡(X)‖_F / (‖Âᵀ X‖_F + ‖X Â‖_F + ‖X G X‖_F + ‖Q̂‖_F)`
-//!    must be below [`CareOptions::max_relative_residual`], and every eigenvalue of
-//!    `Â − G X` must have a negative real part; otherwise an error, never a wrong `X`.
+//!    must be below [`CareOptions::max_relative_residual`]; otherwise an error, never a
+//!    wrong `X`.
 //!
 //! Cost: each sign step is one `2n × 2n` LU inverse (`≈ (16/3)·2 n³` flops ≈ 21 n³), about
 //! 8–15 steps for well-scaled problems; each Newton step a real Schur form of an `n × n`
@@ -421,7 +423,10 @@ fn finish(p: &Prepared, x: DMatrix<f64>, opts: &CareOptions) -> Result<CareSolut
     let mut eigs = eigenvalues(&acl).ok_or(LqrError::EigenvaluesFailed)?;
     crate::eig::sort_eigenvalues(&mut eigs);
     let max_re = eigs.iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max);
-    if max_re >= 0.0 {
+    // "stable" must be distinguishable from rounding: a closed-loop eigenvalue with
+    // Re λ > −10 n ε ‖A_c‖_F is treated as on the imaginary axis
+    let margin = 10.0 * p.a_hat.nrows() as f64 * f64::EPSILON * acl.norm();
+    if max_re >= -margin {
         return Err(LqrError::NotStabilizing {
             max_real_part: max_re,
         });
