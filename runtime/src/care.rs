@@ -91,6 +91,9 @@ pub struct CareOptions {
     /// Symplectic diagonal balancing of the Hamiltonian before the sign iteration (default
     /// true).
     pub balance: bool,
+    /// Also run Newton–Kleinman in the balanced coordinates before the final refinement
+    /// (default false: it costs ~2 Lyapunov solves and did not improve any test case).
+    pub refine_balanced: bool,
     /// If the `f64` route ends with a relative residual above this (default 1e-12, the
     /// project's accuracy target), retry with the double-double sign function.
     pub escalate_above: f64,
@@ -107,6 +110,7 @@ impl Default for CareOptions {
             max_relative_residual: 1e-8,
             scale: true,
             balance: true,
+            refine_balanced: false,
             escalate_above: 1e-12,
             double_double_max_n: 64,
         }
@@ -576,7 +580,7 @@ fn balanced_sign_solution(
     let (xt, its) = sign_function_solution(&at, &gt, &qt, opts, double_double)?;
     // (the double-double result is already accurate; a balanced-coordinates f64 step could
     // only trade accuracy between entries)
-    let xt = if double_double {
+    let xt = if double_double || !opts.refine_balanced {
         xt
     } else {
         newton_kleinman_refine(&at, &gt, &qt, xt, opts).0
@@ -785,8 +789,11 @@ fn refine(
     let (xt, steps_scaled) = newton_kleinman_refine(&at, &gt, &qt, xt, opts);
     let x_scaled = DMatrix::from_fn(n, n, |i, j| xt[(i, j)] / (d[i] * d[j]));
     let (x_scaled, steps_more) = newton_kleinman_refine(a, g, q, x_scaled, opts);
-    let (x_plain, steps_plain) = newton_kleinman_refine(a, g, q, x0, opts);
     let (_, r_scaled) = riccati_residual(a, g, q, &x_scaled);
+    if r_scaled <= 64.0 * f64::EPSILON {
+        return (x_scaled, steps_scaled + steps_more);
+    }
+    let (x_plain, steps_plain) = newton_kleinman_refine(a, g, q, x0, opts);
     let (_, r_plain) = riccati_residual(a, g, q, &x_plain);
     if r_scaled <= r_plain {
         (x_scaled, steps_scaled + steps_more)
