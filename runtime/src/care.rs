@@ -53,7 +53,7 @@
 //!    it lowers the residual; at most [`CareOptions::max_newton_steps`] steps.
 //! 5. **Escalation and fallback.** If the refined residual is above
 //!    [`CareOptions::escalate_above`] (1e-12) or the `f64` route fails, and `n ≤ 64`, steps
-//!    1–4 are redone with the sign function in double-double arithmetic ([`crate::dd`]; the
+//!    1–4 are redone with the sign function in double-double arithmetic (module `dd`; the
 //!    9- and 10-link pendulum need it). If that fails too, the solver tries Newton–Kleinman
 //!    from Bass's stabilizing feedback (see `bass_newton`); this solves CAREX #11, whose
 //!    Hamiltonian eigenvalues lie `5.6·10⁻⁹` from the imaginary axis.

@@ -24,9 +24,10 @@
 //!
 //! Orthogonal transformations bring `(A, B)` to the controllability staircase form
 //! (Rosenbrock 1970; Van Dooren 1981, "The generalized eigenstructure problem in linear
-//! system theory", IEEE TAC 26; as in SLICOT's AB01ND): at step `k` the SVD of the current
-//! input block `B_k` (`n_k × m_k`) gives its numerical rank `r_k` (singular values above
-//! `tol = n² ε max(‖A‖_F, ‖B‖_F)`) and the orthogonal `U_k` that compresses it into `r_k`
+//! system theory", IEEE TAC 26; the form SLICOT's AB01ND computes): at step `k` the SVD of
+//! the current input block `B_k` (`n_k × m_k`) gives its numerical rank `r_k` (singular
+//! values above `tol = n² ε max(‖A‖_F, ‖B‖_F)`, our choice; MATLAB's `ctrbf` defaults to
+//! `10 n ε ‖A‖₁`) and the orthogonal `U_k` that compresses it into `r_k`
 //! rows; the transformed subsystem's block `A₂₁` (the part of the dynamics driven by the
 //! `r_k` new controllable directions) becomes the next input block. The process ends when
 //! all `n` states are reached (controllable) or an input block has rank 0 (the remaining
