@@ -57,8 +57,9 @@
 //!    9- and 10-link pendulum need it). If that fails too, the solver tries Newton–Kleinman
 //!    from Bass's stabilizing feedback (see `bass_newton`); this solves CAREX #11, whose
 //!    Hamiltonian eigenvalues lie `5.6·10⁻⁹` from the imaginary axis.
-//! 6. **Checks.** Every closed-loop eigenvalue must satisfy `Re λ < −10 n ε ‖Â − G X‖_F`
-//!    (distinguishably stable, not on the imaginary axis to rounding), and the relative
+//! 6. **Checks.** Every closed-loop eigenvalue must satisfy `Re λ < −100 ε ‖D⁻¹(Â − G X)D‖_F`
+//!    (`D` the eigensolver's balancing; distinguishably stable, not on the imaginary axis to
+//!    rounding), and the relative
 //!    residual
 //!    `‖𝓡(X)‖_F / (‖Âᵀ X‖_F + ‖X Â‖_F + ‖X G X‖_F + ‖Q̂‖_F)`
 //!    must be below [`CareOptions::max_relative_residual`]; otherwise an error, never a
@@ -428,8 +429,9 @@ fn finish(p: &Prepared, x: DMatrix<f64>, opts: &CareOptions) -> Result<CareSolut
     crate::eig::sort_eigenvalues(&mut eigs);
     let max_re = eigs.iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max);
     // "stable" must be distinguishable from rounding: a closed-loop eigenvalue with
-    // Re λ > −10 n ε ‖A_c‖_F is treated as on the imaginary axis
-    let margin = 10.0 * p.a_hat.nrows() as f64 * f64::EPSILON * acl.norm();
+    // Re λ > −100 ε ‖D⁻¹ A_c D‖_F (D: the eigensolver's balancing) is treated as on the
+    // imaginary axis
+    let margin = 100.0 * f64::EPSILON * crate::eig::balanced_norm(&acl);
     if max_re >= -margin {
         return Err(LqrError::NotStabilizing {
             max_real_part: max_re,

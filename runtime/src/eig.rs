@@ -109,6 +109,16 @@ fn schur_eigenvalues(t: &DMatrix<f64>) -> Vec<Complex<f64>> {
     out
 }
 
+/// Frobenius norm of the balanced `D⁻¹ A D` that [`eigenvalues`] works on: the scale of the
+/// eigenvalues' rounding errors (for well-conditioned eigenvalues, about `ε` times this).
+pub fn balanced_norm(a: &DMatrix<f64>) -> f64 {
+    let mut m = a.clone();
+    if m.iter().any(|v| *v != 0.0) && m.iter().all(|v| v.is_finite()) {
+        let _ = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
+    }
+    m.norm()
+}
+
 /// Sort eigenvalues by real part, then imaginary part (NumPy's `lexsort((imag, real))`, the
 /// order of the reference data).
 pub fn sort_eigenvalues(ev: &mut [Complex<f64>]) {
