@@ -406,11 +406,12 @@ pub fn care_with_options(
 /// The sign function in double-double (see [`crate::dd`]), then the usual refinement and
 /// checks; `None` if any of it fails.
 fn double_double_route(p: &Prepared, opts: &CareOptions) -> Option<CareSolution> {
-    let (x0, _) = balanced_sign_solution(&p.a_hat, &p.g, &p.q_hat, opts, true).ok()?;
+    let (x0, its) = balanced_sign_solution(&p.a_hat, &p.g, &p.q_hat, opts, true).ok()?;
     let (_, residual_sign) = riccati_residual(&p.a_hat, &p.g, &p.q_hat, &x0);
     let (x, steps) = refine(&p.a_hat, &p.g, &p.q_hat, x0, opts);
     let mut sol = finish(p, x, opts).ok()?;
     sol.method = CareMethod::DoubleDoubleSign;
+    sol.sign_iterations = its;
     sol.residual_sign = residual_sign;
     sol.newton_steps = steps;
     Some(sol)
@@ -611,7 +612,7 @@ fn sign_function_solution(
     let qs = q / alpha;
     if dd {
         return crate::dd::sign_solution_dd(a, &gs, &qs, opts.max_sign_iterations)
-            .map(|x| (x * alpha, 0))
+            .map(|(x, its)| (x * alpha, its))
             .ok_or_else(|| LqrError::SignNotConverged {
                 iterations: opts.max_sign_iterations,
                 reason: "double-double sign iteration failed".into(),

@@ -285,7 +285,7 @@ pub(crate) fn sign_solution_dd(
     g: &DMatrix<f64>,
     q: &DMatrix<f64>,
     max_iter: usize,
-) -> Option<DMatrix<f64>> {
+) -> Option<(DMatrix<f64>, usize)> {
     let n = a.nrows();
     let n2 = 2 * n;
     // W = J H = [[-Q, -Aᵀ], [-A, G]]
@@ -302,7 +302,9 @@ pub(crate) fn sign_solution_dd(
     let mut prev = f64::INFINITY;
     let mut extra = false;
     let mut converged = false;
-    for _ in 0..max_iter {
+    let mut iterations = 0;
+    for it in 0..max_iter {
+        iterations = it + 1;
         let (v, logdet) = w.inverse_logdet()?;
         let c = if scaling {
             (logdet / n2 as f64).exp()
@@ -385,7 +387,7 @@ pub(crate) fn sign_solution_dd(
     let xm = DMatrix::from_fn(n, n, |i, j| {
         0.5 * (x[i * n + j].to_f64() + x[j * n + i].to_f64())
     });
-    Some(xm)
+    Some((xm, iterations))
 }
 
 #[cfg(test)]
@@ -407,7 +409,7 @@ mod tests {
     #[test]
     fn scalar_care() {
         let one = DMatrix::from_element(1, 1, 1.0);
-        let x = sign_solution_dd(&one, &one, &one, 100).unwrap();
+        let (x, _) = sign_solution_dd(&one, &one, &one, 100).unwrap();
         assert!((x[(0, 0)] - (1.0 + 2f64.sqrt())).abs() < 4e-16);
     }
 }

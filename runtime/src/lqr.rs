@@ -21,7 +21,7 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use crate::care::{CareOptions, asymmetry, care_with_options, prepare};
+use crate::care::{CareMethod, CareOptions, asymmetry, care_with_options, prepare};
 
 /// Why an LQR / CARE problem could not be solved. Every failure is one of these; a solver
 /// never returns an `X` that fails its own checks.
@@ -87,10 +87,12 @@ pub struct Lqr {
     pub closed_loop_eigs: Vec<Complex<f64>>,
     /// Relative Riccati residual (Frobenius norms, see the module documentation).
     pub residual: f64,
-    /// Sign-function iterations and Newton–Kleinman steps used.
+    /// Sign-function iterations used.
     pub sign_iterations: usize,
     /// Newton–Kleinman refinement steps kept.
     pub newton_steps: usize,
+    /// Which route of the CARE solver produced `X`.
+    pub method: CareMethod,
 }
 
 /// LQR gain for `ẋ = A x + B u` with cost `∫ xᵀQx + uᵀRu dt` (python-control's `lqr`).
@@ -123,6 +125,7 @@ pub fn lqr_with_cross(
         residual: sol.residual,
         sign_iterations: sol.sign_iterations,
         newton_steps: sol.newton_steps,
+        method: sol.method,
     })
 }
 

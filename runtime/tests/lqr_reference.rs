@@ -172,6 +172,14 @@ fn lqr_matches_python_control_and_scipy() {
             l1.newton_steps,
             li.newton_steps
         );
+        // forward eigenvalue differences are meaningful only where the closed-loop eigenvalues
+        // are well conditioned (n ≤ 2: condition numbers ≤ 1.2e4)
+        if n <= 2 {
+            assert!(
+                e1 <= tol && ei <= tol,
+                "n = {n}: forward eigenvalue difference"
+            );
+        }
         for (what, v) in [
             ("K ones", rk1),
             ("X ones", rx1),
@@ -277,12 +285,13 @@ fn riccati_residual_n1_to_10() {
         };
         let us = t.elapsed().as_secs_f64() * 1e6;
         println!(
-            "n = {n:2}: relative residual {:.2e}, max|X| {:.2e}, max|K| {:.2e}, sign its {}, newton {}, max Re λ_cl {:.3e}, {us:.0} µs",
+            "n = {n:2}: relative residual {:.2e}, max|X| {:.2e}, max|K| {:.2e}, sign its {}, newton {}, {:?}, max Re λ_cl {:.3e}, {us:.0} µs",
             l.residual,
             l.x.amax(),
             l.k.amax(),
             l.sign_iterations,
             l.newton_steps,
+            l.method,
             l.closed_loop_eigs
                 .iter()
                 .map(|e| e.re)
