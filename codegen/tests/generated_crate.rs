@@ -215,3 +215,41 @@ fn hostile_names_are_rejected() {
         }
     }
 }
+
+#[test]
+fn build_api_writes_only_on_change() {
+    let tmp = tempfile::tempdir().unwrap();
+    let write = || {
+        pydy_codegen::Build::new()
+            .cart_pendulum(2)
+            .out_dir(tmp.path())
+            .cargo_metadata(false)
+            .write()
+            .unwrap()
+    };
+    let paths = write();
+    assert_eq!(paths, vec![tmp.path().join("cart_pendulum_2.rs")]);
+    let t0 = std::fs::metadata(&paths[0]).unwrap().modified().unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    write();
+    assert_eq!(
+        std::fs::metadata(&paths[0]).unwrap().modified().unwrap(),
+        t0
+    );
+    // No temporary files are left behind.
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn example_build_rs_user_builds_and_runs() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/build_rs_user");
+    let tmp = tempfile::tempdir().unwrap();
+    let target = tmp.path().join("target");
+    cargo(&dir, &target, &["build", "-q"], "-D warnings");
+    let out = Command::new(target.join("debug/build_rs_user"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.starts_with("cart_pendulum_5 xdot = ["), "{text}");
+}
