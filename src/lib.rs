@@ -4,6 +4,9 @@
 //! (simulate, linearize, control), and hosts the `pydy-gen` command-line tool.
 #![forbid(unsafe_code)]
 
+mod interpreted;
+
+pub use interpreted::InterpretedModel;
 pub use pydy_codegen as codegen;
 pub use pydy_runtime as runtime;
 

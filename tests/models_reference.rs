@@ -164,3 +164,22 @@ fn bundled_models_expose_the_contract() {
     let xd20 = pydy::models::cart_pendulum_20::rhs(0.0, &x20, &[0.0], &p20);
     assert!(xd20.iter().all(|v| v.is_finite()));
 }
+
+#[test]
+fn interpreted_model_equals_compiled_model() {
+    use pydy::codegen::expr::Context;
+    let mut ctx = Context::new();
+    let eom = pydy::codegen::systems::cart_pendulum(&mut ctx, 3).unwrap();
+    let sys = pydy::InterpretedModel::new(pydy::codegen::compile(&mut ctx, &eom).unwrap());
+    use pydy::models::cart_pendulum_3 as m;
+    let p = m::DEFAULT_PARAMETERS;
+    let x: [f64; m::NX] = std::array::from_fn(|i| 0.1 * i as f64 - 0.2);
+    let mut out = vec![0.0; m::NX];
+    sys.rhs(0.0, &x, &[0.5], &p, &mut out);
+    assert_eq!(out, m::rhs(0.0, &x, &[0.5], &p).to_vec());
+    let mut jx = vec![0.0; m::NX * m::NX];
+    sys.forcing_full_jacobian_x(&x, &[0.5], 0.0, &p, &mut jx);
+    assert_eq!(jx, m::forcing_full_jacobian_x(&x, &[0.5], 0.0, &p).concat());
+    assert_eq!(sys.total_energy(&x, &p), Some(m::total_energy(&x, &p)));
+    assert_eq!(sys.parameter_names().len(), m::NP);
+}

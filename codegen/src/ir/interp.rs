@@ -67,7 +67,31 @@ fn input(args: &Args<'_>, v: Var) -> f64 {
 /// # Panics
 /// If an input the program reads is missing from `args`.
 pub fn interpret(p: &Program, args: &Args<'_>) -> Vec<Vec<f64>> {
-    let mut val = vec![0.0f64; p.insts.len()];
+    let mut val = Vec::new();
+    run(p, args, &mut val);
+    p.outputs
+        .iter()
+        .map(|o| o.data.iter().map(|&v| val[v as usize]).collect())
+        .collect()
+}
+
+/// Run `p` and write its first output into `out` (row-major), using `scratch` for the
+/// values: no allocation once `scratch` has grown to the program's size.
+///
+/// # Panics
+/// If an input is missing or `out` does not have the first output's size.
+pub fn interpret_into(p: &Program, args: &Args<'_>, scratch: &mut Vec<f64>, out: &mut [f64]) {
+    run(p, args, scratch);
+    let o = &p.outputs[0];
+    assert_eq!(out.len(), o.data.len(), "output size of {}", o.name);
+    for (dst, &v) in out.iter_mut().zip(&o.data) {
+        *dst = scratch[v as usize];
+    }
+}
+
+fn run(p: &Program, args: &Args<'_>, val: &mut Vec<f64>) {
+    val.clear();
+    val.resize(p.insts.len(), 0.0);
     let mut cos_half = 0.0;
     for (i, inst) in p.insts.iter().enumerate() {
         let x = |j: &u32| val[*j as usize];
@@ -94,8 +118,4 @@ pub fn interpret(p: &Program, args: &Args<'_>) -> Vec<Vec<f64>> {
             Inst::CosOf(_) => cos_half,
         };
     }
-    p.outputs
-        .iter()
-        .map(|o| o.data.iter().map(|&v| val[v as usize]).collect())
-        .collect()
 }

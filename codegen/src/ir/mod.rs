@@ -41,7 +41,7 @@ pub mod powers;
 pub mod sin_cos;
 mod stats;
 
-pub use interp::{Args, interpret};
+pub use interp::{Args, interpret, interpret_into};
 pub use lower::{Lowering, Signature};
 pub use stats::{OpCounts, PassStats};
 
