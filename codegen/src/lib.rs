@@ -9,5 +9,7 @@
 #![forbid(unsafe_code)]
 
 pub mod expr;
+pub mod fsutil;
 pub mod mechanics;
+pub mod model;
 pub mod systems;
