@@ -1,5 +1,10 @@
 //! `pydy-gen`: derive, generate, evaluate and simulate multibody models from the command line.
-fn main() {
-    eprintln!("pydy-gen: not yet implemented");
-    std::process::exit(2);
+//! See `pydy-gen --help` and the CLI contract in DESIGN.md.
+#![forbid(unsafe_code)]
+
+#[path = "../cli/mod.rs"]
+mod cli;
+
+fn main() -> std::process::ExitCode {
+    cli::main()
 }

@@ -1,0 +1,354 @@
+//! The command line (clap derive). The surface is the CLI contract of DESIGN.md.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use pydy_codegen::model::{DEFAULT_MAX_LINKS, MAX_POINTS};
+use pydy_codegen::systems::MAX_LINKS;
+use std::path::PathBuf;
+
+const TOP_EXAMPLES: &str = "\
+Examples:
+  pydy-gen --links 5                     write the crate ./cart_pendulum_5
+  pydy-gen models/cart_pendulum_5.toml -o gen/cp5
+  pydy-gen eom --links 2 --format latex
+  echo '{\"cases\": [{\"q\": [0, 1], \"u\": [0, 0], \"r\": [0]}]}' | pydy-gen eval --links 1
+  pydy-gen simulate --links 5 --lqr --plot states.svg
+  pydy-gen lqr --links 3
+
+Exit status: 0 on success, 2 for usage and input errors (flags, model files, JSON),
+1 for runtime failures (derivation, I/O while writing, numerical faults).";
+
+/// pydy-gen: derive, generate, evaluate and simulate multibody models (Kane's method).
+///
+/// Without a subcommand, pydy-gen writes a standalone Rust crate with the generated
+/// equations of motion (mass matrix, forcing, Jacobians, rhs) for the n-link cart pendulum
+/// (`--links N`) or for a model file (`MODEL.toml`).
+#[derive(Parser, Debug)]
+#[command(
+    name = "pydy-gen",
+    version,
+    after_long_help = TOP_EXAMPLES,
+    after_help = "Examples: pydy-gen --links 5 | pydy-gen eom --links 2 | pydy-gen MODEL.toml -o DIR \
+                  (see --help for more)"
+)]
+pub struct Cli {
+    #[command(flatten)]
+    pub global: Global,
+    #[command(flatten)]
+    pub generate: GenerateArgs,
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// Flags accepted everywhere.
+#[derive(Args, Debug, Clone)]
+pub struct Global {
+    /// Raise the limit on the number of links (default 100, at most 1000). Example:
+    /// `pydy-gen eom --links 150 --max-links 150`.
+    ///
+    /// Derivation time and memory grow quickly with n, so larger models are refused unless
+    /// you ask for them.
+    #[arg(long, value_name = "N", global = true, value_parser = parse_max_links)]
+    pub max_links: Option<usize>,
+    /// Print nothing but results and errors. Example: `pydy-gen -q --links 5`.
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    pub quiet: bool,
+    /// Also print what is being done and how long it took, on stderr.
+    /// Example: `pydy-gen eval --links 5 -v < cases.json`.
+    #[arg(short, long, global = true)]
+    pub verbose: bool,
+}
+
+/// Which model to work on: the seed pendulum with N links, or a model file.
+#[derive(Args, Debug, Clone)]
+#[group(required = true, multiple = false)]
+pub struct Source {
+    /// The n-link cart pendulum with the seed's parameters (g = 9.81, masses 0.01/n,
+    /// lengths 1/n). Example: `--links 5`.
+    #[arg(long, value_name = "N", value_parser = parse_links, allow_negative_numbers = true)]
+    pub links: Option<usize>,
+    /// A model file (see models/cart_pendulum_5.toml). Example: `models/cart_pendulum_5.toml`.
+    #[arg(value_name = "MODEL.toml")]
+    pub model: Option<PathBuf>,
+}
+
+/// The top-level form: write a standalone crate.
+#[derive(Args, Debug, Clone)]
+pub struct GenerateArgs {
+    /// The n-link cart pendulum with the seed's parameters (g = 9.81, masses 0.01/n,
+    /// lengths 1/n). Example: `pydy-gen --links 5`.
+    #[arg(
+        long,
+        value_name = "N",
+        value_parser = parse_links,
+        allow_negative_numbers = true,
+        conflicts_with = "model"
+    )]
+    pub links: Option<usize>,
+    /// A model file (see models/cart_pendulum_5.toml).
+    /// Example: `pydy-gen models/cart_pendulum_5.toml`.
+    #[arg(value_name = "MODEL.toml")]
+    pub model: Option<PathBuf>,
+    /// Directory to write the crate into (default: ./NAME, e.g. ./cart_pendulum_5).
+    /// Example: `pydy-gen --links 5 -o gen/cp5`.
+    #[arg(short = 'o', long = "output", value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    /// Replace an existing directory even if pydy-gen did not write it.
+    /// Example: `pydy-gen --links 5 -o gen/cp5 --force`.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Subcommand, Debug, Clone)]
+pub enum Command {
+    /// Print the equations of motion: Fr, Fr*, the mass matrix M and the forcing f.
+    ///
+    /// Examples:
+    ///   pydy-gen eom --links 1
+    ///   pydy-gen eom --links 2 --format sympy > eom.py
+    ///   pydy-gen eom models/cart_pendulum_5.toml --format latex
+    #[command(verbatim_doc_comment)]
+    Eom(EomArgs),
+    /// Evaluate M, f, the full forms, xdot and the Jacobians at JSON cases read from stdin.
+    ///
+    /// Input:  {"cases": [{"params": {"g": 9.81, "m0": 1.0}, "q": [...], "u": [...],
+    ///                     "r": [...], "t": 0.0}]}
+    /// `params` may leave names out (they take the model's defaults); `r` defaults to zeros
+    /// and `t` to 0. Output (stdout): {"cases": [{"mass_matrix", "forcing",
+    /// "mass_matrix_full", "forcing_full", "xdot", "forcing_full_jacobian_x",
+    /// "forcing_full_jacobian_r"}]}, matrices as lists of rows.
+    ///
+    /// Example:
+    ///   echo '{"cases": [{"q": [0, 1.5], "u": [0, 0], "r": [0]}]}' | pydy-gen eval --links 1
+    #[command(verbatim_doc_comment)]
+    Eval(EvalArgs),
+    /// Simulate the model: open loop, or closed loop with the LQR controller (--lqr).
+    ///
+    /// Examples:
+    ///   pydy-gen simulate --links 5 --lqr --plot states.svg --animate balance.gif
+    ///   pydy-gen simulate models/cart_pendulum_2.toml --t-end 5 --points 501 --csv x.csv
+    #[command(verbatim_doc_comment)]
+    Simulate(SimulateArgs),
+    /// Linearize about the upright equilibrium and design the LQR gain; prints JSON with
+    /// A, B, the controllability check, K, the Riccati solution X and the closed-loop poles.
+    ///
+    /// Example:
+    ///   pydy-gen lqr --links 3
+    #[command(verbatim_doc_comment)]
+    Lqr(LqrArgs),
+    /// Write the seed notebook as one HTML page: equations, plots, animations, LQR.
+    ///
+    /// Example:
+    ///   pydy-gen report --links 5 -o report
+    #[command(verbatim_doc_comment)]
+    Report(ReportArgs),
+    /// Print operation counts (adds, muls, calls) per generated function, before and after
+    /// each IR pass, and the number of temporaries.
+    ///
+    /// Example:
+    ///   pydy-gen stats --links 5
+    #[command(verbatim_doc_comment)]
+    Stats(StatsArgs),
+}
+
+impl Command {
+    /// The subcommand's name on the command line.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Command::Eom(_) => "eom",
+            Command::Eval(_) => "eval",
+            Command::Simulate(_) => "simulate",
+            Command::Lqr(_) => "lqr",
+            Command::Report(_) => "report",
+            Command::Stats(_) => "stats",
+        }
+    }
+}
+
+/// How `eom` prints expressions.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Readable text: q1' for derivatives, ** for powers.
+    Text,
+    /// A Python script that SymPy runs (`sympify`-able expressions).
+    Sympy,
+    /// LaTeX math (bmatrix environments).
+    Latex,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct EomArgs {
+    #[command(flatten)]
+    pub source: Source,
+    /// Output syntax. Example: `--format sympy`.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct EvalArgs {
+    #[command(flatten)]
+    pub source: Source,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub source: Source,
+    /// Close the loop with the LQR gain about the upright equilibrium (Q, R from the model,
+    /// the seed's Q = ones, R = 1 by default). Example: `--lqr`.
+    #[arg(long)]
+    pub lqr: bool,
+    /// End time in seconds (default: the model's, 10). Example: `--t-end 5`.
+    #[arg(
+        long,
+        value_name = "S",
+        value_parser = parse_positive_seconds,
+        allow_negative_numbers = true
+    )]
+    pub t_end: Option<f64>,
+    /// Number of output times including both ends (default: the model's, 1000).
+    /// Example: `--points 501`.
+    #[arg(long, value_name = "K", value_parser = parse_points, allow_negative_numbers = true)]
+    pub points: Option<usize>,
+    /// Write the trajectory as JSON ({"names", "t", "x", "gain", "stats"}).
+    /// Example: `--json run.json`.
+    #[arg(long, value_name = "F")]
+    pub json: Option<PathBuf>,
+    /// Write the trajectory as CSV (a header, then t and the state per row).
+    /// Example: `--csv run.csv`.
+    #[arg(long, value_name = "F")]
+    pub csv: Option<PathBuf>,
+    /// Plot coordinates and speeds against time; SVG or PNG by extension.
+    /// Example: `--plot states.svg`.
+    #[arg(long, value_name = "F.svg|F.png", value_parser = parse_plot_path)]
+    pub plot: Option<PathBuf>,
+    /// Animate the cart and links as a GIF (30 frames per simulated second).
+    /// Example: `--animate pendulum.gif`.
+    #[arg(long, value_name = "F.gif", value_parser = parse_gif_path)]
+    pub animate: Option<PathBuf>,
+    /// Write one self-contained HTML page with an interactive viewer and the plots.
+    /// Example: `--html viewer.html`.
+    #[arg(long, value_name = "F.html", value_parser = parse_html_path)]
+    pub html: Option<PathBuf>,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct LqrArgs {
+    #[command(flatten)]
+    pub source: Source,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct ReportArgs {
+    #[command(flatten)]
+    pub source: Source,
+    /// Directory for the report (index.html and its pictures). Example: `-o report`.
+    #[arg(short = 'o', long = "output", value_name = "DIR", required = true)]
+    pub output: PathBuf,
+    /// Replace an existing directory even if pydy-gen did not write it.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct StatsArgs {
+    #[command(flatten)]
+    pub source: Source,
+}
+
+// ----- value parsers: one-line messages that say what is expected --------------------------
+
+fn parse_count(s: &str, what: &str, example: &str) -> Result<u64, String> {
+    let t = s.trim();
+    if t.is_empty() {
+        return Err(format!("expected {what}, e.g. {example}"));
+    }
+    if t.starts_with('-') && t[1..].bytes().all(|b| b.is_ascii_digit()) && t.len() > 1 {
+        return Err(format!("must be positive; expected {what}, e.g. {example}"));
+    }
+    if !t.bytes().all(|b| b.is_ascii_digit() || b == b'_') {
+        return Err(format!(
+            "not a whole number; expected {what}, e.g. {example}"
+        ));
+    }
+    t.replace('_', "")
+        .parse::<u64>()
+        .map_err(|_| format!("too large; expected {what}, e.g. {example}"))
+}
+
+/// `--links N`: a whole number ≥ 1 (the upper limit is checked against `--max-links` later,
+/// so that the message can say how to raise it).
+pub fn parse_links(s: &str) -> Result<usize, String> {
+    let n = parse_count(s, "a whole number of links ≥ 1", "--links 5")?;
+    if n == 0 {
+        return Err("must be at least 1 (the number of pendulum links), e.g. --links 5".into());
+    }
+    Ok(usize::try_from(n).unwrap_or(usize::MAX))
+}
+
+fn parse_max_links(s: &str) -> Result<usize, String> {
+    let n = parse_count(s, "a whole number of links", "--max-links 200")?;
+    if n == 0 {
+        return Err(format!(
+            "must be at least 1 (the default is {DEFAULT_MAX_LINKS})"
+        ));
+    }
+    if n > MAX_LINKS as u64 {
+        return Err(format!(
+            "is beyond the hard limit of {MAX_LINKS} links (pydy_codegen::systems::MAX_LINKS)"
+        ));
+    }
+    Ok(n as usize)
+}
+
+fn parse_points(s: &str) -> Result<usize, String> {
+    let n = parse_count(s, "a whole number of output times ≥ 2", "--points 1000")?;
+    if n < 2 {
+        return Err("must be at least 2 (both ends of the time span), e.g. --points 1000".into());
+    }
+    if n > MAX_POINTS as u64 {
+        return Err(format!("is above the limit of {MAX_POINTS} output times"));
+    }
+    Ok(n as usize)
+}
+
+fn parse_positive_seconds(s: &str) -> Result<f64, String> {
+    let x: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| "not a number; expected seconds, e.g. --t-end 10".to_string())?;
+    if !(x.is_finite() && x > 0.0) {
+        return Err("must be a positive, finite number of seconds, e.g. --t-end 10".into());
+    }
+    Ok(x)
+}
+
+fn with_extension(s: &str, exts: &[&str], example: &str) -> Result<PathBuf, String> {
+    let p = PathBuf::from(s);
+    let ext = p
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase());
+    match ext {
+        Some(e) if exts.contains(&e.as_str()) => Ok(p),
+        _ => Err(format!(
+            "the file name must end in {}, e.g. {example}",
+            exts.iter()
+                .map(|e| format!(".{e}"))
+                .collect::<Vec<_>>()
+                .join(" or ")
+        )),
+    }
+}
+
+fn parse_plot_path(s: &str) -> Result<PathBuf, String> {
+    with_extension(s, &["svg", "png"], "--plot states.svg")
+}
+
+fn parse_gif_path(s: &str) -> Result<PathBuf, String> {
+    with_extension(s, &["gif"], "--animate pendulum.gif")
+}
+
+fn parse_html_path(s: &str) -> Result<PathBuf, String> {
+    with_extension(s, &["html", "htm"], "--html viewer.html")
+}

@@ -1,0 +1,123 @@
+//! `pydy-gen eom`: print Fr, Fr*, M and f as text, SymPy or LaTeX.
+
+use super::args::{EomArgs, Format, Global};
+use super::source;
+use super::ui::Ui;
+use pydy_codegen::expr::{Context, ExprId, Matrix, Node, Style};
+use pydy_codegen::mechanics::EquationsOfMotion;
+use std::io::{self, BufWriter, Write};
+
+pub fn run(a: &EomArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+    let model = source::load(&a.source, g, ui)?;
+    let (ctx, eom) = source::derive(&model, ui)?;
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    write_eom(&mut out, &ctx, &eom, a.format)?;
+    out.flush()?;
+    ui.detail("printed");
+    Ok(())
+}
+
+/// The name of an atom (a parameter symbol or a dynamic symbol).
+pub fn atom_name(ctx: &Context, e: ExprId) -> String {
+    match ctx.node(e) {
+        Node::Sym(s) | Node::Dyn { sym: s, order: 0 } => ctx.symbol_name(*s).to_string(),
+        _ => ctx.print(e, Style::Text),
+    }
+}
+
+const SECTIONS: [(&str, &str, &str); 4] = [
+    ("fr", "F_r", "generalized active forces Fr"),
+    ("frstar", "F_r^*", "generalized inertia forces Fr*"),
+    ("mass_matrix", "M", "mass matrix M (M u' = f)"),
+    ("forcing", "f", "forcing f"),
+];
+
+fn matrices(eom: &EquationsOfMotion) -> [&Matrix; 4] {
+    [&eom.fr, &eom.frstar, &eom.mass_matrix, &eom.forcing]
+}
+
+pub fn write_eom(
+    out: &mut impl Write,
+    ctx: &Context,
+    eom: &EquationsOfMotion,
+    format: Format,
+) -> io::Result<()> {
+    let names = |v: &[ExprId]| v.iter().map(|&e| atom_name(ctx, e)).collect::<Vec<_>>();
+    let (q, u, r, p) = (
+        names(&eom.q),
+        names(&eom.u),
+        names(&eom.r),
+        names(&eom.params),
+    );
+    match format {
+        Format::Text => {
+            writeln!(out, "# {}: equations of motion by Kane's method", eom.name)?;
+            writeln!(
+                out,
+                "# coordinates {}; speeds {}; inputs {}; parameters {}",
+                q.join(", "),
+                u.join(", "),
+                r.join(", "),
+                p.join(", ")
+            )?;
+            for ((key, _, title), m) in SECTIONS.iter().zip(matrices(eom)) {
+                writeln!(out, "\n# {title}, {} x {}", m.rows, m.cols)?;
+                for i in 0..m.rows {
+                    for j in 0..m.cols {
+                        let idx = if m.cols == 1 {
+                            format!("[{i}]")
+                        } else {
+                            format!("[{i}][{j}]")
+                        };
+                        writeln!(out, "{key}{idx} = {}", ctx.print(m.get(i, j), Style::Text))?;
+                    }
+                }
+            }
+        }
+        Format::Sympy => {
+            writeln!(out, "# {}: equations of motion by Kane's method", eom.name)?;
+            writeln!(out, "from sympy import *")?;
+            writeln!(out, "t = Symbol('t')")?;
+            if !p.is_empty() {
+                writeln!(out, "{}, = symbols('{}')", p.join(", "), p.join(" "))?;
+            }
+            let dynamic: Vec<String> = q.iter().chain(&u).chain(&r).cloned().collect();
+            if !dynamic.is_empty() {
+                writeln!(
+                    out,
+                    "{}, = symbols('{}', cls=Function)",
+                    dynamic.join(", "),
+                    dynamic.join(" ")
+                )?;
+            }
+            for ((key, _, title), m) in SECTIONS.iter().zip(matrices(eom)) {
+                writeln!(out, "# {title}")?;
+                writeln!(out, "{key} = Matrix([")?;
+                for i in 0..m.rows {
+                    let row: Vec<String> = (0..m.cols)
+                        .map(|j| ctx.print(m.get(i, j), Style::Sympy))
+                        .collect();
+                    writeln!(out, "    [{}],", row.join(", "))?;
+                }
+                writeln!(out, "])")?;
+            }
+        }
+        Format::Latex => {
+            writeln!(out, "% {}: equations of motion by Kane's method", eom.name)?;
+            for ((_, sym, title), m) in SECTIONS.iter().zip(matrices(eom)) {
+                writeln!(out, "% {title}")?;
+                writeln!(out, "{sym} = \\begin{{bmatrix}}")?;
+                for i in 0..m.rows {
+                    let row: Vec<String> = (0..m.cols)
+                        .map(|j| ctx.print(m.get(i, j), Style::Latex))
+                        .collect();
+                    let end = if i + 1 < m.rows { " \\\\" } else { "" };
+                    writeln!(out, "  {}{end}", row.join(" & "))?;
+                }
+                writeln!(out, "\\end{{bmatrix}}\n")?;
+            }
+        }
+    }
+    Ok(())
+}

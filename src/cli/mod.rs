@@ -1,0 +1,87 @@
+//! The `pydy-gen` command line: argument parsing, dispatch, and the error edge.
+//!
+//! Every subcommand returns `anyhow::Result<()>`; [`main`] turns an error into one line on
+//! stderr and an exit code (2 for usage and input errors, 1 for runtime failures, see
+//! [`error`]). A panic hook turns a bug into the same one-line form with exit code 1.
+
+mod args;
+mod eom;
+mod error;
+mod eval;
+mod generate;
+mod pending;
+mod source;
+mod ui;
+
+use args::{Cli, Command};
+use clap::Parser;
+use std::process::ExitCode;
+
+/// Stack for the worker thread: deep expression trees are printed recursively.
+const STACK_BYTES: usize = 256 << 20;
+
+/// Parse the command line, run it, and map the outcome to an exit code.
+pub fn main() -> ExitCode {
+    error::install_panic_hook();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            return match e.kind() {
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+                    let _ = e.print();
+                    ExitCode::SUCCESS
+                }
+                _ => {
+                    error::report(&error::clap_one_line(&e));
+                    ExitCode::from(2)
+                }
+            };
+        }
+    };
+    let worker = std::thread::Builder::new()
+        .name("pydy-gen".into())
+        .stack_size(STACK_BYTES)
+        .spawn(move || run(cli));
+    let outcome = match worker {
+        Ok(handle) => match handle.join() {
+            Ok(r) => r,
+            // The panic hook has already reported and exited; this is a net behind the net.
+            Err(_) => Err(anyhow::anyhow!(
+                "internal error: the worker thread panicked"
+            )),
+        },
+        Err(e) => Err(anyhow::Error::new(e).context("cannot start the worker thread")),
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if error::is_broken_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            error::report(&format!("{e:#}"));
+            ExitCode::from(error::exit_code(&e))
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    let ui = ui::Ui::new(&cli.global);
+    if let Some(cmd) = &cli.command {
+        let g = &cli.generate;
+        if g.links.is_some() || g.model.is_some() || g.output.is_some() || g.force {
+            return Err(error::input(format!(
+                "--links, MODEL.toml, -o and --force go after the subcommand: \
+                 pydy-gen {} --links N ...",
+                cmd.name()
+            )));
+        }
+    }
+    match &cli.command {
+        Some(Command::Eom(a)) => eom::run(a, &cli.global, &ui),
+        Some(Command::Eval(a)) => eval::run(a, &cli.global, &ui),
+        Some(Command::Simulate(a)) => pending::simulate(a, &cli.global, &ui),
+        Some(Command::Lqr(a)) => pending::lqr(a, &cli.global, &ui),
+        Some(Command::Report(a)) => pending::report(a, &cli.global, &ui),
+        Some(Command::Stats(a)) => pending::stats(a, &cli.global, &ui),
+        None => generate::run(&cli.generate, &cli.global, &ui),
+    }
+}

@@ -1,0 +1,49 @@
+//! Resolving `--links N | MODEL.toml` into a validated model, and deriving it.
+
+use super::args::{Global, Source};
+use super::error::input;
+use super::ui::Ui;
+use anyhow::Context as _;
+use pydy_codegen::expr::Context;
+use pydy_codegen::mechanics::EquationsOfMotion;
+use pydy_codegen::model::{DEFAULT_MAX_LINKS, Limits, Model};
+
+/// The limits in force (`--max-links`).
+pub fn limits(g: &Global) -> Limits {
+    Limits {
+        max_links: g.max_links.unwrap_or(DEFAULT_MAX_LINKS),
+    }
+}
+
+/// The model named on the command line, validated against the limits. Every failure is an
+/// input error (exit 2) naming the flag or the file, line and column.
+pub fn load(src: &Source, g: &Global, ui: &Ui) -> anyhow::Result<Model> {
+    let limits = limits(g);
+    let model = match (src.links, &src.model) {
+        (Some(n), None) => {
+            if let Some((_, why)) = limits.links_problem(i64::try_from(n).unwrap_or(i64::MAX)) {
+                return Err(input(format!("--links {n} {why}")));
+            }
+            Model::cart_pendulum(n)
+        }
+        (None, Some(path)) => Model::from_file_with(path, &limits)?,
+        _ => return Err(input("give either --links N or a MODEL.toml file")),
+    };
+    ui.detail(&format!(
+        "model {}: {}-link {}",
+        model.name,
+        model.links(),
+        model.system.kind.name()
+    ));
+    Ok(model)
+}
+
+/// Derive the equations of motion (a runtime failure, exit 1, if it fails).
+pub fn derive(model: &Model, ui: &Ui) -> anyhow::Result<(Context, EquationsOfMotion)> {
+    let mut ctx = Context::new();
+    let eom = model
+        .derive(&mut ctx)
+        .with_context(|| format!("cannot derive the equations of motion of {}", model.name))?;
+    ui.detail(&format!("derived: {} DAG nodes", ctx.len()));
+    Ok((ctx, eom))
+}
