@@ -67,7 +67,7 @@ pub struct Source {
     #[arg(long, value_name = "N", value_parser = parse_links, allow_negative_numbers = true)]
     pub links: Option<usize>,
     /// A model file (see models/cart_pendulum_5.toml). Example: `models/cart_pendulum_5.toml`.
-    #[arg(value_name = "MODEL.toml")]
+    #[arg(value_name = "MODEL.toml", value_parser = parse_model_path)]
     pub model: Option<PathBuf>,
 }
 
@@ -86,7 +86,7 @@ pub struct GenerateArgs {
     pub links: Option<usize>,
     /// A model file (see models/cart_pendulum_5.toml).
     /// Example: `pydy-gen models/cart_pendulum_5.toml`.
-    #[arg(value_name = "MODEL.toml")]
+    #[arg(value_name = "MODEL.toml", value_parser = parse_model_path)]
     pub model: Option<PathBuf>,
     /// Directory to write the crate into (default: ./NAME, e.g. ./cart_pendulum_5).
     /// Example: `pydy-gen --links 5 -o gen/cp5`.
@@ -340,6 +340,29 @@ fn with_extension(s: &str, exts: &[&str], example: &str) -> Result<PathBuf, Stri
         )),
     }
 }
+
+/// A model file name: it must end in `.toml`, so that a mistyped subcommand is not taken for
+/// a file.
+fn parse_model_path(s: &str) -> Result<PathBuf, String> {
+    let p = PathBuf::from(s);
+    if p.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("toml"))
+    {
+        return Ok(p);
+    }
+    if !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(format!(
+            "not a subcommand ({}) nor a model file (model files end in .toml)",
+            SUBCOMMANDS.join(", ")
+        ));
+    }
+    Err("a model file name must end in .toml, e.g. models/cart_pendulum_5.toml".into())
+}
+
+const SUBCOMMANDS: [&str; 6] = ["eom", "eval", "simulate", "lqr", "report", "stats"];
 
 fn parse_plot_path(s: &str) -> Result<PathBuf, String> {
     with_extension(s, &["svg", "png"], "--plot states.svg")

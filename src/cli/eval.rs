@@ -105,6 +105,16 @@ impl<'de> Deserialize<'de> for Params {
 }
 
 fn parse_input(text: &[u8]) -> anyhow::Result<Vec<CaseIn>> {
+    // serde would also accept a struct written as an array; insist on an object.
+    if let Some(at) = text.iter().position(|b| !b.is_ascii_whitespace()) {
+        if text[at] != b'{' {
+            let (line, col) = pydy_codegen::model::line_column(&String::from_utf8_lossy(text), at);
+            return Err(input(format!(
+                "stdin:{line}:{col}: invalid input: expected a JSON object \
+                 {{\"cases\": [...]}}"
+            )));
+        }
+    }
     let parsed: Input = serde_json::from_slice(text).map_err(|e| {
         let msg = e.to_string();
         let msg = msg
