@@ -406,3 +406,47 @@ fn hostile_model_names_are_refused_and_nothing_is_written() {
         }
     }
 }
+
+#[test]
+fn a_panic_is_one_line_and_exit_code_1() {
+    let dir = Scratch::new("panic");
+    let out = std::process::Command::new(common::BIN)
+        .args(["eom", "--links", "1"])
+        .current_dir(dir.path())
+        .env("PYDY_GEN_TEST_PANIC", "1")
+        .env("RUST_BACKTRACE", "full")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.starts_with("pydy-gen: internal error: deliberate panic"),
+        "{err}"
+    );
+    assert!(err.contains("this is a bug"), "{err}");
+    assert!(
+        !err.contains("panicked") && !err.contains("stack backtrace"),
+        "{err}"
+    );
+}
+
+#[test]
+fn closed_stdout_is_not_an_error() {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(common::BIN)
+        .args(["eom", "--links", "3"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away at once, as with `| head -0`
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !err.contains("panicked") && !err.contains("internal error"),
+        "{err}"
+    );
+    assert!(out.status.code() == Some(0), "{err}");
+}

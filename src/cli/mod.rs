@@ -63,7 +63,13 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// Set to make `pydy-gen` panic on purpose (tests of the panic hook only).
+const TEST_PANIC_VAR: &str = "PYDY_GEN_TEST_PANIC";
+
 fn run(cli: Cli) -> anyhow::Result<()> {
+    if std::env::var_os(TEST_PANIC_VAR).is_some() {
+        panic!("deliberate panic requested by {TEST_PANIC_VAR}");
+    }
     let ui = ui::Ui::new(&cli.global);
     if let Some(cmd) = &cli.command {
         let g = &cli.generate;
