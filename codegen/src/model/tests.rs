@@ -742,3 +742,52 @@ fn validate_checks_models_built_in_code() {
     );
     m.validate(&Limits { max_links: 500 }).unwrap();
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn check_error(text: &str, e: &ModelError) {
+        let lines = text.split('\n').count();
+        assert!(
+            e.line >= 1 && e.line <= lines,
+            "{e} (text has {lines} lines)"
+        );
+        assert!(e.column >= 1, "{e}");
+        let shown = e.to_string();
+        assert!(!shown.contains('\n') && !shown.contains('\r'), "{shown:?}");
+        assert!(
+            !shown.chars().any(super::super::error::is_dangerous_char),
+            "{shown:?}"
+        );
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(512))]
+
+        /// Arbitrary text never panics; every error has a position inside the text.
+        #[test]
+        fn arbitrary_text_never_panics(text in "\\PC{0,200}") {
+            if let Err(e) = Model::from_str(&text, "fuzz.toml") {
+                check_error(&text, &e);
+            }
+        }
+
+        /// Small edits of a good file: either a valid model or a located one-line error.
+        #[test]
+        fn mutated_good_file(pos in 0usize..400, del in 0usize..4, ins in "[\\PC\\n\"\\[\\]=#.,-]{0,6}") {
+            let mut chars: Vec<char> = GOOD.chars().collect();
+            let at = pos.min(chars.len());
+            let end = (at + del).min(chars.len());
+            chars.splice(at..end, ins.chars());
+            let text: String = chars.into_iter().collect();
+            match Model::from_str(&text, "fuzz.toml") {
+                Ok(m) => {
+                    m.validate(&Limits::default()).unwrap();
+                    prop_assert!(m.parameters().iter().all(|x| x.is_finite()));
+                }
+                Err(e) => check_error(&text, &e),
+            }
+        }
+    }
+}
