@@ -240,3 +240,41 @@ fn help_explains_every_subcommand() {
     assert_eq!(r.code, 0);
     assert!(r.stdout.starts_with("pydy-gen "));
 }
+
+/// `eom --format sympy` is a script SymPy runs; its matrices have the right shapes and its
+/// mass matrix is symmetric. Skipped (with a message) where python3 with SymPy is missing.
+#[test]
+fn eom_sympy_format_runs_in_sympy() {
+    let have = std::process::Command::new("python3")
+        .args(["-c", "import sympy"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !have {
+        eprintln!("skipped: python3 with sympy is not installed");
+        return;
+    }
+    let r = run(&["eom", "--links", "2", "--format", "sympy"], "");
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let dir = common::Scratch::new("sympy");
+    let script = dir.path().join("eom.py");
+    std::fs::write(
+        &script,
+        format!(
+            "{}\nassert mass_matrix.shape == (3, 3) and forcing.shape == (3, 1)\n\
+             assert fr.shape == (3, 1) and frstar.shape == (3, 1)\n\
+             assert simplify(mass_matrix - mass_matrix.T) == zeros(3, 3)\nprint('ok')\n",
+            r.stdout
+        ),
+    )
+    .unwrap();
+    let out = std::process::Command::new("python3")
+        .arg(&script)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "ok");
+}
