@@ -117,6 +117,14 @@ fn bad_flags() {
         "not a whole number",
     );
     usage(&["report", "--links", "2"], "--output");
+    usage(
+        &["simulate", "--links", "2", "--json", "no/such/dir/x.json"],
+        "--json no/such/dir/x.json: the directory no/such/dir does not exist",
+    );
+    usage(
+        &["simulate", "--links", "2", "--csv", "."],
+        "is a directory",
+    );
     usage(&["nosuch.toml"], "nosuch.toml: cannot read");
     usage(&["eom", "nosuch.toml"], "nosuch.toml: cannot read");
     usage(&["eom", "."], "must end in .toml");

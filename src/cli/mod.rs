@@ -9,6 +9,7 @@ mod eom;
 mod error;
 mod eval;
 mod generate;
+mod output;
 mod pending;
 mod source;
 mod ui;

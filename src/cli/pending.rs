@@ -2,6 +2,7 @@
 //! model files get the same errors as everywhere) and then say so.
 
 use super::args::{Global, LqrArgs, ReportArgs, SimulateArgs, StatsArgs};
+use super::output;
 use super::source;
 use super::ui::Ui;
 
@@ -11,6 +12,17 @@ fn not_yet(what: &str) -> anyhow::Error {
 
 pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     source::load(&a.source, g, ui)?;
+    for (flag, path) in [
+        ("--json", &a.json),
+        ("--csv", &a.csv),
+        ("--plot", &a.plot),
+        ("--animate", &a.animate),
+        ("--html", &a.html),
+    ] {
+        if let Some(p) = path {
+            output::check_output_path(flag, p)?;
+        }
+    }
     Err(not_yet("simulate"))
 }
 

@@ -1,0 +1,43 @@
+//! Writing output files: checked up front, written atomically (temp file + rename), errors
+//! naming the file.
+
+use super::error::input;
+use anyhow::Context as _;
+use pydy_codegen::fsutil;
+use pydy_codegen::model::sanitize;
+use std::path::Path;
+
+/// The path for messages (control and bidi characters escaped).
+pub fn shown(path: &Path) -> String {
+    sanitize(&path.display().to_string())
+}
+
+/// Check before any work that `path` can be written: its directory exists and it is not a
+/// directory itself. `flag` names the option in the message (e.g. `--plot`). An input error
+/// (exit 2) otherwise, so that a long run does not fail at its very end.
+pub fn check_output_path(flag: &str, path: &Path) -> anyhow::Result<()> {
+    if path.is_dir() {
+        return Err(input(format!(
+            "{flag} {}: is a directory; give a file name",
+            shown(path)
+        )));
+    }
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+    if let Some(dir) = parent {
+        if !dir.is_dir() {
+            return Err(input(format!(
+                "{flag} {}: the directory {} does not exist",
+                shown(path),
+                shown(dir)
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Write `bytes` to `path` atomically (see [`fsutil::write_atomic`]); a failure is a runtime
+/// error (exit 1) naming the file, and leaves any old file intact.
+#[allow(dead_code)] // used by the simulate/report outputs as they are wired
+pub fn write_file(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    fsutil::write_atomic(path, bytes).with_context(|| format!("cannot write {}", shown(path)))
+}
