@@ -5,6 +5,16 @@
 //! controllability, LQR (`lqr`), simulation scenarios (`sim`) and visualization (`viz`).
 #![forbid(unsafe_code)]
 
+pub mod care;
+pub mod ctrb;
+mod dd;
+pub mod eig;
+pub mod linearize;
+pub mod lqr;
+pub mod lyapunov;
+pub mod ode;
+pub mod scenario;
+pub mod sim;
 pub mod system;
 pub mod trajectory;
 pub mod viz;
