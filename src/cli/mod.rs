@@ -5,13 +5,17 @@
 //! [`error`]). A panic hook turns a bug into the same one-line form with exit code 1.
 
 mod args;
+mod control;
 mod eom;
 mod error;
 mod eval;
 mod generate;
 mod output;
 mod pending;
+mod simulate;
 mod source;
+mod stats;
+mod system;
 mod ui;
 
 use args::{Cli, Command};
@@ -85,10 +89,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     match &cli.command {
         Some(Command::Eom(a)) => eom::run(a, &cli.global, &ui),
         Some(Command::Eval(a)) => eval::run(a, &cli.global, &ui),
-        Some(Command::Simulate(a)) => pending::simulate(a, &cli.global, &ui),
-        Some(Command::Lqr(a)) => pending::lqr(a, &cli.global, &ui),
+        Some(Command::Simulate(a)) => simulate::simulate(a, &cli.global, &ui),
+        Some(Command::Lqr(a)) => control::lqr(a, &cli.global, &ui),
         Some(Command::Report(a)) => pending::report(a, &cli.global, &ui),
-        Some(Command::Stats(a)) => pending::stats(a, &cli.global, &ui),
+        Some(Command::Stats(a)) => stats::stats(a, &cli.global, &ui),
         None => generate::run(&cli.generate, &cli.global, &ui),
     }
 }

@@ -41,3 +41,14 @@ pub fn check_output_path(flag: &str, path: &Path) -> anyhow::Result<()> {
 pub fn write_file(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     fsutil::write_atomic(path, bytes).with_context(|| format!("cannot write {}", shown(path)))
 }
+
+/// Print `text` and a newline on stdout (a closed pipe is not an error, see
+/// [`super::error::is_broken_pipe`]).
+pub fn print_stdout(text: &str) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    writeln!(out, "{text}")?;
+    out.flush()?;
+    Ok(())
+}

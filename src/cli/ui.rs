@@ -21,7 +21,6 @@ impl Ui {
     }
 
     /// A status line (e.g. "wrote ./cart_pendulum_5"), unless `--quiet`.
-    #[allow(dead_code)]
     pub fn info(&self, msg: &str) {
         if !self.quiet {
             let _ = writeln!(std::io::stderr().lock(), "pydy-gen: {msg}");
@@ -34,5 +33,63 @@ impl Ui {
             let ms = self.start.elapsed().as_secs_f64() * 1e3;
             let _ = writeln!(std::io::stderr().lock(), "pydy-gen: [{ms:9.1} ms] {msg}");
         }
+    }
+
+    /// Whether progress indicators may be drawn: stderr is a terminal and not `--quiet`.
+    /// Piped or redirected output never carries them.
+    fn interactive(&self) -> bool {
+        use std::io::IsTerminal as _;
+        !self.quiet && std::io::stderr().is_terminal()
+    }
+
+    /// A spinner with `msg` while long work runs (hidden when not interactive); finish it
+    /// with `finish_and_clear`.
+    pub fn spinner(&self, msg: &str) -> indicatif::ProgressBar {
+        if !self.interactive() {
+            return indicatif::ProgressBar::hidden();
+        }
+        let pb = indicatif::ProgressBar::new_spinner();
+        pb.set_message(msg.to_string());
+        pb.enable_steady_tick(std::time::Duration::from_millis(100));
+        pb
+    }
+
+    /// A progress bar over `len` steps (hidden when not interactive).
+    pub fn bar(&self, len: u64, msg: &str) -> indicatif::ProgressBar {
+        if !self.interactive() {
+            return indicatif::ProgressBar::hidden();
+        }
+        let pb = indicatif::ProgressBar::new(len);
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} ({eta})")
+        {
+            pb.set_style(style.progress_chars("=> "));
+        }
+        pb.set_message(msg.to_string());
+        pb
+    }
+
+    /// Encode the GIF animation of `traj` at 30 frames per simulated second, with a progress
+    /// bar. Returns the number of frames.
+    pub fn progress_gif(
+        &self,
+        path: &std::path::Path,
+        traj: &pydy_runtime::Trajectory,
+        geometry: &impl pydy_runtime::viz::scene::SceneGeometry,
+    ) -> anyhow::Result<usize> {
+        use anyhow::Context as _;
+        use pydy_runtime::viz::animate;
+        let shown = super::output::shown(path);
+        let opts = animate::AnimationOptions::default();
+        let scene = animate::animation_scene(traj, geometry, opts.fps)
+            .with_context(|| format!("--animate {shown}"))?;
+        let total = scene.frames.len();
+        let pb = self.bar(total as u64, "encoding GIF");
+        let r = animate::write_gif_with_progress(path, &scene, &opts, |done, _| {
+            pb.set_position(done as u64)
+        });
+        pb.finish_and_clear();
+        r.with_context(|| format!("--animate {shown}"))?;
+        Ok(total)
     }
 }

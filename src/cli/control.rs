@@ -1,0 +1,104 @@
+//! `pydy-gen lqr` and the LQR design shared with `simulate --lqr` and `report`.
+
+use super::args::{Global, LqrArgs};
+use super::system::runnable;
+use super::ui::Ui;
+use super::{error::input, source};
+use anyhow::Context as _;
+use nalgebra::DMatrix;
+use pydy_codegen::model::{Model, QWeight, RWeight};
+use pydy_runtime::System;
+use pydy_runtime::scenario::{LqrDesign, StateWeight, cart_pendulum_upright, design_lqr};
+use serde_json::{Value, json};
+
+/// The model's LQR weights as matrices for `sys`.
+pub fn weights(model: &Model, sys: &dyn System) -> anyhow::Result<(StateWeight, DMatrix<f64>)> {
+    let q = match &model.controller.q {
+        QWeight::Ones => StateWeight::Ones,
+        QWeight::Identity => StateWeight::Identity,
+        QWeight::Matrix(rows) => StateWeight::Matrix(rows.clone()),
+    };
+    let nr = sys.nr();
+    let r = match &model.controller.r {
+        RWeight::Scalar(s) => DMatrix::from_diagonal_element(nr, nr, *s),
+        RWeight::Matrix(rows) => {
+            if rows.len() != nr || rows.iter().any(|row| row.len() != nr) {
+                return Err(input(format!(
+                    "{}: controller r must be {nr} × {nr}",
+                    model.name
+                )));
+            }
+            DMatrix::from_fn(nr, nr, |i, j| rows[i][j])
+        }
+    };
+    Ok((q, r))
+}
+
+/// Linearize about the upright equilibrium and design the LQR gain.
+pub fn design(model: &Model, sys: &dyn System, ui: &Ui) -> anyhow::Result<LqrDesign> {
+    let p = model.parameters();
+    let x_eq = cart_pendulum_upright(sys.nq());
+    let r_eq = vec![0.0; sys.nr()];
+    let (q, r) = weights(model, sys)?;
+    let d = design_lqr(sys, &p, &x_eq, &r_eq, &q, &r)
+        .with_context(|| format!("LQR design for {} failed", model.name))?;
+    ui.detail(&format!(
+        "LQR: relative Riccati residual {:.2e}, controllable: {}",
+        d.lqr.residual, d.controllability.controllable
+    ));
+    Ok(d)
+}
+
+fn rows(m: &DMatrix<f64>) -> Value {
+    Value::Array(
+        (0..m.nrows())
+            .map(|i| Value::Array((0..m.ncols()).map(|j| json!(m[(i, j)])).collect()))
+            .collect(),
+    )
+}
+
+fn complex_list(v: &[nalgebra::Complex<f64>]) -> Value {
+    json!({
+        "re": v.iter().map(|z| z.re).collect::<Vec<_>>(),
+        "im": v.iter().map(|z| z.im).collect::<Vec<_>>(),
+    })
+}
+
+/// The design as the JSON `pydy-gen lqr` prints.
+pub fn design_json(model: &Model, sys: &dyn System, d: &LqrDesign) -> Value {
+    let c = &d.controllability;
+    let mut open = pydy_runtime::eig::eigenvalues(&d.linear.a).unwrap_or_default();
+    pydy_runtime::eig::sort_eigenvalues(&mut open);
+    json!({
+        "model": model.name,
+        "state_names": sys.coordinate_names().into_iter().chain(sys.speed_names()).collect::<Vec<_>>(),
+        "input_names": sys.input_names(),
+        "x_eq": d.linear.x0.iter().copied().collect::<Vec<_>>(),
+        "A": rows(&d.linear.a),
+        "B": rows(&d.linear.b),
+        "open_loop_eigenvalues": complex_list(&open),
+        "controllability": {
+            "controllable": c.controllable,
+            "rank": c.rank,
+            "dimension": c.n,
+            "staircase_margin": c.staircase_margin,
+            "pbh_min_singular_value": c.pbh_min_singular_value,
+            "pbh_min_singular_value_rel": c.pbh_min_singular_value_rel,
+            "kalman_singular_values": c.ctrb_singular_values,
+            "kalman_rank_naive": c.ctrb_rank_naive,
+        },
+        "K": rows(&d.lqr.k),
+        "X": rows(&d.lqr.x),
+        "closed_loop_poles": complex_list(&d.lqr.closed_loop_eigs),
+        "riccati_relative_residual": d.lqr.residual,
+    })
+}
+
+/// `pydy-gen lqr`: the design as JSON on stdout.
+pub fn lqr(a: &LqrArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+    let model = source::load(&a.source, g, ui)?;
+    let sys = runnable(&model, ui)?;
+    let d = design(&model, sys.as_ref(), ui)?;
+    let text = serde_json::to_string_pretty(&design_json(&model, sys.as_ref(), &d))?;
+    super::output::print_stdout(&text)
+}

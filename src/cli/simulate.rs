@@ -1,0 +1,199 @@
+//! `pydy-gen simulate`: the seed's open loop, or its LQR closed loop, with every output the
+//! CLI contract names (JSON, CSV, state plot, GIF animation, HTML viewer).
+
+use super::args::{Global, SimulateArgs};
+use super::control;
+use super::output::{self, shown};
+use super::source;
+use super::system::runnable;
+use super::ui::Ui;
+use anyhow::Context as _;
+use pydy_codegen::model::Model;
+use pydy_runtime::ode::{Method, Stats};
+use pydy_runtime::scenario::{self, LqrDesign};
+use pydy_runtime::sim::Simulation;
+use pydy_runtime::viz::{html, plot, scene::CartPendulumScene};
+use pydy_runtime::{System, Trajectory};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Tolerances of the CLI's runs. The closed loop is stiff (LQR poles near −3000 at n = 5),
+/// so it runs Radau IIA with the exact closed-loop Jacobian; the open loop is not stiff and
+/// conservative, so it runs Dormand–Prince 5(4) tightly enough to conserve energy to ~1e-9.
+pub const CLOSED_LOOP_TOL: (f64, f64) = (1e-8, 1e-10);
+/// See [`CLOSED_LOOP_TOL`].
+pub const OPEN_LOOP_TOL: (f64, f64) = (1e-10, 1e-10);
+
+/// One finished run.
+pub struct Run {
+    pub trajectory: Trajectory,
+    pub stats: Stats,
+    pub design: Option<LqrDesign>,
+    pub energy_drift: Option<f64>,
+    pub method: &'static str,
+}
+
+/// Simulate `model` from its initial state (open or closed loop) over `[0, t_end]`.
+pub fn run(
+    model: &Model,
+    sys: &dyn System,
+    closed: bool,
+    t_end: f64,
+    points: usize,
+    ui: &Ui,
+) -> anyhow::Result<Run> {
+    let p = model.parameters();
+    let x0 = model.initial_state(closed);
+    if closed {
+        let d = control::design(model, sys, ui)?;
+        let (rtol, atol) = CLOSED_LOOP_TOL;
+        let sim = Simulation::linspace(0.0, t_end, points)
+            .method(scenario::recommended_closed_loop_method())
+            .tolerances(rtol, atol);
+        let (trajectory, stats) = scenario::closed_loop(sys, &p, &d, &x0, &sim)
+            .with_context(|| format!("closed-loop simulation of {}", model.name))?;
+        Ok(Run {
+            trajectory,
+            stats,
+            design: Some(d),
+            energy_drift: None,
+            method: "radau5",
+        })
+    } else {
+        let (rtol, atol) = OPEN_LOOP_TOL;
+        let sim = Simulation::linspace(0.0, t_end, points)
+            .method(Method::Dopri5)
+            .tolerances(rtol, atol);
+        let ol = scenario::open_loop(sys, &p, &x0, &sim)
+            .with_context(|| format!("open-loop simulation of {}", model.name))?;
+        Ok(Run {
+            trajectory: ol.trajectory,
+            stats: ol.stats,
+            design: None,
+            energy_drift: ol.energy_drift,
+            method: "dopri5",
+        })
+    }
+}
+
+/// The `simulate --json` document: names, t, x, gain (closed loop), stats.
+pub fn run_json(run: &Run) -> serde_json::Value {
+    let mut v = json!({
+        "names": run.trajectory.names,
+        "t": run.trajectory.t,
+        "x": run.trajectory.x,
+        "stats": {
+            "rhs_evals": run.stats.rhs_evals,
+            "steps": run.stats.steps,
+            "rejected": run.stats.rejected,
+            "jacobian_evals": run.stats.jacobian_evals,
+            "lu_decompositions": run.stats.lu_decompositions,
+            "method": run.method,
+        },
+    });
+    if let Some(d) = &run.design {
+        let k = d.gain_rows();
+        v["gain"] = if k.len() == 1 { json!(k[0]) } else { json!(k) };
+    }
+    if let Some(e) = run.energy_drift {
+        v["energy_relative_drift"] = json!(e);
+    }
+    v
+}
+
+/// The cart-pendulum scene of `model` (its link lengths).
+pub fn scene_of(model: &Model) -> CartPendulumScene {
+    CartPendulumScene::new(&model.parameters.l)
+}
+
+pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+    let model = source::load(&a.source, g, ui)?;
+    let outputs: [(&str, &Option<PathBuf>); 5] = [
+        ("--json", &a.json),
+        ("--csv", &a.csv),
+        ("--plot", &a.plot),
+        ("--animate", &a.animate),
+        ("--html", &a.html),
+    ];
+    for (flag, path) in outputs {
+        if let Some(p) = path {
+            output::check_output_path(flag, p)?;
+        }
+    }
+    let t_end = a.t_end.unwrap_or(model.simulation.t_end);
+    let points = a.points.unwrap_or(model.simulation.points);
+    let sys = runnable(&model, ui)?;
+    let t0 = std::time::Instant::now();
+    let run = run(&model, sys.as_ref(), a.lqr, t_end, points, ui)?;
+    ui.detail(&format!(
+        "simulated {t_end} s in {:.1} ms: {} steps, {} rejected, {} rhs evaluations",
+        t0.elapsed().as_secs_f64() * 1e3,
+        run.stats.steps,
+        run.stats.rejected,
+        run.stats.rhs_evals
+    ));
+    let traj = &run.trajectory;
+    if let Some(p) = &a.json {
+        let text = serde_json::to_string(&run_json(&run))?;
+        output::write_file(p, text.as_bytes())?;
+        ui.info(&format!("wrote {}", shown(p)));
+    }
+    if let Some(p) = &a.csv {
+        let mut buf = Vec::new();
+        traj.to_csv(&mut buf)?;
+        output::write_file(p, &buf)?;
+        ui.info(&format!("wrote {}", shown(p)));
+    }
+    if let Some(p) = &a.plot {
+        let opts = plot::PlotOptions {
+            title: format!(
+                "{}: {}",
+                model.name,
+                if a.lqr {
+                    "LQR closed loop"
+                } else {
+                    "open loop"
+                }
+            ),
+            ..Default::default()
+        };
+        plot::write_state_plot(p, traj, &opts).with_context(|| format!("--plot {}", shown(p)))?;
+        ui.info(&format!("wrote {}", shown(p)));
+    }
+    let scene = scene_of(&model);
+    if let Some(p) = &a.animate {
+        let frames = ui.progress_gif(p, traj, &scene)?;
+        ui.info(&format!("wrote {} ({frames} frames)", shown(p)));
+    }
+    if let Some(p) = &a.html {
+        let opts = html::HtmlOptions {
+            title: format!(
+                "{}: {}",
+                model.name,
+                if a.lqr {
+                    "LQR closed loop"
+                } else {
+                    "open loop"
+                }
+            ),
+            ..Default::default()
+        };
+        html::write_html(p, traj, &scene, &opts).with_context(|| format!("--html {}", shown(p)))?;
+        ui.info(&format!("wrote {}", shown(p)));
+    }
+    let none = outputs.iter().all(|(_, p)| p.is_none());
+    if none {
+        // Nothing asked for: print a short summary on stdout.
+        let last = traj.x.last().cloned().unwrap_or_default();
+        let summary = json!({
+            "model": model.name,
+            "closed_loop": a.lqr,
+            "t_end": traj.t.last(),
+            "final_state": last,
+            "stats": run_json(&run)["stats"],
+            "energy_relative_drift": run.energy_drift,
+        });
+        output::print_stdout(&serde_json::to_string_pretty(&summary)?)?;
+    }
+    Ok(())
+}

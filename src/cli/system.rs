@@ -1,0 +1,34 @@
+//! The model as something the runtime can run: the bundled compiled code when this build has
+//! it for the model's structure, else the IR interpreter over a fresh derivation.
+
+use super::source;
+use super::ui::Ui;
+use anyhow::Context as _;
+use pydy::InterpretedModel;
+use pydy_codegen::model::{Model, SystemKind};
+use pydy_runtime::System;
+
+/// The runnable system for `model`. Parameters are not baked in (they are passed at run
+/// time), so the bundled code serves any parameter values of the same structure.
+pub fn runnable(model: &Model, ui: &Ui) -> anyhow::Result<Box<dyn System>> {
+    let bundled = match model.system.kind {
+        SystemKind::CartPendulum => pydy::bundled_cart_pendulum(model.links()),
+        #[allow(unreachable_patterns)]
+        _ => None,
+    };
+    if let Some(sys) = bundled {
+        ui.detail(&format!(
+            "using the bundled compiled code for {} links",
+            model.links()
+        ));
+        return Ok(sys);
+    }
+    let spin = ui.spinner(&format!("deriving and compiling {}", model.name));
+    let (mut ctx, eom) = source::derive(model, ui)?;
+    let compiled = pydy_codegen::compile(&mut ctx, &eom)
+        .with_context(|| format!("cannot compile the equations of motion of {}", model.name));
+    spin.finish_and_clear();
+    let compiled = compiled?;
+    ui.detail("compiled to IR; running it with the interpreter");
+    Ok(Box::new(InterpretedModel::new(compiled)))
+}
