@@ -2,14 +2,29 @@
 //!
 //! The compiler half of pydy-rs: a hash-consed symbolic core ([`expr`]), a SymPy-style
 //! mechanics layer with Kane's method (`mechanics`), the model files (`model`), the
-//! straight-line IR (`ir`) and the Rust emitter (`emit`). See `ARCHITECTURE.md`.
+//! derived outputs ([`outputs`]), the straight-line IR ([`ir`]) and the Rust emitter
+//! ([`emit`]). See `ARCHITECTURE.md`.
 //!
 //! This crate is a build-dependency of anything that generates code, so it stays light:
 //! no linear-algebra or plotting crates.
 #![forbid(unsafe_code)]
 
+pub mod build;
+pub mod compile;
+pub mod crate_writer;
+pub mod emit;
+pub mod error;
 pub mod expr;
 pub mod fsutil;
+pub mod ir;
 pub mod mechanics;
 pub mod model;
+pub mod outputs;
 pub mod systems;
+pub mod write;
+
+pub use build::{Build, from_model_file};
+pub use compile::{CompiledModel, FnKind, compile};
+pub use crate_writer::{CrateOptions, RuntimeDependency, write_crate, write_crate_from_equations};
+pub use emit::{EmitOptions, RuntimeImpl, Target, emit};
+pub use error::CodegenError;

@@ -36,7 +36,15 @@ pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     Err(not_yet("report"))
 }
 
+/// `pydy-gen stats`: operation counts per generated function after each IR pass.
 pub fn stats(a: &StatsArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
-    source::load(&a.source, g, ui)?;
-    Err(not_yet("stats"))
+    use std::io::Write as _;
+    let model = source::load(&a.source, g, ui)?;
+    let (mut ctx, eom) = source::derive(&model, ui)?;
+    let compiled = pydy_codegen::compile(&mut ctx, &eom)
+        .map_err(|e| anyhow::anyhow!("cannot generate code for {}: {e}", model.name))?;
+    let mut out = std::io::stdout().lock();
+    out.write_all(compiled.stats_report().as_bytes())?;
+    out.flush()?;
+    Ok(())
 }

@@ -21,7 +21,6 @@ impl Ui {
     }
 
     /// A status line (e.g. "wrote ./cart_pendulum_5"), unless `--quiet`.
-    #[allow(dead_code)]
     pub fn info(&self, msg: &str) {
         if !self.quiet {
             let _ = writeln!(std::io::stderr().lock(), "pydy-gen: {msg}");
