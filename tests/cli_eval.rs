@@ -278,3 +278,27 @@ fn eom_sympy_format_runs_in_sympy() {
     );
     assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "ok");
 }
+
+/// A model file's `[parameters]` are the defaults `eval` uses.
+#[test]
+fn model_file_parameters_are_the_defaults() {
+    let dir = common::Scratch::new("params");
+    let path = dir.path().join("heavy.toml");
+    std::fs::write(
+        &path,
+        "name = \"heavy\"\n[system]\nkind = \"cart_pendulum\"\nlinks = 2\n\
+         [parameters]\ng = 3.5\nm = [1.0, 2.0, 3.0]\nl = [0.5, 0.25]\n",
+    )
+    .unwrap();
+    let q = json!([0.1, 0.7, -0.4]);
+    let u = json!([0.2, 0.3, -0.1]);
+    let r = run(
+        &["eval", path.to_str().unwrap()],
+        &json!({"cases": [{"q": q, "u": u}]}).to_string(),
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let from_file: Value = serde_json::from_str(&r.stdout).unwrap();
+    let params = json!({"g": 3.5, "m0": 1.0, "m1": 2.0, "m2": 3.0, "l0": 0.5, "l1": 0.25});
+    let explicit = eval(2, &json!({"cases": [{"params": params, "q": q, "u": u}]}));
+    assert_eq!(from_file, explicit);
+}

@@ -191,3 +191,24 @@ fn flat(v: &serde_json::Value) -> Vec<f64> {
         x => vec![x.as_f64().unwrap()],
     }
 }
+
+/// An output directory that cannot be created (here under /sys, which refuses even root):
+/// a runtime failure, exit 1, one line naming the directory.
+#[test]
+fn unwritable_output_is_a_one_line_runtime_error() {
+    if !Path::new("/sys/kernel").is_dir() {
+        eprintln!("skipped: no /sys here");
+        return;
+    }
+    let s = Scratch::new("unwritable");
+    let r = run_in(s.path(), &["--links", "1", "-o", "/sys/pydy-gen-test"], "");
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .starts_with("pydy-gen: error: cannot write the crate to /sys/pydy-gen-test"),
+        "{}",
+        r.stderr
+    );
+    assert!(!r.stderr.contains("panicked"));
+}
