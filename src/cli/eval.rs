@@ -1,8 +1,8 @@
 //! `pydy-gen eval`: JSON cases on stdin → JSON results on stdout (the CLI contract).
 //!
 //! Reading and checking the JSON is here; the numbers come from [`evaluate_case`], the one
-//! place that knows how outputs are computed (today the symbolic core's reference
-//! `Evaluator`; the IR interpreter replaces it without touching the rest).
+//! place that knows how outputs are computed: the IR interpreter over the compiled programs,
+//! so `eval` checks exactly what the emitter writes.
 
 use super::args::{EvalArgs, Global};
 use super::error::input;

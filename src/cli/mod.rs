@@ -12,6 +12,7 @@ mod generate;
 mod output;
 mod pending;
 mod source;
+mod stats;
 mod ui;
 
 use args::{Cli, Command};
@@ -88,7 +89,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Simulate(a)) => pending::simulate(a, &cli.global, &ui),
         Some(Command::Lqr(a)) => pending::lqr(a, &cli.global, &ui),
         Some(Command::Report(a)) => pending::report(a, &cli.global, &ui),
-        Some(Command::Stats(a)) => pending::stats(a, &cli.global, &ui),
+        Some(Command::Stats(a)) => stats::run(a, &cli.global, &ui),
         None => generate::run(&cli.generate, &cli.global, &ui),
     }
 }

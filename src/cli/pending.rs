@@ -1,7 +1,7 @@
 //! Subcommands whose runtime is not wired yet: they validate their input (so bad flags and
 //! model files get the same errors as everywhere) and then say so.
 
-use super::args::{Global, LqrArgs, ReportArgs, SimulateArgs, StatsArgs};
+use super::args::{Global, LqrArgs, ReportArgs, SimulateArgs};
 use super::output;
 use super::source;
 use super::ui::Ui;
@@ -34,17 +34,4 @@ pub fn lqr(a: &LqrArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
 pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     source::load(&a.source, g, ui)?;
     Err(not_yet("report"))
-}
-
-/// `pydy-gen stats`: operation counts per generated function after each IR pass.
-pub fn stats(a: &StatsArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
-    use std::io::Write as _;
-    let model = source::load(&a.source, g, ui)?;
-    let (mut ctx, eom) = source::derive(&model, ui)?;
-    let compiled = pydy_codegen::compile(&mut ctx, &eom)
-        .map_err(|e| anyhow::anyhow!("cannot generate code for {}: {e}", model.name))?;
-    let mut out = std::io::stdout().lock();
-    out.write_all(compiled.stats_report().as_bytes())?;
-    out.flush()?;
-    Ok(())
 }
