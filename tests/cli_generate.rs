@@ -212,3 +212,25 @@ fn unwritable_output_is_a_one_line_runtime_error() {
     );
     assert!(!r.stderr.contains("panicked"));
 }
+
+#[test]
+fn stats_prints_counts_per_function_and_pass() {
+    let s = Scratch::new("stats");
+    let r = run_in(s.path(), &["stats", "--links", "2"], "");
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.starts_with("model cart_pendulum_2\n"),
+        "{}",
+        r.stdout
+    );
+    for f in [
+        "mass_matrix:",
+        "forcing_full:",
+        "forcing_full_jacobian_x:",
+        "rhs:",
+        "cse",
+    ] {
+        assert!(r.stdout.contains(f), "stats lacks {f}:\n{}", r.stdout);
+    }
+    assert!(s.listing().is_empty(), "stats wrote files");
+}
