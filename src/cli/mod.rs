@@ -92,7 +92,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Simulate(a)) => simulate::simulate(a, &cli.global, &ui),
         Some(Command::Lqr(a)) => control::lqr(a, &cli.global, &ui),
         Some(Command::Report(a)) => pending::report(a, &cli.global, &ui),
-        Some(Command::Stats(a)) => stats::stats(a, &cli.global, &ui),
+        Some(Command::Stats(a)) => stats::run(a, &cli.global, &ui),
         None => generate::run(&cli.generate, &cli.global, &ui),
     }
 }
