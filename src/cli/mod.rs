@@ -11,7 +11,7 @@ mod error;
 mod eval;
 mod generate;
 mod output;
-mod pending;
+mod report;
 mod simulate;
 mod source;
 mod stats;
@@ -91,7 +91,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Eval(a)) => eval::run(a, &cli.global, &ui),
         Some(Command::Simulate(a)) => simulate::simulate(a, &cli.global, &ui),
         Some(Command::Lqr(a)) => control::lqr(a, &cli.global, &ui),
-        Some(Command::Report(a)) => pending::report(a, &cli.global, &ui),
+        Some(Command::Report(a)) => report::report(a, &cli.global, &ui),
         Some(Command::Stats(a)) => stats::run(a, &cli.global, &ui),
         None => generate::run(&cli.generate, &cli.global, &ui),
     }
