@@ -163,14 +163,25 @@ def lqr(A, B, Q, R):
 # --------------------------------------------------------------------------
 # closed-loop simulation
 # --------------------------------------------------------------------------
+class Budget(Exception):
+    pass
+
+
 def closed_loop(chain, K, x0, t_end=10.0, method='Radau', rtol=1e-8,
-                atol=1e-8, points=1000):
-    """Integrate f = K (x_eq - x).  Returns a dict of margins."""
+                atol=1e-8, points=1000, budget=60.0):
+    """Integrate f = K (x_eq - x).  Returns a dict of margins.  `budget`
+    caps the CPU seconds (status 'budget'; a wildly swinging closed loop
+    that never crosses the divergence bound makes the step size tiny)."""
     k = np.asarray(K, float).reshape(-1)
     xe = chain.x_eq
     nx = chain.nx
+    tstart = time.process_time()
+    tlast = [0.0]
 
     def rhs(t, x):
+        tlast[0] = t
+        if budget and time.process_time() - tstart > budget:
+            raise Budget()
         return chain.xdot(x, float(k @ (xe - x)))
 
     def jac(t, x):
@@ -192,6 +203,17 @@ def closed_loop(chain, K, x0, t_end=10.0, method='Radau', rtol=1e-8,
     tt = np.linspace(0.0, t_end, points)
     t0 = time.process_time()
     out = {'method': method, 'rtol': rtol, 'atol': atol}
+    try:
+        return _integrate(out, rhs, jac, blow, x0, tt, t_end, t0, method,
+                          rtol, atol, xe, k)
+    except Budget:
+        out.update(status='budget', t_reached=tlast[0],
+                   cpu_s=round(time.process_time() - t0, 3))
+        return out
+
+
+def _integrate(out, rhs, jac, blow, x0, tt, t_end, t0, method, rtol, atol,
+               xe, k):
     if method == 'odeint':
         nfe = [0]
 
@@ -237,7 +259,9 @@ def closed_loop(chain, K, x0, t_end=10.0, method='Radau', rtol=1e-8,
         out['t_diverge'] = float(T[np.argmax(dev > DIVERGE)])
         return out
     f = (xe - Y) @ k
+    cdev = np.max(np.abs(Y - xe), axis=0)
     out.update(max_dev=float(np.max(dev)), t_max_dev=float(T[np.argmax(dev)]),
+               max_dev_per_component=cdev.tolist(),
                final_dev=float(dev[-1]),
                max_dev_last_second=float(np.max(dev[T >= t_end - 1.0])),
                max_abs_force=float(np.max(np.abs(f))),
@@ -337,11 +361,12 @@ def cmd_seed(a):
     return rows
 
 
-def run_cfg(n, qspec, r, x0, tol=1e-8, method='Radau'):
+def run_cfg(n, qspec, r, x0, tol=1e-8, method='Radau', budget=60.0):
     ch, A, B, Q, K, X, eig, res = design(n, qspec, r)
     if np.max(np.real(eig)) >= 0:
         return {'status': 'unstable-linear'}, eig, K
-    return closed_loop(ch, K, x0, rtol=tol, atol=tol, method=method), eig, K
+    return closed_loop(ch, K, x0, rtol=tol, atol=tol, method=method,
+                       budget=budget), eig, K
 
 
 def cmd_scale(a):
@@ -355,7 +380,8 @@ def cmd_scale(a):
         return {'n': n, 'largest_scale': 1.0}
     for it in range(a.iters):
         mid = math.sqrt(lo * hi) if lo > 0 else (hi / 10 if it < 4 else hi / 2)
-        res, _, _ = run_cfg(n, qspec, a.r, seed_x0(n, mid, a.links_only))
+        res, _, _ = run_cfg(n, qspec, a.r, seed_x0(n, mid, a.links_only),
+                            budget=a.budget)
         ok = classify(res)
         print(json.dumps({'n': n, 's': mid, 'ok': ok, 'status': res['status'],
                           't': res.get('t_diverge', res.get('t_fail')),
@@ -385,7 +411,7 @@ def cmd_weights(a):
             fams.append((('diag', [wq, wu]), r))
     out = []
     for qspec, r in fams:
-        res, eig, K = run_cfg(n, qspec, r, x0)
+        res, eig, K = run_cfg(n, qspec, r, x0, budget=a.budget)
         ok = classify(res)
         row = {'q': qspec if isinstance(qspec, str) else list(qspec[1]),
                'r': r, 'ok': ok, 'status': res['status'],
@@ -414,7 +440,7 @@ def cmd_validate(a):
     runs = {}
     for m in a.methods.split(','):
         runs[m] = closed_loop(ch, K, x0, rtol=a.tol, atol=a.tol, method=m,
-                              t_end=a.t_end)
+                              t_end=a.t_end, budget=0)
         print(m, json.dumps({k: v for k, v in runs[m].items()
                              if k != 'final_state'}), flush=True)
     ms = list(runs)
@@ -458,6 +484,8 @@ def main():
     ap.add_argument('--iters', type=int, default=14)
     ap.add_argument('--methods', default='Radau,odeint')
     ap.add_argument('--json', default=None)
+    ap.add_argument('--budget', type=float, default=60.0,
+                    help='CPU seconds per simulation (search commands)')
     a = ap.parse_args()
     if a.check:
         cmd_check(a)
