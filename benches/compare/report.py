@@ -43,7 +43,7 @@ def main():
         rtask = 'rhs' if task == 'rhs_pydy' else task
         pairs.append((task, n, d, rs.get((rtask, n))))
     for (task, n), d in rs.items():
-        if not any(t == task and m == n for t, m, _, _ in pairs) and task != 'rhs':
+        if (task, n) not in py:
             pairs.append((task, n, None, d))
     w = '%-16s %3s  %-12s %-12s %-9s  %s'
     print(w % ('task', 'n', 'python', 'pydy-rs', 'py/rs', 'notes'))

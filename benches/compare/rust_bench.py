@@ -82,8 +82,12 @@ def main():
         for task, n, cmd in jobs:
             try:
                 med, ts = run_times(cmd, a.reps)
-                emit(task=task, n=n, median_s=max(med - start, 0.0), raw_median_s=med,
-                     runs=len(ts), detail=' '.join(['pydy-gen'] + cmd[1:]) + ' (minus startup)')
+                net = med - start
+                note = ' (minus startup)'
+                if net <= 0.1 * med:
+                    net, note = med, ' (within start-up noise: raw time, startup not subtracted)'
+                emit(task=task, n=n, median_s=net, raw_median_s=med,
+                     runs=len(ts), detail=' '.join(['pydy-gen'] + cmd[1:]) + note)
             except Exception as e:  # noqa: BLE001
                 emit(task=task, n=n, error='n/a: %s' % e)
     if a.criterion is not None:
