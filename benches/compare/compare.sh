@@ -21,7 +21,8 @@
 # CLI timings are wall-clock medians of repeated process runs of target/release/pydy-gen with
 # the median of `pydy-gen --help` (process start-up) subtracted.  A Rust step that fails prints
 # "n/a: <reason>" and the rest still runs.  Not part of the test command (.ci/run).
-# Environment: PYTHON overrides the interpreter (default: .venv/bin/python, else python3).
+# Environment: PYTHON overrides the interpreter (default: .venv/bin/python, else python3);
+# PYDY_GEN=/path/to/pydy-gen uses that binary instead of building target/release/pydy-gen.
 set -uo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -65,8 +66,10 @@ fi
 
 if [ "$rs_side" = 1 ]; then
     echo "# rust side ..." >&2
-    bin="$root/target/release/pydy-gen"
-    if ! (cd "$root" && cargo build --release -p pydy --bin pydy-gen >&2); then
+    bin="${PYDY_GEN:-$root/target/release/pydy-gen}"
+    if [ -n "${PYDY_GEN:-}" ]; then
+        :
+    elif ! (cd "$root" && cargo build --release -p pydy --bin pydy-gen >&2); then
         echo "# n/a: cargo build --release failed" >&2
         bin="/nonexistent/pydy-gen"
     fi

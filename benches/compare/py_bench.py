@@ -204,8 +204,13 @@ def main():
     a = ap.parse_args()
     ns = lambda s: [int(v) for v in s.split(',') if v]  # noqa: E731
     import sympy
-    emit(task='versions', detail={'python': sys.version.split()[0],
-                                  'sympy': sympy.__version__})
+    ver = {'python': sys.version.split()[0], 'sympy': sympy.__version__}
+    for mod in ('numpy', 'scipy', 'control', 'pydy', 'Cython'):
+        try:
+            ver[mod] = __import__(mod).__version__
+        except Exception:  # noqa: BLE001
+            ver[mod] = None
+    emit(task='versions', detail=ver)
     jobs = []
     for n in ns(a.derive):
         jobs.append(('derive', n, lambda n=n: task_derive(n, 1 if (a.quick or n >= 15) else 3)))
