@@ -253,3 +253,39 @@ fn example_build_rs_user_builds_and_runs() {
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.starts_with("cart_pendulum_5 xdot = ["), "{text}");
 }
+
+#[test]
+fn hostile_names_write_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    for bad in [
+        "x\"; }",
+        "a/*",
+        "#[cfg(x)]",
+        "x\nuse std::process;",
+        "cart\u{202e}",
+        "саrt",
+    ] {
+        let mut ctx = Context::new();
+        let mut eom = pydy_codegen::systems::cart_pendulum(&mut ctx, 1).unwrap();
+        eom.name = bad.to_string();
+        let r = pydy_codegen::Build::new()
+            .equations(ctx, eom)
+            .out_dir(tmp.path())
+            .cargo_metadata(false)
+            .write();
+        assert!(r.is_err(), "{bad:?} accepted");
+        let mut ctx = Context::new();
+        let mut eom = pydy_codegen::systems::cart_pendulum(&mut ctx, 1).unwrap();
+        eom.name = bad.to_string();
+        let dir = tmp.path().join("crate");
+        let r = pydy_codegen::write_crate_from_equations(
+            &dir,
+            &mut ctx,
+            &eom,
+            &CrateOptions::default(),
+        );
+        assert!(r.is_err(), "{bad:?} accepted");
+        assert!(!dir.exists());
+    }
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 0);
+}

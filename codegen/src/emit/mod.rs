@@ -548,7 +548,6 @@ fn emit_function(
     let nchunks = chunks.len();
     let mut items = Vec::new();
     let mut calls = Vec::new();
-    let mut si = 0;
     let mut carry_prev: Vec<Val> = Vec::new();
     for (ci, ch) in chunks.iter().enumerate() {
         fe.chunk = ci;
@@ -564,9 +563,7 @@ fn emit_function(
                     body.push(quote!(#t = #e;));
                 }
             }
-            si += 1;
         }
-        let _ = si;
         // Values defined so far and needed after this chunk.
         let carry_out: Vec<Val> = if ci + 1 < nchunks {
             (0..n as Val)
@@ -574,7 +571,6 @@ fn emit_function(
                     fe.is_let[v as usize]
                         && fe.def_chunk[v as usize] <= ci
                         && last_use[v as usize] > ci
-                        && (stmt_defined(&chunks, v, ci, p))
                 })
                 .collect()
         } else {
@@ -639,7 +635,7 @@ fn emit_function(
         }
         carry_prev = carry_out;
     }
-    // Constant non-zero outputs (not placed in any chunk? they are: ready = 0 → chunk 0).
+    // Constant outputs wait for no statement: they are written by the first part.
     let zero = shape_zero(sh);
     let all_args: Vec<Arg> = f.kind.args().to_vec();
     let ps = params(f.kind, &all_args);
@@ -653,18 +649,6 @@ fn emit_function(
             out
         }
     })
-}
-
-/// Was the let `v` (or its sin_cos pair) defined in a chunk `≤ ci`?
-fn stmt_defined(chunks: &[&[Stmt]], v: Val, ci: usize, p: &Program) -> bool {
-    let key = if matches!(p.insts[v as usize], Inst::CosOf(_)) {
-        v - 1
-    } else {
-        v
-    };
-    chunks[..=ci]
-        .iter()
-        .any(|ch| ch.iter().any(|s| matches!(*s, Stmt::Let(w) if w == key)))
 }
 
 fn doc_of(model: &CompiledModel, kind: FnKind) -> TokenStream {
