@@ -3,7 +3,7 @@
 //! The compiler half of pydy-rs: a hash-consed symbolic core ([`expr`]), a SymPy-style
 //! mechanics layer with Kane's method (`mechanics`), the model files (`model`), the
 //! derived outputs ([`outputs`]), the straight-line IR ([`ir`]) and the Rust emitter
-//! ([`emit`]). See `ARCHITECTURE.md`.
+//! ([`mod@emit`]). See `ARCHITECTURE.md`.
 //!
 //! This crate is a build-dependency of anything that generates code, so it stays light:
 //! no linear-algebra or plotting crates.
