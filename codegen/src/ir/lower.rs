@@ -21,6 +21,24 @@ pub struct Signature {
 }
 
 impl Signature {
+    /// A signature from explicit atom lists (each atom's position is its index).
+    pub fn new(q: &[ExprId], u: &[ExprId], r: &[ExprId], p: &[ExprId], v: &[ExprId]) -> Signature {
+        let mut atoms = FxHashMap::default();
+        let lists: [(&[ExprId], fn(usize) -> Var); 5] = [
+            (q, Var::Q),
+            (u, Var::U),
+            (r, Var::R),
+            (p, Var::P),
+            (v, Var::V),
+        ];
+        for (list, var) in lists {
+            for (i, &e) in list.iter().enumerate() {
+                atoms.insert(e, var(i));
+            }
+        }
+        Signature { atoms, time: true }
+    }
+
     /// Every atom of a model: `q`, `u`, `r`, `t`, `p` and `v`.
     pub fn of(outputs: &Outputs) -> Signature {
         let mut atoms = FxHashMap::default();
