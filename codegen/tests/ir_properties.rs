@@ -129,3 +129,75 @@ fn optimized_programs_agree_with_the_reference_evaluator() {
         }
     }
 }
+
+/// `rhs` on a model whose `M_full` is not block diagonal (full `LDLᵀ`) and on one whose
+/// kinematic block is not the identity (block-wise solve).
+#[test]
+fn rhs_solves_general_mass_matrices() {
+    use pydy_codegen::mechanics::EquationsOfMotion;
+    use pydy_codegen::{FnKind, compile};
+    for coupled in [true, false] {
+        let mut ctx = Context::new();
+        let q = ctx.dynamic_symbol("q").unwrap();
+        let u = ctx.dynamic_symbol("u").unwrap();
+        let f = ctx.dynamic_symbol("f").unwrap();
+        let a = ctx.symbol("a").unwrap();
+        let c = ctx.symbol("c").unwrap();
+        let two = ctx.int(2);
+        let cq = ctx.cos(q);
+        let m00 = ctx.add(a, two);
+        let m01 = if coupled { ctx.mul(a, cq) } else { ctx.zero() };
+        let m11 = ctx.add(c, a);
+        let mf = Matrix {
+            rows: 2,
+            cols: 2,
+            data: vec![m00, m01, m01, m11],
+        };
+        let sq = ctx.sin(q);
+        let fu = ctx.mul(u, sq);
+        let f1 = ctx.add(fu, f);
+        let ff = Matrix::column(vec![u, f1]);
+        let eom = EquationsOfMotion {
+            name: "general".into(),
+            q: vec![q],
+            u: vec![u],
+            r: vec![f],
+            params: vec![a, c],
+            default_params: vec![1.0, 2.0],
+            fr: Matrix::column(vec![]),
+            frstar: Matrix::column(vec![]),
+            mass_matrix: Matrix {
+                rows: 1,
+                cols: 1,
+                data: vec![m11],
+            },
+            forcing: Matrix::column(vec![f1]),
+            mass_matrix_full: mf,
+            forcing_full: ff,
+            energy: None,
+        };
+        let model = compile(&mut ctx, &eom).unwrap();
+        assert!(model.function(FnKind::TotalEnergy).is_none());
+        let (x, r, p) = ([0.7, -0.4], [0.3], [1.5, 0.8]);
+        let m = model
+            .eval(FnKind::MassMatrixFull, &x, &r, 0.0, &p, &[])
+            .unwrap();
+        let b = model
+            .eval(FnKind::ForcingFull, &x, &r, 0.0, &p, &[])
+            .unwrap();
+        let xd = model.eval(FnKind::Rhs, &x, &r, 0.0, &p, &[]).unwrap();
+        let det = m[0] * m[3] - m[1] * m[2];
+        let want = [
+            (m[3] * b[0] - m[1] * b[1]) / det,
+            (m[0] * b[1] - m[2] * b[0]) / det,
+        ];
+        for (g, w) in xd.iter().zip(want) {
+            assert!(
+                (g - w).abs() < 1e-14,
+                "coupled = {coupled}: {xd:?} vs {want:?}"
+            );
+        }
+        let src = pydy_codegen::emit(&model, &Default::default()).unwrap();
+        assert!(!src.contains("total_energy"));
+    }
+}
