@@ -224,11 +224,20 @@ fn build_api_writes_only_on_change() {
             .cart_pendulum(2)
             .out_dir(tmp.path())
             .cargo_metadata(false)
+            .index("models.rs")
             .write()
             .unwrap()
     };
     let paths = write();
-    assert_eq!(paths, vec![tmp.path().join("cart_pendulum_2.rs")]);
+    assert_eq!(
+        paths,
+        vec![
+            tmp.path().join("cart_pendulum_2.rs"),
+            tmp.path().join("models.rs")
+        ]
+    );
+    let index = std::fs::read_to_string(&paths[1]).unwrap();
+    assert!(index.contains("pub mod cart_pendulum_2 {"));
     let t0 = std::fs::metadata(&paths[0]).unwrap().modified().unwrap();
     std::thread::sleep(std::time::Duration::from_millis(20));
     write();
@@ -237,7 +246,15 @@ fn build_api_writes_only_on_change() {
         t0
     );
     // No temporary files are left behind.
-    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 1);
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 2);
+    // Two models of one name are an error.
+    let r = pydy_codegen::Build::new()
+        .cart_pendulum(1)
+        .cart_pendulum(1)
+        .out_dir(tmp.path())
+        .cargo_metadata(false)
+        .write();
+    assert!(r.is_err());
 }
 
 #[test]
