@@ -7,4 +7,7 @@ ns=("$@")
 [ ${#ns[@]} -gt 0 ] || ns=(1 2 5 10 20)
 cargo bench --offline -p pydy --bench eval -- --warm-up-time 1 --measurement-time 3 2>/dev/null \
     | awk '/^(rhs|mass)/ {name=$1} /time:/ {sub(/.*time: +/, ""); print "rust " name ": " $0}'
+echo "rust, timed like the C baseline (best of 5):"
+cargo bench --offline -p pydy --bench rhs_loop 2>/dev/null | grep rhs_ns
+echo "C baseline:"
 bash benches/compare/cbench.sh "${ns[@]}"
