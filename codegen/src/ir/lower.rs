@@ -24,14 +24,9 @@ impl Signature {
     /// A signature from explicit atom lists (each atom's position is its index).
     pub fn new(q: &[ExprId], u: &[ExprId], r: &[ExprId], p: &[ExprId], v: &[ExprId]) -> Signature {
         let mut atoms = FxHashMap::default();
-        let lists: [(&[ExprId], fn(usize) -> Var); 5] = [
-            (q, Var::Q),
-            (u, Var::U),
-            (r, Var::R),
-            (p, Var::P),
-            (v, Var::V),
-        ];
-        for (list, var) in lists {
+        let lists = [q, u, r, p, v];
+        let kinds: [fn(usize) -> Var; 5] = [Var::Q, Var::U, Var::R, Var::P, Var::V];
+        for (list, var) in lists.into_iter().zip(kinds) {
             for (i, &e) in list.iter().enumerate() {
                 atoms.insert(e, var(i));
             }
