@@ -40,18 +40,18 @@ pub struct Build {
     index: Option<String>,
 }
 
-/// Whether [`from_model_file`] reads model files in this build (the model-file layer is
-/// being written in parallel; build scripts check this to fall back to built-in systems).
-pub const MODEL_FILES_SUPPORTED: bool = false;
+/// Whether [`from_model_file`] reads model files in this build (build scripts may check it
+/// to fall back to built-in systems).
+pub const MODEL_FILES_SUPPORTED: bool = true;
 
-/// Read a model file and derive its equations of motion.
-///
-/// This is the hook into the model-file layer (`crate::model`, TOML).
+/// Read and validate a model file ([`crate::model::Model::from_file`]) and derive its
+/// equations of motion (name and default parameters from the file).
 pub fn from_model_file(path: &Path) -> Result<(Context, EquationsOfMotion), CodegenError> {
-    Err(CodegenError::Model(format!(
-        "{}: model files are not supported by this build of pydy-codegen yet",
-        path.display()
-    )))
+    let model =
+        crate::model::Model::from_file(path).map_err(|e| CodegenError::Model(e.to_string()))?;
+    let mut ctx = Context::new();
+    let eom = model.derive(&mut ctx)?;
+    Ok((ctx, eom))
 }
 
 impl Build {
@@ -125,8 +125,9 @@ impl Build {
                 })?,
         };
         let cargo = self.cargo.unwrap_or(std::env::var_os("OUT_DIR").is_some());
-        std::fs::create_dir_all(&out_dir).map_err(|e| CodegenError::io(&out_dir, e))?;
-        let mut written = Vec::new();
+        // Everything is derived and emitted before anything is written: an error in any
+        // model writes nothing.
+        let mut files: Vec<(PathBuf, String)> = Vec::new();
         let mut names: Vec<(String, String)> = Vec::new();
         for src in self.sources {
             let (mut ctx, eom) = match src {
@@ -151,8 +152,7 @@ impl Build {
                 )));
             }
             let code = emit(&model, &self.options)?;
-            let path = out_dir.join(format!("{}.rs", model.name));
-            write_if_changed(&path, code.as_bytes())?;
+            files.push((out_dir.join(format!("{}.rs", model.name)), code));
             names.push((
                 model.name.clone(),
                 format!(
@@ -164,11 +164,13 @@ impl Build {
                     model.np()
                 ),
             ));
-            written.push(path);
         }
         if let Some(file) = &self.index {
-            let code = crate::emit::index(&names)?;
-            let path = out_dir.join(file);
+            files.push((out_dir.join(file), crate::emit::index(&names)?));
+        }
+        std::fs::create_dir_all(&out_dir).map_err(|e| CodegenError::io(&out_dir, e))?;
+        let mut written = Vec::with_capacity(files.len());
+        for (path, code) in files {
             write_if_changed(&path, code.as_bytes())?;
             written.push(path);
         }

@@ -306,3 +306,40 @@ fn hostile_names_write_nothing() {
     }
     assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 0);
 }
+
+#[test]
+fn build_from_model_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let good = tmp.path().join("m.toml");
+    std::fs::write(
+        &good,
+        "name = \"my_pendulum\"\n[system]\nkind = \"cart_pendulum\"\nlinks = 2\n[parameters]\ng = 9.81\nm = 0.5\nl = 1.0\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let paths = pydy_codegen::Build::new()
+        .model(&good)
+        .out_dir(&out)
+        .cargo_metadata(false)
+        .write()
+        .unwrap();
+    let code = std::fs::read_to_string(&paths[0]).unwrap();
+    assert!(paths[0].ends_with("my_pendulum.rs"));
+    assert!(code.contains("pub const DEFAULT_PARAMETERS: [f64; NP] = [9.81f64, 0.5f64, 1f64"));
+    // A malformed model is an error naming the file, and writes nothing.
+    let bad = tmp.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        "name = \"evil\\\"; }\"\n[system]\nkind = \"cart_pendulum\"\nlinks = 2\n",
+    )
+    .unwrap();
+    let out2 = tmp.path().join("out2");
+    let err = pydy_codegen::Build::new()
+        .model(&bad)
+        .out_dir(&out2)
+        .cargo_metadata(false)
+        .write()
+        .unwrap_err();
+    assert!(err.to_string().contains("bad.toml"), "{err}");
+    assert!(!out2.exists());
+}
