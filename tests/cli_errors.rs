@@ -221,7 +221,7 @@ fn eval_numerical_faults_are_runtime_errors() {
         r#"{"cases": [{"params": {"m0": 0, "m1": 0}, "q": [0, 1], "u": [0, 0]}]}"#,
         &[],
         1,
-        "cases[0]: mass_matrix_full is singular",
+        "mass_matrix_full is singular",
     );
     fails_with(
         &["eval", "--links", "1"],

@@ -1,17 +1,18 @@
 //! `pydy-gen eval`: JSON cases on stdin → JSON results on stdout (the CLI contract).
 //!
 //! Reading and checking the JSON is here; the numbers come from [`evaluate_case`], the one
-//! place that knows how outputs are computed (today the symbolic core's reference
-//! `Evaluator`; the IR interpreter replaces it without touching the rest).
+//! place that knows how outputs are computed: the IR interpreter over the compiled programs,
+//! so `eval` checks exactly what the emitter writes.
 
 use super::args::{EvalArgs, Global};
 use super::error::input;
 use super::source;
 use super::ui::Ui;
 use anyhow::Context as _;
-use pydy_codegen::expr::{Context, Evaluator, ExprId, Matrix};
+use pydy_codegen::expr::Context;
 use pydy_codegen::mechanics::EquationsOfMotion;
 use pydy_codegen::model::quote;
+use pydy_codegen::{CompiledModel, FnKind, compile};
 use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::fmt;
@@ -23,6 +24,9 @@ const MAX_INPUT_BYTES: u64 = 256 << 20;
 pub fn run(a: &EvalArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let model = source::load(&a.source, g, ui)?;
     let mut text = Vec::new();
+    if io::IsTerminal::is_terminal(&io::stdin()) {
+        ui.info("reading JSON cases from stdin (end with Ctrl-D); see 'pydy-gen eval --help'");
+    }
     io::stdin()
         .lock()
         .take(MAX_INPUT_BYTES + 1)
@@ -163,68 +167,30 @@ struct Output {
     cases: Vec<CaseResult>,
 }
 
-/// The derived system, prepared for evaluation: the Jacobians of `forcing_full` with
-/// respect to `x = q ++ u` and to `r`, and every output as one list of roots so that one
-/// evaluation shares all common subexpressions.
+/// The compiled model: one optimized IR program per generated function, run by the IR
+/// interpreter, so `eval` checks exactly the programs the emitter writes.
 pub struct Evaluable {
-    ctx: Context,
-    eom: EquationsOfMotion,
-    param_names: Vec<String>,
-    jac_x: Matrix,
-    jac_r: Matrix,
-    time: ExprId,
-    roots: Vec<ExprId>,
+    model: CompiledModel,
 }
 
 impl Evaluable {
     pub fn new(mut ctx: Context, eom: EquationsOfMotion) -> anyhow::Result<Evaluable> {
-        let x: Vec<ExprId> = eom.q.iter().chain(&eom.u).copied().collect();
-        let jac_x = eom
-            .forcing_full
-            .jacobian(&mut ctx, &x)
-            .context("cannot differentiate forcing_full with respect to x")?;
-        let jac_r = eom
-            .forcing_full
-            .jacobian(&mut ctx, &eom.r)
-            .context("cannot differentiate forcing_full with respect to r")?;
-        let mut roots = Vec::new();
-        for m in [
-            &eom.mass_matrix,
-            &eom.forcing,
-            &eom.mass_matrix_full,
-            &eom.forcing_full,
-            &jac_x,
-            &jac_r,
-        ] {
-            roots.extend_from_slice(&m.data);
-        }
-        let time = ctx.time();
-        let param_names = eom
-            .params
-            .iter()
-            .map(|&p| super::eom::atom_name(&ctx, p))
-            .collect();
-        Ok(Evaluable {
-            ctx,
-            eom,
-            param_names,
-            jac_x,
-            jac_r,
-            time,
-            roots,
-        })
+        let model = compile(&mut ctx, &eom)
+            .map_err(|e| anyhow::anyhow!("cannot compile {}: {e}", eom.name))?;
+        Ok(Evaluable { model })
     }
 
     /// Check a case against the model (lengths, names, finiteness) and fill in defaults.
     fn case(&self, i: usize, c: CaseIn) -> anyhow::Result<Case> {
         let e = |msg: String| input(format!("stdin: cases[{i}]: {msg}"));
-        let mut params = self.eom.default_params.clone();
+        let m = &self.model;
+        let mut params = m.default_parameters.clone();
         for (name, v) in c.params.0 {
-            let Some(k) = self.param_names.iter().position(|n| *n == name) else {
+            let Some(k) = m.parameters.iter().position(|n| *n == name) else {
                 return Err(e(format!(
                     "unknown parameter {}; this model's parameters are {}",
                     quote(&name),
-                    self.param_names.join(", ")
+                    m.parameters.join(", ")
                 )));
             };
             if !v.is_finite() {
@@ -232,16 +198,17 @@ impl Evaluable {
             }
             params[k] = v;
         }
-        let nr = self.eom.r.len();
+        let nr = m.nr();
         let r = c.r.unwrap_or_else(|| vec![0.0; nr]);
-        for (key, v, want, names) in [
-            ("q", &c.q, self.eom.q.len(), &self.eom.q),
-            ("u", &c.u, self.eom.u.len(), &self.eom.u),
-            ("r", &r, nr, &self.eom.r),
+        for (key, v, names) in [
+            ("q", &c.q, &m.coordinates),
+            ("u", &c.u, &m.speeds),
+            ("r", &r, &m.inputs),
         ] {
+            let want = names.len();
             if v.len() != want {
-                let first = names.first().map(|&x| super::eom::atom_name(&self.ctx, x));
-                let last = names.last().map(|&x| super::eom::atom_name(&self.ctx, x));
+                let first = names.first();
+                let last = names.last();
                 let span = match (first, last) {
                     (Some(a), Some(b)) if want > 1 => format!(" ({a}..{b})"),
                     (Some(a), _) => format!(" ({a})"),
@@ -270,121 +237,105 @@ impl Evaluable {
     }
 }
 
-fn rows(m: &Matrix, vals: &[f64]) -> Vec<Vec<f64>> {
-    vals.chunks(m.cols.max(1))
-        .take(m.rows)
-        .map(<[f64]>::to_vec)
-        .collect()
+fn rows(vals: Vec<f64>, cols: usize) -> Vec<Vec<f64>> {
+    vals.chunks(cols.max(1)).map(<[f64]>::to_vec).collect()
 }
 
-/// Evaluate every output of one case. The single entry point for numbers: swap its body for
-/// the IR interpreter and `eval` follows.
+/// Evaluate every output of one case. The single entry point for numbers (today the IR
+/// interpreter over the compiled programs).
 pub fn evaluate_case(ev: &Evaluable, case: &Case) -> anyhow::Result<CaseResult> {
-    let ctx = &ev.ctx;
-    let eom = &ev.eom;
-    let mut e = Evaluator::new();
-    for (&p, &v) in eom.params.iter().zip(&case.params) {
-        e.set(ctx, p, v);
-    }
-    for (&s, &v) in eom.q.iter().zip(&case.q) {
-        e.set(ctx, s, v);
-    }
-    for (&s, &v) in eom.u.iter().zip(&case.u) {
-        e.set(ctx, s, v);
-    }
-    for (&s, &v) in eom.r.iter().zip(&case.r) {
-        e.set(ctx, s, v);
-    }
-    e.set(ctx, ev.time, case.t);
-    let vals = e.eval(ctx, &ev.roots).map_err(|m| {
-        anyhow::anyhow!("internal error: the equations depend on a value eval cannot set: {m}")
-    })?;
-    let mut at = 0;
-    let vals = vals.as_slice();
-    let mut take = |m: &Matrix| -> &[f64] {
-        let n = m.data.len();
-        let s = &vals[at..at + n];
-        at += n;
-        s
-    };
-    let (mm, mfm, jxm, jrm) = (
-        &eom.mass_matrix,
-        &eom.mass_matrix_full,
-        &ev.jac_x,
-        &ev.jac_r,
-    );
-    let mv = take(mm);
-    let fv = take(&eom.forcing);
-    let mfv = take(mfm);
-    let ffv = take(&eom.forcing_full);
-    let jxv = take(jxm);
-    let jrv = take(jrm);
-    for (name, v) in [
-        ("mass_matrix", mv),
-        ("forcing", fv),
-        ("mass_matrix_full", mfv),
-        ("forcing_full", ffv),
-        ("forcing_full_jacobian_x", jxv),
-        ("forcing_full_jacobian_r", jrv),
-    ] {
-        if v.iter().any(|x| !x.is_finite()) {
-            anyhow::bail!("{name} is not finite at this state and these parameters");
+    let m = &ev.model;
+    let x: Vec<f64> = case.q.iter().chain(&case.u).copied().collect();
+    let v = vec![0.0; m.nx()];
+    let run = |kind: FnKind| -> anyhow::Result<Vec<f64>> {
+        let out = m
+            .eval(kind, &x, &case.r, case.t, &case.params, &v)
+            .ok_or_else(|| anyhow::anyhow!("internal error: {} was not generated", kind.name()))?;
+        if out.iter().any(|y| !y.is_finite()) {
+            if kind == FnKind::Rhs {
+                anyhow::bail!(
+                    "xdot is not finite: mass_matrix_full is singular or not positive \
+                     definite at this state and these parameters (are all masses and lengths \
+                     positive?)"
+                );
+            }
+            anyhow::bail!(
+                "{} is not finite at this state and these parameters",
+                kind.name()
+            );
         }
-    }
-    let xdot = solve(mfm.rows, mfv, ffv).ok_or_else(|| {
-        anyhow::anyhow!(
-            "mass_matrix_full is singular at this state and these parameters \
-             (are all masses and lengths positive?)"
-        )
-    })?;
+        Ok(out)
+    };
+    let (nu, nx, nr) = (m.nu(), m.nx(), m.nr());
     Ok(CaseResult {
-        mass_matrix: rows(mm, mv),
-        forcing: fv.to_vec(),
-        mass_matrix_full: rows(mfm, mfv),
-        forcing_full: ffv.to_vec(),
-        xdot,
-        forcing_full_jacobian_x: rows(jxm, jxv),
-        forcing_full_jacobian_r: rows(jrm, jrv),
+        mass_matrix: rows(run(FnKind::MassMatrix)?, nu),
+        forcing: run(FnKind::Forcing)?,
+        mass_matrix_full: rows(run(FnKind::MassMatrixFull)?, nx),
+        forcing_full: run(FnKind::ForcingFull)?,
+        forcing_full_jacobian_x: rows(run(FnKind::ForcingFullJacobianX)?, nx),
+        forcing_full_jacobian_r: rows(run(FnKind::ForcingFullJacobianR)?, nr),
+        xdot: run(FnKind::Rhs)?,
     })
 }
 
-/// Solve `A x = b` (A is `n × n`, row-major) by Gaussian elimination with partial pivoting;
-/// `None` if A is singular to working precision.
-fn solve(n: usize, a: &[f64], b: &[f64]) -> Option<Vec<f64>> {
-    let mut m = a.to_vec();
-    let mut x = b.to_vec();
-    let scale = a.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-    if scale == 0.0 {
-        return None;
-    }
-    for k in 0..n {
-        let p = (k..n).max_by(|&i, &j| m[i * n + k].abs().total_cmp(&m[j * n + k].abs()))?;
-        if m[p * n + k].abs() <= scale * 1e-14 {
-            return None;
-        }
-        if p != k {
-            for j in 0..n {
-                m.swap(k * n + j, p * n + j);
-            }
-            x.swap(k, p);
-        }
-        let d = m[k * n + k];
-        for i in k + 1..n {
-            let f = m[i * n + k] / d;
-            if f != 0.0 {
-                for j in k..n {
-                    m[i * n + j] -= f * m[k * n + j];
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic mutation fuzzer over the JSON reader, the case checks and the
+    /// evaluation: whatever the input, the result is a value or an error, never a panic, and
+    /// every error is one line.
+    #[test]
+    fn mutated_inputs_never_panic() {
+        let model = pydy_codegen::model::Model::cart_pendulum(1);
+        let mut ctx = Context::new();
+        let eom = model.derive(&mut ctx).unwrap();
+        let ev = Evaluable::new(ctx, eom).unwrap();
+        let seed = br#"{"cases": [{"params": {"g": 9.81, "m0": 1, "l0": 0.5, "m1": 2}, "q": [0.0, 1.5], "u": [1e-3, -2], "r": [0.25], "t": 0.5}]}"#;
+        let alphabet = b"{}[]\":,.-+eE0123456789 \n\tnulltruefalse\\\xff\xc3\xa9";
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let (mut ok, mut err) = (0, 0);
+        for _ in 0..20_000 {
+            let mut text = seed.to_vec();
+            for _ in 0..(next() % 4 + 1) {
+                let at = (next() as usize) % (text.len() + 1);
+                match next() % 3 {
+                    0 if at < text.len() => {
+                        text.remove(at);
+                    }
+                    1 if at < text.len() => {
+                        text[at] = alphabet[(next() as usize) % alphabet.len()];
+                    }
+                    _ => text.insert(at, alphabet[(next() as usize) % alphabet.len()]),
                 }
-                x[i] -= f * x[k];
+            }
+            let outcome = parse_input(&text).and_then(|cases| {
+                cases
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, c)| evaluate_case(&ev, &ev.case(i, c)?))
+                    .collect::<anyhow::Result<Vec<_>>>()
+            });
+            match outcome {
+                Ok(results) => {
+                    for r in results {
+                        assert!(r.xdot.iter().all(|x| x.is_finite()));
+                    }
+                    ok += 1;
+                }
+                Err(e) => {
+                    let msg = pydy_codegen::model::one_line(&format!("{e:#}"));
+                    assert!(!msg.is_empty());
+                    err += 1;
+                }
             }
         }
+        assert!(ok > 100 && err > 100, "ok {ok}, err {err}");
     }
-    for k in (0..n).rev() {
-        let mut s = x[k];
-        for j in k + 1..n {
-            s -= m[k * n + j] * x[j];
-        }
-        x[k] = s / m[k * n + k];
-    }
-    x.iter().all(|v| v.is_finite()).then_some(x)
 }

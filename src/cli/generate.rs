@@ -1,10 +1,15 @@
 //! The top-level form: `pydy-gen (--links N | MODEL.toml) [-o DIR] [--force]` writes a
-//! standalone crate.
+//! standalone crate (Cargo.toml, src/lib.rs, README.md and the marker `.pydy-gen`) with
+//! [`pydy_codegen::write_crate`].
 
 use super::args::{GenerateArgs, Global, Source};
 use super::error::input;
+use super::output::shown;
 use super::source;
 use super::ui::Ui;
+use pydy_codegen::crate_writer::{MARKER, is_generated_crate};
+use pydy_codegen::{CodegenError, CrateOptions, compile, write_crate};
+use std::path::PathBuf;
 
 pub fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     if a.links.is_none() && a.model.is_none() {
@@ -21,15 +26,46 @@ pub fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let dir = a
         .output
         .clone()
-        .unwrap_or_else(|| std::path::PathBuf::from(&model.name));
-    ui.detail(&format!(
-        "would write the crate {} to {}",
+        .unwrap_or_else(|| PathBuf::from(&model.name));
+    // Refuse a foreign directory before any work (write_crate checks again).
+    if dir.exists() && !dir.is_dir() {
+        return Err(input(format!(
+            "-o {}: is a file, not a directory",
+            shown(&dir)
+        )));
+    }
+    if dir.exists() && !a.force {
+        let foreign = std::fs::read_dir(&dir).is_ok_and(|mut d| d.next().is_some())
+            && !is_generated_crate(&dir);
+        if foreign {
+            return Err(input(format!(
+                "-o {}: exists and was not written by pydy-gen (no {MARKER} marker); \
+                 choose another directory or pass --force to replace its files",
+                shown(&dir)
+            )));
+        }
+    }
+    let (mut ctx, eom) = source::derive(&model, ui)?;
+    let compiled = compile(&mut ctx, &eom)
+        .map_err(|e| anyhow::anyhow!("cannot generate code for {}: {e}", model.name))?;
+    ui.detail("compiled to IR");
+    let options = CrateOptions {
+        force: a.force,
+        ..CrateOptions::default()
+    };
+    let files = write_crate(&dir, &compiled, &options).map_err(|e| match e {
+        CodegenError::NotOurs(p) => input(format!(
+            "-o {}: exists and was not written by pydy-gen; pass --force to replace its files",
+            shown(&p)
+        )),
+        other => anyhow::anyhow!("cannot write the crate to {}: {other}", shown(&dir)),
+    })?;
+    ui.info(&format!(
+        "wrote the crate {} to {} ({} files); build it with: cargo build --manifest-path {}",
         model.name,
-        dir.display()
+        shown(&dir),
+        files.len(),
+        shown(&dir.join("Cargo.toml"))
     ));
-    // Waits for pydy_codegen::write_crate (the IR/emitter work).
-    Err(anyhow::anyhow!(
-        "writing a standalone crate is not yet available in this build \
-         (pydy_codegen::write_crate has not landed); nothing was written"
-    ))
+    Ok(())
 }
