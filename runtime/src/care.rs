@@ -741,7 +741,9 @@ fn sign_function_solution(
         return Err(LqrError::NoStabilizingSolution {
             reason: format!(
                 "the stable invariant subspace of the Hamiltonian is not a graph [I; X] \
-                 (rank-deficient, |r_ii| ratio {:.3e}): (A, B) is not stabilizable",
+                 to double precision (|r_ii| ratio {:.3e}): either (A, B) is not \
+                 stabilizable, or the Riccati solution is too ill-conditioned to compute in \
+                 binary64 (try other weights: a larger R, or a Q that weights fewer states)",
                 if dmax == 0.0 { 0.0 } else { dmin / dmax }
             ),
         });
