@@ -3,70 +3,12 @@
 //! Only plain ASCII identifiers are accepted (`[A-Za-z_][A-Za-z0-9_]*`, not `_` alone, not a
 //! keyword of any edition, reserved or not): no raw identifiers, no Unicode (so no
 //! look-alikes or bidirectional controls), nothing that could close a string, open a
-//! comment or start an attribute. Rejected values are reported escaped.
+//! comment or start an attribute. Rejected values are reported escaped. The keyword list
+//! is the model layer's ([`crate::model::RUST_KEYWORDS`]): the front end reports a bad name
+//! with its file position, and the emitter checks the same rule again as a last line.
 
 use crate::error::CodegenError;
-
-/// Every strict, reserved and weak keyword of Rust 2015–2024 that cannot be a plain
-/// identifier, plus the reserved-for-future ones.
-const KEYWORDS: &[&str] = &[
-    "as",
-    "async",
-    "await",
-    "break",
-    "const",
-    "continue",
-    "crate",
-    "dyn",
-    "else",
-    "enum",
-    "extern",
-    "false",
-    "fn",
-    "for",
-    "gen",
-    "if",
-    "impl",
-    "in",
-    "let",
-    "loop",
-    "match",
-    "mod",
-    "move",
-    "mut",
-    "pub",
-    "ref",
-    "return",
-    "self",
-    "Self",
-    "static",
-    "struct",
-    "super",
-    "trait",
-    "true",
-    "try",
-    "type",
-    "unsafe",
-    "use",
-    "where",
-    "while",
-    "abstract",
-    "become",
-    "box",
-    "do",
-    "final",
-    "macro",
-    "override",
-    "priv",
-    "typeof",
-    "unsized",
-    "virtual",
-    "yield",
-    "union",
-    "macro_rules",
-    "raw",
-    "safe",
-];
+use crate::model::{MAX_IDENT_LEN, RUST_KEYWORDS};
 
 /// Crate names a generated crate must not take.
 const RESERVED_CRATES: &[&str] = &["std", "core", "alloc", "proc_macro", "test", "build"];
@@ -80,12 +22,12 @@ pub fn is_identifier(s: &str) -> bool {
     (first.is_ascii_alphabetic() || first == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
         && s != "_"
-        && !KEYWORDS.contains(&s)
+        && !RUST_KEYWORDS.contains(&s)
 }
 
 /// Check a name that becomes an identifier.
 pub fn check_identifier(what: &'static str, s: &str) -> Result<(), CodegenError> {
-    if is_identifier(s) && s.len() <= 64 {
+    if is_identifier(s) && s.len() <= MAX_IDENT_LEN {
         Ok(())
     } else {
         Err(CodegenError::InvalidIdentifier {
