@@ -73,7 +73,8 @@ pub const RUST_KEYWORDS: &[&str] = &[
 ];
 
 /// Names refused because a crate or module of that name would shadow a standard crate.
-const RESERVED_NAMES: &[&str] = &["std", "core", "alloc", "proc_macro", "test"];
+/// (The emitter's list, `emit::ident`, also has `build`: the two must agree.)
+const RESERVED_NAMES: &[&str] = &["std", "core", "alloc", "proc_macro", "test", "build"];
 
 /// Why a name is not an acceptable identifier (`None` if it is).
 pub fn identifier_problem(name: &str) -> Option<String> {
@@ -114,7 +115,11 @@ pub fn identifier_problem(name: &str) -> Option<String> {
         return Some("is a Rust keyword".into());
     }
     if RESERVED_NAMES.contains(&name) {
-        return Some("is the name of a standard crate".into());
+        return Some("is the name of a standard crate or reserved".into());
+    }
+    if name.starts_with("__") {
+        // The emitter keeps `__`-prefixed names for itself (and refuses them as model names).
+        return Some("starts with `__`, which is reserved for generated names".into());
     }
     None
 }

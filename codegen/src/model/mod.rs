@@ -42,7 +42,9 @@ mod raw;
 #[cfg(test)]
 mod tests;
 
-pub use error::{ModelError, ModelErrorKind, line_column, one_line, quote, sanitize};
+pub use error::{
+    ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,
+};
 pub use ident::{MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier};
 
 use crate::expr::Context;
