@@ -9,6 +9,7 @@ pub mod care;
 pub mod ctrb;
 mod dd;
 pub mod eig;
+pub mod fault;
 pub mod linearize;
 pub mod lqr;
 pub mod lyapunov;

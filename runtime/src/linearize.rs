@@ -58,9 +58,20 @@ pub enum LinearizeError {
         "linearize: the mass matrix is singular at the operating point (pivot ratio {pivot_ratio:.3e})"
     )]
     SingularMassMatrix { pivot_ratio: f64 },
-    /// The model produced NaN or infinite values.
+    /// The model produced NaN or infinite values (or the operating point has them).
     #[error("linearize: {what} has non-finite entries at the operating point")]
     NonFinite { what: &'static str },
+    /// `M` (the dynamic block of `M_full`) is singular or not positive definite at the
+    /// operating point, e.g. zero or negative masses passed at run time.
+    #[error("linearize: at t = {t}, x = {state:?} the mass matrix is {reason}")]
+    MassMatrix {
+        /// The operating point's time.
+        t: f64,
+        /// The operating point's state.
+        state: Vec<f64>,
+        /// What the Cholesky factorization found ([`crate::fault::mass_matrix_problem`]).
+        reason: String,
+    },
 }
 
 fn dims(m: &DMatrix<f64>) -> String {
@@ -162,6 +173,18 @@ pub fn linearize<S: System + ?Sized>(
                 expected: expected.to_string(),
             });
         }
+    }
+    for (what, v) in [("x0", x0), ("r0", r0), ("p", p), ("t0", &[t0][..])] {
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(LinearizeError::NonFinite { what });
+        }
+    }
+    if let Some(reason) = crate::fault::mass_matrix_problem(sys, x0, p) {
+        return Err(LinearizeError::MassMatrix {
+            t: t0,
+            state: x0.to_vec(),
+            reason,
+        });
     }
     let mut m = vec![0.0; nx * nx];
     sys.mass_matrix_full(x0, p, &mut m);

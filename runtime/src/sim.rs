@@ -29,6 +29,7 @@
 
 use thiserror::Error;
 
+use crate::fault;
 use crate::ode::{self, Method, OdeError, OdeRhs, Options, Stats, lu};
 use crate::{System, Trajectory};
 
@@ -162,7 +163,20 @@ pub struct ClosedLoop<'a, S: System + ?Sized, C: Controller> {
     limit: f64,
     accepted: usize,
     t_last: f64,
+    x_last: Vec<f64>,
     diverged: Option<(f64, f64)>,
+    // The latest non-finite controller output or right-hand side seen (at any stage, accepted
+    // or not): its time, state and inputs, kept to report a fault where it happened.
+    fault: Option<(f64, FaultSite)>,
+    fault_x: Vec<f64>,
+    fault_r: Vec<f64>,
+}
+
+/// Where [`ClosedLoop::rhs`] last saw a non-finite value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum FaultSite {
+    Input,
+    Rhs,
 }
 
 impl<'a, S: System + ?Sized, C: Controller> ClosedLoop<'a, S, C> {
@@ -187,7 +201,11 @@ impl<'a, S: System + ?Sized, C: Controller> ClosedLoop<'a, S, C> {
             limit: f64::INFINITY,
             accepted: 0,
             t_last: f64::NAN,
+            x_last: vec![f64::NAN; nx],
             diverged: None,
+            fault: None,
+            fault_x: vec![0.0; nx],
+            fault_r: vec![0.0; nr],
         }
     }
 
@@ -209,6 +227,33 @@ impl<'a, S: System + ?Sized, C: Controller> ClosedLoop<'a, S, C> {
     pub fn inputs(&mut self, t: f64, x: &[f64]) -> &[f64] {
         self.controller.control(t, x, &mut self.r);
         &self.r
+    }
+
+    /// The error for a non-finite integration: the fault where it was seen (a non-finite
+    /// controller output, a singular or indefinite mass matrix, a non-finite right-hand side),
+    /// with its time and state; otherwise the integrator's error with the last accepted state.
+    fn diagnose(&self, source: OdeError) -> SimError {
+        if let Some((t, site)) = self.fault {
+            let state = self.fault_x.clone();
+            let r = self.fault_r.clone();
+            let fault = match site {
+                FaultSite::Input => Fault::NonFiniteInput { r },
+                FaultSite::Rhs => match fault::first_non_finite(&state) {
+                    Some((index, value)) => Fault::NonFiniteState { index, value },
+                    None => match fault::mass_matrix_problem(self.sys, &state, self.p) {
+                        Some(reason) => Fault::MassMatrix { reason },
+                        None => Fault::NonFiniteRhs { r },
+                    },
+                },
+            };
+            return SimError::Fault { t, state, fault };
+        }
+        SimError::Integration {
+            source,
+            steps: self.accepted,
+            t_last: self.t_last,
+            state: self.x_last.clone(),
+        }
     }
 
     /// Deviation norm used by the divergence check.
@@ -233,6 +278,24 @@ impl<S: System + ?Sized, C: Controller> OdeRhs for ClosedLoop<'_, S, C> {
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
         self.controller.control(t, x, &mut self.r);
         self.sys.rhs(t, x, &self.r, self.p, dx);
+        // O(nx) checks, no allocation: remember where values stopped being finite (at a
+        // finite state: a non-finite stage state is a consequence, not a cause).
+        let site = if !ode::all_finite(x) {
+            None
+        } else if !ode::all_finite(&self.r) {
+            Some(FaultSite::Input)
+        } else if !ode::all_finite(dx) {
+            Some(FaultSite::Rhs)
+        } else {
+            None
+        };
+        if let Some(site) = site
+            && x.len() == self.fault_x.len()
+        {
+            self.fault = Some((t, site));
+            self.fault_x.copy_from_slice(x);
+            self.fault_r.copy_from_slice(&self.r);
+        }
     }
 
     fn jacobian(&mut self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
@@ -281,6 +344,9 @@ impl<S: System + ?Sized, C: Controller> OdeRhs for ClosedLoop<'_, S, C> {
         }
         self.accepted += 1;
         self.t_last = t;
+        if x.len() == self.x_last.len() {
+            self.x_last.copy_from_slice(x);
+        }
         true
     }
 }
@@ -305,7 +371,8 @@ pub enum SimError {
         /// The limit.
         limit: f64,
     },
-    /// The integrator failed (step limit, step-size underflow, non-finite values, …).
+    /// The integrator failed (step limit, step-size underflow, non-finite values it could
+    /// not attribute, …).
     #[error(
         "integration failed after {steps} accepted steps (last accepted t = {t_last}): {source}"
     )]
@@ -317,10 +384,67 @@ pub enum SimError {
         steps: usize,
         /// Time of the last accepted step (t0 if none).
         t_last: f64,
+        /// The state at `t_last` (x0 if no step was accepted).
+        state: Vec<f64>,
+    },
+    /// A numerical fault at a known time and state: non-finite parameters, state, controller
+    /// output or right-hand side, or a mass matrix that is singular or not positive definite
+    /// (e.g. zero or negative masses passed at run time). The simulation stops instead of
+    /// writing NaN or meaningless values.
+    #[error("numerical fault at t = {t} s: {fault} (state x = {state:?})")]
+    Fault {
+        /// Time of the fault.
+        t: f64,
+        /// The state where it happened.
+        state: Vec<f64>,
+        /// What went wrong.
+        fault: Fault,
     },
     /// Inconsistent sizes or settings.
     #[error("invalid simulation setup: {0}")]
     InvalidInput(String),
+}
+
+/// The kinds of [`SimError::Fault`].
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum Fault {
+    /// A parameter is NaN or infinite.
+    #[error("parameter {name} = {value} (p[{index}]) is not finite")]
+    NonFiniteParameter {
+        /// Its index in `p`.
+        index: usize,
+        /// Its name.
+        name: String,
+        /// Its value.
+        value: f64,
+    },
+    /// The state is NaN or infinite.
+    #[error("the state is not finite (x[{index}] = {value})")]
+    NonFiniteState {
+        /// The first non-finite entry.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// The controller returned NaN or infinite inputs.
+    #[error("the controller output r = {r:?} is not finite")]
+    NonFiniteInput {
+        /// The inputs it returned.
+        r: Vec<f64>,
+    },
+    /// `M` (the dynamic block of `M_full`) is singular or not positive definite.
+    #[error("the mass matrix is {reason}")]
+    MassMatrix {
+        /// What the factorization found.
+        reason: String,
+    },
+    /// The right-hand side `ẋ` is not finite although state, inputs and mass matrix are.
+    #[error("the right-hand side is not finite (inputs r = {r:?})")]
+    NonFiniteRhs {
+        /// The inputs at that point.
+        r: Vec<f64>,
+    },
 }
 
 /// How to simulate: method, tolerances, output times, limits.
@@ -456,6 +580,29 @@ impl Simulation {
             (None, Some(&t)) => t,
             (None, None) => return bad("t_eval is empty".into()),
         };
+        // Faults at the start, each with t0 and x0: non-finite parameters or state, a mass
+        // matrix that is singular or not positive definite there.
+        let fault = |fault: Fault| {
+            Err(SimError::Fault {
+                t: t0,
+                state: x0.to_vec(),
+                fault,
+            })
+        };
+        if let Some((index, value)) = fault::first_non_finite(p) {
+            let name = sys
+                .parameter_names()
+                .get(index)
+                .cloned()
+                .unwrap_or_else(|| format!("p[{index}]"));
+            return fault(Fault::NonFiniteParameter { index, name, value });
+        }
+        if let Some((index, value)) = fault::first_non_finite(x0) {
+            return fault(Fault::NonFiniteState { index, value });
+        }
+        if let Some(reason) = fault::mass_matrix_problem(sys, x0, p) {
+            return fault(Fault::MassMatrix { reason });
+        }
         let x_ref = self
             .x_ref
             .clone()
@@ -464,6 +611,7 @@ impl Simulation {
             .with_divergence_limit(self.divergence_limit, x_ref)
             .with_analytic_jacobian(self.analytic_jacobian);
         cl.t_last = t0;
+        cl.x_last.copy_from_slice(x0);
         let result = ode::solve(self.method, &mut cl, t0, x0, &self.t_eval, &self.options());
         match result {
             Ok(sol) => {
@@ -493,10 +641,12 @@ impl Simulation {
                 })
             }
             Err(OdeError::InvalidInput(s)) => Err(SimError::InvalidInput(s)),
+            Err(source @ OdeError::NonFinite { .. }) => Err(cl.diagnose(source)),
             Err(source) => Err(SimError::Integration {
                 source,
                 steps: cl.accepted,
                 t_last: cl.t_last,
+                state: cl.x_last.clone(),
             }),
         }
     }

@@ -6,9 +6,9 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::{Matrix4, Vector4};
 use pydy_runtime::System;
-use pydy_runtime::ode::{Method, OdeError, OdeRhs};
+use pydy_runtime::ode::{Method, OdeRhs};
 use pydy_runtime::sim::{
-    ClosedLoop, ConstantInput, LinearFeedback, SimError, Simulation, energy_drift,
+    ClosedLoop, ConstantInput, Fault, LinearFeedback, SimError, Simulation, energy_drift,
 };
 
 /// Cart (mass m0, position q0) with a pendulum (bob m1 at distance l0, absolute angle q1 from
@@ -367,8 +367,8 @@ fn divergence_is_reported() {
     }
 }
 
-/// A controller that returns NaN after t = 1 s is reported as an integration failure with a
-/// non-finite right-hand side near t = 1, not as garbage output.
+/// A controller that returns NaN after t = 1 s is reported as a typed fault (non-finite
+/// controller output) at its time and state, not as garbage output.
 #[test]
 fn nan_controller_is_reported() {
     let sys = CartPendulum1;
@@ -379,14 +379,17 @@ fn nan_controller_is_reported() {
         let ctrl = |t: f64, _x: &[f64], r: &mut [f64]| r[0] = if t > 1.0 { f64::NAN } else { 0.0 };
         let e = sim.run(&sys, &p, &x0, ctrl).unwrap_err();
         eprintln!("{method:?}: {e}");
+        // A typed fault naming the controller, with the time and state where its output
+        // stopped being finite (just after t = 1).
         match e {
-            SimError::Integration {
-                source: OdeError::NonFinite { t, .. },
-                steps,
-                t_last,
+            SimError::Fault {
+                t,
+                state,
+                fault: Fault::NonFiniteInput { r },
             } => {
-                assert!((0.5..=1.0 + 1e-9).contains(&t), "{t}");
-                assert!(steps > 0 && t_last <= 1.0 + 1e-9);
+                assert!((1.0..=1.5).contains(&t), "{t}");
+                assert!(r[0].is_nan() && state.len() == 4);
+                assert!(state.iter().all(|v| v.is_finite()));
             }
             other => panic!("{method:?}: {other}"),
         }

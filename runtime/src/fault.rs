@@ -1,0 +1,112 @@
+//! Numerical faults of a model at a point: a mass matrix that is singular or not positive
+//! definite (zero or negative masses passed at run time), non-finite parameters or states.
+//!
+//! Kane's first-order form has `M_full = diag(K, M)`: the kinematic block `K` (`nq × nq`,
+//! the identity for `q̇ = u`) and the mass matrix `M` (`nu × nu`, the lower-right block),
+//! which for any physical system is symmetric positive definite. [`mass_matrix_problem`]
+//! checks `M` by a Cholesky factorization of its symmetric part: a pivot `≤ 0` means
+//! indefinite, a pivot below `nu · 64ε · max|Mᵢᵢ|` numerically singular. These checks
+//! allocate and cost `O(nu³)`; the simulator runs them once at the start and when an
+//! integration fails, never per step.
+
+use crate::System;
+
+/// Why `M` (the lower-right `nu × nu` block of `M_full(x)`) is not symmetric positive
+/// definite at `x`, or `None` if it is. The message reads after "the mass matrix is".
+pub fn mass_matrix_problem<S: System + ?Sized>(sys: &S, x: &[f64], p: &[f64]) -> Option<String> {
+    let (nq, nu, nx) = (sys.nq(), sys.nu(), sys.nx());
+    if x.len() != nx || p.len() != sys.np() {
+        return Some("not evaluable: wrong state or parameter length".into());
+    }
+    let mut full = vec![0.0; nx * nx];
+    sys.mass_matrix_full(x, p, &mut full);
+    if let Some(k) = full.iter().position(|v| !v.is_finite()) {
+        return Some(format!(
+            "not finite (entry ({}, {}) = {})",
+            k / nx,
+            k % nx,
+            full[k]
+        ));
+    }
+    let m =
+        |i: usize, j: usize| 0.5 * (full[(nq + i) * nx + nq + j] + full[(nq + j) * nx + nq + i]);
+    cholesky_problem(nu, m)
+}
+
+/// Cholesky of the symmetric `n × n` matrix `a(i, j)`: why it is not positive definite, or
+/// `None`.
+pub fn cholesky_problem(n: usize, a: impl Fn(usize, usize) -> f64) -> Option<String> {
+    let scale = (0..n).map(|i| a(i, i).abs()).fold(0.0f64, f64::max);
+    if n > 0 && scale == 0.0 {
+        return Some("singular (all diagonal entries are zero: are the masses zero?)".into());
+    }
+    let tol = n as f64 * 64.0 * f64::EPSILON * scale;
+    let mut l = vec![0.0; n * n];
+    for j in 0..n {
+        let mut d = a(j, j);
+        for k in 0..j {
+            d -= l[j * n + k] * l[j * n + k];
+        }
+        if d <= 0.0 && d < -tol {
+            return Some(format!(
+                "not positive definite (pivot {j} = {d:.3e}): are all masses positive?"
+            ));
+        }
+        if d <= tol {
+            return Some(format!(
+                "singular (pivot {j} = {d:.3e}, relative {:.3e}): are the masses zero?",
+                d / scale
+            ));
+        }
+        let djj = d.sqrt();
+        l[j * n + j] = djj;
+        for i in j + 1..n {
+            let mut s = a(i, j);
+            for k in 0..j {
+                s -= l[i * n + k] * l[j * n + k];
+            }
+            l[i * n + j] = s / djj;
+        }
+    }
+    None
+}
+
+/// The first non-finite entry of `v`, as `(index, value)`.
+pub fn first_non_finite(v: &[f64]) -> Option<(usize, f64)> {
+    v.iter().copied().enumerate().find(|(_, x)| !x.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cholesky_classifies() {
+        let spd = [4.0, 2.0, 2.0, 3.0];
+        assert!(cholesky_problem(2, |i, j| spd[i * 2 + j]).is_none());
+        let sing = [1.0, 1.0, 1.0, 1.0];
+        assert!(
+            cholesky_problem(2, |i, j| sing[i * 2 + j])
+                .unwrap()
+                .starts_with("singular")
+        );
+        let indef = [1.0, 2.0, 2.0, 1.0];
+        assert!(
+            cholesky_problem(2, |i, j| indef[i * 2 + j])
+                .unwrap()
+                .starts_with("not positive definite")
+        );
+        assert!(
+            cholesky_problem(2, |_, _| 0.0)
+                .unwrap()
+                .contains("all diagonal entries are zero")
+        );
+        let neg = [-1.0, 0.0, 0.0, -1.0];
+        assert!(
+            cholesky_problem(2, |i, j| neg[i * 2 + j])
+                .unwrap()
+                .starts_with("not positive definite")
+        );
+        assert!(cholesky_problem(0, |_, _| 0.0).is_none());
+    }
+}
