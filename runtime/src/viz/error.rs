@@ -8,8 +8,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// Errors of plotting, animation and file writing. Every variant that concerns a file names it.
 #[derive(Debug, thiserror::Error)]
 pub enum VizError {
-    /// Creating, writing or renaming a file failed.
-    #[error("cannot write {}: {source}", path.display())]
+    /// Creating, writing or renaming a file failed. The I/O error is the `source()` (not
+    /// repeated in the message, so that an error chain prints it once).
+    #[error("cannot write {}", path.display())]
     Io {
         /// The file that was being written.
         path: PathBuf,
