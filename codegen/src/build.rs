@@ -39,14 +39,14 @@ pub struct Build {
     cargo: Option<bool>,
 }
 
-/// Read a model file and derive its equations of motion.
-///
-/// This is the hook into the model-file layer (`crate::model`, TOML).
+/// Read and validate a model file (`crate::model`, TOML, default limits) and derive its
+/// equations of motion. Errors name the file, line and column on one line.
 pub fn from_model_file(path: &Path) -> Result<(Context, EquationsOfMotion), CodegenError> {
-    Err(CodegenError::Model(format!(
-        "{}: model files are not supported by this build of pydy-codegen yet",
-        path.display()
-    )))
+    let model =
+        crate::model::Model::from_file(path).map_err(|e| CodegenError::Model(e.to_string()))?;
+    let mut ctx = Context::new();
+    let eom = model.derive(&mut ctx)?;
+    Ok((ctx, eom))
 }
 
 impl Build {
