@@ -107,6 +107,82 @@ pub fn check_model_name(s: &str) -> Result<(), CodegenError> {
     Ok(())
 }
 
+/// Names a generated module defines in its own namespace (its constants) or relies on from
+/// the prelude (the runtime impl uses `Option`, `Some`, `Ok`, `Err`, `TryInto`, …): a model
+/// type of that name would clash (`pub struct NQ;` is also a constant `NQ`) or shadow them.
+/// Found by building generated crates for such model names (`NQ`, `NAME`, `Option`, …).
+const TAKEN_TYPE_NAMES: &[&str] = &[
+    // the module's own items
+    "NAME",
+    "NQ",
+    "NU",
+    "NR",
+    "NP",
+    "NX",
+    "PARAMETERS",
+    "COORDINATES",
+    "SPEEDS",
+    "INPUTS",
+    "DEFAULT_PARAMETERS",
+    "Model",
+    // the Rust 2024 prelude
+    "Copy",
+    "Send",
+    "Sized",
+    "Sync",
+    "Unpin",
+    "Drop",
+    "Fn",
+    "FnMut",
+    "FnOnce",
+    "AsyncFn",
+    "AsyncFnMut",
+    "AsyncFnOnce",
+    "Box",
+    "ToOwned",
+    "Clone",
+    "PartialEq",
+    "PartialOrd",
+    "Eq",
+    "Ord",
+    "AsRef",
+    "AsMut",
+    "Into",
+    "From",
+    "Default",
+    "Iterator",
+    "Extend",
+    "IntoIterator",
+    "DoubleEndedIterator",
+    "ExactSizeIterator",
+    "Option",
+    "Some",
+    "None",
+    "Result",
+    "Ok",
+    "Err",
+    "String",
+    "ToString",
+    "Vec",
+    "TryFrom",
+    "TryInto",
+    "FromIterator",
+    "Future",
+    "IntoFuture",
+    "Debug",
+    "Hash",
+];
+
+/// The name of the model's type: [`camel_case`] of the model name, or `Model` when that is
+/// not an identifier or would clash with a name the module defines or uses
+/// (`TAKEN_TYPE_NAMES`).
+pub fn type_name(model_name: &str) -> String {
+    match camel_case(model_name) {
+        Some(t) if !TAKEN_TYPE_NAMES.contains(&t.as_str()) => t,
+        _ => "Model".to_string(),
+    }
+}
+
 /// `cart_pendulum_5` → `CartPendulum5`, if that is an identifier.
 pub fn camel_case(s: &str) -> Option<String> {
     let mut out = String::new();
@@ -158,5 +234,9 @@ mod tests {
             Some("CartPendulum5")
         );
         assert_eq!(camel_case("self_").as_deref(), None);
+        assert_eq!(type_name("cart_pendulum_5"), "CartPendulum5");
+        for clash in ["NQ", "NAME", "Option", "some", "try_into", "model", "self_"] {
+            assert_eq!(type_name(clash), "Model", "{clash}");
+        }
     }
 }

@@ -21,7 +21,6 @@ pub mod ident;
 use crate::compile::{Arg, CompiledModel, FnKind, Function};
 use crate::error::CodegenError;
 use crate::ir::{Inst, Program, Val, Var};
-use ident::camel_case;
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -825,7 +824,7 @@ pub fn emit(model: &CompiledModel, opts: &EmitOptions) -> Result<String, Codegen
         .iter()
         .map(|&v| lit_f64(v))
         .collect::<Result<Vec<_>, _>>()?;
-    let ty_name = camel_case(&model.name).unwrap_or_else(|| "Model".to_string());
+    let ty_name = ident::type_name(&model.name);
     let ty = format_ident!("{}", ty_name);
     let alias = if ty_name == "Model" {
         quote!()
