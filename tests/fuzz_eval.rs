@@ -214,3 +214,66 @@ fn zero_masses_are_a_clear_error() {
         assert!(o.stderr.contains("cases[0]"), "{}", o.stderr);
     }
 }
+
+/// Hand-picked hostile inputs: deep nesting, a two-million-entry array, trailing documents,
+/// NUL bytes, underflowing and huge numbers. Each is a one-line error or finite output.
+#[test]
+fn hostile_json_inputs() {
+    let deep = format!(
+        "{{\"cases\": {}{}}}",
+        "[".repeat(100_000),
+        "]".repeat(100_000)
+    );
+    let long = format!(
+        "{{\"cases\": [{{\"q\": [{}], \"u\": [0, 0]}}]}}",
+        vec!["0"; 2_000_000].join(",")
+    );
+    let deep_obj = format!(
+        "{{\"cases\": [{{\"params\": {}1{}, \"q\": [0, 1], \"u\": [0, 0]}}]}}",
+        "{\"g\": ".repeat(10_000),
+        "}".repeat(10_000)
+    );
+    let cases: Vec<(&[u8], i32, &str)> = vec![
+        (deep.as_bytes(), 2, "stdin:1:12"),
+        (long.as_bytes(), 2, "q has 2000000 values, expected 2"),
+        (deep_obj.as_bytes(), 2, "stdin:1:"),
+        (b"\x00\x00", 2, "expected a JSON object"),
+        (
+            br#"{"cases": [{"q": [0, 1], "u": [0, 0]}]}garbage"#,
+            2,
+            "trailing characters",
+        ),
+        (
+            br#"{"cases": [{"q": [0, 1], "u": [0, 0]}]}{"cases": []}"#,
+            2,
+            "trailing characters",
+        ),
+        (
+            br#"{"cases": [{"q": [0, 1], "u": [0, 0], "params": {"g": 1e308, "m1": 1e308}}]}"#,
+            1,
+            "not finite",
+        ),
+        (
+            br#"{"cases": [{"q": [-0, 1E-400], "u": [0.0e0, 1e0]}]}"#,
+            0,
+            "",
+        ),
+        (
+            br#"{"cases": [{"q": [0, 1], "u": [0, 0], "t": -1e308}]}"#,
+            0,
+            "",
+        ),
+        (
+            b"{\"cases\": [{\"q\": [0, 1], \"u\": [0, 0], \"\xff\": 1}]}",
+            2,
+            "stdin",
+        ),
+    ];
+    for (input, code, needle) in cases {
+        let o = eval("1", input);
+        let shown = String::from_utf8_lossy(&input[..input.len().min(60)]).into_owned();
+        assert_eq!(o.code, code, "{shown}: {}", o.stderr);
+        assert!(o.stderr.contains(needle), "{shown}: {}", o.stderr);
+        check(input, &o).unwrap();
+    }
+}

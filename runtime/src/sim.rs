@@ -26,6 +26,16 @@
 //! [`Simulation::x_ref`], else the controller's, else none and `‖x‖₂`) is compared with [`Simulation::divergence_limit`]; past it, or if it is not
 //! finite, the run stops with [`SimError::Diverged`] giving the time, the deviation, the state
 //! norm and the step.
+//!
+//! Numerical faults are typed errors with the time and state where they happened, never NaN
+//! in a trajectory ([`SimError::Fault`], [`Fault`]): non-finite parameters or initial state and
+//! a mass matrix that is singular or not positive definite at `x0` (zero or negative masses
+//! passed at run time; [`crate::fault::mass_matrix_problem`]) are refused before integrating;
+//! during the run, [`ClosedLoop`] remembers the last point where the controller output or the
+//! right-hand side stopped being finite (an `O(nx)` check per evaluation, no allocation), and
+//! a non-finite integration is attributed to it — the controller, the mass matrix there, or the
+//! right-hand side. Step-limit and step-size failures are [`SimError::Integration`] with the last
+//! accepted state.
 
 use thiserror::Error;
 
