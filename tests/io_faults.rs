@@ -186,3 +186,60 @@ fn simulate_output_onto_a_directory() {
     );
     no_temp_files(s.path());
 }
+
+/// Outputs through symlinks and onto devices: a link to a regular file keeps being a link
+/// (its target is replaced); a link to `/dev/null` or to `/dev/stdout` is written in place —
+/// renaming over it would replace the node (as root, running `--json /dev/null` used to
+/// replace `/dev/null` itself with a regular file). The links live in a scratch directory, so
+/// a regression cannot damage the machine's `/dev`.
+#[test]
+fn symlinked_and_device_outputs() {
+    use std::os::unix::fs::symlink;
+    let s = Scratch::new("links");
+    let p = s.path();
+    std::fs::write(p.join("real.json"), "old").unwrap();
+    symlink(p.join("real.json"), p.join("link.json")).unwrap();
+    let r = simulate_to(&s, "--json", "link.json");
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        std::fs::symlink_metadata(p.join("link.json"))
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(p.join("real.json")).unwrap()).unwrap();
+    assert!(v["t"].is_array());
+
+    for (flag, name) in [
+        ("--json", "n.json"),
+        ("--csv", "n.csv"),
+        ("--plot", "n.svg"),
+        ("--html", "n.html"),
+    ] {
+        symlink("/dev/null", p.join(name)).unwrap();
+        let r = simulate_to(&s, flag, name);
+        assert_eq!(r.code, 0, "{flag}: {}", r.stderr);
+        assert!(
+            std::fs::symlink_metadata(p.join(name))
+                .unwrap()
+                .file_type()
+                .is_symlink(),
+            "{flag}: the link to /dev/null was replaced"
+        );
+    }
+    assert!(!std::fs::metadata("/dev/null").unwrap().is_file());
+
+    symlink("/dev/stdout", p.join("out.json")).unwrap();
+    let r = simulate_to(&s, "--json", "out.json");
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        std::fs::symlink_metadata(p.join("out.json"))
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    let v: serde_json::Value = serde_json::from_str(r.stdout.trim()).unwrap();
+    assert!(v["x"].is_array(), "{}", r.stdout);
+    no_temp_files(p);
+}

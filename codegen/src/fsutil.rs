@@ -28,11 +28,52 @@ fn temp_sibling(path: &Path) -> io::Result<PathBuf> {
     Ok(path.with_file_name(tmp))
 }
 
+/// Where a write to `path` must go: `Direct` for an existing target that is not a regular file
+/// or directory (a device such as `/dev/null`, a FIFO or socket, also behind a symlink such as
+/// `/dev/stdout`): renaming over it would replace the node itself (as root, `/dev/null`!), so
+/// it is opened and written in place. `Atomic(real)` otherwise, where `real` is the symlink's
+/// resolved target for a symlink to a regular file (so the link stays a link and the file it
+/// points to is replaced), else `path` itself.
+#[derive(Debug, PartialEq, Eq)]
+pub enum WriteTarget {
+    /// Open and write in place (no temporary file, no rename).
+    Direct(PathBuf),
+    /// Temporary sibling of this path, then rename over it.
+    Atomic(PathBuf),
+}
+
+/// Classify `path` for writing (see [`WriteTarget`]).
+pub fn write_target(path: &Path) -> WriteTarget {
+    if let Ok(m) = fs::metadata(path)
+        && !m.is_file()
+        && !m.is_dir()
+    {
+        return WriteTarget::Direct(path.to_path_buf());
+    }
+    match fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => match fs::canonicalize(path) {
+            Ok(real) => WriteTarget::Atomic(real),
+            // A dangling link: replaced by the new file.
+            Err(_) => WriteTarget::Atomic(path.to_path_buf()),
+        },
+        _ => WriteTarget::Atomic(path.to_path_buf()),
+    }
+}
+
 /// Write `bytes` to `path` atomically: a temporary file in the same directory, `fsync`, then
 /// a rename over `path`. On any error the temporary file is removed and `path` is left as it
-/// was (absent, or with its old content). The parent directory must exist.
+/// was (absent, or with its old content). The parent directory must exist. A symlink is
+/// written through (its target replaced, the link kept); a device, FIFO or socket is written
+/// in place (see [`write_target`]).
 pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> io::Result<()> {
-    let path = path.as_ref();
+    let path = match write_target(path.as_ref()) {
+        WriteTarget::Direct(p) => {
+            let mut f = OpenOptions::new().write(true).open(&p)?;
+            return f.write_all(bytes).and_then(|()| f.flush());
+        }
+        WriteTarget::Atomic(p) => p,
+    };
+    let path = path.as_path();
     let mut attempts = 0;
     let (tmp, mut file) = loop {
         let tmp = temp_sibling(path)?;
@@ -109,6 +150,46 @@ mod tests {
         assert!(write_if_changed(&p, b"a").unwrap());
         assert!(!write_if_changed(&p, b"a").unwrap());
         assert!(write_if_changed(&p, b"b").unwrap());
+        fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn symlinks_are_written_through_and_devices_in_place() {
+        let d = scratch("links");
+        let target = d.join("real.json");
+        fs::write(&target, "old").unwrap();
+        let link = d.join("link.json");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        write_atomic(&link, b"new").unwrap();
+        assert!(
+            fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(fs::read(&target).unwrap(), b"new");
+        // A link to /dev/null: written in place, the link (and /dev/null) stay what they are.
+        let null = d.join("null.json");
+        std::os::unix::fs::symlink("/dev/null", &null).unwrap();
+        assert_eq!(write_target(&null), WriteTarget::Direct(null.clone()));
+        write_atomic(&null, b"discarded").unwrap();
+        assert!(
+            fs::symlink_metadata(&null)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert!(!fs::metadata("/dev/null").unwrap().is_file());
+        assert_eq!(
+            write_target(Path::new("/dev/null")),
+            WriteTarget::Direct("/dev/null".into())
+        );
+        let mut names: Vec<_> = fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["link.json", "null.json", "real.json"]);
         fs::remove_dir_all(&d).unwrap();
     }
 

@@ -80,6 +80,26 @@ where
         path: path.to_path_buf(),
         source,
     };
+    // An existing device, FIFO or socket (also behind a symlink): write in place, since a
+    // rename would replace the node itself. A symlink to a file: replace the file it points
+    // to and keep the link.
+    if let Ok(m) = std::fs::metadata(path)
+        && !m.is_file()
+        && !m.is_dir()
+    {
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(io)?;
+        let mut w = BufWriter::new(file);
+        write(&mut w).map_err(|e| e.at(path))?;
+        return w.into_inner().map(drop).map_err(|e| io(e.into_error()));
+    }
+    let resolved = match std::fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => std::fs::canonicalize(path).ok(),
+        _ => None,
+    };
+    let path = resolved.as_deref().unwrap_or(path);
     let name = path
         .file_name()
         .ok_or_else(|| io(std::io::Error::other("not a file name")))?;
