@@ -224,11 +224,20 @@ fn build_api_writes_only_on_change() {
             .cart_pendulum(2)
             .out_dir(tmp.path())
             .cargo_metadata(false)
+            .index("models.rs")
             .write()
             .unwrap()
     };
     let paths = write();
-    assert_eq!(paths, vec![tmp.path().join("cart_pendulum_2.rs")]);
+    assert_eq!(
+        paths,
+        vec![
+            tmp.path().join("cart_pendulum_2.rs"),
+            tmp.path().join("models.rs")
+        ]
+    );
+    let index = std::fs::read_to_string(&paths[1]).unwrap();
+    assert!(index.contains("pub mod cart_pendulum_2 {"));
     let t0 = std::fs::metadata(&paths[0]).unwrap().modified().unwrap();
     std::thread::sleep(std::time::Duration::from_millis(20));
     write();
@@ -237,7 +246,15 @@ fn build_api_writes_only_on_change() {
         t0
     );
     // No temporary files are left behind.
-    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 1);
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 2);
+    // Two models of one name are an error.
+    let r = pydy_codegen::Build::new()
+        .cart_pendulum(1)
+        .cart_pendulum(1)
+        .out_dir(tmp.path())
+        .cargo_metadata(false)
+        .write();
+    assert!(r.is_err());
 }
 
 #[test]
@@ -252,4 +269,77 @@ fn example_build_rs_user_builds_and_runs() {
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.starts_with("cart_pendulum_5 xdot = ["), "{text}");
+}
+
+#[test]
+fn hostile_names_write_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    for bad in [
+        "x\"; }",
+        "a/*",
+        "#[cfg(x)]",
+        "x\nuse std::process;",
+        "cart\u{202e}",
+        "саrt",
+    ] {
+        let mut ctx = Context::new();
+        let mut eom = pydy_codegen::systems::cart_pendulum(&mut ctx, 1).unwrap();
+        eom.name = bad.to_string();
+        let r = pydy_codegen::Build::new()
+            .equations(ctx, eom)
+            .out_dir(tmp.path())
+            .cargo_metadata(false)
+            .write();
+        assert!(r.is_err(), "{bad:?} accepted");
+        let mut ctx = Context::new();
+        let mut eom = pydy_codegen::systems::cart_pendulum(&mut ctx, 1).unwrap();
+        eom.name = bad.to_string();
+        let dir = tmp.path().join("crate");
+        let r = pydy_codegen::write_crate_from_equations(
+            &dir,
+            &mut ctx,
+            &eom,
+            &CrateOptions::default(),
+        );
+        assert!(r.is_err(), "{bad:?} accepted");
+        assert!(!dir.exists());
+    }
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn build_from_model_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let good = tmp.path().join("m.toml");
+    std::fs::write(
+        &good,
+        "name = \"my_pendulum\"\n[system]\nkind = \"cart_pendulum\"\nlinks = 2\n[parameters]\ng = 9.81\nm = 0.5\nl = 1.0\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let paths = pydy_codegen::Build::new()
+        .model(&good)
+        .out_dir(&out)
+        .cargo_metadata(false)
+        .write()
+        .unwrap();
+    let code = std::fs::read_to_string(&paths[0]).unwrap();
+    assert!(paths[0].ends_with("my_pendulum.rs"));
+    assert!(code.contains("pub const DEFAULT_PARAMETERS: [f64; NP] = [9.81f64, 0.5f64, 1f64"));
+    // A malformed model is an error naming the file, and writes nothing.
+    let bad = tmp.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        "name = \"evil\\\"; }\"\n[system]\nkind = \"cart_pendulum\"\nlinks = 2\n",
+    )
+    .unwrap();
+    let out2 = tmp.path().join("out2");
+    let err = pydy_codegen::Build::new()
+        .model(&bad)
+        .out_dir(&out2)
+        .cargo_metadata(false)
+        .write()
+        .unwrap_err();
+    assert!(err.to_string().contains("bad.toml"), "{err}");
+    assert!(!out2.exists());
 }

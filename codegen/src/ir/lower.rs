@@ -21,6 +21,19 @@ pub struct Signature {
 }
 
 impl Signature {
+    /// A signature from explicit atom lists (each atom's position is its index).
+    pub fn new(q: &[ExprId], u: &[ExprId], r: &[ExprId], p: &[ExprId], v: &[ExprId]) -> Signature {
+        let mut atoms = FxHashMap::default();
+        let lists = [q, u, r, p, v];
+        let kinds: [fn(usize) -> Var; 5] = [Var::Q, Var::U, Var::R, Var::P, Var::V];
+        for (list, var) in lists.into_iter().zip(kinds) {
+            for (i, &e) in list.iter().enumerate() {
+                atoms.insert(e, var(i));
+            }
+        }
+        Signature { atoms, time: true }
+    }
+
     /// Every atom of a model: `q`, `u`, `r`, `t`, `p` and `v`.
     pub fn of(outputs: &Outputs) -> Signature {
         let mut atoms = FxHashMap::default();
