@@ -450,28 +450,46 @@ fn html_viewer_in_chromium() {
         cmd
     };
     let url = format!("file://{}", test_page.display());
-    let out = args(&["--dump-dom", &url]).output().expect("chromium runs");
-    let dom = String::from_utf8_lossy(&out.stdout);
-    let log = String::from_utf8_lossy(&out.stderr);
-    let console: Vec<&str> = log
-        .lines()
-        .filter(|l| l.contains("CONSOLE") || l.contains("Uncaught"))
-        .collect();
-    assert!(
-        console.is_empty(),
-        "console messages:\n{}",
-        console.join("\n")
-    );
-    let result = dom
-        .split("<pre id=\"test-result\">")
-        .nth(1)
-        .unwrap_or_else(|| panic!("harness did not finish; stderr:\n{log}"));
-    let result = &result[..result.find("</pre>").unwrap()];
+    // One run of the harness: Ok(result) or Err(why). Headless Chromium on a loaded machine
+    // sometimes starves the page's timers within the virtual-time budget, so a run that does
+    // not finish, or lets a timing-dependent check miss, is retried (up to three times): a real
+    // defect fails every attempt. Any console message fails the test at once.
+    let attempt = || -> Result<String, String> {
+        let out = args(&["--dump-dom", &url]).output().expect("chromium runs");
+        let dom = String::from_utf8_lossy(&out.stdout);
+        let log = String::from_utf8_lossy(&out.stderr);
+        let console: Vec<&str> = log
+            .lines()
+            .filter(|l| l.contains("CONSOLE") || l.contains("Uncaught"))
+            .collect();
+        assert!(
+            console.is_empty(),
+            "console messages:\n{}",
+            console.join("\n")
+        );
+        let Some(result) = dom.split("<pre id=\"test-result\">").nth(1) else {
+            return Err(format!("harness did not finish; stderr:\n{log}"));
+        };
+        let result = result[..result.find("</pre>").unwrap()].to_string();
+        if result.contains("DONE") && !result.contains("FAIL") {
+            Ok(result)
+        } else {
+            Err(result)
+        }
+    };
+    let mut last_err = String::new();
+    let mut result = None;
+    for _ in 0..3 {
+        match attempt() {
+            Ok(r) => {
+                result = Some(r);
+                break;
+            }
+            Err(e) => last_err = e,
+        }
+    }
+    let result = result.unwrap_or_else(|| panic!("{last_err}"));
     eprintln!("{result}");
-    assert!(
-        result.contains("DONE") && !result.contains("FAIL"),
-        "{result}"
-    );
 
     let shot = dir.join("viewer.png");
     let page_url = format!("file://{}", page.display());

@@ -24,6 +24,13 @@ pub fn check_output_path(flag: &str, path: &Path) -> anyhow::Result<()> {
     }
     let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
     if let Some(dir) = parent {
+        if dir.exists() && !dir.is_dir() {
+            return Err(input(format!(
+                "{flag} {}: {} is not a directory",
+                shown(path),
+                shown(dir)
+            )));
+        }
         if !dir.is_dir() {
             return Err(input(format!(
                 "{flag} {}: the directory {} does not exist",
