@@ -11,15 +11,10 @@ use pydy::runtime::scenario::{
 use pydy::runtime::sim::{SimError, Simulation};
 use serde_json::Value;
 
+mod common;
+
 fn reference() -> Vec<Value> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/lqr_reference.json");
-    // Python's json writes a bare NaN in one simulation diagnostic (`tcur_max` of the failed
-    // n = 6 run) that no test reads; JSON has no NaN, so map it to null.
-    let text = std::fs::read_to_string(path)
-        .unwrap()
-        .replace("NaN", "null");
-    let v: Value = serde_json::from_str(&text).unwrap();
-    v["cases"].as_array().unwrap().clone()
+    common::lqr_reference_cases()
 }
 
 fn mat(v: &Value) -> DMatrix<f64> {

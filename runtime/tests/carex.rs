@@ -20,26 +20,14 @@ use nalgebra::DMatrix;
 use pydy_runtime::care::care;
 use serde_json::Value;
 
-fn load() -> Value {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/carex.json");
-    serde_json::from_str(&std::fs::read_to_string(path).expect("carex.json")).unwrap()
-}
+mod common;
+use common::mat;
 
-fn mat(v: &Value) -> DMatrix<f64> {
-    let rows: Vec<Vec<f64>> = v
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| {
-            r.as_array()
-                .unwrap()
-                .iter()
-                .map(|x| x.as_f64().unwrap())
-                .collect()
-        })
-        .collect();
-    let (nr, nc) = (rows.len(), rows[0].len());
-    DMatrix::from_fn(nr, nc, |i, j| rows[i][j])
+fn load() -> Value {
+    common::read_json(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/carex.json"
+    ))
 }
 
 /// SciPy's residual `X A + Aᵀ X + Q − (X B) R⁻¹ (X B)ᵀ`.

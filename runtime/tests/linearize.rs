@@ -22,40 +22,7 @@ use pydy_runtime::linearize::{LinearizeError, linearize, linearize_from_parts};
 use serde_json::Value;
 
 mod common;
-use common::{CartPendulum, seed_params};
-
-fn read(path: &str) -> Value {
-    let text = std::fs::read_to_string(path)
-        .expect("reference file")
-        .replace("NaN", "null")
-        .replace("-Infinity", "null")
-        .replace("Infinity", "null");
-    serde_json::from_str(&text).unwrap()
-}
-
-fn mat(v: &Value) -> DMatrix<f64> {
-    let rows: Vec<Vec<f64>> = v
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| {
-            r.as_array()
-                .unwrap()
-                .iter()
-                .map(|x| x.as_f64().unwrap())
-                .collect()
-        })
-        .collect();
-    DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
-}
-
-fn vecf(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
+use common::{CartPendulum, mat, read_json as read, seed_params, vec_f as vecf};
 
 fn params_from(n: usize, v: &Value) -> Vec<f64> {
     let mut p = vec![v["g"].as_f64().unwrap(), v["m0"].as_f64().unwrap()];

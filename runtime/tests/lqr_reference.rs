@@ -13,44 +13,14 @@ use pydy_runtime::ctrb::controllability;
 use pydy_runtime::lqr::lqr;
 use serde_json::Value;
 
+mod common;
+use common::{mat, vec_f};
+
 fn load() -> Value {
-    let path = concat!(
+    common::read_json(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../tests/data/lqr_reference.json"
-    );
-    // Python's json writes NaN / Infinity (in simulation diagnostics we do not use); make it
-    // valid JSON first.
-    let text = std::fs::read_to_string(path)
-        .expect("reference file")
-        .replace("NaN", "null")
-        .replace("-Infinity", "null")
-        .replace("Infinity", "null");
-    serde_json::from_str(&text).unwrap()
-}
-
-fn mat(v: &Value) -> DMatrix<f64> {
-    let rows: Vec<Vec<f64>> = v
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| {
-            r.as_array()
-                .unwrap()
-                .iter()
-                .map(|x| x.as_f64().unwrap())
-                .collect()
-        })
-        .collect();
-    let (nr, nc) = (rows.len(), rows[0].len());
-    DMatrix::from_fn(nr, nc, |i, j| rows[i][j])
-}
-
-fn vec_f(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
+    ))
 }
 
 fn eigs(v: &Value) -> Vec<Complex<f64>> {
@@ -244,8 +214,6 @@ fn controllability_matches_reference() {
         assert_eq!(c.ctrb_rank_naive, rank_ref, "n = {n}: naive rank");
     }
 }
-
-mod common;
 
 /// The issue asks for the relative Riccati residual for n = 1..10: A, B for n = 7..10 come
 /// from `linearize` of the hand-written model (validated against SymPy in `linearize.rs`) at

@@ -91,3 +91,15 @@ impl Drop for Scratch {
         let _ = std::fs::remove_dir_all(&self.0);
     }
 }
+
+/// The cases of `tests/data/lqr_reference.json`. Python's `json` wrote one bare `NaN` (the
+/// `tcur_max` diagnostic of the failed n = 6 run, which no test reads); JSON has no NaN, so
+/// it becomes `null` first.
+pub fn lqr_reference_cases() -> Vec<serde_json::Value> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/lqr_reference.json");
+    let text = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("NaN", "null");
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["cases"].as_array().unwrap().clone()
+}

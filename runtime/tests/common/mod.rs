@@ -192,3 +192,41 @@ pub fn seed_params(n: usize) -> Vec<f64> {
     }
     p
 }
+
+/// Read a JSON file written by Python: its `json` module writes bare `NaN` / `Infinity` in
+/// diagnostics no test reads; JSON has neither, so they become `null` first.
+pub fn read_json(path: &str) -> serde_json::Value {
+    let text = std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{path}: {e}"))
+        .replace("NaN", "null")
+        .replace("-Infinity", "null")
+        .replace("Infinity", "null");
+    serde_json::from_str(&text).unwrap()
+}
+
+/// A JSON list of rows as a matrix.
+pub fn mat(v: &serde_json::Value) -> DMatrix<f64> {
+    let rows: Vec<Vec<f64>> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect();
+    let (nr, nc) = (rows.len(), rows[0].len());
+    DMatrix::from_fn(nr, nc, |i, j| rows[i][j])
+}
+
+/// A JSON list of numbers.
+pub fn vec_f(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
