@@ -35,8 +35,8 @@
 //! first step.
 
 use super::{
-    OdeError, OdeRhs, Options, Solution, all_finite, check_problem, emit_outputs, initial_step,
-    norm2,
+    OdeError, OdeRhs, Options, Solution, all_finite, check_accepted, check_problem, emit_outputs,
+    initial_step, norm2,
 };
 
 const C2: f64 = 1.0 / 5.0;
@@ -243,19 +243,7 @@ pub fn solve<F: OdeRhs + ?Sized>(
                 },
                 &mut out_buf,
             );
-            if !all_finite(x) {
-                return Err(OdeError::NonFinite {
-                    t: t_old,
-                    state_norm: norm2(r1),
-                });
-            }
-            if !f.accept_step(t, x) {
-                return Err(OdeError::Aborted {
-                    t,
-                    state_norm: norm2(x),
-                    step: sol.stats.steps,
-                });
-            }
+            check_accepted(f, t_old, t, x, sol.stats.steps, || norm2(r1))?;
             if next_out == sol.t.len() {
                 return Ok(sol);
             }

@@ -312,6 +312,34 @@ pub(crate) fn all_finite(x: &[f64]) -> bool {
     x.iter().all(|v| v.is_finite())
 }
 
+/// The checks every adaptive method makes after accepting a step to `(t, x)` from `t_prev`:
+/// a non-finite state is [`OdeError::NonFinite`] at `t_prev` (with `nonfinite_norm()` as the
+/// reported norm), and a state the caller refuses ([`OdeRhs::accept_step`]) is
+/// [`OdeError::Aborted`] after `steps` accepted steps.
+pub(crate) fn check_accepted<F: OdeRhs + ?Sized>(
+    f: &mut F,
+    t_prev: f64,
+    t: f64,
+    x: &[f64],
+    steps: usize,
+    nonfinite_norm: impl FnOnce() -> f64,
+) -> Result<(), OdeError> {
+    if !all_finite(x) {
+        return Err(OdeError::NonFinite {
+            t: t_prev,
+            state_norm: nonfinite_norm(),
+        });
+    }
+    if !f.accept_step(t, x) {
+        return Err(OdeError::Aborted {
+            t,
+            state_norm: norm2(x),
+            step: steps,
+        });
+    }
+    Ok(())
+}
+
 /// Hairer's weighted RMS error norm with `sk = atol + rtol·max(|a|, |b|)`.
 pub(crate) fn error_norm(err: &[f64], a: &[f64], b: &[f64], rtol: f64, atol: f64) -> f64 {
     let n = err.len();

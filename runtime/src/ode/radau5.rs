@@ -50,8 +50,8 @@
 use nalgebra::Complex;
 
 use super::{
-    OdeError, OdeRhs, Options, Solution, all_finite, check_problem, emit_outputs, initial_step, lu,
-    norm2,
+    OdeError, OdeRhs, Options, Solution, all_finite, check_accepted, check_problem, emit_outputs,
+    initial_step, lu, norm2,
 };
 
 // Transformation matrix T and its inverse (RADAU5's values, to 20 digits).
@@ -510,19 +510,7 @@ pub fn solve<F: OdeRhs + ?Sized>(
                     &mut out_buf,
                 );
             }
-            if !all_finite(y) {
-                return Err(OdeError::NonFinite {
-                    t: x_old,
-                    state_norm: norm2(y),
-                });
-            }
-            if !f.accept_step(x, y) {
-                return Err(OdeError::Aborted {
-                    t: x,
-                    state_norm: norm2(y),
-                    step: sol.stats.steps,
-                });
-            }
+            check_accepted(f, x_old, x, y, sol.stats.steps, || norm2(y))?;
             if next_out == sol.t.len() {
                 return Ok(sol);
             }
