@@ -175,6 +175,8 @@ fn rhs_solves_general_mass_matrices() {
             mass_matrix_full: mf,
             forcing_full: ff,
             energy: None,
+            constraints: Default::default(),
+            points: Vec::new(),
         };
         let model = compile(&mut ctx, &eom).unwrap();
         assert!(model.function(FnKind::TotalEnergy).is_none());

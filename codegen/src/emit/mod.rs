@@ -305,14 +305,14 @@ impl FnEmitter<'_> {
             }
             Inst::Call(f, a) => {
                 let a = self.operand(a, Prec::Atom)?;
-                let m = format_ident!(
-                    "{}",
-                    match f {
-                        crate::expr::Func::Log => "ln",
-                        other => other.name(),
-                    }
-                );
+                let m = format_ident!("{}", f.rust_name());
                 (quote!(#a.#m()), Prec::Atom)
+            }
+            Inst::Call2(f, a, b) => {
+                let a = self.operand(a, Prec::Atom)?;
+                let b = self.operand(b, Prec::Sum)?;
+                let m = format_ident!("{}", f.name());
+                (quote!(#a.#m(#b)), Prec::Atom)
             }
             Inst::SinCos(_) | Inst::CosOf(_) => unreachable!("a sin_cos pair is always a let"),
             Inst::Sum { .. } | Inst::Prod { .. } => {

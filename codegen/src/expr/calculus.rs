@@ -12,7 +12,7 @@
 //! Each node is differentiated once per variable (memo tables live in the [`Context`]),
 //! and the variable masks skip every subexpression that cannot contain the variable.
 
-use super::{Context, ExprError, ExprId, Func, Node, Rational};
+use super::{Context, ExprError, ExprId, Func, Func2, Node, Rational};
 
 /// Which derivative is being taken.
 #[derive(Clone, Copy)]
@@ -163,8 +163,44 @@ impl Context {
                         let inv = self.pow(e, -1);
                         self.mul(half, inv)
                     }
+                    // d asin = 1/sqrt(1 − a²), d acos = −1/sqrt(1 − a²), d atan = 1/(1 + a²)
+                    Func::Asin | Func::Acos => {
+                        let a2 = self.pow(a, 2);
+                        let one = self.one();
+                        let r = self.sub(one, a2);
+                        let s = self.sqrt(r);
+                        let inv = self.pow(s, -1);
+                        if f == Func::Acos { self.neg(inv) } else { inv }
+                    }
+                    Func::Atan => {
+                        let a2 = self.pow(a, 2);
+                        let one = self.one();
+                        let r = self.add(one, a2);
+                        self.pow(r, -1)
+                    }
+                    Func::Sinh => self.fun(Func::Cosh, a),
+                    Func::Cosh => self.fun(Func::Sinh, a),
+                    // d tanh = 1 − tanh²
+                    Func::Tanh => {
+                        let t2 = self.pow(e, 2);
+                        let one = self.one();
+                        self.sub(one, t2)
+                    }
                 };
                 self.mul(outer, da)
+            }
+            Node::Fun2(Func2::Atan2, y, x) => {
+                // d atan2(y, x) = (x dy − y dx) / (x² + y²)
+                let dy = d(self, y);
+                let dx = d(self, x);
+                let a = self.mul(x, dy);
+                let b = self.mul(y, dx);
+                let num = self.sub(a, b);
+                let x2 = self.pow(x, 2);
+                let y2 = self.pow(y, 2);
+                let den = self.add(x2, y2);
+                let inv = self.pow(den, -1);
+                self.mul(num, inv)
             }
         }
     }

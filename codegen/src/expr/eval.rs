@@ -5,7 +5,7 @@
 //! against this one and against SymPy.
 
 use super::hash::FxHashMap;
-use super::{Context, ExprId, Func, Node, SymId};
+use super::{Context, ExprId, Node, SymId};
 
 /// Values for the atoms of an expression: constant symbols, dynamic symbols (and their
 /// derivatives) and the time `t`.
@@ -70,17 +70,8 @@ impl Evaluator {
                 Node::Mul { coeff, factors } => factors
                     .iter()
                     .fold(coeff.to_f64(), |acc, (b, k)| acc * val[b].powi(*k)),
-                Node::Fun(f, a) => {
-                    let x = val[a];
-                    match f {
-                        Func::Sin => x.sin(),
-                        Func::Cos => x.cos(),
-                        Func::Tan => x.tan(),
-                        Func::Exp => x.exp(),
-                        Func::Log => x.ln(),
-                        Func::Sqrt => x.sqrt(),
-                    }
-                }
+                Node::Fun(f, a) => f.eval(val[a]),
+                Node::Fun2(f, a, b) => f.eval(val[a], val[b]),
                 Node::Poison => f64::NAN,
             };
             val.insert(e, v);

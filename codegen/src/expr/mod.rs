@@ -79,6 +79,41 @@ pub enum Func {
     Log,
     /// principal square root
     Sqrt,
+    /// `arcsin x` (principal value)
+    Asin,
+    /// `arccos x` (principal value)
+    Acos,
+    /// `arctan x` (principal value)
+    Atan,
+    /// `sinh x`
+    Sinh,
+    /// `cosh x`
+    Cosh,
+    /// `tanh x`
+    Tanh,
+}
+
+/// Elementary functions of two arguments.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
+pub enum Func2 {
+    /// `atan2(y, x)`: the angle of the point `(x, y)`, in `(−π, π]`.
+    Atan2,
+}
+
+impl Func2 {
+    /// The SymPy / Rust name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Func2::Atan2 => "atan2",
+        }
+    }
+
+    /// The value at `(a, b)`, as the emitted code computes it (`a.atan2(b)`).
+    pub fn eval(self, a: f64, b: f64) -> f64 {
+        match self {
+            Func2::Atan2 => a.atan2(b),
+        }
+    }
 }
 
 impl Func {
@@ -91,6 +126,38 @@ impl Func {
             Func::Exp => "exp",
             Func::Log => "log",
             Func::Sqrt => "sqrt",
+            Func::Asin => "asin",
+            Func::Acos => "acos",
+            Func::Atan => "atan",
+            Func::Sinh => "sinh",
+            Func::Cosh => "cosh",
+            Func::Tanh => "tanh",
+        }
+    }
+
+    /// The value at `x`, computed as the emitted code computes it (`f64` methods of std).
+    pub fn eval(self, x: f64) -> f64 {
+        match self {
+            Func::Sin => x.sin(),
+            Func::Cos => x.cos(),
+            Func::Tan => x.tan(),
+            Func::Exp => x.exp(),
+            Func::Log => x.ln(),
+            Func::Sqrt => x.sqrt(),
+            Func::Asin => x.asin(),
+            Func::Acos => x.acos(),
+            Func::Atan => x.atan(),
+            Func::Sinh => x.sinh(),
+            Func::Cosh => x.cosh(),
+            Func::Tanh => x.tanh(),
+        }
+    }
+
+    /// The name of the `f64` method (and of the `libm` function) that computes it.
+    pub fn rust_name(self) -> &'static str {
+        match self {
+            Func::Log => "ln",
+            other => other.name(),
         }
     }
 }
@@ -127,6 +194,8 @@ pub enum Node {
     },
     /// An elementary function of one argument.
     Fun(Func, ExprId),
+    /// An elementary function of two arguments.
+    Fun2(Func2, ExprId, ExprId),
     /// The result of a failed operation (see [`Context::check`]).
     Poison,
 }
@@ -275,6 +344,7 @@ impl Context {
             Node::Add { terms, .. } => terms.iter().fold(0, |m, (t, _)| m | self.mask(*t)),
             Node::Mul { factors, .. } => factors.iter().fold(0, |m, (b, _)| m | self.mask(*b)),
             Node::Fun(_, a) => self.mask(*a),
+            Node::Fun2(_, a, b) => self.mask(*a) | self.mask(*b),
         };
         let id = ExprId(u32::try_from(self.nodes.len()).expect("more than 2^32 nodes"));
         self.nodes.push(n.clone());
@@ -702,9 +772,20 @@ impl Context {
         if let Some(r) = self.as_num(a) {
             if r.is_zero() {
                 return match f {
-                    Func::Sin | Func::Tan | Func::Sqrt => self.zero(),
-                    Func::Cos | Func::Exp => self.one(),
+                    Func::Sin
+                    | Func::Tan
+                    | Func::Sqrt
+                    | Func::Asin
+                    | Func::Atan
+                    | Func::Sinh
+                    | Func::Tanh => self.zero(),
+                    Func::Cos | Func::Exp | Func::Cosh => self.one(),
                     Func::Log => self.poison(ExprError::DivisionByZero("log(0)")),
+                    Func::Acos => {
+                        let pi = self.pi();
+                        let half = self.rational(1, 2);
+                        self.mul(half, pi)
+                    }
                 };
             }
             if r.is_one() && matches!(f, Func::Log) {
@@ -714,12 +795,46 @@ impl Context {
                 return self.one();
             }
         }
-        if matches!(f, Func::Sin | Func::Cos | Func::Tan) && self.is_negative_form(a) {
+        // Odd functions pull the sign out, even ones drop it.
+        let odd = matches!(
+            f,
+            Func::Sin | Func::Tan | Func::Asin | Func::Atan | Func::Sinh | Func::Tanh
+        );
+        let even = matches!(f, Func::Cos | Func::Cosh);
+        if (odd || even) && self.is_negative_form(a) {
             let na = self.neg(a);
             let v = self.intern_node(Node::Fun(f, na));
-            return if f == Func::Cos { v } else { self.neg(v) };
+            return if even { v } else { self.neg(v) };
         }
         self.intern_node(Node::Fun(f, a))
+    }
+
+    /// `f(a, b)` (no simplification beyond poison propagation).
+    pub fn fun2(&mut self, f: Func2, a: ExprId, b: ExprId) -> ExprId {
+        if self.is_poison(a) {
+            return a;
+        }
+        if self.is_poison(b) {
+            return b;
+        }
+        self.intern_node(Node::Fun2(f, a, b))
+    }
+
+    /// `atan2(y, x)`.
+    pub fn atan2(&mut self, y: ExprId, x: ExprId) -> ExprId {
+        self.fun2(Func2::Atan2, y, x)
+    }
+
+    /// `π`, as the node `acos(−1)` (numbers are exact rationals, so π is a function value;
+    /// the printers write it as `pi`, and the IR folds it to the nearest `f64`).
+    pub fn pi(&mut self) -> ExprId {
+        let m1 = self.int(-1);
+        self.intern_node(Node::Fun(Func::Acos, m1))
+    }
+
+    /// Is `e` the node [`Context::pi`] builds?
+    pub fn is_pi(&self, e: ExprId) -> bool {
+        matches!(self.node(e), Node::Fun(Func::Acos, a) if self.as_num(*a).is_some_and(|r| r == Rational::int(-1)))
     }
 
     /// `sin a`.
@@ -755,6 +870,7 @@ impl Context {
             Node::Add { terms, .. } => terms.iter().map(|t| t.0).collect(),
             Node::Mul { factors, .. } => factors.iter().map(|f| f.0).collect(),
             Node::Fun(_, a) => vec![*a],
+            Node::Fun2(_, a, b) => vec![*a, *b],
             _ => Vec::new(),
         }
     }
@@ -781,6 +897,7 @@ impl Context {
                 Node::Add { terms, .. } => stack.extend(terms.iter().map(|t| (t.0, false))),
                 Node::Mul { factors, .. } => stack.extend(factors.iter().map(|f| (f.0, false))),
                 Node::Fun(_, a) => stack.push((*a, false)),
+                Node::Fun2(_, a, b) => stack.extend([(*a, false), (*b, false)]),
                 _ => {}
             }
             stack[before..].reverse();
@@ -859,6 +976,11 @@ impl Context {
             Node::Fun(func, a) => {
                 let na = f(a);
                 self.fun(func, na)
+            }
+            Node::Fun2(func, a, b) => {
+                let na = f(a);
+                let nb = f(b);
+                self.fun2(func, na, nb)
             }
             _ => e,
         }

@@ -184,8 +184,34 @@ impl Context {
                 }
                 self.write_product(coeff.abs(), factors, style, out);
             }
+            Node::Fun(..) if self.is_pi(e) => out.push_str(match style {
+                Style::Latex => "\\pi",
+                _ => "pi",
+            }),
+            Node::Fun2(f, a, b) => {
+                match style {
+                    Style::Latex => out.push_str("\\operatorname{atan_2}{\\left("),
+                    _ => {
+                        out.push_str(f.name());
+                        out.push('(');
+                    }
+                }
+                self.write(*a, style, out);
+                out.push_str(", ");
+                self.write(*b, style, out);
+                out.push_str(if style == Style::Latex {
+                    " \\right)}"
+                } else {
+                    ")"
+                });
+            }
             Node::Fun(f, a) => {
-                let name = f.name();
+                let name = match (style, f) {
+                    (Style::Latex, Func::Asin) => "arcsin",
+                    (Style::Latex, Func::Acos) => "arccos",
+                    (Style::Latex, Func::Atan) => "arctan",
+                    _ => f.name(),
+                };
                 match style {
                     Style::Latex => {
                         if *f == Func::Sqrt {

@@ -58,6 +58,14 @@ pub fn simplify(b: &mut Builder, inst: Inst) -> Val {
                 b.push(inst)
             }
         }
+        Inst::Call2(f, x, y) if c(b, x).is_some() && c(b, y).is_some() => {
+            let r = f.eval(c(b, x).unwrap(), c(b, y).unwrap());
+            if r.is_finite() {
+                b.constant(r)
+            } else {
+                b.push(inst)
+            }
+        }
         other => b.push(other),
     }
 }

@@ -26,14 +26,7 @@ pub struct Args<'a> {
 
 /// An elementary function, as the emitted code calls it.
 pub fn call(f: Func, x: f64) -> f64 {
-    match f {
-        Func::Sin => x.sin(),
-        Func::Cos => x.cos(),
-        Func::Tan => x.tan(),
-        Func::Exp => x.exp(),
-        Func::Log => x.ln(),
-        Func::Sqrt => x.sqrt(),
-    }
+    f.eval(x)
 }
 
 /// A binary instruction on two values.
@@ -110,6 +103,7 @@ fn run(p: &Program, args: &Args<'_>, val: &mut Vec<f64>) {
             Inst::Neg(a) => -x(a),
             Inst::Powi(a, k) => x(a).powi(*k),
             Inst::Call(f, a) => call(*f, x(a)),
+            Inst::Call2(f, a, b) => f.eval(x(a), x(b)),
             Inst::SinCos(a) => {
                 let (s, c) = x(a).sin_cos();
                 cos_half = c;

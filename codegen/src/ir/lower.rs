@@ -125,6 +125,7 @@ impl<'a> Lowering<'a> {
                     factors: factors.iter().map(|(b, k)| (self.memo[b], *k)).collect(),
                 },
                 Node::Fun(f, a) => Inst::Call(*f, self.memo[a]),
+                Node::Fun2(f, a, b) => Inst::Call2(*f, self.memo[a], self.memo[b]),
                 Node::Poison => {
                     self.ctx.check()?;
                     return Err(CodegenError::Invalid(format!("{output} is poisoned")));

@@ -45,8 +45,8 @@ pub use interp::{Args, interpret, interpret_into};
 pub use lower::{Lowering, Signature};
 pub use stats::{OpCounts, PassStats};
 
-use crate::expr::Func;
 use crate::expr::hash::FxHashMap;
+use crate::expr::{Func, Func2};
 use std::hash::{Hash, Hasher};
 
 /// A value: the index of the instruction that defines it.
@@ -115,6 +115,8 @@ pub enum Inst {
     Powi(Val, i32),
     /// An elementary function.
     Call(Func, Val),
+    /// An elementary function of two arguments.
+    Call2(Func2, Val, Val),
     /// `sin a`, computed together with `cos a` by the [`Inst::CosOf`] that must follow it.
     SinCos(Val),
     /// The cosine half of the [`Inst::SinCos`] defining the given value, which is the
@@ -129,7 +131,11 @@ impl Inst {
             Inst::Input(_) | Inst::Const(_) => Vec::new(),
             Inst::Sum { terms, .. } => terms.iter().map(|t| t.0).collect(),
             Inst::Prod { factors, .. } => factors.iter().map(|f| f.0).collect(),
-            Inst::Add(a, b) | Inst::Sub(a, b) | Inst::Mul(a, b) | Inst::Div(a, b) => vec![*a, *b],
+            Inst::Add(a, b)
+            | Inst::Sub(a, b)
+            | Inst::Mul(a, b)
+            | Inst::Div(a, b)
+            | Inst::Call2(_, a, b) => vec![*a, *b],
             Inst::Neg(a) | Inst::Powi(a, _) | Inst::Call(_, a) | Inst::SinCos(a) => vec![*a],
             // The cosine is computed by the SinCos; it depends on it, not on its argument.
             Inst::CosOf(s) => vec![*s],
@@ -156,6 +162,7 @@ impl Inst {
             Inst::Neg(a) => Inst::Neg(f(*a)),
             Inst::Powi(a, k) => Inst::Powi(f(*a), *k),
             Inst::Call(g, a) => Inst::Call(*g, f(*a)),
+            Inst::Call2(g, a, b) => Inst::Call2(*g, f(*a), f(*b)),
             Inst::SinCos(a) => Inst::SinCos(f(*a)),
             Inst::CosOf(s) => Inst::CosOf(f(*s)),
         }

@@ -80,7 +80,7 @@ impl OpCounts {
                 Inst::Mul(..) => c.muls += 1,
                 Inst::Div(..) => c.divs += 1,
                 Inst::Neg(_) => c.negs += 1,
-                Inst::Powi(..) | Inst::Call(..) => c.calls += 1,
+                Inst::Powi(..) | Inst::Call(..) | Inst::Call2(..) => c.calls += 1,
                 Inst::SinCos(_) => c.calls += 2,
             }
         }

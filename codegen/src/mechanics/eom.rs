@@ -37,4 +37,34 @@ pub struct EquationsOfMotion {
     pub forcing_full: Matrix,
     /// Kinetic energy `T` and potential energy `V`, if known (for diagnostics).
     pub energy: Option<(ExprId, ExprId)>,
+    /// Constraints, if the model has dependent coordinates or speeds.
+    pub constraints: Constraints,
+    /// Named points whose positions the generated code reports (`point_positions`): each
+    /// name with the components, in the inertial frame, of its position from the model's
+    /// origin (or from the common root point of the drawn points), functions of `q` and `p`.
+    pub points: Vec<(String, [ExprId; 3])>,
+}
+
+/// The constraints of a model with dependent coordinates and speeds (MODEL_FORMAT.md): the
+/// last `n_dependent_q` entries of `q` and the last `n_dependent_u` entries of `u` are
+/// dependent. Empty for unconstrained models.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub struct Constraints {
+    /// Number of dependent coordinates (the last entries of `q`).
+    pub n_dependent_q: usize,
+    /// Number of dependent speeds (the last entries of `u`).
+    pub n_dependent_u: usize,
+    /// `f_c(q) = 0`, one per dependent coordinate (column).
+    pub configuration: Vec<ExprId>,
+    /// The velocity-level constraints `f_v(q, u, t) = 0`, linear in `u`, one per dependent
+    /// speed: the time derivatives of the configuration constraints, then the nonholonomic
+    /// ones, in file order (column).
+    pub velocity: Vec<ExprId>,
+}
+
+impl Constraints {
+    /// Does the model have no constraints at all?
+    pub fn is_empty(&self) -> bool {
+        self.n_dependent_q == 0 && self.n_dependent_u == 0
+    }
 }

@@ -22,7 +22,7 @@ mod kane;
 mod vector;
 
 pub use body::{Body, Load, Particle, RigidBody};
-pub use eom::EquationsOfMotion;
+pub use eom::{Constraints, EquationsOfMotion};
 pub use error::MechanicsError;
 pub use frame::{FrameId, PointId, World};
 pub use kane::{KaneEquations, KanesMethod, collect_linear, kinetic_energy};

@@ -137,5 +137,7 @@ pub fn cart_pendulum(ctx: &mut Context, n: usize) -> Result<EquationsOfMotion, M
         mass_matrix_full: eq.mass_matrix_full,
         forcing_full: eq.forcing_full,
         energy: Some((t, v)),
+        constraints: Default::default(),
+        points: Vec::new(),
     })
 }

@@ -128,6 +128,8 @@ pub fn hand_cart_pendulum(ctx: &mut Context, n: usize) -> EquationsOfMotion {
         mass_matrix_full: mf,
         forcing_full: Matrix::column(ff),
         energy: Some((tk, vp)),
+        constraints: Default::default(),
+        points: Vec::new(),
     }
 }
 
