@@ -6,7 +6,7 @@
 //! [`World`](super::World)), exactly as SymPy keeps them; this keeps the partial velocities of
 //! a chain short and lets like terms of different particles coincide as DAG nodes.
 
-use super::frame::FrameId;
+use super::ids::FrameId;
 use crate::expr::{Context, ExprId};
 
 /// A vector: per-frame components, sorted by frame, none all-zero.
@@ -142,14 +142,4 @@ impl Vector {
     ) -> Vector {
         self.map(ctx, |c, e| c.subs(e, map))
     }
-}
-
-/// `a × b` for component triples in the same frame.
-pub(crate) fn cross3(ctx: &mut Context, a: [ExprId; 3], b: [ExprId; 3]) -> [ExprId; 3] {
-    let mut comp = |i: usize, j: usize| {
-        let p = ctx.mul(a[i], b[j]);
-        let q = ctx.mul(a[j], b[i]);
-        ctx.sub(p, q)
-    };
-    [comp(1, 2), comp(2, 0), comp(0, 1)]
 }

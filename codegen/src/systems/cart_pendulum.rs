@@ -59,7 +59,6 @@ pub fn cart_pendulum(ctx: &mut Context, n: usize) -> Result<EquationsOfMotion, M
     let o = w.point("O");
     w.set_vel(o, frame_i, Vector::zero());
 
-    let (z, one) = (ctx.zero(), ctx.one());
     let ix = Vector::unit(ctx, frame_i, 0);
     let iy = Vector::unit(ctx, frame_i, 1);
     let iz = Vector::unit(ctx, frame_i, 2);
@@ -83,8 +82,9 @@ pub fn cart_pendulum(ctx: &mut Context, n: usize) -> Result<EquationsOfMotion, M
     kd.push(ctx.sub(qd0, u[0]));
     let mut points = vec![p0];
     for i in 0..n {
-        let b = w.orient_axis(ctx, &format!("B{i}"), frame_i, q[i + 1], [z, z, one]);
-        w.set_ang_vel(b, frame_i, iz.scale(ctx, u[i + 1]))?;
+        let b = w.orient_new_axis(ctx, &format!("B{i}"), frame_i, q[i + 1], &iz)?;
+        let wz = iz.scale(ctx, u[i + 1]);
+        w.set_ang_vel(ctx, b, frame_i, wz)?;
         let bx = Vector::unit(ctx, b, 0);
         let r = bx.scale(ctx, l[i]);
         let prev = points[i];
@@ -137,7 +137,7 @@ pub fn cart_pendulum(ctx: &mut Context, n: usize) -> Result<EquationsOfMotion, M
         mass_matrix_full: eq.mass_matrix_full,
         forcing_full: eq.forcing_full,
         energy: Some((t, v)),
-        constraints: Default::default(),
+        constraints: eq.constraints,
         points: Vec::new(),
     })
 }
