@@ -28,6 +28,22 @@ pub fn mass_matrix_problem<S: System + ?Sized>(sys: &S, x: &[f64], p: &[f64]) ->
             full[k]
         ));
     }
+    if sys.n_dependent_u() > 0 {
+        // Reduced dynamic rows over the differentiated constraints: not symmetric, so only
+        // regularity is checked (full-pivot LU, smallest pivot against the largest).
+        let m = nalgebra::DMatrix::from_fn(nu, nu, |i, j| full[(nq + i) * nx + nq + j]);
+        let lu = m.full_piv_lu();
+        let d = lu.u().diagonal().map(f64::abs);
+        let (lo, hi) = (d.min(), d.max());
+        return if nu > 0 && (hi == 0.0 || lo <= nu as f64 * 64.0 * f64::EPSILON * hi) {
+            Some(format!(
+                "singular (pivot ratio {:.3e})",
+                if hi > 0.0 { lo / hi } else { 0.0 }
+            ))
+        } else {
+            None
+        };
+    }
     let m =
         |i: usize, j: usize| 0.5 * (full[(nq + i) * nx + nq + j] + full[(nq + j) * nx + nq + i]);
     cholesky_problem(nu, m)

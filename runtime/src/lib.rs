@@ -6,6 +6,7 @@
 #![forbid(unsafe_code)]
 
 pub mod care;
+pub mod constraints;
 pub mod ctrb;
 mod dd;
 pub mod eig;

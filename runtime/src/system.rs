@@ -58,4 +58,63 @@ pub trait System {
     fn total_energy(&self, _x: &[f64], _p: &[f64]) -> Option<f64> {
         None
     }
+
+    // ----- constraints (MODEL_FORMAT.md): the last entries of q and u are dependent -----
+
+    /// Number of dependent coordinates `NQD` (the last entries of `q`).
+    fn n_dependent_q(&self) -> usize {
+        0
+    }
+    /// Number of dependent speeds `NUD` (the last entries of `u`).
+    fn n_dependent_u(&self) -> usize {
+        0
+    }
+    /// `f_c(q)`, length `NQD`.
+    fn configuration_constraints(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
+    /// `∂f_c/∂q`, `NQD × NQ`, row-major.
+    fn configuration_constraints_jacobian_q(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
+    /// `f_v(q, u, t)`, length `NUD`: the velocity-level constraints (the time derivatives of
+    /// the configuration constraints, then the nonholonomic ones), linear in `u`.
+    fn velocity_constraints(
+        &self,
+        _q: &[f64],
+        _u: &[f64],
+        _r: &[f64],
+        _t: f64,
+        _p: &[f64],
+        _out: &mut [f64],
+    ) {
+    }
+    /// `∂f_v/∂q`, `NUD × NQ`, row-major.
+    fn velocity_constraints_jacobian_q(
+        &self,
+        _q: &[f64],
+        _u: &[f64],
+        _r: &[f64],
+        _t: f64,
+        _p: &[f64],
+        _out: &mut [f64],
+    ) {
+    }
+    /// `∂f_v/∂u`, `NUD × NU`, row-major.
+    fn velocity_constraints_jacobian_u(
+        &self,
+        _q: &[f64],
+        _u: &[f64],
+        _r: &[f64],
+        _t: f64,
+        _p: &[f64],
+        _out: &mut [f64],
+    ) {
+    }
+
+    // ----- drawing -----
+
+    /// Names of the points [`System::point_positions`] reports (the model's `[visual]`).
+    fn visual_points(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Positions of the visual points (inertial-frame components), `3 × len`, row-major
+    /// (`out[3 k + i]` is component `i` of point `k`).
+    fn point_positions(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
 }

@@ -247,6 +247,11 @@ pub fn solve<F: OdeRhs + ?Sized>(
             if next_out == sol.t.len() {
                 return Ok(sol);
             }
+            if f.project(t, x) {
+                // First same as last no more: the derivative at the projected state.
+                f.rhs(t, x, k1);
+                sol.stats.rhs_evals += 1;
+            }
             h_new = h_new.min(opts.h_max);
             if reject {
                 h_new = h_new.min(h);

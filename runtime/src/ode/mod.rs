@@ -46,6 +46,12 @@ pub trait OdeRhs {
     fn accept_step(&mut self, _t: f64, _x: &[f64]) -> bool {
         true
     }
+    /// Called after every accepted step (after [`OdeRhs::accept_step`]): may move `x` back
+    /// onto a manifold the solution must stay on (constraint projection). Returns whether
+    /// `x` changed, in which case the method re-evaluates the derivative there.
+    fn project(&mut self, _t: f64, _x: &mut [f64]) -> bool {
+        false
+    }
 }
 
 /// A closure `FnMut(t, x, dx)` as a right-hand side without Jacobian.

@@ -514,6 +514,8 @@ pub fn solve<F: OdeRhs + ?Sized>(
             if next_out == sol.t.len() {
                 return Ok(sol);
             }
+            // The derivative below is evaluated at the projected state.
+            f.project(x, y);
             caljac = false;
             f.rhs(x, y, y0);
             sol.stats.rhs_evals += 1;

@@ -138,6 +138,9 @@ pub fn solve<F: OdeRhs + ?Sized>(
         if next_out == sol.t.len() {
             break;
         }
+        if f.project(t, x) {
+            f.rhs(t, x, k1);
+        }
     }
     Ok(sol)
 }
