@@ -16,6 +16,7 @@ pub mod lqr;
 pub mod lyapunov;
 pub mod ode;
 pub mod scenario;
+pub mod sweep;
 pub mod sim;
 pub mod system;
 pub mod trajectory;
