@@ -20,6 +20,17 @@ pub enum ModelErrorKind {
     Shape,
     /// A size beyond the configured limit (e.g. `links` above `--max-links`).
     Limit,
+    /// An expression that is not well formed (syntax, `^`, nesting too deep).
+    Expression,
+    /// An unknown or duplicate name.
+    Name,
+    /// A frame or point used before its declaration.
+    Order,
+    /// A vector where a scalar belongs (or the reverse), or a name of the wrong kind.
+    Type,
+    /// Kinematic or constraint equations of the wrong number or form (not linear,
+    /// not solvable).
+    Equations,
 }
 
 /// An error in a model file. `Display` gives one line: `FILE:LINE:COLUMN: message`

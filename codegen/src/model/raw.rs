@@ -1,7 +1,8 @@
 //! The model file as written: serde structs with spans, before validation.
 
-use serde::Deserialize;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use serde::ser::Serializer;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 use toml::Spanned;
 
@@ -36,12 +37,12 @@ pub(crate) struct RawParameters {
     pub l: Option<Spanned<NumOrList>>,
 }
 
-#[derive(Deserialize, Debug)]
+#[derive(Deserialize, Serialize, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawController {
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub q: Option<Spanned<RawQ>>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub r: Option<Spanned<RawR>>,
 }
 
@@ -68,14 +69,14 @@ pub(crate) enum NumOrList {
 }
 
 /// `"ones"`, `"identity"` or a matrix.
-#[derive(Debug)]
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) enum RawQ {
     Named(String),
     Matrix(RawMatrix),
 }
 
 /// A number or a matrix.
-#[derive(Debug)]
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) enum RawR {
     Num(f64),
     Matrix(RawMatrix),
@@ -155,5 +156,23 @@ impl<'de> Deserialize<'de> for RawR {
             }
         }
         d.deserialize_any(V)
+    }
+}
+
+impl Serialize for RawQ {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            RawQ::Named(n) => s.serialize_str(n),
+            RawQ::Matrix(m) => m.serialize(s),
+        }
+    }
+}
+
+impl Serialize for RawR {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            RawR::Num(x) => s.serialize_f64(*x),
+            RawR::Matrix(m) => m.serialize(s),
+        }
     }
 }

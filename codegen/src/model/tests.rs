@@ -272,9 +272,10 @@ fn wrong_types() {
 
 #[test]
 fn missing_keys() {
+    // Without [system] a file is a general model, which needs coordinates (and more).
     let e = Model::from_str("name = \"p\"\n", "m.toml").unwrap_err();
     assert_eq!(e.kind, ModelErrorKind::Schema);
-    assert!(e.message.contains("missing field `system`"), "{e}");
+    assert!(e.message.contains("missing field `coordinates`"), "{e}");
     assert!(e.line >= 1 && e.column >= 1);
     let e = Model::from_str(
         "name = \"p\"\n[system]\nkind = \"cart_pendulum\"\n",
@@ -727,16 +728,27 @@ fn validate_checks_models_built_in_code() {
         ModelErrorKind::Identifier
     );
     let mut m = Model::cart_pendulum(2);
-    m.parameters.m[1] = f64::NAN;
+    assert_eq!(
+        m.set_parameter("m1", f64::NAN).unwrap_err().kind,
+        ModelErrorKind::Value
+    );
+    let e = m.set_parameter("m1", -1.0).unwrap_err();
+    assert_eq!(e.kind, ModelErrorKind::Value);
+    assert!(e.message.contains("mass \"m1\" = -1"), "{e}");
+    assert_eq!(
+        m.parameters(),
+        crate::systems::seed_parameters(2),
+        "a refused value is not kept"
+    );
+    let e = m.set_parameter("mass", 1.0).unwrap_err();
+    assert_eq!(e.kind, ModelErrorKind::Name);
+    assert!(e.message.contains("g, m0, l0, m1, l1, m2"), "{e}");
+    m.set_parameter("l1", 2.0).unwrap();
+    assert_eq!(m.parameters()[4], 2.0);
+    m.controller.r = RWeight::Scalar(-1.0);
     assert_eq!(
         m.validate(&Limits::default()).unwrap_err().kind,
         ModelErrorKind::Value
-    );
-    let mut m = Model::cart_pendulum(2);
-    m.parameters.l.pop();
-    assert_eq!(
-        m.validate(&Limits::default()).unwrap_err().kind,
-        ModelErrorKind::Shape
     );
     let m = Model::cart_pendulum(500);
     assert_eq!(

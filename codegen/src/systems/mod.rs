@@ -1,5 +1,7 @@
-//! Ready-made systems built with the mechanics layer.
+//! Ready-made systems, written as general models (MODEL_FORMAT.md).
 
 mod cart_pendulum;
 
-pub use cart_pendulum::{MAX_LINKS, cart_pendulum, seed_parameters};
+pub use cart_pendulum::{
+    CartPendulumSpec, MAX_LINKS, cart_pendulum, document as cart_pendulum_document, seed_parameters,
+};

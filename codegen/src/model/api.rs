@@ -1,0 +1,627 @@
+//! [`Model`]: a validated model file, what the CLI, `build.rs` and the runtime wiring use.
+
+use super::derive::{Extras, derive, drawn_positions};
+use super::error::{ModelError, ModelErrorKind, quote};
+use super::lower::{Names, build, declare_all};
+use super::raw::RawModel;
+use super::schema::{Doc, Ordered, StateSpec};
+use super::sections::{self, Constants, VisualParts};
+use super::source::Src;
+use super::value::Sym;
+use super::{
+    Controller, Limits, MAX_FILE_BYTES, OperatingPoint, QWeight, RWeight, Simulation,
+    SimulationSetup, System, Visual, identifier_problem,
+};
+use crate::expr::Context;
+use crate::mechanics::{EquationsOfMotion, MechanicsError, PointId};
+use crate::systems::{CartPendulumSpec, cart_pendulum_document};
+use std::path::Path;
+use toml::Spanned;
+
+/// A validated model: the general document, its current parameter values and every
+/// section resolved. Built by [`Model::from_file`], [`Model::from_str`] or
+/// [`Model::cart_pendulum`].
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// A valid, non-keyword Rust identifier; names the module or crate.
+    pub name: String,
+    /// The first-version `[system]`, when the model was written as that shorthand
+    /// (compatibility: the bundled code is chosen by it).
+    pub system: Option<System>,
+    /// `[controller]`: LQR weights.
+    pub controller: Controller,
+    /// `[simulation]`'s times.
+    pub simulation: Simulation,
+    doc: Doc,
+    path: String,
+    text: String,
+    values: Vec<f64>,
+    names: Names,
+    visual: Option<VisualParts>,
+}
+
+impl PartialEq for Model {
+    /// Two models are equal when they say the same: same shorthand (if any) and the same
+    /// general document.
+    fn eq(&self, other: &Model) -> bool {
+        self.system == other.system && self.to_toml_string() == other.to_toml_string()
+    }
+}
+
+/// Where a name sits among the coordinates / speeds / inputs (for tables by name).
+fn coord(s: Sym) -> Option<usize> {
+    if let Sym::Coord(i) = s { Some(i) } else { None }
+}
+fn speed(s: Sym) -> Option<usize> {
+    if let Sym::Speed(i) = s { Some(i) } else { None }
+}
+fn input(s: Sym) -> Option<usize> {
+    if let Sym::Input(i) = s { Some(i) } else { None }
+}
+
+fn keys<V>(t: &Option<Spanned<Ordered<V>>>) -> Vec<String> {
+    t.as_ref().map_or(vec![], |t| {
+        t.get_ref()
+            .0
+            .iter()
+            .map(|(k, _)| k.get_ref().clone())
+            .collect()
+    })
+}
+
+impl Model {
+    /// The seed's `n`-link cart pendulum (`cart_pendulum_<n>`, [`CartPendulumSpec::seed`]).
+    pub fn cart_pendulum(n: usize) -> Model {
+        let spec = CartPendulumSpec::seed(n);
+        Model::from_spec(&spec, Controller::seed(), "cart_pendulum")
+            // The seed's document is valid for every n (tested for 0..=6 and 100).
+            .expect("the seed's cart-pendulum document is a valid model")
+    }
+
+    fn from_spec(spec: &CartPendulumSpec, c: Controller, path: &str) -> Result<Model, ModelError> {
+        let text = cart_pendulum_document(spec);
+        let mut m = Model::general(text, path)?;
+        m.controller = c;
+        m.system = Some(System {
+            kind: super::SystemKind::CartPendulum,
+            links: spec.links(),
+        });
+        Ok(m)
+    }
+
+    /// Read and validate a model file with the default [`Limits`].
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Model, ModelError> {
+        Model::from_file_with(path, &Limits::default())
+    }
+
+    /// Read and validate a model file.
+    pub fn from_file_with(path: impl AsRef<Path>, limits: &Limits) -> Result<Model, ModelError> {
+        let path = path.as_ref();
+        let shown = path.display().to_string();
+        let io = |what: &str, e: std::io::Error| {
+            ModelError::whole_file(&shown, ModelErrorKind::Io, format!("cannot {what}: {e}"))
+        };
+        let meta = std::fs::metadata(path).map_err(|e| io("read the model file", e))?;
+        if meta.is_dir() {
+            return Err(ModelError::whole_file(
+                &shown,
+                ModelErrorKind::Io,
+                "is a directory, not a model file",
+            ));
+        }
+        if meta.len() > MAX_FILE_BYTES {
+            return Err(ModelError::whole_file(
+                &shown,
+                ModelErrorKind::Limit,
+                format!(
+                    "is {} bytes; model files are limited to {MAX_FILE_BYTES} bytes",
+                    meta.len()
+                ),
+            ));
+        }
+        let bytes = std::fs::read(path).map_err(|e| io("read the model file", e))?;
+        let text = match String::from_utf8(bytes) {
+            Ok(t) => t,
+            Err(e) => {
+                let at = e.utf8_error().valid_up_to();
+                let text = String::from_utf8_lossy(e.as_bytes()).into_owned();
+                return Err(ModelError::at(
+                    &shown,
+                    &text,
+                    at,
+                    ModelErrorKind::Syntax,
+                    "the file is not valid UTF-8",
+                ));
+            }
+        };
+        Model::from_str_with(&text, &shown, limits)
+    }
+
+    /// Parse and validate model text with the default [`Limits`]; `path` names the file in
+    /// messages.
+    pub fn from_str(text: &str, path: &str) -> Result<Model, ModelError> {
+        Model::from_str_with(text, path, &Limits::default())
+    }
+
+    /// Parse and validate model text (general or shorthand); `path` names the file in
+    /// messages.
+    pub fn from_str_with(text: &str, path: &str, limits: &Limits) -> Result<Model, ModelError> {
+        let src = Src { path, text };
+        let table = toml::from_str::<toml::Table>(text).map_err(|e| {
+            let at = e.span().map_or(0, |s| s.start);
+            ModelError::at(
+                path,
+                text,
+                at,
+                ModelErrorKind::Syntax,
+                format!("invalid TOML: {}", e.message()),
+            )
+        })?;
+        if table.contains_key("system") {
+            let raw: RawModel = toml::from_str(text).map_err(|e| schema_error(&src, &e))?;
+            let s = super::shorthand::read(&src, raw, limits)?;
+            let mut m = Model::from_spec(&s.spec, s.controller, path)?;
+            m.system = Some(System {
+                kind: s.kind,
+                links: s.spec.links(),
+            });
+            return Ok(m);
+        }
+        Model::general(text.to_string(), path)
+    }
+
+    /// Read a general document.
+    fn general(text: String, path: &str) -> Result<Model, ModelError> {
+        let src = Src { path, text: &text };
+        let doc: Doc = toml::from_str(&text).map_err(|e| schema_error(&src, &e))?;
+        let values: Vec<f64> = doc.parameters.as_ref().map_or(vec![], |p| {
+            p.get_ref().0.iter().map(|(_, v)| *v.get_ref()).collect()
+        });
+        let (names, controller, simulation, visual) = validate_doc(&src, &doc, &values)?;
+        Ok(Model {
+            name: doc.name.get_ref().clone(),
+            system: None,
+            controller,
+            simulation,
+            doc,
+            path: path.to_string(),
+            text: text.clone(),
+            values,
+            names,
+            visual,
+        })
+    }
+
+    /// Check the model (as [`Model::to_toml_string`] writes it, so edits of the public
+    /// fields count) with the same validator as a file; and `links` against `limits`.
+    pub fn validate(&self, limits: &Limits) -> Result<(), ModelError> {
+        if let Some(s) = &self.system {
+            if let Some((kind, p)) = limits.links_problem(s.links.min(i64::MAX as usize) as i64) {
+                return Err(ModelError::whole_file(
+                    &self.name,
+                    kind,
+                    format!("links = {} {p}", s.links),
+                ));
+            }
+        }
+        Model::from_str(&self.to_toml_string(), &self.name).map(|_| ())
+    }
+
+    /// The general model file this model is (`pydy-gen expand`).
+    pub fn to_toml_string(&self) -> String {
+        let mut doc = self.doc.clone();
+        doc.name = Spanned::new(0..0, self.name.clone());
+        if let Some(p) = &mut doc.parameters {
+            for ((_, v), x) in p.get_mut().0.iter_mut().zip(&self.values) {
+                *v = Spanned::new(0..0, *x);
+            }
+        }
+        doc.controller = Some(Spanned::new(
+            0..0,
+            sections::raw_controller(&self.controller),
+        ));
+        let mut sim = doc.simulation.map(|s| s.into_inner()).unwrap_or_default();
+        sim.t_end = Some(Spanned::new(0..0, self.simulation.t_end));
+        sim.points = Some(Spanned::new(0..0, self.simulation.points as i64));
+        doc.simulation = Some(Spanned::new(0..0, sim));
+        toml::to_string(&doc).unwrap_or_else(|e| format!("# cannot write the model: {e}\n"))
+    }
+
+    /// Derive the equations of motion (Kane's method) with the current parameter values as
+    /// defaults.
+    pub fn derive(&self, ctx: &mut Context) -> Result<EquationsOfMotion, MechanicsError> {
+        let src = Src {
+            path: &self.path,
+            text: &self.text,
+        };
+        let b =
+            build(ctx, src, &self.doc).map_err(|e| MechanicsError::Unsupported(e.to_string()))?;
+        let drawn = match &self.visual {
+            Some((names, ..)) => names
+                .iter()
+                .map(|n| {
+                    let id = b.point_names.iter().find(|p| p.0 == *n).map(|p| p.1);
+                    (n.clone(), id.unwrap_or(b.origin))
+                })
+                .collect(),
+            None => vec![],
+        };
+        derive(
+            ctx,
+            b,
+            Extras {
+                name: self.name.clone(),
+                defaults: self.values.clone(),
+                drawn,
+            },
+        )
+    }
+
+    /// Set a parameter's value (`--param NAME=VALUE`); the model is checked again (masses
+    /// must stay positive, the operating point finite). Unknown names list the known ones.
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), ModelError> {
+        let names = self.parameter_names();
+        let Some(i) = names.iter().position(|n| n == name) else {
+            return Err(ModelError::whole_file(
+                &self.path,
+                ModelErrorKind::Name,
+                format!(
+                    "{} is not a parameter of {}; its parameters are: {}",
+                    quote(name),
+                    self.name,
+                    names.join(", ")
+                ),
+            ));
+        };
+        if !value.is_finite() {
+            return Err(ModelError::whole_file(
+                &self.path,
+                ModelErrorKind::Value,
+                format!("parameter {name} = {value} must be finite"),
+            ));
+        }
+        let mut values = self.values.clone();
+        values[i] = value;
+        let src = Src {
+            path: &self.path,
+            text: &self.text,
+        };
+        let (_, _, _, visual) = validate_doc(&src, &self.doc, &values).map_err(|e| {
+            ModelError::whole_file(&self.path, e.kind, format!("with {name} = {value}: {e}"))
+        })?;
+        self.values = values;
+        self.visual = visual;
+        Ok(())
+    }
+
+    /// Parameter names in the model's order (the `PARAMETERS` order).
+    pub fn parameter_names(&self) -> Vec<String> {
+        keys(&self.doc.parameters)
+    }
+
+    /// The current parameter values, in [`Model::parameter_names`] order.
+    pub fn parameters(&self) -> Vec<f64> {
+        self.values.clone()
+    }
+
+    /// Coordinate names: independent, then dependent.
+    pub fn coordinate_names(&self) -> Vec<String> {
+        let c = self.doc.coordinates.get_ref();
+        c.independent
+            .iter()
+            .chain(&c.dependent)
+            .map(|s| s.get_ref().clone())
+            .collect()
+    }
+
+    /// Speed names: independent, then dependent.
+    pub fn speed_names(&self) -> Vec<String> {
+        let c = self.doc.speeds.get_ref();
+        c.independent
+            .iter()
+            .chain(&c.dependent)
+            .map(|s| s.get_ref().clone())
+            .collect()
+    }
+
+    /// Input names in the model's order.
+    pub fn input_names(&self) -> Vec<String> {
+        keys(&self.doc.inputs)
+    }
+
+    /// Number of dependent coordinates (the last ones).
+    pub fn n_dependent_q(&self) -> usize {
+        self.doc.coordinates.get_ref().dependent.len()
+    }
+
+    /// Number of dependent speeds (the last ones).
+    pub fn n_dependent_u(&self) -> usize {
+        self.doc.speeds.get_ref().dependent.len()
+    }
+
+    /// `description`, if given.
+    pub fn description(&self) -> Option<&str> {
+        self.doc.description.as_ref().map(|d| d.get_ref().as_str())
+    }
+
+    /// Number of links of a cart-pendulum shorthand model, 0 for a general model
+    /// (compatibility).
+    pub fn links(&self) -> usize {
+        self.system.as_ref().map_or(0, |s| s.links)
+    }
+
+    /// Number of coordinates.
+    pub fn nq(&self) -> usize {
+        self.coordinate_names().len()
+    }
+
+    /// Number of speeds.
+    pub fn nu(&self) -> usize {
+        self.speed_names().len()
+    }
+
+    /// Number of inputs.
+    pub fn nr(&self) -> usize {
+        self.input_names().len()
+    }
+
+    /// State size NQ + NU.
+    pub fn nx(&self) -> usize {
+        self.nq() + self.nu()
+    }
+
+    fn constants(&self) -> (Src<'_>, &Names, &[f64]) {
+        (
+            Src {
+                path: &self.path,
+                text: &self.text,
+            },
+            &self.names,
+            &self.values,
+        )
+    }
+
+    /// The value of a constant expression at the current parameter values (tests).
+    #[cfg(test)]
+    pub(crate) fn constant(&self, e: &str) -> f64 {
+        let (src, names, values) = self.constants();
+        let v = Spanned::new(0..0, super::schema::NumOrExpr::Expr(e.into()));
+        Constants { src, names, values }.value(&v, "test").unwrap()
+    }
+
+    /// The operating point at the current parameter values.
+    pub fn operating_point(&self) -> OperatingPoint {
+        let (src, names, values) = self.constants();
+        operating_point(&Constants { src, names, values }, &self.doc).unwrap_or_else(|_| {
+            OperatingPoint {
+                q: vec![0.0; self.nq()],
+                u: vec![0.0; self.nu()],
+                r: vec![0.0; self.nr()],
+            }
+        })
+    }
+
+    /// `[simulation]` with every default filled in, at the current parameter values.
+    pub fn simulation(&self) -> SimulationSetup {
+        let (src, names, values) = self.constants();
+        let c = Constants { src, names, values };
+        let op = self.operating_point();
+        starts(&c, &self.doc, &op, &self.simulation).unwrap_or_else(|_| SimulationSetup {
+            t_end: self.simulation.t_end,
+            points: self.simulation.points,
+            q0: op.q.clone(),
+            u0: op.u.clone(),
+            lqr_q0: op.q.clone(),
+            lqr_u0: op.u,
+        })
+    }
+
+    /// The initial state `x0 = [q0; u0]` of the open loop, or of the closed loop
+    /// (`[simulation.lqr]`).
+    pub fn initial_state(&self, closed_loop: bool) -> Vec<f64> {
+        let s = self.simulation();
+        if closed_loop {
+            s.lqr_q0.into_iter().chain(s.lqr_u0).collect()
+        } else {
+            s.q0.into_iter().chain(s.u0).collect()
+        }
+    }
+
+    /// `[visual]`, as indices into the derived [`EquationsOfMotion::points`].
+    pub fn visual(&self) -> Option<Visual> {
+        self.visual.as_ref().map(|(_, chains, boxes, view)| Visual {
+            chains: chains.clone(),
+            boxes: boxes.clone(),
+            view: *view,
+        })
+    }
+
+    /// The LQR state weight as an NX × NX matrix (rows).
+    pub fn q_weight(&self) -> Vec<Vec<f64>> {
+        let nx = self.nx();
+        match &self.controller.q {
+            QWeight::Ones => vec![vec![1.0; nx]; nx],
+            QWeight::Identity => (0..nx)
+                .map(|i| (0..nx).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
+                .collect(),
+            QWeight::Matrix(m) => m.clone(),
+        }
+    }
+
+    /// The LQR input weight as an NR × NR matrix (rows).
+    pub fn r_weight(&self) -> Vec<Vec<f64>> {
+        let nr = self.nr();
+        match &self.controller.r {
+            RWeight::Scalar(r) => (0..nr)
+                .map(|i| (0..nr).map(|j| if i == j { *r } else { 0.0 }).collect())
+                .collect(),
+            RWeight::Matrix(m) => m.clone(),
+        }
+    }
+}
+
+impl Controller {
+    /// The seed's weights: `Q = ones`, `R = 1`.
+    pub fn seed() -> Controller {
+        Controller {
+            q: QWeight::Ones,
+            r: RWeight::Scalar(1.0),
+        }
+    }
+}
+
+fn schema_error(src: &Src<'_>, e: &toml::de::Error) -> ModelError {
+    let at = e.span().map_or(0, |s| s.start);
+    ModelError::at(src.path, src.text, at, ModelErrorKind::Schema, e.message())
+}
+
+fn operating_point(c: &Constants<'_>, doc: &Doc) -> Result<OperatingPoint, ModelError> {
+    let c_n = doc.coordinates.get_ref();
+    let s_n = doc.speeds.get_ref();
+    let nq = c_n.independent.len() + c_n.dependent.len();
+    let nu = s_n.independent.len() + s_n.dependent.len();
+    let nr = doc.inputs.as_ref().map_or(0, |t| t.get_ref().0.len());
+    let mut op = OperatingPoint {
+        q: vec![0.0; nq],
+        u: vec![0.0; nu],
+        r: vec![0.0; nr],
+    };
+    if let Some(o) = &doc.operating_point {
+        let o = o.get_ref();
+        if let Some(t) = &o.q {
+            op.q = c.table(
+                t.get_ref(),
+                "operating_point.q",
+                coord,
+                "coordinates",
+                &op.q,
+            )?;
+        }
+        if let Some(t) = &o.u {
+            op.u = c.table(t.get_ref(), "operating_point.u", speed, "speeds", &op.u)?;
+        }
+        if let Some(t) = &o.r {
+            op.r = c.table(t.get_ref(), "operating_point.r", input, "inputs", &op.r)?;
+        }
+    }
+    Ok(op)
+}
+
+fn starts(
+    c: &Constants<'_>,
+    doc: &Doc,
+    op: &OperatingPoint,
+    times: &Simulation,
+) -> Result<SimulationSetup, ModelError> {
+    let nqi = doc.coordinates.get_ref().independent.len();
+    let nui = doc.speeds.get_ref().independent.len();
+    let sim = doc.simulation.as_ref().map(|s| s.get_ref());
+    let pick = |spec: Option<&Spanned<StateSpec>>, what: &str, q: bool, default: &[f64]| match spec
+    {
+        Some(s) if q => c.state(s, what, coord, "coordinates", default, nqi),
+        Some(s) => c.state(s, what, speed, "speeds", default, nui),
+        None => Ok(default.to_vec()),
+    };
+    let q0 = pick(
+        sim.and_then(|s| s.q0.as_ref()),
+        "simulation.q0",
+        true,
+        &op.q,
+    )?;
+    let u0 = pick(
+        sim.and_then(|s| s.u0.as_ref()),
+        "simulation.u0",
+        false,
+        &op.u,
+    )?;
+    let lqr = sim.and_then(|s| s.lqr.as_ref()).map(|l| l.get_ref());
+    let lqr_q0 = pick(
+        lqr.and_then(|l| l.q0.as_ref()),
+        "simulation.lqr.q0",
+        true,
+        &q0,
+    )?;
+    let lqr_u0 = pick(
+        lqr.and_then(|l| l.u0.as_ref()),
+        "simulation.lqr.u0",
+        false,
+        &u0,
+    )?;
+    Ok(SimulationSetup {
+        t_end: times.t_end,
+        points: times.points,
+        q0,
+        u0,
+        lqr_q0,
+        lqr_u0,
+    })
+}
+
+/// Everything checked about a general document at parameter values `values`: the
+/// validator of files and of models built in code alike.
+fn validate_doc(
+    src: &Src<'_>,
+    doc: &Doc,
+    values: &[f64],
+) -> Result<(Names, Controller, Simulation, Option<VisualParts>), ModelError> {
+    let name = doc.name.get_ref();
+    if let Some(p) = identifier_problem(name) {
+        return Err(src.at(
+            &doc.name.span(),
+            ModelErrorKind::Identifier,
+            format!(
+                "name {} {p}; the name must be a plain Rust identifier such as \"rolling_disc\"",
+                quote(name)
+            ),
+        ));
+    }
+    for table in [&doc.parameters, &doc.inputs].into_iter().flatten() {
+        for (k, v) in &table.get_ref().0 {
+            if !v.get_ref().is_finite() {
+                return Err(src.at(
+                    &v.span(),
+                    ModelErrorKind::Value,
+                    format!("{} = {} must be finite", k.get_ref(), v.get_ref()),
+                ));
+            }
+        }
+    }
+    let names = declare_all(src, doc)?;
+    let mut ctx = Context::new();
+    let mut b = build(&mut ctx, *src, doc)?;
+    super::check::check(&mut ctx, src, doc, &b, values)?;
+    let nx = b.q.len() + b.u.len();
+    let controller = sections::controller(src, doc.controller.as_ref(), nx, b.inputs.len())?;
+    let sim = doc.simulation.as_ref().map(|s| s.get_ref());
+    let (t_end, points) = sections::simulation_times(
+        src,
+        sim.and_then(|s| s.t_end.as_ref()),
+        sim.and_then(|s| s.points.as_ref()),
+    )?;
+    let simulation = Simulation { t_end, points };
+    let c = Constants {
+        src: *src,
+        names: &names,
+        values,
+    };
+    let op = operating_point(&c, doc)?;
+    starts(&c, doc, &op, &simulation)?;
+    let visual = sections::visual(src, doc, &names)?;
+    if let Some((drawn, ..)) = &visual {
+        let ids: Vec<PointId> = drawn
+            .iter()
+            .filter_map(|n| b.point_names.iter().find(|p| p.0 == *n).map(|p| p.1))
+            .collect();
+        let candidates: Vec<PointId> = b.point_names.iter().map(|p| p.1).collect();
+        if drawn_positions(&mut ctx, &mut b.world, b.inertial, &candidates, &ids).is_none() {
+            let span = doc.visual.as_ref().map_or(doc.name.span(), |v| v.span());
+            return Err(src.at(
+                &span,
+                ModelErrorKind::Value,
+                "visual: the drawn points have no positions from the origin (nor from one \
+                 common point); give them origin + pos",
+            ));
+        }
+    }
+    Ok((names, controller, simulation, visual))
+}

@@ -1,0 +1,118 @@
+//! Kane's method on a built model, with the energy and the drawn points.
+//!
+//! * `T` is [`kinetic_energy`]; `V = −Σ mᵢ g⃗·r(Pᵢ from origin)` over every particle and mass
+//!   centre, when the model has gravity and every massive point has a position from the
+//!   origin (otherwise the energy is unknown).
+//! * Drawn points: the components in the inertial frame of each point's position from the
+//!   origin, or, when some point has none, from one common root point (the first declared
+//!   point from which every drawn point has a position).
+
+use super::lower::Built;
+use crate::expr::{Context, ExprId};
+use crate::mechanics::{
+    Body, EquationsOfMotion, FrameId, KanesMethod, MechanicsError, PointId, World, kinetic_energy,
+};
+
+/// Positions of `drawn` in `frame` from the origin or a common root (see the module docs);
+/// `None` when no point is a common root.
+pub(crate) fn drawn_positions(
+    ctx: &mut Context,
+    world: &mut World,
+    frame: FrameId,
+    candidates: &[PointId],
+    drawn: &[PointId],
+) -> Option<Vec<[ExprId; 3]>> {
+    'root: for &root in candidates {
+        let mut out = Vec::with_capacity(drawn.len());
+        for &p in drawn {
+            let Ok(r) = world.pos_from(ctx, p, root) else {
+                continue 'root;
+            };
+            let Ok(c) = world.express(ctx, &r, frame) else {
+                continue 'root;
+            };
+            out.push(c);
+        }
+        return Some(out);
+    }
+    None
+}
+
+/// `V = −Σ m g⃗·r`, if known.
+fn potential(ctx: &mut Context, b: &mut Built) -> Option<ExprId> {
+    let g = b.gravity.clone()?;
+    let mut terms = Vec::new();
+    for body in &b.bodies {
+        let (p, m) = match body {
+            Body::Particle(p) => (p.point, p.mass),
+            Body::Rigid(r) => (r.masscenter, r.mass),
+        };
+        let r = b.world.pos_from(ctx, p, b.origin).ok()?;
+        let h = b.world.dot(ctx, &g, &r).ok()?;
+        let mh = ctx.mul(m, h);
+        terms.push(ctx.neg(mh));
+    }
+    Some(ctx.sum(terms))
+}
+
+/// What the model adds to the mechanics: its name, defaults and drawn points.
+pub(crate) struct Extras {
+    pub name: String,
+    pub defaults: Vec<f64>,
+    pub drawn: Vec<(String, PointId)>,
+}
+
+/// Run Kane's method on `b`.
+pub(crate) fn derive(
+    ctx: &mut Context,
+    mut b: Built,
+    extras: Extras,
+) -> Result<EquationsOfMotion, MechanicsError> {
+    let nqi = b.q.len() - b.n_dep_q;
+    let nui = b.u.len() - b.n_dep_u;
+    let kane = KanesMethod::new(
+        b.inertial,
+        b.q[..nqi].to_vec(),
+        b.u[..nui].to_vec(),
+        b.kd.clone(),
+    );
+    if b.n_dep_q + b.n_dep_u > 0 {
+        return Err(MechanicsError::Unsupported("constraints: not yet".into()));
+    }
+    let eq = kane.kanes_equations(ctx, &mut b.world, &b.bodies, &b.loads)?;
+    let energy = match potential(ctx, &mut b) {
+        Some(v) => {
+            let t = kinetic_energy(ctx, &mut b.world, b.inertial, &b.bodies, &eq.kindiff)?;
+            Some((t, v))
+        }
+        None => None,
+    };
+    let mut candidates = vec![b.origin];
+    candidates.extend(b.point_names.iter().map(|p| p.1));
+    let ids: Vec<PointId> = extras.drawn.iter().map(|d| d.1).collect();
+    let pos = drawn_positions(ctx, &mut b.world, b.inertial, &candidates, &ids).unwrap_or_default();
+    let points = extras
+        .drawn
+        .into_iter()
+        .zip(pos)
+        .map(|((n, _), c)| (n, c))
+        .collect();
+    ctx.check()?;
+    Ok(EquationsOfMotion {
+        name: extras.name,
+        q: b.q,
+        u: b.u,
+        r: b.inputs,
+        params: b.params,
+        default_params: extras.defaults,
+        fr: eq.fr,
+        frstar: eq.frstar,
+        mass_matrix: eq.mass_matrix,
+        forcing: eq.forcing,
+        mass_matrix_full: eq.mass_matrix_full,
+        forcing_full: eq.forcing_full,
+        energy,
+        constraints: Default::default(),
+        points,
+    })
+}

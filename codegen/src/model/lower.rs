@@ -1,0 +1,694 @@
+//! From a general model document ([`Doc`]) to the mechanics layer: the names, the [`World`]
+//! of frames and points, bodies, loads, kinematic and constraint equations. This is also
+//! the model's validator: every name, order, type and form rule of MODEL_FORMAT.md is
+//! checked here (and in `check` for the numeric ones), with located messages.
+
+use super::compat::{Inertia, WorldExt, rigid};
+use super::error::{ModelError, ModelErrorKind, quote};
+use super::ident::identifier_problem;
+use super::parse::parse;
+use super::schema::{Doc, Expr, FrameDecl, PointDecl};
+use super::source::Src;
+use super::value::{Allow, At, RESERVED, Scope, Sym, Val};
+use crate::expr::{Context, ExprId};
+use crate::mechanics::{Body, FrameId, Load, Particle, PointId, Vector, World};
+use std::collections::HashMap;
+use std::ops::Range;
+use toml::Spanned;
+
+/// The declared names: what each denotes and where it is declared.
+pub(crate) type Names = HashMap<String, (Sym, Range<usize>)>;
+
+/// Everything the model builds, ready for Kane's method.
+pub(crate) struct Built {
+    pub world: World,
+    pub inertial: FrameId,
+    pub origin: PointId,
+    pub params: Vec<ExprId>,
+    pub inputs: Vec<ExprId>,
+    /// Independent then dependent.
+    pub q: Vec<ExprId>,
+    pub u: Vec<ExprId>,
+    pub n_dep_q: usize,
+    pub n_dep_u: usize,
+    pub bodies: Vec<Body>,
+    pub loads: Vec<Load>,
+    pub gravity: Option<Vector>,
+    pub kd: Vec<ExprId>,
+    pub configuration: Vec<ExprId>,
+    pub velocity: Vec<ExprId>,
+    /// Masses with the span of their expression (for the positivity check).
+    pub masses: Vec<(ExprId, Spanned<String>)>,
+    /// Every declared point, by declaration order (0 = origin), with its name.
+    pub point_names: Vec<(String, PointId)>,
+}
+
+/// The tables an expression is evaluated against, filled as the model is read.
+struct Tables {
+    names: Names,
+    params: Vec<ExprId>,
+    inputs: Vec<ExprId>,
+    q: Vec<ExprId>,
+    u: Vec<ExprId>,
+    frames: Vec<FrameId>,
+    points: Vec<PointId>,
+    inertial: FrameId,
+}
+
+impl Tables {
+    fn scope(&self, allow: Allow) -> Scope<'_> {
+        Scope {
+            names: &self.names,
+            params: &self.params,
+            inputs: &self.inputs,
+            q: &self.q,
+            u: &self.u,
+            frames: &self.frames,
+            points: &self.points,
+            inertial: self.inertial,
+            frames_ready: self.frames.len(),
+            points_ready: self.points.len(),
+            allow,
+        }
+    }
+}
+
+/// Parse and evaluate the expression string `e`.
+pub(crate) fn eval_str(
+    ctx: &mut Context,
+    world: &mut World,
+    scope: &Scope<'_>,
+    src: &Src<'_>,
+    e: &Expr,
+    what: &str,
+) -> Result<Val, ModelError> {
+    let at = At { src, expr: e, what };
+    let ast = parse(e.get_ref())
+        .map_err(|pe| at.err(&pe.span, ModelErrorKind::Expression, &pe.message))?;
+    let v = scope.eval(ctx, world, &at, &ast)?;
+    if let Err(err) = ctx.check() {
+        return Err(at.err(
+            &(0..e.get_ref().len()),
+            ModelErrorKind::Value,
+            &err.to_string(),
+        ));
+    }
+    Ok(v)
+}
+
+fn to_scalar(src: &Src<'_>, e: &Expr, what: &str, v: Val) -> Result<ExprId, ModelError> {
+    match v {
+        Val::S(s) => Ok(s),
+        Val::V(_) => Err(src.in_expr(
+            e,
+            0,
+            ModelErrorKind::Type,
+            format!(
+                "{what}: {} is a vector where a scalar is expected",
+                quote(e.get_ref())
+            ),
+        )),
+    }
+}
+
+fn to_vector(
+    ctx: &Context,
+    src: &Src<'_>,
+    e: &Expr,
+    what: &str,
+    v: Val,
+) -> Result<Vector, ModelError> {
+    match v {
+        Val::V(v) => Ok(v),
+        Val::S(s) if ctx.is_zero(s) => Ok(Vector::zero()),
+        Val::S(_) => Err(src.in_expr(
+            e,
+            0,
+            ModelErrorKind::Type,
+            format!(
+                "{what}: {} is a scalar where a vector is expected",
+                quote(e.get_ref())
+            ),
+        )),
+    }
+}
+
+struct Lowering<'a, 'c> {
+    src: Src<'a>,
+    ctx: &'c mut Context,
+    world: World,
+    tab: Tables,
+}
+
+impl Lowering<'_, '_> {
+    fn scalar(&mut self, e: &Expr, what: &str, allow: Allow) -> Result<ExprId, ModelError> {
+        let scope = self.tab.scope(allow);
+        let v = eval_str(self.ctx, &mut self.world, &scope, &self.src, e, what)?;
+        to_scalar(&self.src, e, what, v)
+    }
+
+    fn vector(&mut self, e: &Expr, what: &str) -> Result<Vector, ModelError> {
+        let scope = self.tab.scope(Allow::All);
+        let v = eval_str(self.ctx, &mut self.world, &scope, &self.src, e, what)?;
+        to_vector(self.ctx, &self.src, e, what, v)
+    }
+
+    fn err(&self, span: &Range<usize>, kind: ModelErrorKind, msg: String) -> ModelError {
+        self.src.at(span, kind, msg)
+    }
+
+    /// A frame named by a plain string field (`parent`, `ang_vel_in`, `frame`, …).
+    fn frame_ref(&self, n: &Spanned<String>, what: &str) -> Result<FrameId, ModelError> {
+        match self.tab.names.get(n.get_ref()) {
+            Some((Sym::Frame(i), _)) if *i < self.tab.frames.len() => Ok(self.tab.frames[*i]),
+            Some((Sym::Frame(_), _)) => Err(self.err(
+                &n.span(),
+                ModelErrorKind::Order,
+                format!(
+                    "{what} {} is declared further down; a frame may use only the frames above it",
+                    quote(n.get_ref())
+                ),
+            )),
+            Some((s, _)) => Err(self.err(
+                &n.span(),
+                ModelErrorKind::Type,
+                format!("{what} {} is {}, not a frame", quote(n.get_ref()), s.what()),
+            )),
+            None => Err(self.err(
+                &n.span(),
+                ModelErrorKind::Name,
+                format!("{what} {} is not a declared frame", quote(n.get_ref())),
+            )),
+        }
+    }
+
+    /// A point named by a plain string field.
+    fn point_ref(&self, n: &Spanned<String>, what: &str) -> Result<PointId, ModelError> {
+        match self.tab.names.get(n.get_ref()) {
+            Some((Sym::Point(i), _)) if *i < self.tab.points.len() => Ok(self.tab.points[*i]),
+            Some((Sym::Point(_), _)) => Err(self.err(
+                &n.span(),
+                ModelErrorKind::Order,
+                format!(
+                    "{what} {} is declared further down; a point may use only the points above it",
+                    quote(n.get_ref())
+                ),
+            )),
+            Some((s, _)) => Err(self.err(
+                &n.span(),
+                ModelErrorKind::Type,
+                format!("{what} {} is {}, not a point", quote(n.get_ref()), s.what()),
+            )),
+            None => Err(self.err(
+                &n.span(),
+                ModelErrorKind::Name,
+                format!("{what} {} is not a declared point", quote(n.get_ref())),
+            )),
+        }
+    }
+
+    fn mech(&self, span: &Range<usize>, what: &str, e: impl std::fmt::Display) -> ModelError {
+        self.err(span, ModelErrorKind::Value, format!("{what}: {e}"))
+    }
+
+    fn frame(&mut self, i: usize, f: &Spanned<FrameDecl>) -> Result<(), ModelError> {
+        let span = f.span();
+        let f = f.get_ref();
+        let name = f.name.get_ref().as_str();
+        let what = format!("frames[{i}] {}", quote(name));
+        let missing = |key: &str| {
+            self.src.at(
+                &span,
+                ModelErrorKind::Schema,
+                format!("{what}: {key} is missing"),
+            )
+        };
+        let how = [
+            f.axis.is_some() || f.angle.is_some(),
+            f.body.is_some(),
+            f.space.is_some(),
+        ];
+        if how.iter().filter(|x| **x).count() > 1 {
+            return Err(self.err(
+                &span,
+                ModelErrorKind::Schema,
+                format!("{what}: give one of axis + angle, body + angles, space + angles"),
+            ));
+        }
+        let id = match &f.parent {
+            None => {
+                if how.iter().any(|x| *x) || f.angles.is_some() {
+                    return Err(self.err(
+                        &span,
+                        ModelErrorKind::Schema,
+                        format!("{what}: an orientation needs a parent frame"),
+                    ));
+                }
+                if f.ang_vel.is_none() {
+                    return Err(self.err(
+                        &span,
+                        ModelErrorKind::Schema,
+                        format!("{what}: a frame without a parent must set ang_vel"),
+                    ));
+                }
+                self.world.frame(name)
+            }
+            Some(p) => {
+                let parent = self.frame_ref(p, &format!("{what} parent"))?;
+                if let Some(seq) = f.body.as_ref().or(f.space.as_ref()) {
+                    let Some(angles) = &f.angles else {
+                        return Err(missing("angles"));
+                    };
+                    let ok = seq.get_ref().len() == 3
+                        && seq.get_ref().chars().all(|c| "XYZ123".contains(c));
+                    if !ok || angles.get_ref().len() != 3 {
+                        return Err(self.err(
+                            &seq.span(),
+                            ModelErrorKind::Value,
+                            format!(
+                                "{what}: {} must be a sequence of three axes (\"ZXY\", \"312\") \
+                                 with three angles",
+                                quote(seq.get_ref())
+                            ),
+                        ));
+                    }
+                    let mut a = [self.ctx.zero(); 3];
+                    for (k, e) in angles.get_ref().iter().enumerate() {
+                        a[k] = self.scalar(e, &format!("{what} angles[{k}]"), Allow::All)?;
+                    }
+                    let r = if f.body.is_some() {
+                        self.world
+                            .orient_new_body(self.ctx, name, parent, a, seq.get_ref())
+                    } else {
+                        self.world
+                            .orient_new_space(self.ctx, name, parent, a, seq.get_ref())
+                    };
+                    r.map_err(|e| self.mech(&span, &what, e))?
+                } else {
+                    let (Some(axis), Some(angle)) = (&f.axis, &f.angle) else {
+                        return Err(missing(if f.axis.is_none() { "axis" } else { "angle" }));
+                    };
+                    let ax = self.vector(axis, &format!("{what} axis"))?;
+                    if ax.is_zero() {
+                        return Err(self.src.in_expr(
+                            axis,
+                            0,
+                            ModelErrorKind::Value,
+                            format!("{what} axis: {} is the zero vector", quote(axis.get_ref())),
+                        ));
+                    }
+                    let an = self.scalar(angle, &format!("{what} angle"), Allow::All)?;
+                    self.world
+                        .orient_new_axis(self.ctx, name, parent, an, &ax)
+                        .map_err(|e| self.mech(&span, &what, e))?
+                }
+            }
+        };
+        if f.angles.is_some() && f.body.is_none() && f.space.is_none() {
+            return Err(self.err(
+                &span,
+                ModelErrorKind::Schema,
+                format!("{what}: angles need body = \"…\" or space = \"…\""),
+            ));
+        }
+        self.tab.frames.push(id);
+        if let Some(w) = &f.ang_vel {
+            let reference = match (&f.ang_vel_in, &f.parent) {
+                (Some(r), _) | (None, Some(r)) => {
+                    self.frame_ref(r, &format!("{what} ang_vel_in"))?
+                }
+                (None, None) => self.tab.inertial,
+            };
+            let omega = self.vector(w, &format!("{what} ang_vel"))?;
+            self.world
+                .set_ang_vel_in(self.ctx, id, reference, omega)
+                .map_err(|e| self.mech(&span, &what, e))?;
+        } else if let Some(r) = &f.ang_vel_in {
+            return Err(self.err(
+                &r.span(),
+                ModelErrorKind::Schema,
+                format!("{what}: ang_vel_in without ang_vel"),
+            ));
+        }
+        Ok(())
+    }
+
+    fn point(&mut self, i: usize, p: &Spanned<PointDecl>) -> Result<(), ModelError> {
+        let span = p.span();
+        let p = p.get_ref();
+        let name = p.name.get_ref().as_str();
+        let what = format!("points[{i}] {}", quote(name));
+        let id = match (&p.origin, &p.pos) {
+            (Some(o), Some(pos)) => {
+                let origin = self.point_ref(o, &format!("{what} origin"))?;
+                let r = self.vector(pos, &format!("{what} pos"))?;
+                self.world.locate_new(name, origin, r)
+            }
+            (None, None) => self.world.point(name),
+            _ => {
+                return Err(self.err(
+                    &span,
+                    ModelErrorKind::Schema,
+                    format!("{what}: origin and pos go together"),
+                ));
+            }
+        };
+        match (&p.vel, &p.v2pt) {
+            (Some(_), Some(_)) => {
+                return Err(self.err(
+                    &span,
+                    ModelErrorKind::Schema,
+                    format!("{what}: give vel or v2pt, not both"),
+                ));
+            }
+            (Some(v), None) => {
+                // The velocity may not use the point itself: declare it after.
+                let v = self.vector(v, &format!("{what} vel"))?;
+                self.world.set_vel(id, self.tab.inertial, v);
+            }
+            (None, Some(pair)) => {
+                let pr = pair.get_ref();
+                if pr.len() != 2 || p.origin.is_none() {
+                    return Err(self.err(
+                        &pair.span(),
+                        ModelErrorKind::Schema,
+                        format!(
+                            "{what}: v2pt = [\"OTHER\", \"FRAME\"] needs two names and the \
+                             point's origin + pos"
+                        ),
+                    ));
+                }
+                let other = self.point_ref(&pr[0], &format!("{what} v2pt"))?;
+                let frame = self.frame_ref(&pr[1], &format!("{what} v2pt"))?;
+                self.world
+                    .v2pt_theory(self.ctx, id, other, self.tab.inertial, frame)
+                    .map_err(|e| self.mech(&pair.span(), &what, e))?;
+            }
+            (None, None) if p.origin.is_none() => {
+                return Err(self.err(
+                    &span,
+                    ModelErrorKind::Schema,
+                    format!("{what}: a point without origin + pos must give vel"),
+                ));
+            }
+            (None, None) => {}
+        }
+        self.tab.points.push(id);
+        Ok(())
+    }
+}
+
+/// Declare `name` as `sym`, refusing bad identifiers, reserved words and duplicates.
+fn declare(
+    src: &Src<'_>,
+    names: &mut Names,
+    name: &Spanned<String>,
+    sym: Sym,
+) -> Result<(), ModelError> {
+    let n = name.get_ref();
+    let span = name.span();
+    if let Some(p) = identifier_problem(n) {
+        return Err(src.at(
+            &span,
+            ModelErrorKind::Identifier,
+            format!("{} ({}) {p}", quote(n), sym.what()),
+        ));
+    }
+    if RESERVED.contains(&n.as_str()) {
+        return Err(src.at(
+            &span,
+            ModelErrorKind::Name,
+            format!(
+                "{} cannot be declared as {}: it is reserved (the time t, pi and the \
+                 functions of expressions)",
+                quote(n),
+                sym.what()
+            ),
+        ));
+    }
+    if let Some((old, at)) = names.get(n) {
+        let (line, col) = super::error::line_column(src.text, at.start);
+        return Err(src.at(
+            &span,
+            ModelErrorKind::Name,
+            format!(
+                "{} is declared twice: as {} here and as {} at {line}:{col}",
+                quote(n),
+                sym.what(),
+                old.what()
+            ),
+        ));
+    }
+    names.insert(n.clone(), (sym, span));
+    Ok(())
+}
+
+/// The name of the inertial frame and of the origin, with the spans to blame.
+pub(crate) fn frame_and_origin(doc: &Doc) -> (Spanned<String>, Spanned<String>) {
+    let at = doc.name.span();
+    let frame = doc
+        .inertial_frame
+        .clone()
+        .unwrap_or_else(|| Spanned::new(at.clone(), "N".into()));
+    let origin = doc
+        .origin
+        .clone()
+        .unwrap_or_else(|| Spanned::new(at, "O".into()));
+    (frame, origin)
+}
+
+/// Every declared name (the first pass: later sections may use names declared anywhere).
+pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError> {
+    let mut names = Names::new();
+    if let Some(p) = &doc.parameters {
+        for (i, (k, _)) in p.get_ref().0.iter().enumerate() {
+            declare(src, &mut names, k, Sym::Param(i))?;
+        }
+    }
+    if let Some(p) = &doc.inputs {
+        for (i, (k, _)) in p.get_ref().0.iter().enumerate() {
+            declare(src, &mut names, k, Sym::Input(i))?;
+        }
+    }
+    let c = doc.coordinates.get_ref();
+    for (i, k) in c.independent.iter().chain(&c.dependent).enumerate() {
+        declare(src, &mut names, k, Sym::Coord(i))?;
+    }
+    let s = doc.speeds.get_ref();
+    for (i, k) in s.independent.iter().chain(&s.dependent).enumerate() {
+        declare(src, &mut names, k, Sym::Speed(i))?;
+    }
+    let (frame, origin) = frame_and_origin(doc);
+    declare(src, &mut names, &frame, Sym::Frame(0))?;
+    for (i, f) in doc.frames.iter().enumerate() {
+        declare(src, &mut names, &f.get_ref().name, Sym::Frame(i + 1))?;
+    }
+    declare(src, &mut names, &origin, Sym::Point(0))?;
+    for (i, p) in doc.points.iter().enumerate() {
+        declare(src, &mut names, &p.get_ref().name, Sym::Point(i + 1))?;
+    }
+    Ok(names)
+}
+
+/// Build the whole system of `doc` in `ctx`.
+pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built, ModelError> {
+    let names = declare_all(&src, doc)?;
+    let sym_err = |e: crate::expr::ExprError| {
+        src.at(
+            &doc.name.span(),
+            ModelErrorKind::Value,
+            format!("cannot declare the symbols: {e}"),
+        )
+    };
+    let mut symbols =
+        |keys: Vec<&Spanned<String>>, dynamic: bool| -> Result<Vec<ExprId>, ModelError> {
+            keys.into_iter()
+                .map(|k| {
+                    if dynamic {
+                        ctx.dynamic_symbol(k.get_ref())
+                    } else {
+                        ctx.symbol(k.get_ref())
+                    }
+                    .map_err(sym_err)
+                })
+                .collect()
+        };
+    let pkeys = doc
+        .parameters
+        .as_ref()
+        .map_or(vec![], |p| p.get_ref().0.iter().map(|(k, _)| k).collect());
+    let params = symbols(pkeys, false)?;
+    let ikeys = doc
+        .inputs
+        .as_ref()
+        .map_or(vec![], |p| p.get_ref().0.iter().map(|(k, _)| k).collect());
+    let inputs = symbols(ikeys, true)?;
+    let c = doc.coordinates.get_ref();
+    let q = symbols(c.independent.iter().chain(&c.dependent).collect(), true)?;
+    let s = doc.speeds.get_ref();
+    let u = symbols(s.independent.iter().chain(&s.dependent).collect(), true)?;
+    let (frame_name, origin_name) = frame_and_origin(doc);
+    let mut world = World::new();
+    let inertial = world.frame(frame_name.get_ref());
+    let origin = world.point(origin_name.get_ref());
+    world.set_vel(origin, inertial, Vector::zero());
+    let mut l = Lowering {
+        src,
+        ctx,
+        world,
+        tab: Tables {
+            names,
+            params,
+            inputs,
+            q,
+            u,
+            frames: vec![inertial],
+            points: vec![origin],
+            inertial,
+        },
+    };
+    for (i, f) in doc.frames.iter().enumerate() {
+        l.frame(i, f)?;
+    }
+    for (i, p) in doc.points.iter().enumerate() {
+        l.point(i, p)?;
+    }
+    let mut bodies = Vec::new();
+    let mut masses = Vec::new();
+    for (i, p) in doc.particles.iter().enumerate() {
+        let p = p.get_ref();
+        let what = format!("particles[{i}] {}", quote(p.name.get_ref()));
+        let point = l.point_ref(&p.point, &format!("{what} point"))?;
+        let mass = l.scalar(&p.mass, &format!("{what} mass"), Allow::Constants)?;
+        masses.push((mass, p.mass.clone()));
+        bodies.push(Body::Particle(Particle {
+            name: p.name.get_ref().clone(),
+            point,
+            mass,
+        }));
+    }
+    for (i, b) in doc.bodies.iter().enumerate() {
+        let b = b.get_ref();
+        let what = format!("bodies[{i}] {}", quote(b.name.get_ref()));
+        let masscenter = l.point_ref(&b.masscenter, &format!("{what} masscenter"))?;
+        let frame = l.frame_ref(&b.frame, &format!("{what} frame"))?;
+        let mass = l.scalar(&b.mass, &format!("{what} mass"), Allow::Constants)?;
+        masses.push((mass, b.mass.clone()));
+        let ine = b.inertia.get_ref();
+        let iframe = match &ine.frame {
+            Some(f) => l.frame_ref(f, &format!("{what} inertia frame"))?,
+            None => frame,
+        };
+        let mut comp = |e: &Option<Expr>, key: &str| -> Result<ExprId, ModelError> {
+            match e {
+                Some(e) => l.scalar(e, &format!("{what} inertia {key}"), Allow::All),
+                None => Ok(l.ctx.zero()),
+            }
+        };
+        let (xx, yy, zz) = (
+            comp(&ine.xx, "xx")?,
+            comp(&ine.yy, "yy")?,
+            comp(&ine.zz, "zz")?,
+        );
+        let (xy, yz, zx) = (
+            comp(&ine.xy, "xy")?,
+            comp(&ine.yz, "yz")?,
+            comp(&ine.zx, "zx")?,
+        );
+        let about = match &b.inertia_about {
+            Some(p) => l.point_ref(p, &format!("{what} inertia_about"))?,
+            None => masscenter,
+        };
+        let inertia = Inertia {
+            frame: iframe,
+            matrix: [[xx, xy, zx], [xy, yy, yz], [zx, yz, zz]],
+            about,
+        };
+        let body = rigid(b.name.get_ref().clone(), masscenter, frame, mass, inertia)
+            .map_err(|e| l.err(&b.name.span(), ModelErrorKind::Value, e.to_string()))?;
+        bodies.push(body);
+    }
+    let mut loads = Vec::new();
+    for (i, ld) in doc.loads.iter().enumerate() {
+        let span = ld.span();
+        let ld = ld.get_ref();
+        let what = format!("loads[{i}]");
+        match (&ld.point, &ld.force, &ld.frame, &ld.torque) {
+            (Some(p), Some(f), None, None) => {
+                let point = l.point_ref(p, &format!("{what} point"))?;
+                let force = l.vector(f, &format!("{what} force"))?;
+                loads.push(Load::Force { point, force });
+            }
+            (None, None, Some(fr), Some(t)) => {
+                let frame = l.frame_ref(fr, &format!("{what} frame"))?;
+                let torque = l.vector(t, &format!("{what} torque"))?;
+                loads.push(Load::Torque { frame, torque });
+            }
+            _ => {
+                return Err(l.err(
+                    &span,
+                    ModelErrorKind::Schema,
+                    format!("{what}: give point + force, or frame + torque"),
+                ));
+            }
+        }
+    }
+    let gravity = match &doc.gravity {
+        Some(g) => Some(l.vector(g, "gravity")?),
+        None => None,
+    };
+    if let Some(g) = &gravity {
+        for b in &bodies {
+            let (point, mass) = match b {
+                Body::Particle(p) => (p.point, p.mass),
+                Body::Rigid(r) => (r.masscenter, r.mass),
+            };
+            let force = g.scale(l.ctx, mass);
+            loads.push(Load::Force { point, force });
+        }
+    }
+    let mut kd = Vec::new();
+    for (i, e) in doc.kinematics.get_ref().equations.iter().enumerate() {
+        kd.push(l.scalar(e, &format!("kinematics.equations[{i}]"), Allow::All)?);
+    }
+    let (mut configuration, mut velocity) = (Vec::new(), Vec::new());
+    if let Some(c) = &doc.constraints {
+        for (i, e) in c.get_ref().configuration.iter().enumerate() {
+            let what = format!("constraints.configuration[{i}]");
+            configuration.push(l.scalar(e, &what, Allow::Configuration)?);
+        }
+        for (i, e) in c.get_ref().velocity.iter().enumerate() {
+            velocity.push(l.scalar(e, &format!("constraints.velocity[{i}]"), Allow::All)?);
+        }
+    }
+    let mut point_names = vec![(origin_name.get_ref().clone(), origin)];
+    for (p, id) in doc.points.iter().zip(&l.tab.points[1..]) {
+        point_names.push((p.get_ref().name.get_ref().clone(), *id));
+    }
+    let Tables {
+        params,
+        inputs,
+        q,
+        u,
+        ..
+    } = l.tab;
+    Ok(Built {
+        world: l.world,
+        inertial,
+        origin,
+        params,
+        inputs,
+        q,
+        u,
+        n_dep_q: c.dependent.len(),
+        n_dep_u: s.dependent.len(),
+        bodies,
+        loads,
+        gravity,
+        kd,
+        configuration,
+        velocity,
+        masses,
+        point_names,
+    })
+}

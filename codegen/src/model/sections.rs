@@ -1,0 +1,392 @@
+//! The sections around the mechanics: `[controller]`, `[simulation]`, `[operating_point]`
+//! and `[visual]`, checked against the model's sizes and names.
+
+use super::error::{ModelError, ModelErrorKind, quote};
+use super::lower::{Names, eval_str};
+use super::raw::{RawController, RawMatrix, RawQ, RawR};
+use super::schema::{Doc, NumOrExpr, Ordered, StateSpec};
+use super::source::Src;
+use super::value::{Allow, Scope, Sym};
+use super::{Controller, MAX_POINTS, QWeight, RWeight, View};
+use crate::expr::{Context, Evaluator};
+use crate::mechanics::World;
+use std::ops::Range;
+use toml::Spanned;
+
+fn positive_finite(x: f64) -> bool {
+    x.is_finite() && x > 0.0
+}
+
+/// `[controller]` for a state of `nx` and `nr` inputs.
+pub(crate) fn controller(
+    src: &Src<'_>,
+    raw: Option<&Spanned<RawController>>,
+    nx: usize,
+    nr: usize,
+) -> Result<Controller, ModelError> {
+    let mut c = Controller {
+        q: QWeight::Ones,
+        r: RWeight::Scalar(1.0),
+    };
+    let Some(raw) = raw else {
+        return Ok(c);
+    };
+    let raw = raw.get_ref();
+    if let Some(q) = &raw.q {
+        let span = q.span();
+        c.q = match q.get_ref() {
+            RawQ::Named(s) if s == "ones" => QWeight::Ones,
+            RawQ::Named(s) if s == "identity" => QWeight::Identity,
+            RawQ::Named(s) => {
+                return Err(src.at(
+                    &span,
+                    ModelErrorKind::Value,
+                    format!(
+                        "controller.q = {} is not a known weight; use \"ones\", \
+                         \"identity\" or a {nx} × {nx} matrix [[…], …]",
+                        quote(s)
+                    ),
+                ));
+            }
+            RawQ::Matrix(rows) => QWeight::Matrix(matrix(src, "controller.q", &span, rows, nx)?),
+        };
+    }
+    if let Some(r) = &raw.r {
+        let span = r.span();
+        c.r = match r.get_ref() {
+            RawR::Num(x) if positive_finite(*x) => RWeight::Scalar(*x),
+            RawR::Num(x) => {
+                return Err(src.at(
+                    &span,
+                    ModelErrorKind::Value,
+                    format!("controller.r = {x} must be positive and finite"),
+                ));
+            }
+            RawR::Matrix(rows) => RWeight::Matrix(matrix(src, "controller.r", &span, rows, nr)?),
+        };
+    }
+    Ok(c)
+}
+
+/// The typed controller back as the file's section.
+pub(crate) fn raw_controller(c: &Controller) -> RawController {
+    let mat = |m: &[Vec<f64>]| -> RawMatrix {
+        m.iter()
+            .map(|r| Spanned::new(0..0, r.iter().map(|x| Spanned::new(0..0, *x)).collect()))
+            .collect()
+    };
+    RawController {
+        q: Some(Spanned::new(
+            0..0,
+            match &c.q {
+                QWeight::Ones => RawQ::Named("ones".into()),
+                QWeight::Identity => RawQ::Named("identity".into()),
+                QWeight::Matrix(m) => RawQ::Matrix(mat(m)),
+            },
+        )),
+        r: Some(Spanned::new(
+            0..0,
+            match &c.r {
+                RWeight::Scalar(x) => RawR::Num(*x),
+                RWeight::Matrix(m) => RawR::Matrix(mat(m)),
+            },
+        )),
+    }
+}
+
+fn matrix(
+    src: &Src<'_>,
+    key: &str,
+    span: &Range<usize>,
+    rows: &RawMatrix,
+    dim: usize,
+) -> Result<Vec<Vec<f64>>, ModelError> {
+    if rows.len() != dim {
+        return Err(src.at(
+            span,
+            ModelErrorKind::Shape,
+            format!(
+                "{key} has {} rows but must be {dim} × {dim} for this model",
+                rows.len()
+            ),
+        ));
+    }
+    let mut out = Vec::with_capacity(dim);
+    for (i, row) in rows.iter().enumerate() {
+        if row.get_ref().len() != dim {
+            return Err(src.at(
+                &row.span(),
+                ModelErrorKind::Shape,
+                format!(
+                    "{key} row {i} has {} entries but must have {dim} ({dim} × {dim})",
+                    row.get_ref().len()
+                ),
+            ));
+        }
+        let mut r = Vec::with_capacity(dim);
+        for (j, x) in row.get_ref().iter().enumerate() {
+            let v = *x.get_ref();
+            if !v.is_finite() {
+                return Err(src.at(
+                    &x.span(),
+                    ModelErrorKind::Value,
+                    format!("{key}[{i}][{j}] = {v} must be finite"),
+                ));
+            }
+            r.push(v);
+        }
+        out.push(r);
+    }
+    Ok(out)
+}
+
+/// `t_end` and `points` of `[simulation]` (defaults 10 s, 1000 points).
+pub(crate) fn simulation_times(
+    src: &Src<'_>,
+    t_end: Option<&Spanned<f64>>,
+    points: Option<&Spanned<i64>>,
+) -> Result<(f64, usize), ModelError> {
+    let mut out = (10.0, 1000);
+    if let Some(t) = t_end {
+        if !positive_finite(*t.get_ref()) {
+            return Err(src.at(
+                &t.span(),
+                ModelErrorKind::Value,
+                format!(
+                    "simulation.t_end = {} must be positive and finite",
+                    t.get_ref()
+                ),
+            ));
+        }
+        out.0 = *t.get_ref();
+    }
+    if let Some(p) = points {
+        let v = *p.get_ref();
+        if v < 2 {
+            return Err(src.at(
+                &p.span(),
+                ModelErrorKind::Value,
+                format!("simulation.points = {v} must be at least 2"),
+            ));
+        }
+        if v as u64 > MAX_POINTS as u64 {
+            return Err(src.at(
+                &p.span(),
+                ModelErrorKind::Limit,
+                format!("simulation.points = {v} is above the limit of {MAX_POINTS}"),
+            ));
+        }
+        out.1 = v as usize;
+    }
+    Ok(out)
+}
+
+/// Evaluates constant expressions (numbers, `pi`, parameters) at given parameter values.
+pub(crate) struct Constants<'a> {
+    pub src: Src<'a>,
+    pub names: &'a Names,
+    pub values: &'a [f64],
+}
+
+impl Constants<'_> {
+    /// The value of `v`.
+    pub(crate) fn value(&self, v: &Spanned<NumOrExpr>, what: &str) -> Result<f64, ModelError> {
+        let e = match v.get_ref() {
+            NumOrExpr::Num(x) if x.is_finite() => return Ok(*x),
+            NumOrExpr::Num(x) => {
+                return Err(self.src.at(
+                    &v.span(),
+                    ModelErrorKind::Value,
+                    format!("{what} = {x} must be finite"),
+                ));
+            }
+            NumOrExpr::Expr(s) => Spanned::new(v.span(), s.clone()),
+        };
+        let mut ctx = Context::new();
+        let mut world = World::new();
+        let mut params = Vec::new();
+        let mut ev = Evaluator::new();
+        let mut keys: Vec<(&String, usize)> = self
+            .names
+            .iter()
+            .filter_map(|(k, (s, _))| match s {
+                Sym::Param(i) => Some((k, *i)),
+                _ => None,
+            })
+            .collect();
+        keys.sort_by_key(|k| k.1);
+        for (k, i) in keys {
+            let s = ctx.symbol(k).map_err(|err| {
+                self.src
+                    .at(&v.span(), ModelErrorKind::Value, format!("{what}: {err}"))
+            })?;
+            ev.set(&ctx, s, self.values[i]);
+            params.push(s);
+        }
+        let scope = Scope {
+            names: self.names,
+            params: &params,
+            inputs: &[],
+            q: &[],
+            u: &[],
+            frames: &[],
+            points: &[],
+            inertial: world.frame("_"),
+            frames_ready: 0,
+            points_ready: 0,
+            allow: Allow::Constants,
+        };
+        let val = eval_str(&mut ctx, &mut world, &scope, &self.src, &e, what)?;
+        let x = match val {
+            super::value::Val::S(x) => ev.eval(&ctx, &[x]).map_or(f64::NAN, |v| v[0]),
+            super::value::Val::V(_) => f64::NAN,
+        };
+        if !x.is_finite() {
+            return Err(self.src.in_expr(
+                &e,
+                0,
+                ModelErrorKind::Value,
+                format!(
+                    "{what}: {} = {x} must be a finite scalar",
+                    quote(e.get_ref())
+                ),
+            ));
+        }
+        Ok(x)
+    }
+
+    /// A full vector over `slots` (names in order) from a table by name, with `default`
+    /// for missing entries. `kind` names the accepted symbols (coordinates, speeds, inputs).
+    pub(crate) fn table(
+        &self,
+        t: &Ordered<NumOrExpr>,
+        section: &str,
+        want: fn(Sym) -> Option<usize>,
+        kind: &str,
+        default: &[f64],
+    ) -> Result<Vec<f64>, ModelError> {
+        let mut out = default.to_vec();
+        for (k, v) in &t.0 {
+            let slot = self.names.get(k.get_ref()).and_then(|(s, _)| want(*s));
+            let Some(i) = slot else {
+                return Err(self.src.at(
+                    &k.span(),
+                    ModelErrorKind::Name,
+                    format!("{section}: {} is not one of the {kind}", quote(k.get_ref())),
+                ));
+            };
+            out[i] = self.value(v, &format!("{section}.{}", k.get_ref()))?;
+        }
+        Ok(out)
+    }
+
+    /// A start vector (`q0`, `u0`): a list (all entries, or the independent ones), or a
+    /// table by name.
+    pub(crate) fn state(
+        &self,
+        spec: &Spanned<StateSpec>,
+        section: &str,
+        want: fn(Sym) -> Option<usize>,
+        kind: &str,
+        default: &[f64],
+        n_ind: usize,
+    ) -> Result<Vec<f64>, ModelError> {
+        match spec.get_ref() {
+            StateSpec::Table(t) => self.table(t, section, want, kind, default),
+            StateSpec::List(xs) => {
+                if xs.len() != default.len() && xs.len() != n_ind {
+                    let also = if n_ind != default.len() {
+                        format!(" (or {n_ind}, the independent ones)")
+                    } else {
+                        String::new()
+                    };
+                    return Err(self.src.at(
+                        &spec.span(),
+                        ModelErrorKind::Shape,
+                        format!(
+                            "{section} has {} values but this model needs {}{also}, one per \
+                             entry of the {kind}",
+                            xs.len(),
+                            default.len()
+                        ),
+                    ));
+                }
+                let mut out = default.to_vec();
+                for (i, x) in xs.iter().enumerate() {
+                    out[i] = self.value(x, &format!("{section}[{i}]"))?;
+                }
+                Ok(out)
+            }
+        }
+    }
+}
+
+/// The drawn points of `[visual]` (chain points, then box points, first appearance
+/// order), the chains and boxes as indices into them, and the view.
+pub(crate) type VisualParts = (Vec<String>, Vec<Vec<usize>>, Vec<usize>, Option<View>);
+
+/// Resolve `[visual]` against the declared names.
+pub(crate) fn visual(
+    src: &Src<'_>,
+    doc: &Doc,
+    names: &Names,
+) -> Result<Option<VisualParts>, ModelError> {
+    let Some(v) = &doc.visual else {
+        return Ok(None);
+    };
+    let v = v.get_ref();
+    let mut drawn: Vec<String> = Vec::new();
+    let mut index = |n: &Spanned<String>| -> Result<usize, ModelError> {
+        match names.get(n.get_ref()) {
+            Some((Sym::Point(_), _)) => {}
+            _ => {
+                return Err(src.at(
+                    &n.span(),
+                    ModelErrorKind::Name,
+                    format!("visual: {} is not a declared point", quote(n.get_ref())),
+                ));
+            }
+        }
+        Ok(match drawn.iter().position(|d| d == n.get_ref()) {
+            Some(i) => i,
+            None => {
+                drawn.push(n.get_ref().clone());
+                drawn.len() - 1
+            }
+        })
+    };
+    let mut chains = Vec::new();
+    for c in &v.chains {
+        chains.push(
+            c.get_ref()
+                .iter()
+                .map(&mut index)
+                .collect::<Result<Vec<_>, _>>()?,
+        );
+    }
+    let boxes = v
+        .boxes
+        .iter()
+        .map(&mut index)
+        .collect::<Result<Vec<_>, _>>()?;
+    let view = match &v.view {
+        None => None,
+        Some(s) => Some(match s.get_ref().as_str() {
+            "xy" => View::Xy,
+            "xz" => View::Xz,
+            "yz" => View::Yz,
+            other => {
+                return Err(src.at(
+                    &s.span(),
+                    ModelErrorKind::Value,
+                    format!(
+                        "visual.view = {} is not a plane; use \"xy\", \"xz\" or \"yz\" \
+                         (or leave it out for 3D)",
+                        quote(other)
+                    ),
+                ));
+            }
+        }),
+    };
+    Ok(Some((drawn, chains, boxes, view)))
+}
