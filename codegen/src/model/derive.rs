@@ -70,14 +70,17 @@ pub(crate) fn derive(
 ) -> Result<EquationsOfMotion, MechanicsError> {
     let nqi = b.q.len() - b.n_dep_q;
     let nui = b.u.len() - b.n_dep_u;
-    let kane = KanesMethod::new(
+    let mut kane = KanesMethod::new(
         b.inertial,
         b.q[..nqi].to_vec(),
         b.u[..nui].to_vec(),
         b.kd.clone(),
     );
-    if b.n_dep_q + b.n_dep_u > 0 {
-        return Err(MechanicsError::Unsupported("constraints: not yet".into()));
+    if b.n_dep_q > 0 {
+        kane = kane.with_dependent_coordinates(b.q[nqi..].to_vec(), b.configuration.clone());
+    }
+    if b.n_dep_u > 0 {
+        kane = kane.with_dependent_speeds(b.u[nui..].to_vec(), b.velocity.clone());
     }
     let eq = kane.kanes_equations(ctx, &mut b.world, &b.bodies, &b.loads)?;
     let energy = match potential(ctx, &mut b) {
@@ -112,7 +115,7 @@ pub(crate) fn derive(
         mass_matrix_full: eq.mass_matrix_full,
         forcing_full: eq.forcing_full,
         energy,
-        constraints: Default::default(),
+        constraints: eq.constraints,
         points,
     })
 }

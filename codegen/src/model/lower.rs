@@ -3,7 +3,6 @@
 //! the model's validator: every name, order, type and form rule of MODEL_FORMAT.md is
 //! checked here (and in `check` for the numeric ones), with located messages.
 
-use super::compat::{Inertia, WorldExt, rigid};
 use super::error::{ModelError, ModelErrorKind, quote};
 use super::ident::identifier_problem;
 use super::parse::parse;
@@ -11,7 +10,7 @@ use super::schema::{Doc, Expr, FrameDecl, PointDecl};
 use super::source::Src;
 use super::value::{Allow, At, RESERVED, Scope, Sym, Val};
 use crate::expr::{Context, ExprId};
-use crate::mechanics::{Body, FrameId, Load, Particle, PointId, Vector, World};
+use crate::mechanics::{Body, FrameId, Inertia, Load, Particle, PointId, RigidBody, Vector, World};
 use std::collections::HashMap;
 use std::ops::Range;
 use toml::Spanned;
@@ -321,7 +320,7 @@ impl Lowering<'_, '_> {
             };
             let omega = self.vector(w, &format!("{what} ang_vel"))?;
             self.world
-                .set_ang_vel_in(self.ctx, id, reference, omega)
+                .set_ang_vel(self.ctx, id, reference, omega)
                 .map_err(|e| self.mech(&span, &what, e))?;
         } else if let Some(r) = &f.ang_vel_in {
             return Err(self.err(
@@ -604,9 +603,13 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
             matrix: [[xx, xy, zx], [xy, yy, yz], [zx, yz, zz]],
             about,
         };
-        let body = rigid(b.name.get_ref().clone(), masscenter, frame, mass, inertia)
-            .map_err(|e| l.err(&b.name.span(), ModelErrorKind::Value, e.to_string()))?;
-        bodies.push(body);
+        bodies.push(Body::Rigid(RigidBody {
+            name: b.name.get_ref().clone(),
+            masscenter,
+            frame,
+            mass,
+            inertia,
+        }));
     }
     let mut loads = Vec::new();
     for (i, ld) in doc.loads.iter().enumerate() {

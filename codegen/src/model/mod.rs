@@ -31,7 +31,6 @@
 
 mod api;
 mod check;
-mod compat;
 mod derive;
 mod error;
 mod ident;

@@ -180,8 +180,8 @@ fn syntax_errors_are_located_inside_the_string() {
         "angle = \"q\"",
         "angle = \"q +\"",
         ModelErrorKind::Expression,
-        "\"q +\"",
-        "ends too early",
+        "\"\nang_vel", // at the end of the string
+        "\"q +\" the expression ends too early",
     );
     bad(
         "angle = \"q\"",
@@ -351,8 +351,8 @@ fn duplicates_across_namespaces() {
         "l = 2.0",
         "A = 2.0",
         ModelErrorKind::Name,
-        "name = \"A\"",
-        "declared twice",
+        "\"A\"",
+        "\"A\" is declared twice: as a frame here and as a parameter at 5:1",
     );
     bad(
         "independent = [\"q\"]",
@@ -566,4 +566,86 @@ fn the_shorthand_expands_to_a_general_model() {
     let m = Model::cart_pendulum(3);
     assert_eq!(m.visual().unwrap().boxes, [0]);
     assert_eq!(m.visual().unwrap().view, Some(View::Xy));
+}
+
+/// `(M_full, F_full)` of `eom` evaluated at a random state, flattened.
+fn full_at(ctx: &Context, eom: &crate::mechanics::EquationsOfMotion, seed: u64) -> Vec<f64> {
+    let mut s = seed;
+    let mut next = || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let mut ev = Evaluator::new();
+    for &p in &eom.params {
+        ev.set(ctx, p, 0.5 + next().abs());
+    }
+    for &x in eom.q.iter().chain(&eom.u).chain(&eom.r) {
+        ev.set(ctx, x, next());
+    }
+    let roots: Vec<_> = eom
+        .mass_matrix_full
+        .data
+        .iter()
+        .chain(&eom.forcing_full.data)
+        .copied()
+        .collect();
+    ev.eval(ctx, &roots).unwrap()
+}
+
+#[test]
+fn the_shorthand_derives_the_hand_built_equations() {
+    for n in 1..=5 {
+        let mut c1 = Context::new();
+        let hand = crate::systems::cart_pendulum(&mut c1, n).unwrap();
+        let mut c2 = Context::new();
+        let general = Model::cart_pendulum(n).derive(&mut c2).unwrap();
+        assert_eq!(general.name, hand.name);
+        assert_eq!(general.default_params, hand.default_params);
+        let names = |c: &Context, v: &[crate::expr::ExprId]| -> Vec<String> {
+            v.iter()
+                .map(|&e| c.print(e, crate::expr::Style::Sympy))
+                .collect()
+        };
+        assert_eq!(names(&c2, &general.params), names(&c1, &hand.params));
+        assert_eq!(names(&c2, &general.q), names(&c1, &hand.q));
+        assert_eq!(names(&c2, &general.r), names(&c1, &hand.r));
+        for seed in 0..4 {
+            let (a, b) = (full_at(&c1, &hand, seed), full_at(&c2, &general, seed));
+            let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            let err = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max)
+                / scale;
+            // Same equations, arranged differently by the canonical forms: rounding only.
+            assert!(err < 1e-13, "n = {n}: {err:e}");
+        }
+        let (t1, v1) = hand.energy.unwrap();
+        let (t2, v2) = general.energy.unwrap();
+        let mut ev = Evaluator::new();
+        let mut ev2 = Evaluator::new();
+        for (k, (&p1, &p2)) in hand.params.iter().zip(&general.params).enumerate() {
+            ev.set(&c1, p1, 1.0 + k as f64 / 7.0);
+            ev2.set(&c2, p2, 1.0 + k as f64 / 7.0);
+        }
+        for (k, (&x1, &x2)) in hand
+            .q
+            .iter()
+            .chain(&hand.u)
+            .zip(general.q.iter().chain(&general.u))
+            .enumerate()
+        {
+            ev.set(&c1, x1, 0.3 * k as f64 - 0.7);
+            ev2.set(&c2, x2, 0.3 * k as f64 - 0.7);
+        }
+        let e1 = ev.eval(&c1, &[t1, v1]).unwrap();
+        let e2 = ev2.eval(&c2, &[t2, v2]).unwrap();
+        assert!(
+            (e1[0] - e2[0]).abs() < 1e-13 * e1[0].abs()
+                && (e1[1] - e2[1]).abs() < 1e-13 * e1[1].abs().max(1.0)
+        );
+    }
 }
