@@ -56,9 +56,15 @@ fn random_model(rng: &mut Rng, k: usize) -> Model {
     let n = 1 + rng.below(3) as usize;
     let mut m = Model::cart_pendulum(n);
     m.name = random_name(rng, k);
-    m.parameters.g = rng.uniform(-20.0, 20.0);
-    m.parameters.m = (0..=n).map(|_| rng.log_uniform(1e-4, 1e3)).collect();
-    m.parameters.l = (0..n).map(|_| rng.log_uniform(1e-3, 1e2)).collect();
+    m.set_parameter("g", rng.uniform(-20.0, 20.0)).unwrap();
+    for i in 0..=n {
+        m.set_parameter(&format!("m{i}"), rng.log_uniform(1e-4, 1e3))
+            .unwrap();
+    }
+    for i in 0..n {
+        m.set_parameter(&format!("l{i}"), rng.log_uniform(1e-3, 1e2))
+            .unwrap();
+    }
     m.validate(&Limits::default()).unwrap();
     m
 }

@@ -148,6 +148,14 @@ pub enum Command {
     ///   pydy-gen stats --links 5
     #[command(verbatim_doc_comment)]
     Stats(StatsArgs),
+    /// Print the general model file (MODEL_FORMAT) that a model stands for: a first-version
+    /// `[system] kind = "cart_pendulum"` file written out as frames, points and particles.
+    ///
+    /// Examples:
+    ///   pydy-gen expand models/cart_pendulum_2.toml
+    ///   pydy-gen expand --links 3 > cart_pendulum_3_general.toml
+    #[command(verbatim_doc_comment)]
+    Expand(ExpandArgs),
 }
 
 impl Command {
@@ -160,6 +168,7 @@ impl Command {
             Command::Lqr(_) => "lqr",
             Command::Report(_) => "report",
             Command::Stats(_) => "stats",
+            Command::Expand(_) => "expand",
         }
     }
 }
@@ -252,6 +261,12 @@ pub struct ReportArgs {
 
 #[derive(Args, Debug, Clone)]
 pub struct StatsArgs {
+    #[command(flatten)]
+    pub source: Source,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct ExpandArgs {
     #[command(flatten)]
     pub source: Source,
 }

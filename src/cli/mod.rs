@@ -9,6 +9,7 @@ mod control;
 mod eom;
 mod error;
 mod eval;
+mod expand;
 mod generate;
 mod output;
 mod report;
@@ -93,6 +94,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Lqr(a)) => control::lqr(a, &cli.global, &ui),
         Some(Command::Report(a)) => report::report(a, &cli.global, &ui),
         Some(Command::Stats(a)) => stats::run(a, &cli.global, &ui),
+        Some(Command::Expand(a)) => expand::run(a, &cli.global, &ui),
         None => generate::run(&cli.generate, &cli.global, &ui),
     }
 }

@@ -103,7 +103,18 @@ pub fn run_json(run: &Run) -> serde_json::Value {
 
 /// The cart-pendulum scene of `model` (its link lengths).
 pub fn scene_of(model: &Model) -> CartPendulumScene {
-    CartPendulumScene::new(&model.parameters.l)
+    // The link lengths l0..l(n-1) of the cart pendulum (the lead generalizes the scene).
+    let p = model.parameters();
+    let names = model.parameter_names();
+    let l: Vec<f64> = (0..model.links())
+        .filter_map(|i| {
+            names
+                .iter()
+                .position(|n| *n == format!("l{i}"))
+                .map(|k| p[k])
+        })
+        .collect();
+    CartPendulumScene::new(&l)
 }
 
 pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {

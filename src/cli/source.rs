@@ -29,12 +29,21 @@ pub fn load(src: &Source, g: &Global, ui: &Ui) -> anyhow::Result<Model> {
         (None, Some(path)) => Model::from_file_with(path, &limits)?,
         _ => return Err(input("give either --links N or a MODEL.toml file")),
     };
-    ui.detail(&format!(
-        "model {}: {}-link {}",
-        model.name,
-        model.links(),
-        model.system.kind.name()
-    ));
+    match &model.system {
+        Some(s) => ui.detail(&format!(
+            "model {}: {}-link {}",
+            model.name,
+            s.links,
+            s.kind.name()
+        )),
+        None => ui.detail(&format!(
+            "model {}: {} coordinates, {} speeds, {} inputs",
+            model.name,
+            model.nq(),
+            model.nu(),
+            model.nr()
+        )),
+    }
     Ok(model)
 }
 

@@ -11,8 +11,8 @@ use pydy_runtime::System;
 /// The runnable system for `model`. Parameters are not baked in (they are passed at run
 /// time), so the bundled code serves any parameter values of the same structure.
 pub fn runnable(model: &Model, ui: &Ui) -> anyhow::Result<Box<dyn System>> {
-    let bundled = match model.system.kind {
-        SystemKind::CartPendulum => pydy::bundled_cart_pendulum(model.links()),
+    let bundled = match model.system.as_ref().map(|s| s.kind) {
+        Some(SystemKind::CartPendulum) => pydy::bundled_cart_pendulum(model.links()),
         #[allow(unreachable_patterns)]
         _ => None,
     };
