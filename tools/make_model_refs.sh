@@ -5,7 +5,9 @@
 # time; the JSON files are committed.
 #   tools/make_model_refs.sh              # every general model
 #   tools/make_model_refs.sh four_bar     # only these (names without .toml)
-# MODEL_SYMPY overrides the script's location. The Whipple bicycle takes several minutes.
+# MODEL_SYMPY overrides the script's location. The Whipple bicycle takes about 4 minutes;
+# BICYCLE_SPEEDS="0 3 8" also writes whipple_bicycle_vV.reference.json (linearization only,
+# --cases 0) at those speeds, as committed (about 4 minutes each).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 script=${MODEL_SYMPY:-/work/shared/reference/tools/model_sympy.py}
@@ -21,4 +23,10 @@ for f in "${files[@]}"; do
   start=$(date +%s.%N)
   python3 "$script" "$f" --cases 6 --seed 3 --out "tests/data/models/$n.reference.json"
   printf '%-32s %7.1f s\n' "$n" "$(echo "$(date +%s.%N) - $start" | bc)"
+done
+for v in ${BICYCLE_SPEEDS:-}; do
+  start=$(date +%s.%N)
+  python3 "$script" models/whipple_bicycle.toml --cases 0 --param "v=$v" \
+    --out "tests/data/models/whipple_bicycle_v$v.reference.json"
+  printf '%-32s %7.1f s\n' "whipple_bicycle v=$v" "$(echo "$(date +%s.%N) - $start" | bc)"
 done
