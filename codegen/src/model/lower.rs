@@ -352,6 +352,9 @@ impl Lowering<'_, '_> {
                 ));
             }
         };
+        // The point's own velocity may use the point (its position from another point),
+        // as SymPy's `P.set_vel(N, …P.pos_from(Q)…)` can.
+        self.tab.points.push(id);
         match (&p.vel, &p.v2pt) {
             (Some(_), Some(_)) => {
                 return Err(self.err(
@@ -361,7 +364,6 @@ impl Lowering<'_, '_> {
                 ));
             }
             (Some(v), None) => {
-                // The velocity may not use the point itself: declare it after.
                 let v = self.vector(v, &format!("{what} vel"))?;
                 self.world.set_vel(id, self.tab.inertial, v);
             }
@@ -392,7 +394,6 @@ impl Lowering<'_, '_> {
             }
             (None, None) => {}
         }
-        self.tab.points.push(id);
         Ok(())
     }
 }
