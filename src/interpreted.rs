@@ -1,10 +1,11 @@
 //! A [`System`] that runs the IR interpreter instead of compiled code: any model, right
 //! after derivation, without a build step (`pydy-gen simulate` / `eval` on a model file).
 //! It runs the very programs the emitter writes, so its results equal the generated
-//! code's up to nothing (same operations in the same order).
+//! code's up to nothing (same operations in the same order). Lengths are checked against
+//! the contract table ([`FnKind::args`], [`FnKind::shape`]).
 
-use pydy_codegen::compile::{CompiledModel, FnKind};
-use pydy_codegen::ir::{Args, interpret_into};
+use pydy_codegen::compile::{CompiledModel, FnKind, Scratch};
+use pydy_codegen::contract::{Arg, Sizes};
 use pydy_runtime::System;
 use std::cell::RefCell;
 
@@ -12,15 +13,20 @@ use std::cell::RefCell;
 #[derive(Debug)]
 pub struct InterpretedModel {
     model: CompiledModel,
-    scratch: RefCell<Vec<f64>>,
+    sizes: Sizes,
+    scratch: RefCell<Scratch>,
+    /// `[q; u]` assembled for the functions that take `q` and `u` separately.
+    state: RefCell<Vec<f64>>,
 }
 
 impl InterpretedModel {
     /// Wrap a compiled model.
     pub fn new(model: CompiledModel) -> InterpretedModel {
         InterpretedModel {
+            sizes: model.sizes(),
+            state: RefCell::new(vec![0.0; model.nx()]),
             model,
-            scratch: RefCell::new(Vec::new()),
+            scratch: RefCell::new(Scratch::default()),
         }
     }
 
@@ -29,6 +35,10 @@ impl InterpretedModel {
         &self.model
     }
 
+    /// Run `kind` on `x = [q; u]`, checking every length against the contract.
+    ///
+    /// # Panics
+    /// If the function is not generated for this model or a length is wrong.
     fn run(
         &self,
         kind: FnKind,
@@ -37,23 +47,50 @@ impl InterpretedModel {
         p: &[f64],
         out: &mut [f64],
     ) {
-        let (r, t, v) = inputs;
-        let f = self
-            .model
-            .function(kind)
-            .unwrap_or_else(|| panic!("{} is not generated for this model", kind.name()));
-        let nq = self.model.nq();
-        assert_eq!(x.len(), self.model.nx(), "state length");
-        assert_eq!(p.len(), self.model.np(), "parameter count");
-        let args = Args {
-            q: &x[..nq],
-            u: &x[nq..],
-            r,
-            t,
-            p,
-            v,
-        };
-        interpret_into(&f.program, &args, &mut self.scratch.borrow_mut(), out);
+        assert!(
+            self.model.has(kind),
+            "{} is not generated for this model",
+            kind.name()
+        );
+        let (r, _, v) = inputs;
+        let s = &self.sizes;
+        assert_eq!(x.len(), s.nq + s.nu, "state length");
+        assert_eq!(p.len(), s.np, "parameter count");
+        if kind.args().contains(&Arg::R) {
+            assert_eq!(r.len(), s.nr, "input count");
+        }
+        if kind.args().contains(&Arg::V) {
+            assert_eq!(v.len(), s.nq + s.nu, "length of v");
+        }
+        assert_eq!(
+            out.len(),
+            kind.shape().len(s),
+            "output size of {}",
+            kind.name()
+        );
+        self.model
+            .eval_into(kind, x, inputs, p, &mut self.scratch.borrow_mut(), out);
+    }
+
+    /// Run a function of `q` (and `u`): `x = [q; u]` is assembled in a reused buffer.
+    fn run_qu(
+        &self,
+        kind: FnKind,
+        q: &[f64],
+        u: Option<&[f64]>,
+        inputs: (&[f64], f64),
+        p: &[f64],
+        out: &mut [f64],
+    ) {
+        let s = &self.sizes;
+        assert_eq!(q.len(), s.nq, "coordinate count");
+        let mut x = self.state.borrow_mut();
+        x[..s.nq].copy_from_slice(q);
+        if let Some(u) = u {
+            assert_eq!(u.len(), s.nu, "speed count");
+            x[s.nq..].copy_from_slice(u);
+        }
+        self.run(kind, &x, (inputs.0, inputs.1, &[]), p, out);
     }
 }
 
@@ -113,9 +150,84 @@ impl System for InterpretedModel {
         self.run(FnKind::Rhs, x, (r, t, &[]), p, out);
     }
     fn total_energy(&self, x: &[f64], p: &[f64]) -> Option<f64> {
-        self.model.function(FnKind::TotalEnergy)?;
+        if !self.model.has(FnKind::TotalEnergy) {
+            return None;
+        }
         let mut e = [0.0];
         self.run(FnKind::TotalEnergy, x, (&[], 0.0, &[]), p, &mut e);
         Some(e[0])
+    }
+    fn n_dependent_q(&self) -> usize {
+        self.sizes.nqd
+    }
+    fn n_dependent_u(&self) -> usize {
+        self.sizes.nud
+    }
+    fn configuration_constraints(&self, q: &[f64], p: &[f64], out: &mut [f64]) {
+        if self.model.has(FnKind::ConfigurationConstraints) {
+            self.run_qu(
+                FnKind::ConfigurationConstraints,
+                q,
+                None,
+                (&[], 0.0),
+                p,
+                out,
+            );
+        }
+    }
+    fn configuration_constraints_jacobian_q(&self, q: &[f64], p: &[f64], out: &mut [f64]) {
+        if self.model.has(FnKind::ConfigurationConstraintsJacobianQ) {
+            let k = FnKind::ConfigurationConstraintsJacobianQ;
+            self.run_qu(k, q, None, (&[], 0.0), p, out);
+        }
+    }
+    fn velocity_constraints(
+        &self,
+        q: &[f64],
+        u: &[f64],
+        r: &[f64],
+        t: f64,
+        p: &[f64],
+        out: &mut [f64],
+    ) {
+        if self.model.has(FnKind::VelocityConstraints) {
+            self.run_qu(FnKind::VelocityConstraints, q, Some(u), (r, t), p, out);
+        }
+    }
+    fn velocity_constraints_jacobian_q(
+        &self,
+        q: &[f64],
+        u: &[f64],
+        r: &[f64],
+        t: f64,
+        p: &[f64],
+        out: &mut [f64],
+    ) {
+        if self.model.has(FnKind::VelocityConstraintsJacobianQ) {
+            let k = FnKind::VelocityConstraintsJacobianQ;
+            self.run_qu(k, q, Some(u), (r, t), p, out);
+        }
+    }
+    fn velocity_constraints_jacobian_u(
+        &self,
+        q: &[f64],
+        u: &[f64],
+        r: &[f64],
+        t: f64,
+        p: &[f64],
+        out: &mut [f64],
+    ) {
+        if self.model.has(FnKind::VelocityConstraintsJacobianU) {
+            let k = FnKind::VelocityConstraintsJacobianU;
+            self.run_qu(k, q, Some(u), (r, t), p, out);
+        }
+    }
+    fn visual_points(&self) -> Vec<String> {
+        self.model.visual_points.clone()
+    }
+    fn point_positions(&self, q: &[f64], p: &[f64], out: &mut [f64]) {
+        if self.model.has(FnKind::PointPositions) {
+            self.run_qu(FnKind::PointPositions, q, None, (&[], 0.0), p, out);
+        }
     }
 }

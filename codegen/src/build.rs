@@ -90,6 +90,13 @@ impl Build {
         self
     }
 
+    /// `#![no_std]`-ready modules: math through `libm` (the including crate depends on
+    /// `libm`), no allocation. Refused together with a runtime impl, which needs std.
+    pub fn no_std(mut self, on: bool) -> Build {
+        self.options.no_std = on;
+        self
+    }
+
     /// Statements per emitted function before it is split (default 1000).
     pub fn chunk_statements(mut self, n: usize) -> Build {
         self.options.chunk_statements = n.max(1);

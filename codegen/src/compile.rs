@@ -6,103 +6,17 @@
 //! pipeline ([`crate::ir::optimize`]). The result, a [`CompiledModel`], is what the emitter
 //! writes and what the interpreter runs ([`CompiledModel::eval`]).
 
+use crate::contract::{Presence, Sizes};
 use crate::emit::ident::{check_identifier, check_model_name};
 use crate::error::CodegenError;
 use crate::expr::{Context, ExprId, Matrix, Node};
-use crate::ir::{self, Args, Lowering, Output, PassStats, Program, Signature, interpret};
+use crate::ir::{
+    self, Args, Inst, Lowering, Output, PassStats, Program, Signature, interpret_into,
+};
 use crate::mechanics::EquationsOfMotion;
 use crate::outputs::{Outputs, derive_outputs};
 
-/// A function argument of the generated code.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Arg {
-    /// `q: &[f64; NQ]`
-    Q,
-    /// `u: &[f64; NU]`
-    U,
-    /// `x: &[f64; NX]` (`[q; u]`)
-    X,
-    /// `r: &[f64; NR]`
-    R,
-    /// `t: f64`
-    T,
-    /// `p: &[f64; NP]`
-    P,
-    /// `v: &[f64; NX]`
-    V,
-}
-
-/// The generated functions of the contract.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum FnKind {
-    /// `mass_matrix(q, p) -> [[f64; NU]; NU]`
-    MassMatrix,
-    /// `forcing(q, u, r, t, p) -> [f64; NU]`
-    Forcing,
-    /// `mass_matrix_full(x, p) -> [[f64; NX]; NX]`
-    MassMatrixFull,
-    /// `forcing_full(x, r, t, p) -> [f64; NX]`
-    ForcingFull,
-    /// `forcing_full_jacobian_x(x, r, t, p) -> [[f64; NX]; NX]`
-    ForcingFullJacobianX,
-    /// `forcing_full_jacobian_r(x, r, t, p) -> [[f64; NR]; NX]`
-    ForcingFullJacobianR,
-    /// `mass_matrix_full_times_jacobian_x(x, v, p) -> [[f64; NX]; NX]`
-    MassMatrixFullTimesJacobianX,
-    /// `rhs(t, x, r, p) -> [f64; NX]`
-    Rhs,
-    /// `total_energy(x, p) -> f64`
-    TotalEnergy,
-}
-
-impl FnKind {
-    /// Every kind, in emission order.
-    pub const ALL: [FnKind; 9] = [
-        FnKind::MassMatrix,
-        FnKind::Forcing,
-        FnKind::MassMatrixFull,
-        FnKind::ForcingFull,
-        FnKind::ForcingFullJacobianX,
-        FnKind::ForcingFullJacobianR,
-        FnKind::MassMatrixFullTimesJacobianX,
-        FnKind::Rhs,
-        FnKind::TotalEnergy,
-    ];
-
-    /// The generated function's name.
-    pub fn name(self) -> &'static str {
-        match self {
-            FnKind::MassMatrix => "mass_matrix",
-            FnKind::Forcing => "forcing",
-            FnKind::MassMatrixFull => "mass_matrix_full",
-            FnKind::ForcingFull => "forcing_full",
-            FnKind::ForcingFullJacobianX => "forcing_full_jacobian_x",
-            FnKind::ForcingFullJacobianR => "forcing_full_jacobian_r",
-            FnKind::MassMatrixFullTimesJacobianX => "mass_matrix_full_times_jacobian_x",
-            FnKind::Rhs => "rhs",
-            FnKind::TotalEnergy => "total_energy",
-        }
-    }
-
-    /// The arguments, in order.
-    pub fn args(self) -> &'static [Arg] {
-        match self {
-            FnKind::MassMatrix => &[Arg::Q, Arg::P],
-            FnKind::Forcing => &[Arg::Q, Arg::U, Arg::R, Arg::T, Arg::P],
-            FnKind::MassMatrixFull | FnKind::TotalEnergy => &[Arg::X, Arg::P],
-            FnKind::ForcingFull | FnKind::ForcingFullJacobianX | FnKind::ForcingFullJacobianR => {
-                &[Arg::X, Arg::R, Arg::T, Arg::P]
-            }
-            FnKind::MassMatrixFullTimesJacobianX => &[Arg::X, Arg::V, Arg::P],
-            FnKind::Rhs => &[Arg::T, Arg::X, Arg::R, Arg::P],
-        }
-    }
-
-    /// Does the function take the full state `x` (rather than `q` and `u`)?
-    pub fn takes_x(self) -> bool {
-        self.args().contains(&Arg::X)
-    }
-}
+pub use crate::contract::{Arg, FnKind, RhsSolve};
 
 /// One generated function: its optimized program (one output) and the pass statistics.
 #[derive(Clone, Debug)]
@@ -113,6 +27,13 @@ pub struct Function {
     pub program: Program,
     /// Operation counts after lowering and after each pass.
     pub stats: Vec<PassStats>,
+}
+
+/// Reusable buffers of [`CompiledModel::eval_into`].
+#[derive(Clone, Debug, Default)]
+pub struct Scratch {
+    values: Vec<f64>,
+    matrix: Vec<f64>,
 }
 
 /// Everything the emitter needs, and an interpreter for it.
@@ -130,7 +51,16 @@ pub struct CompiledModel {
     pub inputs: Vec<String>,
     /// Default parameter values (finite).
     pub default_parameters: Vec<f64>,
-    /// The functions, in [`FnKind::ALL`] order (`total_energy` only when known).
+    /// Names of the drawn points (`VISUAL_POINTS`), empty without `point_positions`.
+    pub visual_points: Vec<String>,
+    /// Dependent coordinates and speeds (`NQD`, `NUD`), if the model is constrained.
+    pub constraints: Option<(usize, usize)>,
+    /// How `rhs` solves: by [`RhsSolve::Ldlt`] its program is in `functions`; by
+    /// [`RhsSolve::Lu`] it has none (it runs `mass_matrix_full`, `forcing_full` and
+    /// [`ir::lu::lu_solve`]).
+    pub rhs_solve: RhsSolve,
+    /// The functions with a program, in [`FnKind::ALL`] order (each present per
+    /// [`FnKind::presence`]).
     pub functions: Vec<Function>,
     /// `mass_matrix_full` and `forcing_full` lowered and optimized as one program (for the
     /// op-count report: what they cost together).
@@ -157,6 +87,11 @@ fn lower_one(
     Ok(ir::optimize(l.finish(outs)))
 }
 
+/// Is `M_full` structurally symmetric (equal ids across the diagonal)?
+fn symmetric(m: &Matrix) -> bool {
+    (0..m.rows).all(|i| (0..i).all(|j| m.get(i, j) == m.get(j, i)))
+}
+
 /// The `rhs` program: `M_full ẋ = F_full` solved by blocks when `M_full` is block diagonal
 /// (an identity block is a copy), otherwise by one `LDLᵀ` of the whole `M_full`.
 fn lower_rhs(
@@ -167,15 +102,6 @@ fn lower_rhs(
     let nq = o.q.len();
     let nx = nq + o.u.len();
     let m = &o.mass_matrix_full;
-    for i in 0..nx {
-        for j in 0..i {
-            if m.get(i, j) != m.get(j, i) {
-                return Err(CodegenError::Invalid(format!(
-                    "mass_matrix_full is not symmetric (entries ({i}, {j}) and ({j}, {i}) differ); rhs needs a symmetric positive definite M_full"
-                )));
-            }
-        }
-    }
     let off_zero = (0..nq).all(|i| (nq..nx).all(|j| ctx.is_zero(m.get(i, j))));
     let blocks: Vec<(usize, usize)> = if off_zero {
         vec![(0, nq), (nq, nx)]
@@ -222,6 +148,40 @@ fn check_names(what: &'static str, names: &[String]) -> Result<(), CodegenError>
     Ok(())
 }
 
+/// The model's input names, for errors.
+struct InputNames<'a> {
+    q: &'a [String],
+    u: &'a [String],
+    r: &'a [String],
+    p: &'a [String],
+}
+
+/// Every input a function's program reads must be one of its contract arguments (a point
+/// position that depends on a speed, or a configuration constraint on time, is an error).
+fn check_inputs(kind: FnKind, p: &Program, names: &InputNames<'_>) -> Result<(), CodegenError> {
+    let nq = names.q.len();
+    for inst in &p.insts {
+        let Inst::Input(v) = *inst else { continue };
+        if kind.locate(v, nq).is_none() {
+            let what = match v {
+                ir::Var::Q(i) => format!("the coordinate `{}`", names.q[i]),
+                ir::Var::U(i) => format!("the speed `{}`", names.u[i]),
+                ir::Var::R(i) => format!("the input `{}`", names.r[i]),
+                ir::Var::P(i) => format!("the parameter `{}`", names.p[i]),
+                ir::Var::T => "time `t`".to_string(),
+                ir::Var::V(i) => format!("`v[{i}]`"),
+            };
+            let args: Vec<&str> = kind.args().iter().map(|a| a.name()).collect();
+            return Err(CodegenError::Invalid(format!(
+                "`{}` depends on {what}, but its arguments are ({})",
+                kind.name(),
+                args.join(", ")
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Compile `eom` (see the module docs).
 pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledModel, CodegenError> {
     check_model_name(&eom.name)?;
@@ -257,30 +217,57 @@ pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledMod
     }
     let sig = Signature::of(&o);
     let ctx = &*ctx;
+    let rhs_solve = if o.constraints.is_some() || !symmetric(&o.mass_matrix_full) {
+        RhsSolve::Lu
+    } else {
+        RhsSolve::Ldlt
+    };
+    let names = InputNames {
+        q: &coordinates,
+        u: &speeds,
+        r: &inputs,
+        p: &parameters,
+    };
     let mut functions = Vec::new();
     for kind in FnKind::ALL {
-        let (program, stats) = match kind {
-            FnKind::MassMatrix => lower_one(ctx, &sig, &[(&o.mass_matrix, kind.name())])?,
-            FnKind::Forcing => lower_one(ctx, &sig, &[(&o.forcing, kind.name())])?,
-            FnKind::MassMatrixFull => lower_one(ctx, &sig, &[(&o.mass_matrix_full, kind.name())])?,
-            FnKind::ForcingFull => lower_one(ctx, &sig, &[(&o.forcing_full, kind.name())])?,
-            FnKind::ForcingFullJacobianX => {
-                lower_one(ctx, &sig, &[(&o.forcing_full_jacobian_x, kind.name())])?
-            }
-            FnKind::ForcingFullJacobianR => {
-                lower_one(ctx, &sig, &[(&o.forcing_full_jacobian_r, kind.name())])?
-            }
-            FnKind::MassMatrixFullTimesJacobianX => lower_one(
-                ctx,
-                &sig,
-                &[(&o.mass_matrix_full_times_jacobian_x, kind.name())],
-            )?,
-            FnKind::Rhs => lower_rhs(ctx, &sig, &o)?,
-            FnKind::TotalEnergy => match &o.total_energy {
-                Some(e) => lower_one(ctx, &sig, &[(e, kind.name())])?,
-                None => continue,
+        let c = o.constraints.as_ref();
+        let one = |m: &Matrix| lower_one(ctx, &sig, &[(m, kind.name())]).map(Some);
+        let lowered = match kind {
+            FnKind::MassMatrix => one(&o.mass_matrix)?,
+            FnKind::Forcing => one(&o.forcing)?,
+            FnKind::MassMatrixFull => one(&o.mass_matrix_full)?,
+            FnKind::ForcingFull => one(&o.forcing_full)?,
+            FnKind::ForcingFullJacobianX => one(&o.forcing_full_jacobian_x)?,
+            FnKind::ForcingFullJacobianR => one(&o.forcing_full_jacobian_r)?,
+            FnKind::MassMatrixFullTimesJacobianX => one(&o.mass_matrix_full_times_jacobian_x)?,
+            FnKind::Rhs => match rhs_solve {
+                RhsSolve::Ldlt => Some(lower_rhs(ctx, &sig, &o)?),
+                RhsSolve::Lu => None,
             },
+            FnKind::TotalEnergy => o.total_energy.as_ref().map(one).transpose()?.flatten(),
+            FnKind::PointPositions if o.point_names.is_empty() => None,
+            FnKind::PointPositions => one(&o.point_positions)?,
+            FnKind::ConfigurationConstraints => {
+                c.map(|c| one(&c.configuration)).transpose()?.flatten()
+            }
+            FnKind::ConfigurationConstraintsJacobianQ => c
+                .map(|c| one(&c.configuration_jacobian_q))
+                .transpose()?
+                .flatten(),
+            FnKind::VelocityConstraints => c.map(|c| one(&c.velocity)).transpose()?.flatten(),
+            FnKind::VelocityConstraintsJacobianQ => c
+                .map(|c| one(&c.velocity_jacobian_q))
+                .transpose()?
+                .flatten(),
+            FnKind::VelocityConstraintsJacobianU => c
+                .map(|c| one(&c.velocity_jacobian_u))
+                .transpose()?
+                .flatten(),
         };
+        let Some((program, stats)) = lowered else {
+            continue;
+        };
+        check_inputs(kind, &program, &names)?;
         functions.push(Function {
             kind,
             program,
@@ -307,6 +294,9 @@ pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledMod
         speeds,
         inputs,
         default_parameters: o.default_params.clone(),
+        visual_points: o.point_names.clone(),
+        constraints: o.constraints.as_ref().map(|c| (c.nqd, c.nud)),
+        rhs_solve,
         functions,
         joint_full,
     })
@@ -334,14 +324,38 @@ impl CompiledModel {
         self.nq() + self.nu()
     }
 
-    /// The function of a kind, if generated.
+    /// The model's sizes, for [`crate::contract::Shape`]s.
+    pub fn sizes(&self) -> Sizes {
+        let (nqd, nud) = self.constraints.unwrap_or((0, 0));
+        Sizes {
+            nq: self.nq(),
+            nu: self.nu(),
+            nr: self.nr(),
+            np: self.np(),
+            nvp: self.visual_points.len(),
+            nqd,
+            nud,
+        }
+    }
+
+    /// The program of a kind, if it has one (`rhs` by LU has none: see [`Self::has`]).
     pub fn function(&self, kind: FnKind) -> Option<&Function> {
         self.functions.iter().find(|f| f.kind == kind)
     }
 
+    /// Is the function generated for this model (per [`FnKind::presence`])?
+    pub fn has(&self, kind: FnKind) -> bool {
+        match kind.presence() {
+            Presence::Always => true,
+            Presence::Energy => self.function(kind).is_some(),
+            Presence::Points => !self.visual_points.is_empty(),
+            Presence::Constraints => self.constraints.is_some(),
+        }
+    }
+
     /// Run a function through the interpreter. `x` is `[q; u]`; `v` is only read by
     /// `mass_matrix_full_times_jacobian_x`. Returns the output row-major (`None` if the
-    /// function is not generated, i.e. `total_energy` without energies).
+    /// function is not generated for this model).
     ///
     /// # Panics
     /// If a slice is shorter than the model needs.
@@ -354,7 +368,32 @@ impl CompiledModel {
         p: &[f64],
         v: &[f64],
     ) -> Option<Vec<f64>> {
-        let f = self.function(kind)?;
+        if !self.has(kind) {
+            return None;
+        }
+        let mut out = vec![0.0; kind.shape().len(&self.sizes())];
+        self.eval_into(kind, x, (r, t, v), p, &mut Scratch::default(), &mut out);
+        Some(out)
+    }
+
+    /// [`Self::eval`] into `out` (row-major, [`FnKind::shape`]'s length) with `scratch` for
+    /// the program's values: no allocation once `scratch` has grown. `inputs` is
+    /// `(r, t, v)`. `rhs` by LU runs `mass_matrix_full` and `forcing_full` and solves with
+    /// [`ir::lu::lu_solve`], exactly as the generated `rhs` does.
+    ///
+    /// # Panics
+    /// If the function is not generated, `x` is shorter than `NX` or `out` has the wrong
+    /// length.
+    pub fn eval_into(
+        &self,
+        kind: FnKind,
+        x: &[f64],
+        inputs: (&[f64], f64, &[f64]),
+        p: &[f64],
+        scratch: &mut Scratch,
+        out: &mut [f64],
+    ) {
+        let (r, t, v) = inputs;
         let nq = self.nq();
         let args = Args {
             q: &x[..nq],
@@ -364,7 +403,24 @@ impl CompiledModel {
             p,
             v,
         };
-        Some(interpret(&f.program, &args).swap_remove(0))
+        if kind == FnKind::Rhs && self.rhs_solve == RhsSolve::Lu {
+            let nx = self.nx();
+            let (m, f) = (
+                self.function(FnKind::MassMatrixFull)
+                    .expect("mass_matrix_full"),
+                self.function(FnKind::ForcingFull).expect("forcing_full"),
+            );
+            let a = &mut scratch.matrix;
+            a.resize(nx * nx, 0.0);
+            interpret_into(&m.program, &args, &mut scratch.values, a);
+            interpret_into(&f.program, &args, &mut scratch.values, out);
+            ir::lu::lu_solve(nx, a, out);
+            return;
+        }
+        let f = self
+            .function(kind)
+            .unwrap_or_else(|| panic!("{} is not generated for this model", kind.name()));
+        interpret_into(&f.program, &args, &mut scratch.values, out);
     }
 
     /// A human-readable report: operation counts per function before and after each pass.

@@ -11,6 +11,7 @@
 
 pub mod build;
 pub mod compile;
+pub mod contract;
 pub mod crate_writer;
 pub mod emit;
 pub mod error;

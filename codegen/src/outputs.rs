@@ -7,7 +7,10 @@
 //! * `mass_matrix_full_times_jacobian_x = ∂(M_full(x)·v)/∂x` (`nx × nx`) with `v` a vector of
 //!   fresh constant symbols, so that linearization `A = M⁻¹(∂F/∂x − ∂(M v)/∂x|_{v = ẋ})` is
 //!   exact at any operating point, not only at equilibria,
-//! * `total_energy = T + V` when the mechanics layer provides the energies.
+//! * `total_energy = T + V` when the mechanics layer provides the energies,
+//! * for models with drawn points, their positions (`nvp × 3`),
+//! * for constrained models, `f_c(q)` (`nqd`), `∂f_c/∂q` (`nqd × nq`), `f_v(q, u, t)`
+//!   (`nud`), `∂f_v/∂q` (`nud × nq`) and `∂f_v/∂u` (`nud × nu`).
 //!
 //! All derivatives are symbolic and memoized on the DAG ([`Context::diff`]): each node is
 //! differentiated once per variable, and subexpressions free of a variable are skipped by
@@ -50,6 +53,68 @@ pub struct Outputs {
     pub mass_matrix_full_times_jacobian_x: Matrix,
     /// `T + V`, `1 × 1`, if known.
     pub total_energy: Option<Matrix>,
+    /// Names of the drawn points (empty: no `point_positions`).
+    pub point_names: Vec<String>,
+    /// Their positions, `nvp × 3`, functions of `q` and `p`.
+    pub point_positions: Matrix,
+    /// The constraint outputs, if the model has constraints.
+    pub constraints: Option<ConstraintOutputs>,
+}
+
+/// The constraint outputs of a constrained model (the last `nqd` coordinates and `nud`
+/// speeds are dependent).
+#[derive(Clone, Debug)]
+pub struct ConstraintOutputs {
+    /// Number of dependent coordinates.
+    pub nqd: usize,
+    /// Number of dependent speeds.
+    pub nud: usize,
+    /// `f_c(q)`, `nqd × 1`.
+    pub configuration: Matrix,
+    /// `∂f_c/∂q`, `nqd × nq`.
+    pub configuration_jacobian_q: Matrix,
+    /// `f_v(q, u, t)`, `nud × 1`.
+    pub velocity: Matrix,
+    /// `∂f_v/∂q`, `nud × nq`.
+    pub velocity_jacobian_q: Matrix,
+    /// `∂f_v/∂u`, `nud × nu`.
+    pub velocity_jacobian_u: Matrix,
+}
+
+fn constraint_outputs(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+) -> Result<Option<ConstraintOutputs>, CodegenError> {
+    let c = &eom.constraints;
+    if c.is_empty() {
+        return Ok(None);
+    }
+    if c.configuration.len() != c.n_dependent_q
+        || c.velocity.len() != c.n_dependent_u
+        || c.n_dependent_q > eom.q.len()
+        || c.n_dependent_u > eom.u.len()
+    {
+        return Err(CodegenError::Invalid(format!(
+            "{} configuration constraints for {} dependent coordinates (of {}), {} velocity constraints for {} dependent speeds (of {})",
+            c.configuration.len(),
+            c.n_dependent_q,
+            eom.q.len(),
+            c.velocity.len(),
+            c.n_dependent_u,
+            eom.u.len()
+        )));
+    }
+    let configuration = Matrix::column(c.configuration.clone());
+    let velocity = Matrix::column(c.velocity.clone());
+    Ok(Some(ConstraintOutputs {
+        nqd: c.n_dependent_q,
+        nud: c.n_dependent_u,
+        configuration_jacobian_q: configuration.jacobian(ctx, &eom.q)?,
+        velocity_jacobian_q: velocity.jacobian(ctx, &eom.q)?,
+        velocity_jacobian_u: velocity.jacobian(ctx, &eom.u)?,
+        configuration,
+        velocity,
+    }))
 }
 
 impl Outputs {
@@ -141,6 +206,12 @@ pub fn derive_outputs(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<Outp
         let e = ctx.add(t, v);
         Matrix::column(vec![e])
     });
+    let constraints = constraint_outputs(ctx, eom)?;
+    let point_positions = Matrix {
+        rows: eom.points.len(),
+        cols: 3,
+        data: eom.points.iter().flat_map(|(_, p)| *p).collect(),
+    };
     ctx.check()?;
     Ok(Outputs {
         name: eom.name.clone(),
@@ -158,5 +229,8 @@ pub fn derive_outputs(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<Outp
         forcing_full_jacobian_r: jr,
         mass_matrix_full_times_jacobian_x: mvj,
         total_energy,
+        point_names: eom.points.iter().map(|(n, _)| n.clone()).collect(),
+        point_positions,
+        constraints,
     })
 }

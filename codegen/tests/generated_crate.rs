@@ -139,7 +139,9 @@ fn main() {{
     assert_eq!(lines.len(), 18);
     let p = plain.default_parameters.clone();
     for (k, m) in [(0, &plain), (1, &chunked)] {
-        for (i, kind) in FnKind::ALL.iter().enumerate() {
+        // The nine functions the client dumps, in its order (the cart pendulum has no
+        // constraints and no drawn points).
+        for (i, kind) in FnKind::ALL[..9].iter().enumerate() {
             let want = m.eval(*kind, &X, &R, 0.0, &p, &V).unwrap();
             let want = format!("{} {:?}", kind.name(), want);
             assert_eq!(

@@ -58,4 +58,60 @@ pub trait System {
     fn total_energy(&self, _x: &[f64], _p: &[f64]) -> Option<f64> {
         None
     }
+
+    /// Number of dependent coordinates: the last `n_dependent_q()` entries of `q` (0 for
+    /// unconstrained models).
+    fn n_dependent_q(&self) -> usize {
+        0
+    }
+    /// Number of dependent speeds: the last `n_dependent_u()` entries of `u`.
+    fn n_dependent_u(&self) -> usize {
+        0
+    }
+    /// The configuration constraints `f_c(q)`, length `n_dependent_q()` (zero when `q` is
+    /// consistent). The default writes nothing: no constraints.
+    fn configuration_constraints(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
+    /// `∂f_c/∂q`, `n_dependent_q() × nq`, row-major.
+    fn configuration_constraints_jacobian_q(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
+    /// The velocity constraints `f_v(q, u, t)`, length `n_dependent_u()` (zero when `u` is
+    /// consistent).
+    fn velocity_constraints(
+        &self,
+        _q: &[f64],
+        _u: &[f64],
+        _r: &[f64],
+        _t: f64,
+        _p: &[f64],
+        _out: &mut [f64],
+    ) {
+    }
+    /// `∂f_v/∂q`, `n_dependent_u() × nq`, row-major.
+    fn velocity_constraints_jacobian_q(
+        &self,
+        _q: &[f64],
+        _u: &[f64],
+        _r: &[f64],
+        _t: f64,
+        _p: &[f64],
+        _out: &mut [f64],
+    ) {
+    }
+    /// `∂f_v/∂u`, `n_dependent_u() × nu`, row-major.
+    fn velocity_constraints_jacobian_u(
+        &self,
+        _q: &[f64],
+        _u: &[f64],
+        _r: &[f64],
+        _t: f64,
+        _p: &[f64],
+        _out: &mut [f64],
+    ) {
+    }
+    /// Names of the points the model draws (its `[visual]` section); empty by default.
+    fn visual_points(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Positions of the drawn points in the inertial frame, `visual_points().len() × 3`
+    /// row-major (x, y, z per point).
+    fn point_positions(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
 }

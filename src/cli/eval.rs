@@ -160,6 +160,12 @@ pub struct CaseResult {
     pub xdot: Vec<f64>,
     pub forcing_full_jacobian_x: Vec<Vec<f64>>,
     pub forcing_full_jacobian_r: Vec<Vec<f64>>,
+    /// `f_c(q)` of a constrained model (zero when `q` is consistent).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub configuration_residual: Option<Vec<f64>>,
+    /// `f_v(q, u, t)` of a constrained model (zero when `u` is consistent).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub velocity_residual: Option<Vec<f64>>,
 }
 
 #[derive(Serialize)]
@@ -252,6 +258,12 @@ pub fn evaluate_case(ev: &Evaluable, case: &Case) -> anyhow::Result<CaseResult> 
             .eval(kind, &x, &case.r, case.t, &case.params, &v)
             .ok_or_else(|| anyhow::anyhow!("internal error: {} was not generated", kind.name()))?;
         if out.iter().any(|y| !y.is_finite()) {
+            if kind == FnKind::Rhs && m.rhs_solve == pydy_codegen::compile::RhsSolve::Lu {
+                anyhow::bail!(
+                    "xdot is not finite: mass_matrix_full is singular at this state and these \
+                     parameters"
+                );
+            }
             if kind == FnKind::Rhs {
                 anyhow::bail!(
                     "xdot is not finite: mass_matrix_full is singular or not positive \
@@ -275,6 +287,14 @@ pub fn evaluate_case(ev: &Evaluable, case: &Case) -> anyhow::Result<CaseResult> 
         forcing_full_jacobian_x: rows(run(FnKind::ForcingFullJacobianX)?, nx),
         forcing_full_jacobian_r: rows(run(FnKind::ForcingFullJacobianR)?, nr),
         xdot: run(FnKind::Rhs)?,
+        configuration_residual: m
+            .has(FnKind::ConfigurationConstraints)
+            .then(|| run(FnKind::ConfigurationConstraints))
+            .transpose()?,
+        velocity_residual: m
+            .has(FnKind::VelocityConstraints)
+            .then(|| run(FnKind::VelocityConstraints))
+            .transpose()?,
     })
 }
 

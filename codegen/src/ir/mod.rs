@@ -35,6 +35,7 @@ pub mod interp;
 pub mod ldlt;
 pub mod linearize;
 pub mod lower;
+pub mod lu;
 pub mod negation;
 pub mod partial_sums;
 pub mod powers;

@@ -1,0 +1,419 @@
+//! The generated-code contract as one table: per function, its name, arguments, output
+//! shape, when it exists and its doc.
+//!
+//! The emitter writes signatures and docs from it, the interpreter ([`crate::compile`])
+//! maps a function's inputs through it, and `InterpretedModel` and the Python target check
+//! lengths against it, so the contract is written down once (DESIGN.md, "Generated code").
+//!
+//! Shapes are row-major: [`Shape::Matrix`]`(rows, cols)` is `[[f64; cols]; rows]`, entry
+//! `out[i][j]` is row `i`, column `j`; flat outputs (runtime, interpreter) put it at
+//! `i * cols + j`.
+
+use crate::ir::Var;
+
+/// A function argument of the generated code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Arg {
+    /// `q: &[f64; NQ]`
+    Q,
+    /// `u: &[f64; NU]`
+    U,
+    /// `x: &[f64; NX]` (`[q; u]`)
+    X,
+    /// `r: &[f64; NR]`
+    R,
+    /// `t: f64`
+    T,
+    /// `p: &[f64; NP]`
+    P,
+    /// `v: &[f64; NX]`
+    V,
+}
+
+impl Arg {
+    /// The argument's name in generated code.
+    pub fn name(self) -> &'static str {
+        match self {
+            Arg::Q => "q",
+            Arg::U => "u",
+            Arg::X => "x",
+            Arg::R => "r",
+            Arg::T => "t",
+            Arg::P => "p",
+            Arg::V => "v",
+        }
+    }
+
+    /// The array length (`None` for the scalar `t`).
+    pub fn dim(self) -> Option<Dim> {
+        match self {
+            Arg::Q => Some(Dim::Nq),
+            Arg::U => Some(Dim::Nu),
+            Arg::X | Arg::V => Some(Dim::Nx),
+            Arg::R => Some(Dim::Nr),
+            Arg::P => Some(Dim::Np),
+            Arg::T => None,
+        }
+    }
+}
+
+/// A dimension of the contract, named by its generated constant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dim {
+    /// `NQ`, coordinates.
+    Nq,
+    /// `NU`, speeds.
+    Nu,
+    /// `NX = NQ + NU`, the state.
+    Nx,
+    /// `NR`, inputs.
+    Nr,
+    /// `NP`, parameters.
+    Np,
+    /// `NVP`, drawn points.
+    Nvp,
+    /// `NQD`, dependent coordinates (configuration constraints).
+    Nqd,
+    /// `NUD`, dependent speeds (velocity constraints).
+    Nud,
+    /// 3, the components of a position.
+    Three,
+}
+
+impl Dim {
+    /// The generated constant (`None` for the literal 3).
+    pub fn constant(self) -> Option<&'static str> {
+        Some(match self {
+            Dim::Nq => "NQ",
+            Dim::Nu => "NU",
+            Dim::Nx => "NX",
+            Dim::Nr => "NR",
+            Dim::Np => "NP",
+            Dim::Nvp => "NVP",
+            Dim::Nqd => "NQD",
+            Dim::Nud => "NUD",
+            Dim::Three => return None,
+        })
+    }
+
+    /// The dimension's value for a model.
+    pub fn value(self, s: &Sizes) -> usize {
+        match self {
+            Dim::Nq => s.nq,
+            Dim::Nu => s.nu,
+            Dim::Nx => s.nq + s.nu,
+            Dim::Nr => s.nr,
+            Dim::Np => s.np,
+            Dim::Nvp => s.nvp,
+            Dim::Nqd => s.nqd,
+            Dim::Nud => s.nud,
+            Dim::Three => 3,
+        }
+    }
+}
+
+/// The sizes of one model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Sizes {
+    /// Coordinates.
+    pub nq: usize,
+    /// Speeds.
+    pub nu: usize,
+    /// Inputs.
+    pub nr: usize,
+    /// Parameters.
+    pub np: usize,
+    /// Drawn points.
+    pub nvp: usize,
+    /// Dependent coordinates.
+    pub nqd: usize,
+    /// Dependent speeds.
+    pub nud: usize,
+}
+
+/// The shape of a function's output.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    /// `f64`
+    Scalar,
+    /// `[f64; n]`
+    Vector(Dim),
+    /// `[[f64; cols]; rows]`
+    Matrix(Dim, Dim),
+}
+
+impl Shape {
+    /// `(rows, cols)` for a model (a vector is one column, a scalar 1 × 1).
+    pub fn rows_cols(self, s: &Sizes) -> (usize, usize) {
+        match self {
+            Shape::Scalar => (1, 1),
+            Shape::Vector(n) => (n.value(s), 1),
+            Shape::Matrix(r, c) => (r.value(s), c.value(s)),
+        }
+    }
+
+    /// The number of entries for a model.
+    pub fn len(self, s: &Sizes) -> usize {
+        let (r, c) = self.rows_cols(s);
+        r * c
+    }
+
+    /// Is this shape empty for a model?
+    pub fn is_empty(self, s: &Sizes) -> bool {
+        self.len(s) == 0
+    }
+}
+
+/// When a function is generated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Presence {
+    /// For every model.
+    Always,
+    /// When the mechanics layer provides the energies.
+    Energy,
+    /// When the model names points to draw (`[visual]`).
+    Points,
+    /// When the model has dependent coordinates or speeds.
+    Constraints,
+}
+
+/// The generated functions of the contract.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum FnKind {
+    /// `mass_matrix(q, p) -> [[f64; NU]; NU]`
+    MassMatrix,
+    /// `forcing(q, u, r, t, p) -> [f64; NU]`
+    Forcing,
+    /// `mass_matrix_full(x, p) -> [[f64; NX]; NX]`
+    MassMatrixFull,
+    /// `forcing_full(x, r, t, p) -> [f64; NX]`
+    ForcingFull,
+    /// `forcing_full_jacobian_x(x, r, t, p) -> [[f64; NX]; NX]`
+    ForcingFullJacobianX,
+    /// `forcing_full_jacobian_r(x, r, t, p) -> [[f64; NR]; NX]`
+    ForcingFullJacobianR,
+    /// `mass_matrix_full_times_jacobian_x(x, v, p) -> [[f64; NX]; NX]`
+    MassMatrixFullTimesJacobianX,
+    /// `rhs(t, x, r, p) -> [f64; NX]`
+    Rhs,
+    /// `total_energy(x, p) -> f64`
+    TotalEnergy,
+    /// `point_positions(q, p) -> [[f64; 3]; NVP]`
+    PointPositions,
+    /// `configuration_constraints(q, p) -> [f64; NQD]`
+    ConfigurationConstraints,
+    /// `configuration_constraints_jacobian_q(q, p) -> [[f64; NQ]; NQD]`
+    ConfigurationConstraintsJacobianQ,
+    /// `velocity_constraints(q, u, r, t, p) -> [f64; NUD]`
+    VelocityConstraints,
+    /// `velocity_constraints_jacobian_q(q, u, r, t, p) -> [[f64; NQ]; NUD]`
+    VelocityConstraintsJacobianQ,
+    /// `velocity_constraints_jacobian_u(q, u, r, t, p) -> [[f64; NU]; NUD]`
+    VelocityConstraintsJacobianU,
+}
+
+const QP: &[Arg] = &[Arg::Q, Arg::P];
+const QURTP: &[Arg] = &[Arg::Q, Arg::U, Arg::R, Arg::T, Arg::P];
+const XRTP: &[Arg] = &[Arg::X, Arg::R, Arg::T, Arg::P];
+
+impl FnKind {
+    /// Every kind, in emission order.
+    pub const ALL: [FnKind; 15] = [
+        FnKind::MassMatrix,
+        FnKind::Forcing,
+        FnKind::MassMatrixFull,
+        FnKind::ForcingFull,
+        FnKind::ForcingFullJacobianX,
+        FnKind::ForcingFullJacobianR,
+        FnKind::MassMatrixFullTimesJacobianX,
+        FnKind::Rhs,
+        FnKind::TotalEnergy,
+        FnKind::PointPositions,
+        FnKind::ConfigurationConstraints,
+        FnKind::ConfigurationConstraintsJacobianQ,
+        FnKind::VelocityConstraints,
+        FnKind::VelocityConstraintsJacobianQ,
+        FnKind::VelocityConstraintsJacobianU,
+    ];
+
+    /// The generated function's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            FnKind::MassMatrix => "mass_matrix",
+            FnKind::Forcing => "forcing",
+            FnKind::MassMatrixFull => "mass_matrix_full",
+            FnKind::ForcingFull => "forcing_full",
+            FnKind::ForcingFullJacobianX => "forcing_full_jacobian_x",
+            FnKind::ForcingFullJacobianR => "forcing_full_jacobian_r",
+            FnKind::MassMatrixFullTimesJacobianX => "mass_matrix_full_times_jacobian_x",
+            FnKind::Rhs => "rhs",
+            FnKind::TotalEnergy => "total_energy",
+            FnKind::PointPositions => "point_positions",
+            FnKind::ConfigurationConstraints => "configuration_constraints",
+            FnKind::ConfigurationConstraintsJacobianQ => "configuration_constraints_jacobian_q",
+            FnKind::VelocityConstraints => "velocity_constraints",
+            FnKind::VelocityConstraintsJacobianQ => "velocity_constraints_jacobian_q",
+            FnKind::VelocityConstraintsJacobianU => "velocity_constraints_jacobian_u",
+        }
+    }
+
+    /// The arguments, in order.
+    pub fn args(self) -> &'static [Arg] {
+        match self {
+            FnKind::MassMatrix
+            | FnKind::PointPositions
+            | FnKind::ConfigurationConstraints
+            | FnKind::ConfigurationConstraintsJacobianQ => QP,
+            FnKind::Forcing
+            | FnKind::VelocityConstraints
+            | FnKind::VelocityConstraintsJacobianQ
+            | FnKind::VelocityConstraintsJacobianU => QURTP,
+            FnKind::MassMatrixFull | FnKind::TotalEnergy => &[Arg::X, Arg::P],
+            FnKind::ForcingFull | FnKind::ForcingFullJacobianX | FnKind::ForcingFullJacobianR => {
+                XRTP
+            }
+            FnKind::MassMatrixFullTimesJacobianX => &[Arg::X, Arg::V, Arg::P],
+            FnKind::Rhs => &[Arg::T, Arg::X, Arg::R, Arg::P],
+        }
+    }
+
+    /// The output's shape.
+    pub fn shape(self) -> Shape {
+        use Dim::*;
+        match self {
+            FnKind::MassMatrix => Shape::Matrix(Nu, Nu),
+            FnKind::Forcing => Shape::Vector(Nu),
+            FnKind::MassMatrixFull
+            | FnKind::ForcingFullJacobianX
+            | FnKind::MassMatrixFullTimesJacobianX => Shape::Matrix(Nx, Nx),
+            FnKind::ForcingFull | FnKind::Rhs => Shape::Vector(Nx),
+            FnKind::ForcingFullJacobianR => Shape::Matrix(Nx, Nr),
+            FnKind::TotalEnergy => Shape::Scalar,
+            FnKind::PointPositions => Shape::Matrix(Nvp, Three),
+            FnKind::ConfigurationConstraints => Shape::Vector(Nqd),
+            FnKind::ConfigurationConstraintsJacobianQ => Shape::Matrix(Nqd, Nq),
+            FnKind::VelocityConstraints => Shape::Vector(Nud),
+            FnKind::VelocityConstraintsJacobianQ => Shape::Matrix(Nud, Nq),
+            FnKind::VelocityConstraintsJacobianU => Shape::Matrix(Nud, Nu),
+        }
+    }
+
+    /// When the function exists.
+    pub fn presence(self) -> Presence {
+        match self {
+            FnKind::TotalEnergy => Presence::Energy,
+            FnKind::PointPositions => Presence::Points,
+            FnKind::ConfigurationConstraints
+            | FnKind::ConfigurationConstraintsJacobianQ
+            | FnKind::VelocityConstraints
+            | FnKind::VelocityConstraintsJacobianQ
+            | FnKind::VelocityConstraintsJacobianU => Presence::Constraints,
+            _ => Presence::Always,
+        }
+    }
+
+    /// Does the function take the full state `x` (rather than `q` and `u`)?
+    pub fn takes_x(self) -> bool {
+        self.args().contains(&Arg::X)
+    }
+
+    /// Where a program input is read from: the argument and the index in it, or `None` if
+    /// the function does not take that input (a model error: e.g. a point position that
+    /// depends on a speed).
+    pub fn locate(self, v: Var, nq: usize) -> Option<(Arg, usize)> {
+        let args = self.args();
+        let (arg, i) = match v {
+            Var::Q(i) if self.takes_x() => (Arg::X, i),
+            Var::U(i) if self.takes_x() => (Arg::X, nq + i),
+            Var::Q(i) => (Arg::Q, i),
+            Var::U(i) => (Arg::U, i),
+            Var::R(i) => (Arg::R, i),
+            Var::P(i) => (Arg::P, i),
+            Var::V(i) => (Arg::V, i),
+            Var::T => (Arg::T, 0),
+        };
+        args.contains(&arg).then_some((arg, i))
+    }
+
+    /// The doc of the generated function (markdown, one paragraph per `\n\n`), for the
+    /// model `name`. `rhs` says how it solves in [`RhsSolve::doc`].
+    pub fn doc(self, name: &str) -> String {
+        let qp = "Arguments: `q` (coordinates, order of [`COORDINATES`]), `p` (parameters, order of [`PARAMETERS`]).";
+        let qurtp = "Arguments: `q` ([`COORDINATES`]), `u` ([`SPEEDS`]), `r` ([`INPUTS`]), time `t`, `p` ([`PARAMETERS`]).";
+        let xrtp = "Arguments: `x` (`[q; u]`), `r` ([`INPUTS`]), time `t`, `p` ([`PARAMETERS`]).";
+        match self {
+            FnKind::MassMatrix => format!(
+                "The mass matrix `M(q)` of `{name}` (`NU × NU`, row-major: `out[i][j]` is row i, column j), from `M(q, t) u̇ = f(q, u, r, t)`.\n\n{qp}"
+            ),
+            FnKind::Forcing => format!(
+                "The forcing vector `f(q, u, r, t)` of `{name}` (length `NU`), from `M u̇ = f`.\n\n{qurtp}"
+            ),
+            FnKind::MassMatrixFull => format!(
+                "The full mass matrix `M_full(x)` of `{name}` (`NX × NX`, row-major) over the state `x = [q; u]`, from `M_full ẋ = F_full`.\n\nArguments: `x` (`[q; u]`), `p` ([`PARAMETERS`])."
+            ),
+            FnKind::ForcingFull => format!(
+                "The full forcing vector `F_full(x, r, t)` of `{name}` (length `NX`), from `M_full ẋ = F_full`.\n\n{xrtp}"
+            ),
+            FnKind::ForcingFullJacobianX => format!(
+                "The Jacobian `∂F_full/∂x` of `{name}` (`NX × NX`, row-major: `out[i][j] = ∂F_full[i]/∂x[j]`), by symbolic differentiation.\n\n{xrtp}"
+            ),
+            FnKind::ForcingFullJacobianR => format!(
+                "The Jacobian `∂F_full/∂r` of `{name}` (`NX × NR`, row-major: `out[i][j] = ∂F_full[i]/∂r[j]`), by symbolic differentiation.\n\n{xrtp}"
+            ),
+            FnKind::MassMatrixFullTimesJacobianX => format!(
+                "`∂(M_full(x) · v)/∂x` of `{name}` (`NX × NX`, row-major: `out[i][j] = ∂(Σ_k M_full[i][k] v[k])/∂x[j]`), so that linearization is exact at any operating point (use `v = ẋ`).\n\nArguments: `x` (`[q; u]`), `v` (any vector of length `NX`), `p` ([`PARAMETERS`])."
+            ),
+            FnKind::Rhs => format!(
+                "The state derivative `ẋ` of `{name}` (length `NX`): solves `M_full(x) ẋ = F_full(x, r, t)`.\n\nArguments: time `t`, `x` (`[q; u]`), `r` ([`INPUTS`]), `p` ([`PARAMETERS`])."
+            ),
+            FnKind::TotalEnergy => format!(
+                "The total mechanical energy `T + V` of `{name}` at `x = [q; u]`.\n\nArguments: `x` (`[q; u]`), `p` ([`PARAMETERS`])."
+            ),
+            FnKind::PointPositions => format!(
+                "The positions of the drawn points of `{name}` (`NVP × 3`: row k is point [`VISUAL_POINTS`]`[k]`, its x, y, z in the inertial frame).\n\n{qp}"
+            ),
+            FnKind::ConfigurationConstraints => format!(
+                "The configuration constraints `f_c(q)` of `{name}` (length `NQD`; zero on consistent configurations; the last `NQD` coordinates are dependent).\n\n{qp}"
+            ),
+            FnKind::ConfigurationConstraintsJacobianQ => format!(
+                "The Jacobian `∂f_c/∂q` of `{name}` (`NQD × NQ`, row-major: `out[i][j] = ∂f_c[i]/∂q[j]`), by symbolic differentiation.\n\n{qp}"
+            ),
+            FnKind::VelocityConstraints => format!(
+                "The velocity constraints `f_v(q, u, t)` of `{name}` (length `NUD`; zero on consistent states; the time derivatives of the configuration constraints, then the nonholonomic ones; the last `NUD` speeds are dependent).\n\n{qurtp}"
+            ),
+            FnKind::VelocityConstraintsJacobianQ => format!(
+                "The Jacobian `∂f_v/∂q` of `{name}` (`NUD × NQ`, row-major: `out[i][j] = ∂f_v[i]/∂q[j]`), by symbolic differentiation.\n\n{qurtp}"
+            ),
+            FnKind::VelocityConstraintsJacobianU => format!(
+                "The Jacobian `∂f_v/∂u` of `{name}` (`NUD × NU`, row-major: `out[i][j] = ∂f_v[i]/∂u[j]`), by symbolic differentiation.\n\n{qurtp}"
+            ),
+        }
+    }
+}
+
+/// How `rhs` solves `M_full ẋ = F_full`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum RhsSolve {
+    /// A square-root-free Cholesky (`L D Lᵀ`) written into the program ([`crate::ir::ldlt`]),
+    /// by blocks when `M_full` is block diagonal: `M_full` symmetric positive definite.
+    #[default]
+    Ldlt,
+    /// `mass_matrix_full` and `forcing_full`, then an LU factorization with partial
+    /// (row) pivoting ([`crate::ir::lu`]): any nonsingular `M_full`, e.g. a constrained
+    /// model's, whose velocity-constraint rows make it unsymmetric.
+    Lu,
+}
+
+impl RhsSolve {
+    /// The sentence the `rhs` doc adds.
+    pub fn doc(self) -> &'static str {
+        match self {
+            RhsSolve::Ldlt => {
+                "The solve is a square-root-free Cholesky (`L D Lᵀ`) factorization written out in the code (no allocation, no loops); `M_full` must be positive definite (positive masses and lengths)."
+            }
+            RhsSolve::Lu => {
+                "The solve is an LU factorization with partial pivoting (no allocation); a singular `M_full` (a zero pivot column) gives NaN in every entry instead of dividing by zero."
+            }
+        }
+    }
+}

@@ -1,0 +1,304 @@
+//! Writing a planned function: whole, or chunked into private parts.
+//!
+//! A function within [`super::EmitOptions::chunk_statements`] statements is one `pub fn`
+//! whose body is its lets followed by the output literal. A longer one becomes parts
+//! `name_part_K`, each writing its finished output entries into `out` and returning the
+//! temporaries still needed later in a `[f64; k]` array that the next part reads as `c`;
+//! the public function zero-initializes `out` and calls the parts in order.
+
+use super::EmitOptions;
+use super::expr::{ExprWriter, Math, lit_usize};
+use super::module::doc_lines;
+use super::plan::{Plan, Stmt, plan};
+use crate::compile::{CompiledModel, Function};
+use crate::contract::{Arg, Dim, FnKind, Shape};
+use crate::error::CodegenError;
+use crate::ir::Val;
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+/// A dimension as a type-level length (`NX`, or `3`).
+fn dim_tokens(d: Dim) -> TokenStream {
+    match d.constant() {
+        Some(c) => {
+            let c = format_ident!("{}", c);
+            quote!(#c)
+        }
+        None => {
+            let n = lit_usize(3);
+            quote!(#n)
+        }
+    }
+}
+
+/// The output's Rust type.
+pub(super) fn shape_type(s: Shape) -> TokenStream {
+    match s {
+        Shape::Scalar => quote!(f64),
+        Shape::Vector(n) => {
+            let n = dim_tokens(n);
+            quote!([f64; #n])
+        }
+        Shape::Matrix(r, c) => {
+            let (r, c) = (dim_tokens(r), dim_tokens(c));
+            quote!([[f64; #c]; #r])
+        }
+    }
+}
+
+fn shape_zero(s: Shape) -> TokenStream {
+    match s {
+        Shape::Scalar => quote!(0.0),
+        Shape::Vector(n) => {
+            let n = dim_tokens(n);
+            quote!([0.0; #n])
+        }
+        Shape::Matrix(r, c) => {
+            let (r, c) = (dim_tokens(r), dim_tokens(c));
+            quote!([[0.0; #c]; #r])
+        }
+    }
+}
+
+fn arg_type(a: Arg) -> TokenStream {
+    match a.dim() {
+        Some(d) => {
+            let n = dim_tokens(d);
+            quote!(&[f64; #n])
+        }
+        None => quote!(f64),
+    }
+}
+
+/// The parameter list, with unused arguments prefixed by `_`.
+fn params(kind: FnKind, used: &[Arg]) -> Vec<TokenStream> {
+    kind.args()
+        .iter()
+        .map(|&a| {
+            let name = if used.contains(&a) {
+                format_ident!("{}", a.name())
+            } else {
+                format_ident!("_{}", a.name())
+            };
+            let ty = arg_type(a);
+            quote!(#name: #ty)
+        })
+        .collect()
+}
+
+/// The lints generated bodies may trip (long, numeric, short names).
+fn allow() -> TokenStream {
+    quote!(#[allow(
+        clippy::too_many_lines,
+        clippy::excessive_precision,
+        clippy::approx_constant,
+        clippy::unreadable_literal,
+        clippy::many_single_char_names,
+        clippy::similar_names
+    )])
+}
+
+/// The doc of a generated function (`rhs` says how it solves).
+pub(super) fn doc_of(model: &CompiledModel, kind: FnKind) -> TokenStream {
+    let mut text = kind.doc(&model.name);
+    if kind == FnKind::Rhs {
+        text.push_str("\n\n");
+        text.push_str(model.rhs_solve.doc());
+    }
+    doc_lines(&text)
+}
+
+/// Emit one public function (and its parts).
+pub(super) fn emit_function(
+    model: &CompiledModel,
+    f: &Function,
+    opts: &EmitOptions,
+    math: Math,
+) -> Result<TokenStream, CodegenError> {
+    let p = &f.program;
+    let pl = plan(p, opts);
+    let mut w = ExprWriter {
+        kind: f.kind,
+        nq: model.nq(),
+        p,
+        plan: &pl,
+        math,
+        chunk: 0,
+        carry_in: Vec::new(),
+        used_args: Vec::new(),
+    };
+    let fname = format_ident!("{}", f.kind.name());
+    let sh = f.kind.shape();
+    let ret = shape_type(sh);
+    let doc = doc_of(model, f.kind);
+    let allow = allow();
+    if !pl.chunked() {
+        let out = &p.outputs[0];
+        let mut body = Vec::new();
+        for s in &pl.stmts {
+            if let Stmt::Let(v) = *s {
+                body.push(w.let_stmt(v)?);
+            }
+        }
+        let mut entries = Vec::with_capacity(out.data.len());
+        for &v in &out.data {
+            entries.push(w.expr(v)?.0);
+        }
+        let value = match sh {
+            Shape::Scalar => entries.pop().expect("one entry"),
+            Shape::Vector(_) => quote!([#(#entries),*]),
+            Shape::Matrix(..) => {
+                if out.cols == 0 {
+                    let rows = (0..out.rows).map(|_| quote!([]));
+                    quote!([#(#rows),*])
+                } else {
+                    let rows = entries.chunks(out.cols).map(|r| quote!([#(#r),*]));
+                    quote!([#(#rows),*])
+                }
+            }
+        };
+        let ps = params(f.kind, &w.used_args);
+        return Ok(quote! {
+            #doc
+            #allow
+            pub fn #fname(#(#ps),*) -> #ret {
+                #(#body)*
+                #value
+            }
+        });
+    }
+    let (items, calls) = parts(f, &pl, &mut w, opts)?;
+    // Constant outputs wait for no statement: they are written by the first part.
+    let zero = shape_zero(sh);
+    let ps = params(f.kind, f.kind.args());
+    Ok(quote! {
+        #(#items)*
+        #doc
+        #allow
+        pub fn #fname(#(#ps),*) -> #ret {
+            let mut out = #zero;
+            #(#calls)*
+            out
+        }
+    })
+}
+
+/// The parts of a chunked function and the calls of them.
+fn parts(
+    f: &Function,
+    pl: &Plan,
+    w: &mut ExprWriter<'_>,
+    opts: &EmitOptions,
+) -> Result<(Vec<TokenStream>, Vec<TokenStream>), CodegenError> {
+    let p = &f.program;
+    let out = &p.outputs[0];
+    let n = p.insts.len();
+    let sh = f.kind.shape();
+    let ret = shape_type(sh);
+    let allow = allow();
+    let target = |k: usize| -> TokenStream {
+        match sh {
+            Shape::Scalar => quote!(*out),
+            Shape::Vector(_) => {
+                let i = lit_usize(k);
+                quote!(out[#i])
+            }
+            Shape::Matrix(..) => {
+                let (i, j) = (lit_usize(k / out.cols), lit_usize(k % out.cols));
+                quote!(out[#i][#j])
+            }
+        }
+    };
+    let nchunks = pl.chunks.len();
+    let mut items = Vec::new();
+    let mut calls = Vec::new();
+    let mut carry_prev: Vec<Val> = Vec::new();
+    for (ci, range) in pl.chunks.iter().enumerate() {
+        let ch = &pl.stmts[range.clone()];
+        w.chunk = ci;
+        w.carry_in = carry_prev.clone();
+        w.used_args.clear();
+        let mut body = Vec::new();
+        for s in ch {
+            match *s {
+                Stmt::Let(v) => body.push(w.let_stmt(v)?),
+                Stmt::Out(k) => {
+                    let e = w.expr(out.data[k])?.0;
+                    let t = target(k);
+                    body.push(quote!(#t = #e;));
+                }
+            }
+        }
+        // Values defined so far and needed after this chunk.
+        let carry_out: Vec<Val> = if ci + 1 < nchunks {
+            (0..n as Val)
+                .filter(|&v| {
+                    pl.is_let[v as usize]
+                        && pl.def_chunk[v as usize] <= ci
+                        && pl.last_use[v as usize] > ci
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let mut ret_vals = Vec::with_capacity(carry_out.len());
+        for &v in &carry_out {
+            ret_vals.push(w.expr(v)?.0);
+        }
+        let part = format_ident!("{}_part_{}", f.kind.name(), ci);
+        let mut ps = params(f.kind, &w.used_args);
+        let mut call_args: Vec<TokenStream> = f
+            .kind
+            .args()
+            .iter()
+            .map(|&a| {
+                let n = format_ident!("{}", a.name());
+                quote!(#n)
+            })
+            .collect();
+        if ci > 0 {
+            let k = lit_usize(carry_prev.len());
+            if carry_prev.is_empty() {
+                ps.push(quote!(_c: &[f64; 0]));
+            } else {
+                ps.push(quote!(c: &[f64; #k]));
+            }
+            let prev = format_ident!("c{}", ci);
+            call_args.push(quote!(&#prev));
+        }
+        if ch.iter().any(|s| matches!(s, Stmt::Out(_))) {
+            ps.push(quote!(out: &mut #ret));
+            call_args.push(quote!(&mut out));
+        }
+        let kout = lit_usize(carry_out.len());
+        let (ret_ty, ret_expr) = if ci + 1 < nchunks {
+            (quote!(-> [f64; #kout]), quote!([#(#ret_vals),*]))
+        } else {
+            (quote!(), quote!())
+        };
+        let part_doc = format!(
+            "Part {} of {} of [`{}`]: statements {}..{} of its straight-line program.",
+            ci + 1,
+            nchunks,
+            f.kind.name(),
+            ci * opts.chunk_statements,
+            ci * opts.chunk_statements + ch.len()
+        );
+        items.push(quote! {
+            #[doc = #part_doc]
+            #allow
+            fn #part(#(#ps),*) #ret_ty {
+                #(#body)*
+                #ret_expr
+            }
+        });
+        if ci + 1 < nchunks {
+            let next = format_ident!("c{}", ci + 1);
+            calls.push(quote!(let #next = #part(#(#call_args),*);));
+        } else {
+            calls.push(quote!(#part(#(#call_args),*);));
+        }
+        carry_prev = carry_out;
+    }
+    Ok((items, calls))
+}
