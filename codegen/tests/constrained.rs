@@ -143,7 +143,12 @@ fn the_contract_has_the_constraint_and_point_functions() {
 #[test]
 fn rhs_by_lu_is_the_pendulum_and_pivots_at_the_horizontal() {
     let m = model();
-    for (th, w) in [(0.3, 0.8), (-1.1, -0.4), (2.5, 1.7), (std::f64::consts::FRAC_PI_2, 0.9)] {
+    for (th, w) in [
+        (0.3, 0.8),
+        (-1.1, -0.4),
+        (2.5, 1.7),
+        (std::f64::consts::FRAC_PI_2, 0.9),
+    ] {
         let x = consistent(th, w);
         let (s, c) = th.sin_cos();
         let thdd = -G / L * s;
@@ -175,17 +180,27 @@ fn constraint_residuals_and_jacobians_are_exact() {
     let cases = [
         (FnKind::ConfigurationConstraints, vec![fc]),
         (FnKind::VelocityConstraints, vec![fv]),
-        (FnKind::ConfigurationConstraintsJacobianQ, vec![2.0 * x[0], 2.0 * x[1]]),
-        (FnKind::VelocityConstraintsJacobianQ, vec![2.0 * x[2], 2.0 * x[3]]),
-        (FnKind::VelocityConstraintsJacobianU, vec![2.0 * x[0], 2.0 * x[1]]),
         (
-            FnKind::PointPositions,
-            vec![0.0, 0.0, 0.0, x[0], x[1], 0.0],
+            FnKind::ConfigurationConstraintsJacobianQ,
+            vec![2.0 * x[0], 2.0 * x[1]],
         ),
+        (
+            FnKind::VelocityConstraintsJacobianQ,
+            vec![2.0 * x[2], 2.0 * x[3]],
+        ),
+        (
+            FnKind::VelocityConstraintsJacobianU,
+            vec![2.0 * x[0], 2.0 * x[1]],
+        ),
+        (FnKind::PointPositions, vec![0.0, 0.0, 0.0, x[0], x[1], 0.0]),
     ];
     for (k, want) in cases {
         let got = ev(&m, k, &x);
-        assert!(close(&got, &want, 1e-15), "{}: {got:?} vs {want:?}", k.name());
+        assert!(
+            close(&got, &want, 1e-15),
+            "{}: {got:?} vs {want:?}",
+            k.name()
+        );
     }
 }
 
@@ -217,4 +232,177 @@ fn emitted_code_has_the_constants_and_the_pivoted_solve() {
     ] {
         assert!(code.contains(needle), "missing {needle:?} in\n{code}");
     }
+}
+
+fn cargo(dir: &std::path::Path, target: &std::path::Path, args: &[&str]) -> Vec<u8> {
+    let out = std::process::Command::new(env!("CARGO"))
+        .arg(args[0])
+        .arg("--offline")
+        .args(&args[1..])
+        .current_dir(dir)
+        .env("CARGO_TARGET_DIR", target)
+        .env("RUSTFLAGS", "-D warnings")
+        .env_remove("CARGO_ENCODED_RUSTFLAGS")
+        .output()
+        .expect("cargo runs");
+    assert!(
+        out.status.success(),
+        "cargo {args:?} in {} failed:\n{}",
+        dir.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
+/// The constrained model as a std crate (with the runtime impl) and as a `no_std` crate
+/// (libm only), both built with `-D warnings` and clippy-clean, called from a client: the
+/// std crate equals the interpreter bit for bit (functions and `System` methods), the
+/// no_std crate agrees to 1e-14 relative (libm's sin/cos/sqrt may differ by an ulp; the
+/// values here are of order 10 and pass through a few operations). `--no-std` with the
+/// runtime is refused.
+#[test]
+fn std_and_no_std_crates_build_and_match_the_interpreter() {
+    use pydy_codegen::{CrateOptions, RuntimeDependency, write_crate};
+    let m = model();
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path();
+    // A persistent target dir (under cargo's target/tmp): pydy-runtime's dependencies are
+    // built once, not per run.
+    let target = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("constrained");
+    let runtime = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../runtime")
+        .canonicalize()
+        .unwrap();
+    let with_runtime = CrateOptions {
+        runtime: Some(RuntimeDependency::Path(runtime.clone())),
+        ..CrateOptions::default()
+    };
+    write_crate(&root.join("xy_std"), &m, &with_runtime).unwrap();
+    let refused = CrateOptions {
+        no_std: true,
+        ..with_runtime.clone()
+    };
+    let e = write_crate(&root.join("refused"), &m, &refused).unwrap_err();
+    assert!(e.to_string().contains("needs std"), "{e}");
+    assert!(!root.join("refused").exists());
+    let mut nm = m.clone();
+    nm.name = "xy_nostd".into();
+    let no_std = CrateOptions {
+        no_std: true,
+        ..CrateOptions::default()
+    };
+    write_crate(&root.join("xy_nostd"), &nm, &no_std).unwrap();
+    let lib = std::fs::read_to_string(root.join("xy_nostd/src/lib.rs")).unwrap();
+    assert!(lib.contains("#![no_std]"), "{lib}");
+    assert!(!lib.contains(".sin()") && !lib.contains(".powi("));
+    cargo(
+        &root.join("xy_nostd"),
+        &target,
+        &["clippy", "-q", "--", "-D", "warnings"],
+    );
+    let client = root.join("client");
+    std::fs::create_dir_all(client.join("src")).unwrap();
+    std::fs::write(
+        client.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"client\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
+             [dependencies]\nxy_std = {{ package = \"xy_pendulum\", path = \"../xy_std\", features = [\"runtime\"] }}\n\
+             xy_nostd = {{ path = \"../xy_nostd\" }}\npydy-runtime = {{ path = {:?} }}\n\n[workspace]\n",
+            runtime.to_string_lossy()
+        ),
+    )
+    .unwrap();
+    let main = r#"
+use pydy_runtime::System;
+const X: [f64; 4] = [0.4, -0.9, 0.3, -0.5];
+macro_rules! dump {
+    ($m:ident) => {{
+        use $m as m;
+        let p = m::DEFAULT_PARAMETERS;
+        let (q, u): ([f64; 2], [f64; 2]) = ([X[0], X[1]], [X[2], X[3]]);
+        println!("rhs {:?}", m::rhs(0.0, &X, &[], &p));
+        println!("point_positions {:?}", m::point_positions(&q, &p).concat());
+        println!("configuration_constraints {:?}", m::configuration_constraints(&q, &p));
+        println!("configuration_constraints_jacobian_q {:?}", m::configuration_constraints_jacobian_q(&q, &p).concat());
+        println!("velocity_constraints {:?}", m::velocity_constraints(&q, &u, &[], 0.0, &p));
+        println!("velocity_constraints_jacobian_q {:?}", m::velocity_constraints_jacobian_q(&q, &u, &[], 0.0, &p).concat());
+        println!("velocity_constraints_jacobian_u {:?}", m::velocity_constraints_jacobian_u(&q, &u, &[], 0.0, &p).concat());
+        let mut x = X;
+        m::step_rk4(0.0, &mut x, &[], 0.01, &p);
+        println!("step_rk4 {:?}", x);
+    }};
+}
+fn main() {
+    dump!(xy_std);
+    dump!(xy_nostd);
+    let s = xy_std::XyPendulum;
+    let p = xy_std::DEFAULT_PARAMETERS;
+    let mut out = [0.0; 6];
+    s.point_positions(&X[..2], &p, &mut out);
+    let mut r = [0.0; 4];
+    s.rhs(0.0, &X, &[], &p, &mut r);
+    let mut j = [0.0; 2];
+    s.velocity_constraints_jacobian_u(&X[..2], &X[2..], &[], 0.0, &p, &mut j);
+    println!("system {} {} {:?} {:?} {:?} {:?}", s.n_dependent_q(), s.n_dependent_u(), s.visual_points(), out, r, j);
+}
+"#;
+    std::fs::write(client.join("src/main.rs"), main).unwrap();
+    cargo(&client, &target, &["build", "-q"]);
+    let out = std::process::Command::new(target.join("debug/client"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let x = [0.4, -0.9, 0.3, -0.5];
+    let kinds = [
+        FnKind::Rhs,
+        FnKind::PointPositions,
+        FnKind::ConfigurationConstraints,
+        FnKind::ConfigurationConstraintsJacobianQ,
+        FnKind::VelocityConstraints,
+        FnKind::VelocityConstraintsJacobianQ,
+        FnKind::VelocityConstraintsJacobianU,
+    ];
+    assert_eq!(lines.len(), 2 * (kinds.len() + 1) + 1, "{text}");
+    let parse = |l: &str| -> Vec<f64> {
+        let v = l.split_once(' ').unwrap().1;
+        serde_json::from_str(v).unwrap()
+    };
+    let half = kinds.len() + 1;
+    for (i, k) in kinds.iter().enumerate() {
+        let want = ev(&m, *k, &x);
+        assert_eq!(
+            lines[i],
+            format!("{} {:?}", k.name(), want),
+            "std {}",
+            k.name()
+        );
+        let got = parse(lines[half + i]);
+        assert!(
+            close(&got, &want, 1e-14),
+            "no_std {}: {got:?} vs {want:?}",
+            k.name()
+        );
+    }
+    // step_rk4: the same four rhs calls, interpreted.
+    let mut want = x;
+    let f = |y: &[f64]| ev(&m, FnKind::Rhs, y);
+    let h = 0.005;
+    let k1 = f(&want);
+    let k2 = f(&(0..4).map(|i| x[i] + h * k1[i]).collect::<Vec<_>>());
+    let k3 = f(&(0..4).map(|i| x[i] + h * k2[i]).collect::<Vec<_>>());
+    let k4 = f(&(0..4).map(|i| x[i] + 0.01 * k3[i]).collect::<Vec<_>>());
+    for i in 0..4 {
+        want[i] += 0.01 / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    }
+    assert_eq!(lines[half - 1], format!("step_rk4 {want:?}"));
+    assert!(close(&parse(lines[2 * half - 1]), &want, 1e-14));
+    let pp = ev(&m, FnKind::PointPositions, &x);
+    let rhs = ev(&m, FnKind::Rhs, &x);
+    let ju = ev(&m, FnKind::VelocityConstraintsJacobianU, &x);
+    assert_eq!(
+        lines[2 * half],
+        format!("system 1 1 [\"pivot\", \"bob\"] {pp:?} {rhs:?} {ju:?}")
+    );
 }
