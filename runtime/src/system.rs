@@ -59,22 +59,22 @@ pub trait System {
         None
     }
 
-    // ----- constraints (MODEL_FORMAT.md): the last entries of q and u are dependent -----
-
-    /// Number of dependent coordinates `NQD` (the last entries of `q`).
+    /// Number of dependent coordinates: the last `n_dependent_q()` entries of `q` (0 for
+    /// unconstrained models).
     fn n_dependent_q(&self) -> usize {
         0
     }
-    /// Number of dependent speeds `NUD` (the last entries of `u`).
+    /// Number of dependent speeds: the last `n_dependent_u()` entries of `u`.
     fn n_dependent_u(&self) -> usize {
         0
     }
-    /// `f_c(q)`, length `NQD`.
+    /// The configuration constraints `f_c(q)`, length `n_dependent_q()` (zero when `q` is
+    /// consistent). The default writes nothing: no constraints.
     fn configuration_constraints(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
-    /// `∂f_c/∂q`, `NQD × NQ`, row-major.
+    /// `∂f_c/∂q`, `n_dependent_q() × nq`, row-major.
     fn configuration_constraints_jacobian_q(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
-    /// `f_v(q, u, t)`, length `NUD`: the velocity-level constraints (the time derivatives of
-    /// the configuration constraints, then the nonholonomic ones), linear in `u`.
+    /// The velocity constraints `f_v(q, u, t)`, length `n_dependent_u()` (zero when `u` is
+    /// consistent).
     fn velocity_constraints(
         &self,
         _q: &[f64],
@@ -85,7 +85,7 @@ pub trait System {
         _out: &mut [f64],
     ) {
     }
-    /// `∂f_v/∂q`, `NUD × NQ`, row-major.
+    /// `∂f_v/∂q`, `n_dependent_u() × nq`, row-major.
     fn velocity_constraints_jacobian_q(
         &self,
         _q: &[f64],
@@ -96,7 +96,7 @@ pub trait System {
         _out: &mut [f64],
     ) {
     }
-    /// `∂f_v/∂u`, `NUD × NU`, row-major.
+    /// `∂f_v/∂u`, `n_dependent_u() × nu`, row-major.
     fn velocity_constraints_jacobian_u(
         &self,
         _q: &[f64],
@@ -107,14 +107,11 @@ pub trait System {
         _out: &mut [f64],
     ) {
     }
-
-    // ----- drawing -----
-
-    /// Names of the points [`System::point_positions`] reports (the model's `[visual]`).
+    /// Names of the points the model draws (its `[visual]` section); empty by default.
     fn visual_points(&self) -> Vec<String> {
         Vec::new()
     }
-    /// Positions of the visual points (inertial-frame components), `3 × len`, row-major
-    /// (`out[3 k + i]` is component `i` of point `k`).
+    /// Positions of the drawn points in the inertial frame, `visual_points().len() × 3`
+    /// row-major (x, y, z per point).
     fn point_positions(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
 }
