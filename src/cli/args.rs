@@ -56,6 +56,24 @@ pub struct Global {
     /// Example: `pydy-gen eval --links 5 -v < cases.json`.
     #[arg(short, long, global = true)]
     pub verbose: bool,
+    /// Override a parameter's default (repeatable). Example: `--param v=5 --param g=9.8`.
+    #[arg(long = "param", value_name = "NAME=VALUE", global = true, value_parser = parse_param)]
+    pub params: Vec<(String, f64)>,
+}
+
+/// `NAME=VALUE` with a finite number.
+fn parse_param(s: &str) -> Result<(String, f64), String> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}` is not NAME=VALUE"))?;
+    let v: f64 = value
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{value}` in `{s}` is not a number"))?;
+    if !v.is_finite() {
+        return Err(format!("`{s}`: the value must be finite"));
+    }
+    Ok((name.trim().to_string(), v))
 }
 
 /// Which model to work on: the seed pendulum with N links, or a model file.
@@ -135,6 +153,21 @@ pub enum Command {
     ///   pydy-gen lqr --links 3
     #[command(verbatim_doc_comment)]
     Lqr(LqrArgs),
+    /// Linearize about the model's operating point in the independent states: A, B, the
+    /// eigenvalues and the state names as JSON; with --sweep, the eigenvalues against one
+    /// parameter and the ranges where every non-zero eigenvalue has a negative real part
+    /// (their ends refined by bisection).
+    ///
+    /// Output: {"model", "states", "inputs", "operating_point": {"q", "u", "r"}, "A", "B",
+    /// "eigenvalues": [[re, im], ...]}; with --sweep: {"parameter", "values",
+    /// "eigenvalues": [[[re, im], ...] per value], "stable": [[from, to], ...]}.
+    ///
+    /// Examples:
+    ///   pydy-gen linearize models/rolling_disc.toml
+    ///   pydy-gen linearize models/whipple_bicycle.toml --param v=5
+    ///   pydy-gen linearize models/whipple_bicycle.toml --sweep v=0:10:1001 --plot eig.svg
+    #[command(verbatim_doc_comment)]
+    Linearize(LinearizeArgs),
     /// Write the seed notebook as one HTML page: equations, plots, animations, LQR.
     ///
     /// Example:
@@ -169,6 +202,7 @@ impl Command {
             Command::Report(_) => "report",
             Command::Stats(_) => "stats",
             Command::Expand(_) => "expand",
+            Command::Linearize(_) => "linearize",
         }
     }
 }
@@ -245,6 +279,65 @@ pub struct SimulateArgs {
 pub struct LqrArgs {
     #[command(flatten)]
     pub source: Source,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct LinearizeArgs {
+    #[command(flatten)]
+    pub source: Source,
+    /// Linearize at COUNT values of parameter NAME from START to STOP.
+    /// Example: `--sweep v=0:10:1001`.
+    #[arg(long, value_name = "NAME=START:STOP:COUNT", value_parser = parse_sweep)]
+    pub sweep: Option<Sweep>,
+    /// With --sweep: draw the real and imaginary parts against the parameter (SVG or PNG).
+    /// Example: `--plot eigenvalues.svg`.
+    #[arg(long, value_name = "F.svg|F.png", value_parser = parse_plot_path, requires = "sweep")]
+    pub plot: Option<PathBuf>,
+}
+
+/// `--sweep NAME=START:STOP:COUNT`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    pub name: String,
+    pub start: f64,
+    pub stop: f64,
+    pub count: usize,
+}
+
+/// Most values a sweep takes.
+pub const MAX_SWEEP: usize = 1_000_000;
+
+fn parse_sweep(s: &str) -> Result<Sweep, String> {
+    let bad = || format!("`{s}` is not NAME=START:STOP:COUNT (e.g. v=0:10:1001)");
+    let (name, range) = s.split_once('=').ok_or_else(bad)?;
+    let parts: Vec<&str> = range.split(':').collect();
+    let [a, b, c] = parts[..] else {
+        return Err(bad());
+    };
+    let num = |x: &str| -> Result<f64, String> {
+        x.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("`{x}` in `{s}` is not a finite number"))
+    };
+    let count: usize = c
+        .trim()
+        .parse()
+        .map_err(|_| format!("COUNT `{c}` in `{s}` is not a whole number"))?;
+    if !(2..=MAX_SWEEP).contains(&count) {
+        return Err(format!("COUNT in `{s}` must be 2 to {MAX_SWEEP}"));
+    }
+    let (start, stop) = (num(a)?, num(b)?);
+    if !(stop > start) {
+        return Err(format!("`{s}`: STOP must be greater than START"));
+    }
+    Ok(Sweep {
+        name: name.trim().to_string(),
+        start,
+        stop,
+        count,
+    })
 }
 
 #[derive(Args, Debug, Clone)]

@@ -11,6 +11,7 @@ mod error;
 mod eval;
 mod expand;
 mod generate;
+mod linearize;
 mod output;
 mod report;
 mod simulate;
@@ -92,6 +93,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Eval(a)) => eval::run(a, &cli.global, &ui),
         Some(Command::Simulate(a)) => simulate::simulate(a, &cli.global, &ui),
         Some(Command::Lqr(a)) => control::lqr(a, &cli.global, &ui),
+        Some(Command::Linearize(a)) => linearize::run(a, &cli.global, &ui),
         Some(Command::Report(a)) => report::report(a, &cli.global, &ui),
         Some(Command::Stats(a)) => stats::run(a, &cli.global, &ui),
         Some(Command::Expand(a)) => expand::run(a, &cli.global, &ui),

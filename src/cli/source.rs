@@ -29,6 +29,12 @@ pub fn load(src: &Source, g: &Global, ui: &Ui) -> anyhow::Result<Model> {
         (None, Some(path)) => Model::from_file_with(path, &limits)?,
         _ => return Err(input("give either --links N or a MODEL.toml file")),
     };
+    let mut model = model;
+    for (name, value) in &g.params {
+        model
+            .set_parameter(name, *value)
+            .map_err(|e| input(format!("--param {name}={value}: {e}")))?;
+    }
     match &model.system {
         Some(s) => ui.detail(&format!(
             "model {}: {}-link {}",

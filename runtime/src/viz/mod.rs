@@ -54,6 +54,8 @@ mod font;
 pub mod html;
 #[cfg(feature = "viz")]
 pub mod plot;
+#[cfg(feature = "viz")]
+pub mod sweep_plot;
 
 pub use error::{VizError, write_atomically};
 #[cfg(feature = "viz")]
