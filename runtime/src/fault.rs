@@ -1,4 +1,4 @@
-//! Numerical faults of a model at a point: a mass matrix that is singular or not positive
+//! Numerical faults of a model at a point ([`Fault`]): a mass matrix that is singular or not positive
 //! definite (zero or negative masses passed at run time), non-finite parameters or states.
 //!
 //! Kane's first-order form has `M_full = diag(K, M)`: the kinematic block `K` (`nq × nq`,
@@ -10,6 +10,48 @@
 //! integration fails, never per step.
 
 use crate::System;
+
+/// A numerical fault of a model at a point: the kinds of [`crate::sim::SimError::Fault`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Fault {
+    /// A parameter is NaN or infinite.
+    #[error("parameter {name} = {value} (p[{index}]) is not finite")]
+    NonFiniteParameter {
+        /// Its index in `p`.
+        index: usize,
+        /// Its name.
+        name: String,
+        /// Its value.
+        value: f64,
+    },
+    /// The state is NaN or infinite.
+    #[error("the state is not finite (x[{index}] = {value})")]
+    NonFiniteState {
+        /// The first non-finite entry.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// The controller returned NaN or infinite inputs.
+    #[error("the controller output r = {r:?} is not finite")]
+    NonFiniteInput {
+        /// The inputs it returned.
+        r: Vec<f64>,
+    },
+    /// `M` (the dynamic block of `M_full`) is singular or not positive definite.
+    #[error("the mass matrix is {reason}")]
+    MassMatrix {
+        /// What the factorization found.
+        reason: String,
+    },
+    /// The right-hand side `ẋ` is not finite although state, inputs and mass matrix are.
+    #[error("the right-hand side is not finite (inputs r = {r:?})")]
+    NonFiniteRhs {
+        /// The inputs at that point.
+        r: Vec<f64>,
+    },
+}
 
 /// Why `M` (the lower-right `nu × nu` block of `M_full(x)`) is not symmetric positive
 /// definite at `x`, or `None` if it is. The message reads after "the mass matrix is".

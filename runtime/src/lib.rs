@@ -5,14 +5,9 @@
 //! controllability, LQR (`lqr`), simulation scenarios (`sim`) and visualization (`viz`).
 #![forbid(unsafe_code)]
 
-pub mod care;
-pub mod ctrb;
-mod dd;
-pub mod eig;
+pub mod control;
 pub mod fault;
 pub mod linearize;
-pub mod lqr;
-pub mod lyapunov;
 pub mod ode;
 pub mod scenario;
 pub mod sim;
@@ -20,5 +15,6 @@ pub mod system;
 pub mod trajectory;
 pub mod viz;
 
+pub use control::{care, ctrb, eig, lqr, lyapunov};
 pub use system::System;
 pub use trajectory::Trajectory;

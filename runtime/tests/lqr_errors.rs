@@ -2,7 +2,7 @@
 //! typed error, and the cross-term solution satisfies the generalized Riccati equation.
 
 use nalgebra::DMatrix;
-use pydy_runtime::care::{CareMethod, care};
+use pydy_runtime::care::{CareError, CareMethod, RDefect, care};
 use pydy_runtime::lqr::{LqrError, lqr, lqr_with_cross};
 
 fn m(r: usize, c: usize, v: &[f64]) -> DMatrix<f64> {
@@ -36,28 +36,73 @@ fn admissibility_errors() {
     let q = DMatrix::identity(2, 2);
     let r = m(1, 1, &[1.0]);
     let e = lqr(&m(2, 3, &[0.0; 6]), &b, &q, &r).unwrap_err();
-    assert!(matches!(e, LqrError::Dimensions { what: "A", .. }), "{e}");
+    assert!(
+        matches!(e, LqrError::Care(CareError::Dimensions { what: "A", .. })),
+        "{e}"
+    );
     let e = lqr(&a, &m(3, 1, &[0.0; 3]), &q, &r).unwrap_err();
-    assert!(matches!(e, LqrError::Dimensions { what: "B", .. }), "{e}");
+    assert!(
+        matches!(e, LqrError::Care(CareError::Dimensions { what: "B", .. })),
+        "{e}"
+    );
     let e = lqr(&a, &b, &DMatrix::identity(3, 3), &r).unwrap_err();
-    assert!(matches!(e, LqrError::Dimensions { what: "Q", .. }), "{e}");
+    assert!(
+        matches!(e, LqrError::Care(CareError::Dimensions { what: "Q", .. })),
+        "{e}"
+    );
     let e = lqr(&a, &b, &q, &DMatrix::identity(2, 2)).unwrap_err();
-    assert!(matches!(e, LqrError::Dimensions { what: "R", .. }), "{e}");
+    assert!(
+        matches!(e, LqrError::Care(CareError::Dimensions { what: "R", .. })),
+        "{e}"
+    );
     let mut an = a.clone();
     an[(0, 0)] = f64::NAN;
     let e = lqr(&an, &b, &q, &r).unwrap_err();
-    assert!(matches!(e, LqrError::NonFinite { what: "A" }), "{e}");
+    assert!(
+        matches!(e, LqrError::Care(CareError::NonFinite { what: "A" })),
+        "{e}"
+    );
     let e = lqr(&a, &b, &q, &m(1, 1, &[f64::INFINITY])).unwrap_err();
-    assert!(matches!(e, LqrError::NonFinite { what: "R" }), "{e}");
+    assert!(
+        matches!(e, LqrError::Care(CareError::NonFinite { what: "R" })),
+        "{e}"
+    );
     let e = lqr(&a, &b, &q, &m(1, 1, &[-1.0])).unwrap_err();
-    assert!(matches!(e, LqrError::RNotPositiveDefinite { .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            LqrError::Care(CareError::RNotPositiveDefinite {
+                reason: RDefect::CholeskyFailed
+            })
+        ),
+        "{e}"
+    );
     let e = lqr(&a, &b, &q, &m(1, 1, &[0.0])).unwrap_err();
-    assert!(matches!(e, LqrError::RNotPositiveDefinite { .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            LqrError::Care(CareError::RNotPositiveDefinite {
+                reason: RDefect::CholeskyFailed
+            })
+        ),
+        "{e}"
+    );
     let b2 = DMatrix::identity(2, 2);
     let e = lqr(&a, &b2, &q, &m(2, 2, &[1.0, 2.0, 0.0, 1.0])).unwrap_err();
-    assert!(matches!(e, LqrError::RNotPositiveDefinite { .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            LqrError::Care(CareError::RNotPositiveDefinite {
+                reason: RDefect::NotSymmetric { .. }
+            })
+        ),
+        "{e}"
+    );
     let e = lqr(&a, &b, &m(2, 2, &[1.0, 0.5, 0.0, 1.0]), &r).unwrap_err();
-    assert!(matches!(e, LqrError::QNotSymmetric { .. }), "{e}");
+    assert!(
+        matches!(e, LqrError::Care(CareError::QNotSymmetric { .. })),
+        "{e}"
+    );
     let e = lqr(&a, &b, &m(2, 2, &[1.0, 0.0, 0.0, -1.0]), &r).unwrap_err();
     assert!(
         matches!(e, LqrError::QNotPositiveSemidefinite { .. }),
@@ -77,10 +122,10 @@ fn not_stabilizable_is_an_error() {
     println!("not stabilizable: {e}");
     assert!(matches!(
         e,
-        LqrError::SignNotConverged { .. }
-            | LqrError::NoStabilizingSolution { .. }
-            | LqrError::NotStabilizing { .. }
-            | LqrError::Inaccurate { .. }
+        LqrError::Care(CareError::SignNotConverged { .. })
+            | LqrError::Care(CareError::NoStabilizingSolution { .. })
+            | LqrError::Care(CareError::NotStabilizing { .. })
+            | LqrError::Care(CareError::Inaccurate { .. })
     ));
     // an uncontrollable but *stable* mode is fine (stabilizable)
     let a = m(2, 2, &[1.0, 0.0, 0.0, -1.0]);
@@ -101,7 +146,7 @@ fn imaginary_axis_is_an_error() {
     println!("imaginary axis: {e}");
     assert!(matches!(
         e,
-        LqrError::SignNotConverged { .. } | LqrError::NotStabilizing { .. }
+        CareError::SignNotConverged { .. } | CareError::NotStabilizing { .. }
     ));
 }
 

@@ -26,7 +26,7 @@
 
 use nalgebra::{DMatrix, Matrix4, Vector4};
 
-use crate::eig::real_schur;
+use super::eig::real_schur;
 
 /// Why a Lyapunov equation could not be solved.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -36,7 +36,7 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use crate::eig::eigenvalues;
+use super::eig::eigenvalues;
 
 /// Everything [`controllability`] finds out.
 #[derive(Debug, Clone)]
