@@ -340,20 +340,6 @@ fn model_file_errors() {
     );
 }
 
-fn toml_string(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
 #[test]
 fn hostile_model_names_are_refused_and_nothing_is_written() {
     let hostile = [
@@ -392,7 +378,7 @@ fn hostile_model_names_are_refused_and_nothing_is_written() {
         ("too long", &"a".repeat(65)),
     ];
     for (what, name) in hostile {
-        let body = format!("name = {}\n{HEAD}", toml_string(name));
+        let body = format!("name = {}\n{HEAD}", toml::Value::from(*name));
         let files: &[(&str, &[u8])] = &[("m.toml", body.as_bytes())];
         for args in [
             &["m.toml", "-o", "out"][..],

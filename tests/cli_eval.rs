@@ -242,7 +242,8 @@ fn help_explains_every_subcommand() {
 }
 
 /// `eom --format sympy` is a script SymPy runs; its matrices have the right shapes and its
-/// mass matrix is symmetric. Skipped (with a message) where python3 with SymPy is missing.
+/// mass matrix is symmetric. Needs python3 with SymPy: a failure under `CI=true` without it,
+/// locally a skip with a message.
 #[test]
 fn eom_sympy_format_runs_in_sympy() {
     let have = std::process::Command::new("python3")
@@ -250,7 +251,10 @@ fn eom_sympy_format_runs_in_sympy() {
         .output()
         .is_ok_and(|o| o.status.success());
     if !have {
-        eprintln!("skipped: python3 with sympy is not installed");
+        common::skip_or_fail_under_ci(
+            "eom_sympy_format_runs_in_sympy",
+            "python3 with sympy is not installed (pip install sympy==1.14.0)",
+        );
         return;
     }
     let r = run(&["eom", "--links", "2", "--format", "sympy"], "");

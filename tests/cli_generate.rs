@@ -45,8 +45,7 @@ fn rewriting_is_allowed_and_leaves_unchanged_files_alone() {
     let s = Scratch::new("regen");
     assert_eq!(run_in(s.path(), &["--links", "1", "-o", "c"], "").code, 0);
     let lib = s.path().join("c/src/lib.rs");
-    let before = std::fs::metadata(&lib).unwrap().modified().unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(20));
+    let before = common::backdate(&lib);
     let r = run_in(s.path(), &["--links", "1", "-o", "c"], "");
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert_eq!(std::fs::metadata(&lib).unwrap().modified().unwrap(), before);
@@ -197,7 +196,10 @@ fn flat(v: &serde_json::Value) -> Vec<f64> {
 #[test]
 fn unwritable_output_is_a_one_line_runtime_error() {
     if !Path::new("/sys/kernel").is_dir() {
-        eprintln!("skipped: no /sys here");
+        common::skip_or_fail_under_ci(
+            "unwritable_output_is_a_one_line_runtime_error",
+            "no /sys here",
+        );
         return;
     }
     let s = Scratch::new("unwritable");

@@ -85,7 +85,7 @@ fn output_under_a_regular_file() {
 #[test]
 fn outputs_into_proc_and_sys() {
     if !Path::new("/proc/self").is_dir() || !Path::new("/sys/kernel").is_dir() {
-        eprintln!("skipped: no /proc or /sys here");
+        common::skip_or_fail_under_ci("outputs_into_proc_and_sys", "no /proc or /sys here");
         return;
     }
     let s = Scratch::new("procfs");

@@ -15,7 +15,6 @@ pub mod crate_writer;
 pub mod emit;
 pub mod error;
 pub mod expr;
-pub mod fsutil;
 pub mod ir;
 pub mod mechanics;
 pub mod model;
@@ -28,3 +27,6 @@ pub use compile::{CompiledModel, FnKind, compile};
 pub use crate_writer::{CrateOptions, RuntimeDependency, write_crate, write_crate_from_equations};
 pub use emit::{EmitOptions, RuntimeImpl, Target, emit};
 pub use error::CodegenError;
+/// Atomic writes (temporary sibling, fsync, rename), shared with pydy-runtime: the
+/// `pydy-fsutil` crate.
+pub use pydy_fsutil as fsutil;

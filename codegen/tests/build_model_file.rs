@@ -2,6 +2,8 @@
 //! and writes `<name>.rs`; a bad or hostile file is a one-line located error and writes
 //! nothing; an unchanged model does not touch the file.
 
+mod support;
+
 use std::fs;
 
 #[test]
@@ -37,8 +39,7 @@ fn build_api_accepts_model_files() {
         .split_whitespace()
         .collect();
     assert_eq!(defaults, "9.81f64,1f64,0.5f64,0.5f64,0.5f64,0.25f64,");
-    let t0 = fs::metadata(&paths[0]).unwrap().modified().unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(20));
+    let t0 = support::backdate(&paths[0]);
     write().unwrap();
     assert_eq!(fs::metadata(&paths[0]).unwrap().modified().unwrap(), t0);
 

@@ -53,21 +53,6 @@ fn toml_num(x: f64) -> String {
     }
 }
 
-/// A TOML basic string for any text.
-fn toml_string(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
 /// A scalar, or a list of scalars (maybe of the wrong length).
 #[derive(Clone, Debug)]
 enum Per {
@@ -98,7 +83,7 @@ impl Spec {
     fn toml(&self) -> String {
         let mut t = format!(
             "name = {}\n[system]\nkind = \"cart_pendulum\"\nlinks = {}\n",
-            toml_string(&self.name),
+            toml::Value::from(self.name.as_str()),
             self.links
         );
         if let Some(k) = self.unknown_key {
@@ -129,7 +114,7 @@ impl Spec {
         if self.r.is_some() || self.q.is_some() {
             t.push_str("[controller]\n");
             if let Some(q) = self.q {
-                t.push_str(&format!("q = {}\n", toml_string(q)));
+                t.push_str(&format!("q = {}\n", toml::Value::from(q)));
             }
             if let Some(r) = self.r {
                 t.push_str(&format!("r = {}\n", toml_num(r)));

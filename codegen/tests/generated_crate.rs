@@ -79,8 +79,7 @@ fn written_crate_builds_from_a_client_and_matches_the_interpreter() {
     assert!(!foreign.join("Cargo.toml").exists());
     // Rewriting an unchanged crate touches nothing.
     let lib = root.join("cart_pendulum_3/src/lib.rs");
-    let before = std::fs::metadata(&lib).unwrap().modified().unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(20));
+    let before = support::backdate(&lib);
     write_crate(
         &root.join("cart_pendulum_3"),
         &plain,
@@ -208,11 +207,7 @@ fn hostile_names_are_rejected() {
         let mut eom = pydy_codegen::systems::cart_pendulum(&mut ctx, 1).unwrap();
         eom.name = bad.to_string();
         let r = compile(&mut ctx, &eom);
-        if bad == "use_std::process" {
-            assert!(r.is_err());
-        } else {
-            assert!(r.is_err(), "{bad:?} accepted");
-        }
+        assert!(r.is_err(), "{bad:?} accepted");
     }
 }
 
@@ -238,8 +233,7 @@ fn build_api_writes_only_on_change() {
     );
     let index = std::fs::read_to_string(&paths[1]).unwrap();
     assert!(index.contains("pub mod cart_pendulum_2 {"));
-    let t0 = std::fs::metadata(&paths[0]).unwrap().modified().unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(20));
+    let t0 = support::backdate(&paths[0]);
     write();
     assert_eq!(
         std::fs::metadata(&paths[0]).unwrap().modified().unwrap(),

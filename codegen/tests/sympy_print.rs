@@ -4,7 +4,10 @@
 //! both sides, so only the 30-digit evaluation rounds). This also checks `fr` and `frstar`
 //! against SymPy, which the numeric reference data does not cover.
 //!
-//! Needs python3 with SymPy (`.ci/run` installs it); prints SKIPPED and passes without it.
+//! Needs python3 with SymPy (`.ci/run` installs it). Without it the test fails under `CI=true`
+//! and is skipped with a message otherwise.
+
+mod support;
 
 use pydy_codegen::expr::{Context, Matrix, Style};
 use pydy_codegen::systems::cart_pendulum;
@@ -32,8 +35,9 @@ fn sympy_printing_parses_back_to_sympys_equations() {
         .map(|s| s.success())
         .unwrap_or(false);
     if !have {
-        eprintln!(
-            "SKIPPED sympy_printing_parses_back_to_sympys_equations: python3 with sympy not found"
+        support::skip_or_fail_under_ci(
+            "sympy_printing_parses_back_to_sympys_equations",
+            "python3 with sympy not found (pip install sympy==1.14.0)",
         );
         return;
     }

@@ -98,6 +98,17 @@ fn admissibility_errors() {
         ),
         "{e}"
     );
+    // cond(R) = 1e16: positive definite in exact arithmetic, numerically singular
+    let e = lqr(&a, &b2, &q, &m(2, 2, &[1.0, 0.0, 0.0, 1e-16])).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            LqrError::Care(CareError::RNotPositiveDefinite {
+                reason: RDefect::Singular { .. }
+            })
+        ),
+        "{e}"
+    );
     let e = lqr(&a, &b, &m(2, 2, &[1.0, 0.5, 0.0, 1.0]), &r).unwrap_err();
     assert!(
         matches!(e, LqrError::Care(CareError::QNotSymmetric { .. })),

@@ -370,15 +370,18 @@ fn html_is_self_contained() {
 
 /// Proves, in headless Chromium when it is installed, that the page runs without console
 /// errors, that `pydyViewer.play()` advances time, that seeking changes the drawn scene and the
-/// slider, and that pause stops time. A screenshot is written next to the page. Skipped with a
-/// message when `/usr/bin/chromium` is missing.
+/// slider, and that pause stops time. A screenshot is written next to the page. Without
+/// `/usr/bin/chromium` this fails under `CI=true` and is skipped with a message otherwise.
 #[test]
 fn html_viewer_in_chromium() {
     let chromium = std::path::Path::new("/usr/bin/chromium");
     if !chromium.exists() {
-        eprintln!(
-            "SKIPPED html_viewer_in_chromium: /usr/bin/chromium not found (apt-get install -y chromium)"
+        let why = "/usr/bin/chromium not found (apt-get install -y chromium)";
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "html_viewer_in_chromium: {why}; under CI=true a missing tool fails the run"
         );
+        eprintln!("SKIPPED html_viewer_in_chromium: {why} (this would fail under CI=true)");
         return;
     }
     let dir = out_dir("chromium");

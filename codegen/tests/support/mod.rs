@@ -207,3 +207,26 @@ pub fn rel_err(a: &[f64], b: &[f64], floor: f64) -> f64 {
         .fold(0.0, f64::max)
         / scale
 }
+
+/// Sets `path`'s modification time to 2001-09-09 and returns it: a later rewrite of the file
+/// changes it even on a file system with coarse timestamps, so "the mtime is unchanged" proves
+/// the file was not rewritten (no sleeping, no race with the clock's granularity).
+pub fn backdate(path: &std::path::Path) -> std::time::SystemTime {
+    let old = std::time::UNIX_EPOCH + std::time::Duration::from_secs(1_000_000_000);
+    std::fs::File::options()
+        .write(true)
+        .open(path)
+        .and_then(|f| f.set_modified(old))
+        .unwrap_or_else(|e| panic!("cannot set the mtime of {}: {e}", path.display()));
+    old
+}
+
+/// A test that cannot run on this machine because `why` (a tool or file system is missing).
+/// Under `CI=true` that is a failure: this panics with the reason. Locally it prints why the
+/// test is skipped; the caller then returns.
+pub fn skip_or_fail_under_ci(test: &str, why: &str) {
+    if std::env::var("CI").as_deref() == Ok("true") {
+        panic!("{test}: {why}; under CI=true a missing tool fails the run instead of skipping");
+    }
+    eprintln!("SKIPPED {test}: {why} (this would fail under CI=true)");
+}

@@ -3,7 +3,8 @@
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+
+use pydy_fsutil::{WriteError, write_atomic_with};
 
 /// Errors of plotting, animation and file writing. Every variant that concerns a file names it.
 #[derive(Debug, thiserror::Error)]
@@ -75,56 +76,15 @@ pub fn write_atomically<F>(path: &Path, write: F) -> Result<(), VizError>
 where
     F: FnOnce(&mut BufWriter<File>) -> Result<(), VizError>,
 {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let io = |source| VizError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    // An existing device, FIFO or socket (also behind a symlink): write in place, since a
-    // rename would replace the node itself. A symlink to a file: replace the file it points
-    // to and keep the link.
-    if let Ok(m) = std::fs::metadata(path)
-        && !m.is_file()
-        && !m.is_dir()
-    {
-        let file = std::fs::OpenOptions::new()
-            .write(true)
-            .open(path)
-            .map_err(io)?;
-        let mut w = BufWriter::new(file);
-        write(&mut w).map_err(|e| e.at(path))?;
-        return w.into_inner().map(drop).map_err(|e| io(e.into_error()));
-    }
-    let resolved = match std::fs::symlink_metadata(path) {
-        Ok(m) if m.file_type().is_symlink() => std::fs::canonicalize(path).ok(),
-        _ => None,
-    };
-    let path = resolved.as_deref().unwrap_or(path);
-    let name = path
-        .file_name()
-        .ok_or_else(|| io(std::io::Error::other("not a file name")))?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}-{}",
-        name.to_string_lossy(),
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let result = (|| {
-        let file = File::create(&tmp).map_err(io)?;
-        let mut w = BufWriter::new(file);
-        write(&mut w).map_err(|e| e.at(path))?;
-        let file = w.into_inner().map_err(|e| io(e.into_error()))?;
-        file.sync_all().map_err(io)?;
-        std::fs::rename(&tmp, path).map_err(io)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    // The one implementation of "temporary sibling, fsync, rename" (devices and FIFOs written
+    // in place, symlinks written through, `create_new` temporaries): pydy-fsutil.
+    write_atomic_with(path, write).map_err(|e| match e {
+        WriteError::Io(source) => VizError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        WriteError::Write(e) => e.at(path),
+    })
 }
 
 /// Writes all of `bytes` to `w`, mapping I/O errors to [`VizError::Io`] (path filled in later).

@@ -4,9 +4,16 @@
 //! disk and renames it over the destination: a reader (or an interrupted run) sees either the
 //! old file or the new one, never a prefix. [`write_if_changed`] additionally leaves a file
 //! whose content is already right untouched, so build scripts cause no needless rebuilds.
+//! [`write_atomic_with`] is the one implementation underneath: it streams through a caller's
+//! writer (pydy-runtime's plots and animations) and keeps the caller's error type.
+//!
+//! This crate is shared by pydy-codegen (no numeric dependencies) and pydy-runtime (which
+//! never depends on pydy-codegen), so it depends on `std` only.
+#![forbid(unsafe_code)]
 
-use std::fs::{self, OpenOptions};
-use std::io::{self, Write};
+use std::fmt;
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -60,42 +67,103 @@ pub fn write_target(path: &Path) -> WriteTarget {
     }
 }
 
+/// Why [`write_atomic_with`] failed: the file system, or the caller's writer.
+#[derive(Debug)]
+pub enum WriteError<E> {
+    /// Opening, creating, flushing, syncing or renaming a file failed.
+    Io(io::Error),
+    /// The caller's `write` closure failed.
+    Write(E),
+}
+
+impl<E: fmt::Display> fmt::Display for WriteError<E> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            WriteError::Io(e) => e.fmt(f),
+            WriteError::Write(e) => e.fmt(f),
+        }
+    }
+}
+
+impl<E: std::error::Error + 'static> std::error::Error for WriteError<E> {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            WriteError::Io(e) => e.source(),
+            WriteError::Write(e) => e.source(),
+        }
+    }
+}
+
+impl From<WriteError<io::Error>> for io::Error {
+    fn from(e: WriteError<io::Error>) -> Self {
+        match e {
+            WriteError::Io(e) | WriteError::Write(e) => e,
+        }
+    }
+}
+
 /// Write `bytes` to `path` atomically: a temporary file in the same directory, `fsync`, then
 /// a rename over `path`. On any error the temporary file is removed and `path` is left as it
 /// was (absent, or with its old content). The parent directory must exist. A symlink is
 /// written through (its target replaced, the link kept); a device, FIFO or socket is written
 /// in place (see [`write_target`]).
 pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> io::Result<()> {
+    write_atomic_with(path, |w| w.write_all(bytes)).map_err(io::Error::from)
+}
+
+/// [`write_atomic`] with the content produced by `write` into a buffered writer on the
+/// temporary file. The file is renamed over `path` only if `write` succeeds and the data
+/// reached the disk; otherwise the temporary file is removed and `path` keeps its old
+/// content. The temporary file is created with `create_new` (never an existing file: a stale
+/// temporary of an interrupted run is neither reused nor clobbered).
+pub fn write_atomic_with<E>(
+    path: impl AsRef<Path>,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<(), E>,
+) -> Result<(), WriteError<E>> {
     let path = match write_target(path.as_ref()) {
         WriteTarget::Direct(p) => {
-            let mut f = OpenOptions::new().write(true).open(&p)?;
-            return f.write_all(bytes).and_then(|()| f.flush());
+            let file = OpenOptions::new()
+                .write(true)
+                .open(&p)
+                .map_err(WriteError::Io)?;
+            let mut w = BufWriter::new(file);
+            write(&mut w).map_err(WriteError::Write)?;
+            return w
+                .into_inner()
+                .map(drop)
+                .map_err(|e| WriteError::Io(e.into_error()));
         }
         WriteTarget::Atomic(p) => p,
     };
-    let path = path.as_path();
+    let (tmp, file) = create_temp_sibling(&path).map_err(WriteError::Io)?;
+    let mut w = BufWriter::new(file);
+    let result = write(&mut w).map_err(WriteError::Write).and_then(|()| {
+        let file = w.into_inner().map_err(|e| WriteError::Io(e.into_error()))?;
+        file.sync_all().map_err(WriteError::Io)?;
+        drop(file);
+        fs::rename(&tmp, &path).map_err(WriteError::Io)
+    });
+    if result.is_err() {
+        // Best effort: the write already failed, and that error is the one to report.
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// A new temporary sibling of `path` ([`temp_sibling`]), opened with `create_new`; names
+/// that exist already are skipped (up to 100 of them).
+fn create_temp_sibling(path: &Path) -> io::Result<(PathBuf, File)> {
     let mut attempts = 0;
-    let (tmp, mut file) = loop {
+    loop {
         let tmp = temp_sibling(path)?;
         match OpenOptions::new().write(true).create_new(true).open(&tmp) {
-            Ok(f) => break (tmp, f),
+            Ok(f) => return Ok((tmp, f)),
             Err(e) if e.kind() == io::ErrorKind::AlreadyExists && attempts < 100 => {
                 attempts += 1;
             }
             Err(e) => return Err(e),
         }
-    };
-    let result = file
-        .write_all(bytes)
-        .and_then(|()| file.sync_all())
-        .and_then(|()| {
-            drop(file);
-            fs::rename(&tmp, path)
-        });
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
     }
-    result
 }
 
 /// Like [`write_atomic`], but does nothing when `path` already holds exactly `bytes`
@@ -190,6 +258,31 @@ mod tests {
             .collect();
         names.sort();
         assert_eq!(names, ["link.json", "null.json", "real.json"]);
+        fs::remove_dir_all(&d).unwrap();
+    }
+
+    /// A writer that fails half-way: its own error comes back, the old content stays and no
+    /// temporary file is left.
+    #[test]
+    fn failing_writer_keeps_the_old_file() {
+        let d = scratch("failing");
+        let p = d.join("out.txt");
+        write_atomic(&p, b"old").unwrap();
+        let e = write_atomic_with(&p, |w| {
+            w.write_all(b"half a new fi").map_err(|e| e.to_string())?;
+            Err("disk on fire".to_string())
+        })
+        .unwrap_err();
+        assert!(
+            matches!(&e, WriteError::Write(m) if m == "disk on fire"),
+            "{e}"
+        );
+        assert_eq!(fs::read(&p).unwrap(), b"old");
+        let names: Vec<_> = fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("out.txt")]);
         fs::remove_dir_all(&d).unwrap();
     }
 
