@@ -378,7 +378,7 @@ fn hostile_model_names_are_refused_and_nothing_is_written() {
         ("too long", &"a".repeat(65)),
     ];
     for (what, name) in hostile {
-        let body = format!("name = {}\n{HEAD}", toml::Value::from(*name));
+        let body = format!("name = {}\n{HEAD}", toml::Value::from(name));
         let files: &[(&str, &[u8])] = &[("m.toml", body.as_bytes())];
         for args in [
             &["m.toml", "-o", "out"][..],

@@ -1,7 +1,7 @@
 //! Tuning knobs of the CARE solver.
 
-/// Tuning knobs of [`super::care_with_options`]; `Default` is what [`super::care`] and [`crate::lqr::lqr`]
-/// use.
+/// Tuning knobs of [`super::care_with_options`]; `Default` is what [`super::care`] and
+/// [`crate::lqr::lqr`] use.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CareOptions {
     /// Maximum number of sign-function Newton iterations (default 100).
