@@ -96,6 +96,11 @@ pub struct GenerateArgs {
     /// Example: `pydy-gen --links 5 -o gen/cp5 --force`.
     #[arg(long)]
     pub force: bool,
+    /// A `#![no_std]` crate: math from `libm` (its only dependency), no allocation, with
+    /// `step_rk4` for a fixed-step loop on a microcontroller.
+    /// Example: `pydy-gen --links 2 --no-std -o cp2`.
+    #[arg(long = "no-std")]
+    pub no_std: bool,
 }
 
 #[derive(Subcommand, Debug, Clone)]
@@ -236,6 +241,11 @@ pub struct SimulateArgs {
 pub struct LqrArgs {
     #[command(flatten)]
     pub source: Source,
+    /// Also write the gain `K: [[f64; NX]; NR]`, the operating point and
+    /// `fn control(x) -> [f64; NR]` as Rust (`core` only) to this file.
+    /// Example: `pydy-gen lqr --links 2 --rust gain.rs`.
+    #[arg(long, value_name = "F.rs")]
+    pub rust: Option<PathBuf>,
 }
 
 #[derive(Args, Debug, Clone)]

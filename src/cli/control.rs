@@ -94,11 +94,33 @@ pub fn design_json(model: &Model, sys: &dyn System, d: &LqrDesign) -> Value {
     })
 }
 
+/// `lqr --rust F.rs`: the law `r = r_eq + K (x_eq − x)` as `const` data and code.
+fn write_gain_rust(name: &str, d: &LqrDesign, path: &std::path::Path) -> anyhow::Result<()> {
+    let k: Vec<Vec<f64>> = (0..d.lqr.k.nrows())
+        .map(|i| (0..d.lqr.k.ncols()).map(|j| d.lqr.k[(i, j)]).collect())
+        .collect();
+    let x0: Vec<f64> = d.linear.x0.iter().copied().collect();
+    let r0: Vec<f64> = d.linear.r0.iter().copied().collect();
+    let code = pydy_codegen::emit::gain_module(name, &k, &x0, &r0)
+        .with_context(|| format!("cannot write the gain of {name} as Rust"))?;
+    super::output::write_file(path, code.as_bytes())
+}
+
 /// `pydy-gen lqr`: the design as JSON on stdout.
 pub fn lqr(a: &LqrArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+    if let Some(path) = &a.rust {
+        super::output::check_output_path("--rust", path)?;
+    }
     let model = source::load(&a.source, g, ui)?;
     let sys = runnable(&model, ui)?;
     let d = design(&model, sys.as_ref(), ui)?;
+    if let Some(path) = &a.rust {
+        write_gain_rust(&model.name, &d, path)?;
+        ui.info(&format!(
+            "wrote the gain as Rust to {}",
+            super::output::shown(path)
+        ));
+    }
     let text = serde_json::to_string_pretty(&design_json(&model, sys.as_ref(), &d))?;
     super::output::print_stdout(&text)
 }

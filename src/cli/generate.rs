@@ -51,6 +51,7 @@ pub fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     ui.detail("compiled to IR");
     let options = CrateOptions {
         force: a.force,
+        no_std: a.no_std,
         ..CrateOptions::default()
     };
     let files = write_crate(&dir, &compiled, &options).map_err(|e| match e {

@@ -23,10 +23,13 @@
 
 mod chunk;
 mod expr;
+mod gain;
 pub mod ident;
 mod module;
 mod plan;
 mod runtime;
+
+pub use gain::gain_module;
 
 use crate::compile::CompiledModel;
 use crate::error::CodegenError;
