@@ -6,7 +6,9 @@ use pydy_runtime::Trajectory;
 use pydy_runtime::viz::animate::{self, AnimationOptions};
 use pydy_runtime::viz::html::{self, HtmlOptions};
 use pydy_runtime::viz::plot::{self, PlotOptions};
-use pydy_runtime::viz::{CartPendulumScene, SceneGeometry, VizError};
+use pydy_runtime::viz::{
+    PointGeometry, Projection, Scene, SceneGeometry, ViewPlane, Visual, VizError,
+};
 use std::f64::consts::FRAC_PI_2;
 use std::path::PathBuf;
 
@@ -43,6 +45,76 @@ fn damped_swing(t_end: f64, k: usize) -> Trajectory {
 }
 
 const LENGTHS: [f64; 2] = [0.5, 0.4];
+
+/// The cart pendulum drawn as a general model: points P0 (the cart, a box, at (q0, 0, 0)) and
+/// P1..Pn, Pi = P(i-1) + l(i-1) (cos qi, sin qi, 0), one chain P0..Pn, seen in the xy plane.
+fn cart(lengths: &[f64]) -> impl SceneGeometry {
+    let names: Vec<String> = (0..=lengths.len()).map(|i| format!("P{i}")).collect();
+    let chain = names.clone();
+    let visual = Visual::from_names(&names, &[chain], &names[..1], Some("xy")).unwrap();
+    let lengths = lengths.to_vec();
+    PointGeometry {
+        visual,
+        nq: Some(lengths.len() + 1),
+        positions: move |x: &[f64], out: &mut [[f64; 3]]| {
+            out[0] = [x[0], 0.0, 0.0];
+            for (i, l) in lengths.iter().enumerate() {
+                let p = out[i];
+                out[i + 1] = [p[0] + l * x[i + 1].cos(), p[1] + l * x[i + 1].sin(), 0.0];
+            }
+        },
+    }
+}
+
+/// A hand-made 3D model: a spinning top, its tip O at the origin, the centre C of its disc at
+/// height 0.4 along the symmetry axis (precessing at 1 rad/s, nutating 0.3 rad from vertical),
+/// two rim points R1, R2 at radius 0.25 spinning at 6 rad/s about the axis; chains O-C, R1-C-R2,
+/// no view plane (oblique 3D). State x = [t].
+fn spinning_top() -> impl SceneGeometry {
+    let visual = Visual::from_names(
+        &["O", "C", "R1", "R2"],
+        &[vec!["O", "C"], vec!["R1", "C", "R2"]],
+        &[],
+        None,
+    )
+    .unwrap();
+    PointGeometry {
+        visual,
+        nq: Some(1),
+        positions: |x: &[f64], out: &mut [[f64; 3]]| {
+            let (phi, theta, spin) = (x[0], 0.3_f64, 6.0 * x[0]);
+            let axis = [
+                theta.sin() * phi.cos(),
+                theta.sin() * phi.sin(),
+                theta.cos(),
+            ];
+            // An orthonormal pair perpendicular to the axis.
+            let e1 = [
+                theta.cos() * phi.cos(),
+                theta.cos() * phi.sin(),
+                -theta.sin(),
+            ];
+            let e2 = [-phi.sin(), phi.cos(), 0.0];
+            let c = axis.map(|a| 0.4 * a);
+            let rim = |s: f64| [0, 1, 2].map(|i| c[i] + 0.25 * (s.cos() * e1[i] + s.sin() * e2[i]));
+            out[0] = [0.0; 3];
+            out[1] = c;
+            out[2] = rim(spin);
+            out[3] = rim(spin + std::f64::consts::PI);
+        },
+    }
+}
+
+/// The top's trajectory: x = [t] over `[0, t_end]`, `k` samples.
+fn top_trajectory(t_end: f64, k: usize) -> Trajectory {
+    let t: Vec<f64> = (0..k).map(|i| t_end * i as f64 / (k - 1) as f64).collect();
+    Trajectory {
+        names: vec!["phi".into(), "u".into()],
+        nq: 1,
+        x: t.iter().map(|&s| vec![s, 1.0]).collect(),
+        t,
+    }
+}
 
 /// A fresh output directory under cargo's target tmp dir (kept for inspection).
 fn out_dir(name: &str) -> PathBuf {
@@ -115,9 +187,7 @@ fn gif_frame_count_size_and_timing() {
     let dir = out_dir("gif");
     let path = dir.join("swing.gif");
     let opts = AnimationOptions::default();
-    let frames =
-        animate::write_trajectory_gif(&path, &traj, &CartPendulumScene::new(&LENGTHS), &opts)
-            .unwrap();
+    let frames = animate::write_trajectory_gif(&path, &traj, &cart(&LENGTHS), &opts).unwrap();
     let expected = (t_end * 30.0_f64).ceil() as usize + 1;
     assert_eq!(frames, expected);
 
@@ -163,7 +233,7 @@ fn gif_frame_count_size_and_timing() {
         "frames should differ as the pendulum swings"
     );
     // The composited last frame is the rendered last frame, up to palette rounding.
-    let scene = animate::animation_scene(&traj, &CartPendulumScene::new(&LENGTHS), 30.0).unwrap();
+    let scene = animate::animation_scene(&traj, &cart(&LENGTHS), 30.0).unwrap();
     let rgb = animate::render_frame_rgb(&scene, count - 1, &opts).unwrap();
     let diff: u64 = rgb
         .chunks(3)
@@ -187,7 +257,7 @@ fn gif_frame_count_size_and_timing() {
 fn single_frame_png() {
     let traj = damped_swing(3.0, 301);
     let dir = out_dir("frame");
-    let scene = CartPendulumScene::from_trajectory(&traj, &LENGTHS).unwrap();
+    let scene = Scene::from_trajectory(&cart(&LENGTHS), &traj).unwrap();
     let opts = AnimationOptions {
         width: 640,
         height: 400,
@@ -203,23 +273,127 @@ fn single_frame_png() {
     assert!(animate::render_frame_rgb(&scene, scene.frames.len(), &opts).is_err());
 }
 
-/// Proves the cart-pendulum geometry: cart at (q0, 0) and each bob at the previous point plus
-/// l (cos q, sin q); upright links (q = π/2) stack vertically.
+/// Proves a scene stores the geometry's positions per frame (the cart pendulum's points:
+/// upright links stack vertically above the cart), sizes its shapes by the chain's length,
+/// rejects a trajectory with the wrong number of coordinates and a visual naming an unknown
+/// point, and that every projection is orthonormal and right-handed (right × up = toward).
 #[test]
-fn cart_pendulum_geometry() {
-    let g = CartPendulumScene::new(&[1.0, 2.0]);
-    let f = g.frame(0.0, &[0.5, FRAC_PI_2, 0.0, 0.0, 0.0, 0.0]);
-    assert_eq!(f.cart_x, Some(0.5));
-    let expect = [[0.5, 0.0], [0.5, 1.0], [2.5, 1.0]];
-    for (p, e) in f.points.iter().zip(expect) {
+fn scene_positions_sizes_and_projections() {
+    let traj = Trajectory {
+        names: ["q0", "q1", "q2", "u0", "u1", "u2"]
+            .map(String::from)
+            .to_vec(),
+        nq: 3,
+        t: vec![0.0],
+        x: vec![vec![0.5, FRAC_PI_2, 0.0, 0.0, 0.0, 0.0]],
+    };
+    let scene = Scene::from_trajectory(&cart(&[1.0, 2.0]), &traj).unwrap();
+    let expect = [[0.5, 0.0, 0.0], [0.5, 1.0, 0.0], [2.5, 1.0, 0.0]];
+    for (p, e) in scene.frames[0].points.iter().zip(expect) {
         assert!(
-            (p[0] - e[0]).abs() < 1e-12 && (p[1] - e[1]).abs() < 1e-12,
+            (0..3).all(|c| (p[c] - e[c]).abs() < 1e-12),
             "{p:?} vs {e:?}"
         );
     }
-    // Wrong number of lengths for the trajectory is a typed error.
-    let err = CartPendulumScene::from_trajectory(&damped_swing(1.0, 11), &[1.0]).unwrap_err();
+    // Characteristic length 1 + 2 = 3: box 0.9 wide, bobs of radius 0.105.
+    assert!((scene.style.box_width - 0.9).abs() < 1e-12);
+    assert!((scene.style.bob_radius - 0.105).abs() < 1e-12);
+    assert!(scene.has_ground());
+    // Wrong number of coordinates for the geometry is a typed error.
+    let err = Scene::from_trajectory(&cart(&[1.0]), &damped_swing(1.0, 11)).unwrap_err();
     assert!(matches!(err, VizError::Scene(_)), "{err}");
+    let err = Visual::from_names(&["A"], &[vec!["A", "B"]], &[], None).unwrap_err();
+    assert!(err.to_string().contains("\"B\""), "{err}");
+    assert!(ViewPlane::parse("zx").is_err());
+    for view in [
+        None,
+        Some(ViewPlane::Xy),
+        Some(ViewPlane::Xz),
+        Some(ViewPlane::Yz),
+    ] {
+        let p = Projection::of(view);
+        let dot = |a: [f64; 3], b: [f64; 3]| (0..3).map(|i| a[i] * b[i]).sum::<f64>();
+        let cross = |a: [f64; 3], b: [f64; 3]| {
+            [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ]
+        };
+        // Tolerance: a few roundings of sines and cosines.
+        assert!((dot(p.right, p.right) - 1.0).abs() < 1e-12, "{view:?}");
+        assert!((dot(p.up, p.up) - 1.0).abs() < 1e-12, "{view:?}");
+        assert!(dot(p.right, p.up).abs() < 1e-12, "{view:?}");
+        let c = cross(p.right, p.up);
+        assert!(
+            (0..3).all(|i| (c[i] - p.toward[i]).abs() < 1e-12),
+            "{view:?}"
+        );
+    }
+}
+
+/// Proves the GIF's bytes are identical across two runs of the same animation.
+#[test]
+fn gif_bytes_are_deterministic() {
+    let traj = damped_swing(2.0, 201);
+    let dir = out_dir("gif-determinism");
+    let opts = AnimationOptions::default();
+    let (a, b) = (dir.join("a.gif"), dir.join("b.gif"));
+    animate::write_trajectory_gif(&a, &traj, &cart(&LENGTHS), &opts).unwrap();
+    animate::write_trajectory_gif(&b, &traj, &cart(&LENGTHS), &opts).unwrap();
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+}
+
+/// Proves a 3D model (the spinning top, no view plane) animates: the GIF decodes with
+/// ceil(T · 30) + 1 frames, its first frame shows the bobs' colour and the links' colour, and a
+/// later frame differs (the top spins); the viewer page stores three coordinates per point.
+#[test]
+fn three_d_model_renders_in_gif_and_html() {
+    let traj = top_trajectory(2.0, 101);
+    let dir = out_dir("top");
+    let path = dir.join("top.gif");
+    let opts = AnimationOptions::default();
+    let frames = animate::write_trajectory_gif(&path, &traj, &spinning_top(), &opts).unwrap();
+    assert_eq!(frames, 61);
+    let mut decoder = gif::DecodeOptions::new();
+    decoder.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = decoder
+        .read_info(std::fs::File::open(&path).unwrap())
+        .unwrap();
+    let first = decoder.read_next_frame().unwrap().unwrap().buffer.to_vec();
+    let count = |px: [u8; 3]| first.chunks(4).filter(|p| p[..3] == px).count();
+    assert!(count([0xd6, 0x27, 0x28]) > 50, "no bobs drawn");
+    let dark = first
+        .chunks(4)
+        .filter(|p| p[..3].iter().all(|&c| c < 70))
+        .count();
+    assert!(dark > 30, "no links drawn");
+    let mut n = 1;
+    let mut changed = false;
+    while let Some(f) = decoder.read_next_frame().unwrap() {
+        n += 1;
+        changed |= f.width > 1;
+    }
+    assert_eq!(n, 61);
+    assert!(changed, "every frame after the first is empty");
+    let scene = animate::animation_scene(&traj, &spinning_top(), 30.0).unwrap();
+    animate::write_frame_png(dir.join("top.png"), &scene, 20, &opts).unwrap();
+
+    let page = html::html_page(&traj, &spinning_top(), &HtmlOptions::default()).unwrap();
+    let data = page_data(&page);
+    assert_eq!(data["points"][0].as_array().unwrap().len(), 3 * 4);
+    assert!(data["view"].is_null());
+    std::fs::write(dir.join("top.html"), page).unwrap();
+}
+
+/// The inline JSON data of a viewer page.
+fn page_data(page: &str) -> serde_json::Value {
+    let start = page
+        .find("<script id=\"pydy-data\" type=\"application/json\">")
+        .unwrap();
+    let json = &page[start..];
+    let json = &json[json.find('>').unwrap() + 1..json.find("</script>").unwrap()];
+    serde_json::from_str(json).unwrap()
 }
 
 /// Proves the frame times are t0 + k/30 then t_end: ceil(T·30) + 1 of them.
@@ -300,7 +474,7 @@ fn errors_name_the_path_and_leave_nothing() {
     let err = animate::write_trajectory_gif(
         dir.join("a.gif"),
         &broken,
-        &CartPendulumScene::new(&LENGTHS),
+        &cart(&LENGTHS),
         &AnimationOptions::default(),
     )
     .unwrap_err();
@@ -320,7 +494,7 @@ fn write_viewer(dir: &std::path::Path) -> PathBuf {
         title: "Damped <swing> & test".into(),
         ..HtmlOptions::default()
     };
-    html::write_html(&path, &traj, &CartPendulumScene::new(&LENGTHS), &opts).unwrap();
+    html::write_html(&path, &traj, &cart(&LENGTHS), &opts).unwrap();
     path
 }
 
@@ -357,14 +531,13 @@ fn html_is_self_contained() {
             &rest[..rest.len().min(60)]
         );
     }
-    let start = page
-        .find("<script id=\"pydy-data\" type=\"application/json\">")
-        .unwrap();
-    let json = &page[start..];
-    let json = &json[json.find('>').unwrap() + 1..json.find("</script>").unwrap()];
-    let data: serde_json::Value = serde_json::from_str(json).unwrap();
+    let data = page_data(&page);
     assert_eq!(data["t"].as_array().unwrap().len(), 301);
-    assert_eq!(data["points"][0].as_array().unwrap().len(), 6);
+    // Three points (cart, two bobs), three coordinates each; one chain through all, one box.
+    assert_eq!(data["points"][0].as_array().unwrap().len(), 9);
+    assert_eq!(data["chains"], serde_json::json!([[0, 1, 2]]));
+    assert_eq!(data["boxes"], serde_json::json!([0]));
+    assert_eq!(data["view"], "xy");
     assert_eq!(data["plot"]["panels"].as_array().unwrap().len(), 2);
 }
 

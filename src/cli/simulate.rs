@@ -12,7 +12,7 @@ use pydy_codegen::model::Model;
 use pydy_runtime::ode::{Method, Stats};
 use pydy_runtime::scenario::{self, LqrDesign};
 use pydy_runtime::sim::Simulation;
-use pydy_runtime::viz::{html, plot, scene::CartPendulumScene};
+use pydy_runtime::viz::{PointGeometry, SceneGeometry, ViewPlane, Visual, html, plot};
 use pydy_runtime::{System, Trajectory};
 use serde_json::json;
 use std::path::PathBuf;
@@ -101,9 +101,29 @@ pub fn run_json(run: &Run) -> serde_json::Value {
     v
 }
 
-/// The cart-pendulum scene of `model` (its link lengths).
-pub fn scene_of(model: &Model) -> CartPendulumScene {
-    CartPendulumScene::new(&model.parameters.l)
+/// The drawing of `model`: until generated `point_positions` are wired, the cart pendulum's
+/// points P0 (the cart, a box, at (q0, 0, 0)) and Pi = P(i-1) + l(i-1) (cos qi, sin qi, 0),
+/// one chain P0..Pn, in the xy plane.
+pub fn scene_of(model: &Model) -> impl SceneGeometry {
+    let lengths = model.parameters.l.clone();
+    let names: Vec<String> = (0..=lengths.len()).map(|i| format!("P{i}")).collect();
+    let visual = Visual {
+        points: names,
+        chains: vec![(0..=lengths.len()).collect()],
+        boxes: vec![0],
+        view: Some(ViewPlane::Xy),
+    };
+    PointGeometry {
+        visual,
+        nq: Some(lengths.len() + 1),
+        positions: move |x: &[f64], out: &mut [[f64; 3]]| {
+            out[0] = [x[0], 0.0, 0.0];
+            for (i, l) in lengths.iter().enumerate() {
+                let p = out[i];
+                out[i + 1] = [p[0] + l * x[i + 1].cos(), p[1] + l * x[i + 1].sin(), 0.0];
+            }
+        },
+    }
 }
 
 pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {

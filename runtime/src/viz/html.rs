@@ -1,4 +1,4 @@
-//! One self-contained HTML page that plays a [`Scene`] and shows the state plots.
+//! One self-contained HTML page that plays a [`Scene`] in 3D and shows the state plots.
 //!
 //! Nothing is loaded from outside the file: the viewer's JavaScript (`viewer.js`, ~200 lines)
 //! and the data (scene frames, bounds, plot layout) are inline, the plots are the SVG of
@@ -7,8 +7,14 @@
 //! speed select), `#time` (time readout), `#scene` (the canvas), `#plots` (the SVG's container).
 //! `window.pydyViewer = { play(), pause(), seek(t), currentTime() }` drives it from scripts; the
 //! space bar toggles play/pause. Playback stops at the end; Play then restarts from the start.
+//!
+//! The scene starts in the view of the GIF ([`Projection::of`](super::scene::Projection::of): the model's view plane, with its
+//! grid and ground, or the oblique 3D view); dragging on the canvas rotates the camera (about
+//! the picture's vertical axis for horizontal motion, its horizontal axis for vertical motion),
+//! and a double click returns to the initial view. Off the view plane the grid gives way to a
+//! triad of the inertial axes.
 
-use super::animate::{frame_times, ground_y, view_extent};
+use super::animate::frame_times;
 use super::error::{VizError, write_all, write_atomically};
 use super::plot::{PlotOptions, state_plot_svg};
 use super::scene::{Scene, SceneGeometry};
@@ -79,19 +85,24 @@ pub fn html_page(
     };
     // Six significant-enough decimals keep the page small (micrometres, microseconds).
     let round = |v: f64| (v * 1e6).round() / 1e6;
-    let b = view_extent(&scene);
-    let has_cart = scene.frames.iter().all(|f| f.cart_x.is_some());
+    let b = scene.view_extent();
+    let camera = scene.projection();
+    let (vis, st) = (&scene.visual, scene.style);
     let data = json!({
         "t": scene.frames.iter().map(|f| round(f.t)).collect::<Vec<_>>(),
-        "cart": has_cart.then(|| scene.frames.iter().map(|f| round(f.cart_x.unwrap_or(0.0))).collect::<Vec<_>>()),
-        "points": scene.frames.iter().map(|f| f.points.iter().flat_map(|p| [round(p[0]), round(p[1])]).collect::<Vec<_>>()).collect::<Vec<_>>(),
+        "points": scene.frames.iter().map(|f| f.points.iter().flat_map(|p| p.map(round)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+        "names": vis.points,
+        "chains": vis.chains,
+        "boxes": vis.boxes,
+        "view": vis.view.map(|v| v.name()),
+        "camera": { "right": camera.right, "up": camera.up, "toward": camera.toward },
         "style": {
-            "cart_width": scene.style.cart_width,
-            "cart_height": scene.style.cart_height,
-            "bob_radius": scene.style.bob_radius,
+            "box_width": st.box_width,
+            "box_height": st.box_height,
+            "bob_radius": st.bob_radius,
         },
         "bounds": { "x_min": b.x_min, "x_max": b.x_max, "y_min": b.y_min, "y_max": b.y_max },
-        "ground_y": ground_y(&scene),
+        "ground_y": scene.has_ground().then(|| scene.ground_y()),
         "plot": { "t_range": [layout.t_range.0, layout.t_range.1], "panels": layout.panels },
     });
     // Inside <script>, "</" could end the element early; JSON allows "<\/" for it.

@@ -5,14 +5,16 @@
 //! | module | output |
 //! | --- | --- |
 //! | [`plot`] | generalized coordinates and speeds against time, two panels, SVG or PNG |
-//! | [`scene`] | 2D scene description (a cart and a chain of links with bobs) per frame |
+//! | [`visual`] | what a model draws: named points, chains and boxes through them, a view plane |
+//! | [`scene`] | the points' 3D positions per frame, and their projection onto the picture |
 //! | [`animate`] | the scene as an animated GIF at 30 frames per second of simulated time, or one PNG frame |
-//! | [`html`] | one HTML page (inline JS and data, no network) that plays the scene and shows the plots |
+//! | [`html`] | one HTML page (inline JS and data, no network) that plays the scene in 3D (drag to rotate) and shows the plots |
 //! | [`io`] | CSV and JSON writers for trajectories |
 //!
 //! Drawing uses [plotters] with no system libraries: the DejaVu Sans font is embedded in the
 //! binary and registered on first use ([`register_fonts`]). The drawing modules are behind the
-//! cargo feature `viz` (on by default); [`scene`], [`io`] and [`VizError`] are always available.
+//! cargo feature `viz` (on by default); [`visual`], [`scene`], [`io`] and [`VizError`] are
+//! always available.
 //!
 //! Files are never left half written: each is written to a temporary file in the same directory
 //! and renamed into place (see [`write_atomically`]).
@@ -20,16 +22,24 @@
 //! ```no_run
 //! # fn main() -> Result<(), pydy_runtime::viz::VizError> {
 //! use pydy_runtime::Trajectory;
-//! use pydy_runtime::viz::{CartPendulumScene, animate, html, plot};
+//! use pydy_runtime::viz::{PointGeometry, Visual, animate, html, plot};
 //!
-//! // A trajectory of the 2-link cart pendulum (x = [q0, q1, q2, u0, u1, u2]).
+//! // A simple pendulum swinging in the x-z plane (x = [q, u]), a bob P at length 0.5 from O.
 //! let traj = Trajectory {
-//!     names: ["q0", "q1", "q2", "u0", "u1", "u2"].map(String::from).to_vec(),
-//!     nq: 3,
+//!     names: ["q", "u"].map(String::from).to_vec(),
+//!     nq: 1,
 //!     t: vec![0.0, 1.0],
-//!     x: vec![vec![0.0, 1.6, 1.5, 0.0, 0.0, 0.0], vec![0.1, 1.5, 1.7, 0.0, 0.0, 0.0]],
+//!     x: vec![vec![0.3, 0.0], vec![-0.3, 0.0]],
 //! };
-//! let geometry = CartPendulumScene::new(&[0.2, 0.2]); // link lengths l0, l1
+//! let visual = Visual::from_names(&["O", "P"], &[vec!["O", "P"]], &[], Some("xz"))?;
+//! let geometry = PointGeometry {
+//!     visual,
+//!     positions: |x: &[f64], out: &mut [[f64; 3]]| {
+//!         out[0] = [0.0; 3];
+//!         out[1] = [0.5 * x[0].sin(), 0.0, -0.5 * x[0].cos()];
+//!     },
+//!     nq: Some(1),
+//! };
 //! plot::write_state_plot("states.svg", &traj, &plot::PlotOptions::default())?;
 //! let frames = animate::write_trajectory_gif("motion.gif", &traj, &geometry, &Default::default())?;
 //! assert_eq!(frames, 31); // 30 frames per second of simulated time, plus the final state
@@ -45,17 +55,25 @@
 mod error;
 pub mod io;
 pub mod scene;
+pub mod visual;
 
 #[cfg(feature = "viz")]
 pub mod animate;
+#[cfg(feature = "viz")]
+mod encode;
 #[cfg(feature = "viz")]
 mod font;
 #[cfg(feature = "viz")]
 pub mod html;
 #[cfg(feature = "viz")]
 pub mod plot;
+#[cfg(feature = "viz")]
+mod raster;
+#[cfg(feature = "viz")]
+mod render;
 
 pub use error::{VizError, write_atomically};
 #[cfg(feature = "viz")]
 pub use font::register_fonts;
-pub use scene::{Bounds, CartPendulumScene, Scene, SceneFrame, SceneGeometry, SceneStyle};
+pub use scene::{Bounds, PointGeometry, Projection, Scene, SceneFrame, SceneGeometry, SceneStyle};
+pub use visual::{ViewPlane, Visual};

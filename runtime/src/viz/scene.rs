@@ -1,38 +1,91 @@
-//! A 2D scene description, general enough for planar chains: per frame an optional cart (a
-//! rectangle centred at `(cart_x, 0)`) and a polyline of link points, each point after the first
-//! drawn as a bob (a circle).
+//! A 3D scene: per frame the inertial-frame positions of a model's drawn points, plus the
+//! model's [`Visual`] (chains, boxes, view). Renderers ([`animate`](super::animate),
+//! [`html`](super::html)) read only [`Scene`]s, so a new system needs only a geometry.
 //!
-//! A [`SceneGeometry`] maps a state `x` to a [`SceneFrame`]; a [`Scene`] is the frames at a
-//! list of times, computed from a [`Trajectory`] interpolated linearly at those times. Renderers
-//! ([`animate`](super::animate), [`html`](super::html)) read only [`Scene`]s, so a new system
-//! needs only a new geometry.
+//! A [`SceneGeometry`] maps a state `x` to the points' positions `[x, y, z]`; a [`Scene`] holds
+//! them at a list of times, from a [`Trajectory`] interpolated linearly at those times. A
+//! [`Projection`] maps positions to the picture: the view plane if the visual names one, else a
+//! fixed oblique view with `z` up.
 
 use super::VizError;
+use super::visual::{ViewPlane, Visual};
 use crate::Trajectory;
 
-/// Sizes of the drawn shapes, in the scene's length unit (metres for the cart pendulum).
+/// Maps a state to the positions of the drawn points.
+pub trait SceneGeometry {
+    /// What is drawn.
+    fn visual(&self) -> &Visual;
+    /// Writes the inertial-frame position of every point of [`Visual::points`] at state `x`
+    /// into `out` (`out.len() == visual().points.len()`).
+    fn positions(&self, x: &[f64], out: &mut [[f64; 3]]);
+    /// Checks that the geometry fits the trajectory (e.g. the number of coordinates).
+    fn check(&self, _traj: &Trajectory) -> Result<(), VizError> {
+        Ok(())
+    }
+}
+
+/// A geometry from a [`Visual`] and a closure `positions(x, out)`, e.g. one that calls a
+/// generated `point_positions(q, p)` with the model's parameters.
+pub struct PointGeometry<F> {
+    /// What is drawn.
+    pub visual: Visual,
+    /// The positions of `visual.points` at a state.
+    pub positions: F,
+    /// Number of coordinates the trajectory must have (`None`: any).
+    pub nq: Option<usize>,
+}
+
+impl<F: Fn(&[f64], &mut [[f64; 3]])> SceneGeometry for PointGeometry<F> {
+    fn visual(&self) -> &Visual {
+        &self.visual
+    }
+    fn positions(&self, x: &[f64], out: &mut [[f64; 3]]) {
+        (self.positions)(x, out)
+    }
+    fn check(&self, traj: &Trajectory) -> Result<(), VizError> {
+        match self.nq {
+            Some(nq) if nq != traj.nq => Err(VizError::Scene(format!(
+                "the geometry needs nq = {nq} coordinates, the trajectory has nq = {}",
+                traj.nq
+            ))),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// Sizes of the drawn shapes, in the scene's length unit (metres for the bundled models).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SceneStyle {
-    /// Width of the cart rectangle (`0` to draw no cart).
-    pub cart_width: f64,
-    /// Height of the cart rectangle.
-    pub cart_height: f64,
+    /// Width of a box.
+    pub box_width: f64,
+    /// Height of a box.
+    pub box_height: f64,
     /// Radius of each bob.
     pub bob_radius: f64,
 }
 
-/// One frame: the cart position and the chain's points.
+impl SceneStyle {
+    /// Sizes proportional to a characteristic length `l`: boxes `0.3 l × 0.15 l`, bobs of
+    /// radius `0.035 l`.
+    pub fn for_length(l: f64) -> SceneStyle {
+        SceneStyle {
+            box_width: 0.3 * l,
+            box_height: 0.15 * l,
+            bob_radius: 0.035 * l,
+        }
+    }
+}
+
+/// One frame: the positions of the visual's points.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneFrame {
     /// Simulated time of this frame.
     pub t: f64,
-    /// Horizontal position of the cart's centre (the cart is centred on `y = 0`); `None`: no cart.
-    pub cart_x: Option<f64>,
-    /// The polyline `[x, y]` of the chain: `points[0]` is the pivot, every later point is a bob.
-    pub points: Vec<[f64; 2]>,
+    /// `[x, y, z]` of every point of [`Visual::points`], inertial frame.
+    pub points: Vec<[f64; 3]>,
 }
 
-/// An axis-aligned box in scene coordinates.
+/// An axis-aligned box in picture coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bounds {
     /// Smallest x.
@@ -78,21 +131,64 @@ impl Bounds {
     }
 }
 
-/// Maps a state to the geometry drawn for it.
-pub trait SceneGeometry {
-    /// Shape sizes.
-    fn style(&self) -> SceneStyle;
-    /// The frame for state `x` at time `t`.
-    fn frame(&self, t: f64, x: &[f64]) -> SceneFrame;
-    /// Checks that the geometry fits the trajectory (e.g. the number of coordinates).
-    fn check(&self, _traj: &Trajectory) -> Result<(), VizError> {
-        Ok(())
+/// An orthographic projection: picture coordinates `(p·right, p·up)` and depth `p·toward`
+/// (larger is nearer the viewer), for orthonormal `right × up = toward`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Projection {
+    /// Picture x direction.
+    pub right: [f64; 3],
+    /// Picture y direction.
+    pub up: [f64; 3],
+    /// Towards the viewer.
+    pub toward: [f64; 3],
+}
+
+/// Azimuth and elevation of the oblique 3D view, degrees: the viewer is at
+/// `(cos e cos a, cos e sin a, sin e)`, `z` up.
+pub const OBLIQUE_VIEW_DEG: (f64, f64) = (30.0, 25.0);
+
+impl Projection {
+    /// The projection of a view plane, or the oblique view ([`OBLIQUE_VIEW_DEG`]) for `None`.
+    pub fn of(view: Option<ViewPlane>) -> Projection {
+        let p = |right, up, toward| Projection { right, up, toward };
+        match view {
+            Some(ViewPlane::Xy) => p([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]),
+            Some(ViewPlane::Xz) => p([1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]),
+            Some(ViewPlane::Yz) => p([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]),
+            None => {
+                let (a, e) = (
+                    OBLIQUE_VIEW_DEG.0.to_radians(),
+                    OBLIQUE_VIEW_DEG.1.to_radians(),
+                );
+                p(
+                    [-a.sin(), a.cos(), 0.0],
+                    [-e.sin() * a.cos(), -e.sin() * a.sin(), e.cos()],
+                    [e.cos() * a.cos(), e.cos() * a.sin(), e.sin()],
+                )
+            }
+        }
     }
+
+    /// Picture coordinates of `p`.
+    pub fn project(&self, p: [f64; 3]) -> [f64; 2] {
+        [dot(self.right, p), dot(self.up, p)]
+    }
+
+    /// Depth of `p`: larger is nearer the viewer.
+    pub fn depth(&self, p: [f64; 3]) -> f64 {
+        dot(self.toward, p)
+    }
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// Frames of a geometry over time, ready to render.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
+    /// What is drawn.
+    pub visual: Visual,
     /// Shape sizes.
     pub style: SceneStyle,
     /// Frames in increasing time.
@@ -108,7 +204,8 @@ impl Scene {
         Scene::at_times(geometry, traj, &traj.t)
     }
 
-    /// The scene at `times`, the trajectory interpolated linearly at each (clamped to its span).
+    /// The scene at `times`, the trajectory interpolated linearly at each (clamped to its
+    /// span). Shape sizes follow [`Scene::characteristic_length`].
     pub fn at_times(
         geometry: &impl SceneGeometry,
         traj: &Trajectory,
@@ -116,21 +213,96 @@ impl Scene {
     ) -> Result<Scene, VizError> {
         traj.validate()?;
         geometry.check(traj)?;
-        let style = geometry.style();
-        if !(style.cart_width >= 0.0 && style.cart_height >= 0.0 && style.bob_radius >= 0.0) {
-            return Err(VizError::Scene(format!(
-                "negative or NaN sizes in {style:?}"
-            )));
+        let visual = geometry.visual().clone();
+        visual.validate()?;
+        let n = visual.points.len();
+        let mut frames = Vec::with_capacity(times.len());
+        for &t in times {
+            let mut points = vec![[0.0; 3]; n];
+            geometry.positions(&traj.state_at(t), &mut points);
+            if let Some(i) = points.iter().position(|p| p.iter().any(|v| !v.is_finite())) {
+                return Err(VizError::Scene(format!(
+                    "point {} is not finite at t = {t}",
+                    visual.points[i]
+                )));
+            }
+            frames.push(SceneFrame { t, points });
         }
-        let frames = times
-            .iter()
-            .map(|&t| geometry.frame(t, &traj.state_at(t)))
-            .collect();
-        Ok(Scene { style, frames })
+        let mut scene = Scene {
+            visual,
+            style: SceneStyle::for_length(1.0),
+            frames,
+        };
+        scene.style = SceneStyle::for_length(scene.characteristic_length());
+        Ok(scene)
     }
 
-    /// The smallest box holding every frame's cart, links and bobs. A scene with no frames
-    /// gives the unit box around the origin; a degenerate box is widened to non-zero size.
+    /// The length shapes are sized by: the longest chain (sum of its segments) in the first
+    /// frame; if that is zero, the largest extent of all points over all frames; else `1`.
+    pub fn characteristic_length(&self) -> f64 {
+        let Some(first) = self.frames.first() else {
+            return 1.0;
+        };
+        let dist = |a: [f64; 3], b: [f64; 3]| {
+            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+        };
+        let longest = self
+            .visual
+            .chains
+            .iter()
+            .map(|c| {
+                c.windows(2)
+                    .map(|w| dist(first.points[w[0]], first.points[w[1]]))
+                    .sum::<f64>()
+            })
+            .fold(0.0, f64::max);
+        if longest > 0.0 {
+            return longest;
+        }
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for p in self.frames.iter().flat_map(|f| &f.points) {
+            for c in 0..3 {
+                lo[c] = lo[c].min(p[c]);
+                hi[c] = hi[c].max(p[c]);
+            }
+        }
+        let extent = (0..3).map(|c| hi[c] - lo[c]).fold(0.0, f64::max);
+        if extent > 0.0 && extent.is_finite() {
+            extent
+        } else {
+            1.0
+        }
+    }
+
+    /// The projection this scene is drawn with.
+    pub fn projection(&self) -> Projection {
+        Projection::of(self.visual.view)
+    }
+
+    /// Whether boxes stand on a ground line (wheels and ground): boxes in a plane view.
+    pub fn has_ground(&self) -> bool {
+        self.visual.view.is_some() && !self.visual.boxes.is_empty()
+    }
+
+    /// Height of the ground line in picture coordinates: under the lowest box's wheels.
+    pub fn ground_y(&self) -> f64 {
+        let proj = self.projection();
+        let lowest = self
+            .frames
+            .iter()
+            .flat_map(|f| {
+                self.visual
+                    .boxes
+                    .iter()
+                    .map(|&i| proj.project(f.points[i])[1])
+            })
+            .fold(f64::INFINITY, f64::min);
+        let lowest = if lowest.is_finite() { lowest } else { 0.0 };
+        lowest - 0.8 * self.style.box_height
+    }
+
+    /// The smallest picture box holding every frame's boxes, links and bobs (and the ground
+    /// line, if any). No frames: the unit box around the origin; a degenerate box is widened.
     pub fn bounds(&self) -> Bounds {
         let mut b = Bounds {
             x_min: f64::INFINITY,
@@ -138,20 +310,26 @@ impl Scene {
             y_min: f64::INFINITY,
             y_max: f64::NEG_INFINITY,
         };
-        let mut add = |x: f64, y: f64, rx: f64, ry: f64| {
+        let mut add = |[x, y]: [f64; 2], rx: f64, ry: f64| {
             b.x_min = b.x_min.min(x - rx);
             b.x_max = b.x_max.max(x + rx);
             b.y_min = b.y_min.min(y - ry);
             b.y_max = b.y_max.max(y + ry);
         };
-        let s = self.style;
+        let (s, proj) = (self.style, self.projection());
         for f in &self.frames {
-            if let Some(cx) = f.cart_x {
-                add(cx, 0.0, 0.5 * s.cart_width, 0.5 * s.cart_height);
+            for &i in &self.visual.boxes {
+                add(
+                    proj.project(f.points[i]),
+                    0.5 * s.box_width,
+                    0.5 * s.box_height,
+                );
             }
-            for (i, p) in f.points.iter().enumerate() {
-                let r = if i == 0 { 0.0 } else { s.bob_radius };
-                add(p[0], p[1], r, r);
+            for chain in &self.visual.chains {
+                for (k, &i) in chain.iter().enumerate() {
+                    let r = if k == 0 { 0.0 } else { s.bob_radius };
+                    add(proj.project(f.points[i]), r, r);
+                }
             }
         }
         if !b.x_min.is_finite() {
@@ -162,80 +340,19 @@ impl Scene {
                 y_max: 1.0,
             };
         }
+        if self.has_ground() {
+            b.y_min = b.y_min.min(self.ground_y());
+        }
         let size = (b.x_max - b.x_min).max(b.y_max - b.y_min);
         let pad = if size > 0.0 { 0.0 } else { 0.5 };
         b.padded(pad)
     }
-}
 
-/// The n-link cart pendulum: the cart at `(q0, 0)`, bob `i` at bob `i-1` plus
-/// `l(i-1) (cos qi, sin qi)` for `i = 1..n` (angles from the inertial x axis, upright `π/2`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct CartPendulumScene {
-    /// Link lengths `l0..l(n-1)`.
-    pub lengths: Vec<f64>,
-    /// Shape sizes; [`CartPendulumScene::new`] scales them with the total length.
-    pub style: SceneStyle,
-}
-
-impl CartPendulumScene {
-    /// A geometry for links of the given lengths, with the cart `0.3 L` wide and `0.15 L` high
-    /// and bobs of radius `0.035 L`, `L` the total length (`1` if it is not positive).
-    pub fn new(lengths: &[f64]) -> Self {
-        let total: f64 = lengths.iter().map(|l| l.abs()).sum();
-        let l = if total > 0.0 && total.is_finite() {
-            total
-        } else {
-            1.0
-        };
-        CartPendulumScene {
-            lengths: lengths.to_vec(),
-            style: SceneStyle {
-                cart_width: 0.3 * l,
-                cart_height: 0.15 * l,
-                bob_radius: 0.035 * l,
-            },
-        }
-    }
-
-    /// The scene of `traj` at its sample times: `traj` must have `nq = lengths.len() + 1`.
-    pub fn from_trajectory(traj: &Trajectory, lengths: &[f64]) -> Result<Scene, VizError> {
-        Scene::from_trajectory(&CartPendulumScene::new(lengths), traj)
-    }
-}
-
-impl SceneGeometry for CartPendulumScene {
-    fn style(&self) -> SceneStyle {
-        self.style
-    }
-
-    fn frame(&self, t: f64, x: &[f64]) -> SceneFrame {
-        let mut p = [x[0], 0.0];
-        let mut points = Vec::with_capacity(self.lengths.len() + 1);
-        points.push(p);
-        for (l, q) in self.lengths.iter().zip(&x[1..]) {
-            p = [p[0] + l * q.cos(), p[1] + l * q.sin()];
-            points.push(p);
-        }
-        SceneFrame {
-            t,
-            cart_x: Some(x[0]),
-            points,
-        }
-    }
-
-    fn check(&self, traj: &Trajectory) -> Result<(), VizError> {
-        if traj.nq != self.lengths.len() + 1 {
-            return Err(VizError::Scene(format!(
-                "{} link lengths need nq = {} coordinates, the trajectory has nq = {}",
-                self.lengths.len(),
-                self.lengths.len() + 1,
-                traj.nq
-            )));
-        }
-        if let Some(l) = self.lengths.iter().find(|l| !l.is_finite()) {
-            return Err(VizError::Scene(format!("link length {l} is not finite")));
-        }
-        Ok(())
+    /// The region drawn: [`bounds`](Self::bounds) with a 6 % margin (before fitting to a
+    /// viewport's aspect ratio).
+    pub fn view_extent(&self) -> Bounds {
+        let b = self.bounds();
+        let size = (b.x_max - b.x_min).max(b.y_max - b.y_min);
+        b.padded(0.06 * size)
     }
 }

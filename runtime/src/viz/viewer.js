@@ -1,4 +1,5 @@
-// pydy-rs trajectory viewer: plays the scene stored in #pydy-data on the #scene canvas.
+// pydy-rs trajectory viewer: plays the 3D scene stored in #pydy-data on the #scene canvas,
+// orthographically projected; drag to rotate, double click to reset.
 (function () {
   "use strict";
   const data = JSON.parse(document.getElementById("pydy-data").textContent);
@@ -24,8 +25,42 @@
   let playing = false;
   let last = null;
 
-  // The frame at time t: cart position and chain points, linear between stored frames.
-  function frameAt(t) {
+  // The camera: orthonormal picture axes (right, up) and the direction towards the viewer.
+  const initial = data.camera;
+  let cam = { right: initial.right.slice(), up: initial.up.slice(), toward: initial.toward.slice() };
+  let rotated = false;
+  const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  // Rodrigues: v rotated by angle a about the unit axis k.
+  function rotate(v, k, a) {
+    const c = Math.cos(a);
+    const s = Math.sin(a);
+    const kv = dot(k, v);
+    const x = [k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]];
+    return [0, 1, 2].map((i) => v[i] * c + x[i] * s + k[i] * kv * (1 - c));
+  }
+  function normalize(v) {
+    const n = Math.hypot(v[0], v[1], v[2]) || 1;
+    return v.map((c) => c / n);
+  }
+  // Centre and radius of every drawn point over the motion: the rotated views' fit.
+  const sphere = (() => {
+    const lo = [Infinity, Infinity, Infinity];
+    const hi = [-Infinity, -Infinity, -Infinity];
+    for (const f of data.points) {
+      for (let i = 0; i < f.length; i += 3) {
+        for (let c = 0; c < 3; c++) {
+          lo[c] = Math.min(lo[c], f[i + c]);
+          hi[c] = Math.max(hi[c], f[i + c]);
+        }
+      }
+    }
+    const centre = [0, 1, 2].map((c) => (lo[c] + hi[c]) / 2);
+    const r = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2;
+    return { centre, r: r > 0 ? r + 2 * data.style.bob_radius : 1 };
+  })();
+
+  // The points at time t, linear between stored frames: a flat [x, y, z, ...] array.
+  function pointsAt(t) {
     // Binary search for the first stored time ≥ t (hi), clamped to [1, n - 1].
     let lo = 0;
     let hi = n - 1;
@@ -36,10 +71,7 @@
     }
     const span = times[hi] - times[lo];
     const s = span > 0 ? Math.min(Math.max((t - times[lo]) / span, 0), 1) : 0;
-    const mix = (a, b) => a + s * (b - a);
-    const pts = data.points[lo].map((v, i) => mix(v, data.points[hi][i]));
-    const cart = data.cart ? mix(data.cart[lo], data.cart[hi]) : null;
-    return { cart, pts };
+    return data.points[lo].map((v, i) => v + s * (data.points[hi][i] - v));
   }
 
   // A round grid step giving about `count` lines over `range`.
@@ -53,72 +85,108 @@
   function draw() {
     const w = cssWidth;
     const h = cssHeight;
-    const b = data.bounds;
+    // Picture window [x_min, x_max] × [y_min, y_max]: the stored bounds in the initial view,
+    // else a square around the motion's bounding sphere.
+    let b = data.bounds;
+    if (rotated || data.view === null) {
+      const cu = dot(cam.right, sphere.centre);
+      const cv = dot(cam.up, sphere.centre);
+      const r = rotated ? sphere.r * 1.06 : null;
+      if (r !== null) b = { x_min: cu - r, x_max: cu + r, y_min: cv - r, y_max: cv + r };
+    }
     const scale = Math.min(w / (b.x_max - b.x_min), h / (b.y_max - b.y_min));
     const ox = (w - scale * (b.x_max - b.x_min)) / 2;
     const oy = (h - scale * (b.y_max - b.y_min)) / 2;
     const X = (x) => ox + (x - b.x_min) * scale;
     const Y = (y) => h - oy - (y - b.y_min) * scale;
-    const xLo = b.x_min - ox / scale;
-    const xHi = b.x_max + ox / scale;
+    const plane = data.view !== null && !rotated;
     ctx.fillStyle = "#fff";
     ctx.fillRect(0, 0, w, h);
-    ctx.strokeStyle = "#e6e6e6";
-    ctx.lineWidth = 1;
-    const step = niceStep(Math.max(xHi - xLo, b.y_max - b.y_min), 8);
-    ctx.beginPath();
-    for (let x = Math.ceil(xLo / step) * step; x <= xHi; x += step) {
-      ctx.moveTo(X(x), 0);
-      ctx.lineTo(X(x), h);
-    }
-    for (let y = Math.ceil((b.y_min - oy / scale) / step) * step; y <= b.y_max + oy / scale; y += step) {
-      ctx.moveTo(0, Y(y));
-      ctx.lineTo(w, Y(y));
-    }
-    ctx.stroke();
-    const f = frameAt(time);
-    const st = data.style;
-    if (f.cart !== null) {
-      ctx.strokeStyle = "#787878";
-      ctx.lineWidth = 2;
+    if (plane) {
+      const xLo = b.x_min - ox / scale;
+      const xHi = b.x_max + ox / scale;
+      ctx.strokeStyle = "#e6e6e6";
+      ctx.lineWidth = 1;
+      const step = niceStep(Math.max(xHi - xLo, b.y_max - b.y_min), 8);
       ctx.beginPath();
-      ctx.moveTo(0, Y(data.ground_y));
-      ctx.lineTo(w, Y(data.ground_y));
-      ctx.stroke();
-      const hw = st.cart_width / 2;
-      const hh = st.cart_height / 2;
-      ctx.fillStyle = "#282828";
-      for (const wx of [f.cart - 0.6 * hw, f.cart + 0.6 * hw]) {
-        ctx.beginPath();
-        ctx.arc(X(wx), Y(-hh), 0.3 * st.cart_height * scale, 0, 2 * Math.PI);
-        ctx.fill();
+      for (let x = Math.ceil(xLo / step) * step; x <= xHi; x += step) {
+        ctx.moveTo(X(x), 0);
+        ctx.lineTo(X(x), h);
       }
-      ctx.fillStyle = "#4682b4";
-      ctx.strokeStyle = "#1e3c5a";
-      ctx.fillRect(X(f.cart - hw), Y(hh), 2 * hw * scale, 2 * hh * scale);
-      ctx.strokeRect(X(f.cart - hw), Y(hh), 2 * hw * scale, 2 * hh * scale);
-    }
-    ctx.strokeStyle = "#323232";
-    ctx.lineWidth = 3;
-    ctx.lineJoin = "round";
-    ctx.beginPath();
-    for (let i = 0; i < f.pts.length; i += 2) {
-      if (i === 0) ctx.moveTo(X(f.pts[0]), Y(f.pts[1]));
-      else ctx.lineTo(X(f.pts[i]), Y(f.pts[i + 1]));
-    }
-    ctx.stroke();
-    ctx.fillStyle = "#323232";
-    ctx.beginPath();
-    ctx.arc(X(f.pts[0]), Y(f.pts[1]), 3, 0, 2 * Math.PI);
-    ctx.fill();
-    ctx.fillStyle = "#d62728";
-    ctx.strokeStyle = "#6e1414";
-    ctx.lineWidth = 1;
-    for (let i = 2; i < f.pts.length; i += 2) {
-      ctx.beginPath();
-      ctx.arc(X(f.pts[i]), Y(f.pts[i + 1]), Math.max(st.bob_radius * scale, 3), 0, 2 * Math.PI);
-      ctx.fill();
+      for (let y = Math.ceil((b.y_min - oy / scale) / step) * step; y <= b.y_max + oy / scale; y += step) {
+        ctx.moveTo(0, Y(y));
+        ctx.lineTo(w, Y(y));
+      }
       ctx.stroke();
+      if (data.ground_y !== null) {
+        ctx.strokeStyle = "#787878";
+        ctx.lineWidth = 2;
+        ctx.beginPath();
+        ctx.moveTo(0, Y(data.ground_y));
+        ctx.lineTo(w, Y(data.ground_y));
+        ctx.stroke();
+      }
+    } else {
+      drawTriad(h);
+    }
+    const pts = pointsAt(time);
+    const P = (i) => [pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]];
+    const screen = (i) => [X(dot(cam.right, P(i))), Y(dot(cam.up, P(i)))];
+    const depth = (i) => dot(cam.toward, P(i));
+    // Far to near; ties in the order boxes, segments, pivots, bobs (as the GIF).
+    const items = [];
+    for (const i of data.boxes) items.push([depth(i), "box", i]);
+    for (const c of data.chains) {
+      for (let k = 1; k < c.length; k++) items.push([Math.min(depth(c[k - 1]), depth(c[k])), "seg", c[k - 1], c[k]]);
+    }
+    for (const c of data.chains) items.push([depth(c[0]), "pivot", c[0]]);
+    for (const c of data.chains) {
+      for (const i of c.slice(1)) if (!data.boxes.includes(i)) items.push([depth(i), "bob", i]);
+    }
+    items.forEach((it, k) => it.push(k));
+    items.sort((a, b) => a[0] - b[0] || a[a.length - 1] - b[b.length - 1]);
+    const st = data.style;
+    for (const it of items) {
+      const [px, py] = screen(it[2]);
+      if (it[1] === "box") {
+        const hw = (st.box_width / 2) * scale;
+        const hh = (st.box_height / 2) * scale;
+        if (plane && data.ground_y !== null) {
+          ctx.fillStyle = "#282828";
+          for (const wx of [px - 0.6 * hw, px + 0.6 * hw]) {
+            ctx.beginPath();
+            ctx.arc(wx, py + hh, 0.3 * st.box_height * scale, 0, 2 * Math.PI);
+            ctx.fill();
+          }
+        }
+        ctx.fillStyle = "#4682b4";
+        ctx.strokeStyle = "#1e3c5a";
+        ctx.lineWidth = 2;
+        ctx.fillRect(px - hw, py - hh, 2 * hw, 2 * hh);
+        ctx.strokeRect(px - hw, py - hh, 2 * hw, 2 * hh);
+      } else if (it[1] === "seg") {
+        const [qx, qy] = screen(it[3]);
+        ctx.strokeStyle = "#323232";
+        ctx.lineWidth = 3;
+        ctx.lineCap = "round";
+        ctx.beginPath();
+        ctx.moveTo(px, py);
+        ctx.lineTo(qx, qy);
+        ctx.stroke();
+      } else if (it[1] === "pivot") {
+        ctx.fillStyle = "#323232";
+        ctx.beginPath();
+        ctx.arc(px, py, 3, 0, 2 * Math.PI);
+        ctx.fill();
+      } else {
+        ctx.fillStyle = "#d62728";
+        ctx.strokeStyle = "#6e1414";
+        ctx.lineWidth = 1;
+        ctx.beginPath();
+        ctx.arc(px, py, Math.max(st.bob_radius * scale, 3), 0, 2 * Math.PI);
+        ctx.fill();
+        ctx.stroke();
+      }
     }
     ctx.fillStyle = "#000";
     ctx.font = "15px sans-serif";
@@ -127,6 +195,55 @@
     slider.value = String(t1 > t0 ? Math.round((Number(slider.max) * (time - t0)) / (t1 - t0)) : 0);
     moveCursors();
   }
+
+  // The inertial axes, small, in the bottom-left corner.
+  function drawTriad(h) {
+    const o = [40, h - 40];
+    const colours = ["#bf3f3f", "#3f7f3f", "#3f3fbf"];
+    ctx.lineWidth = 2;
+    ctx.font = "13px sans-serif";
+    ["x", "y", "z"].forEach((name, a) => {
+      const e = [0, 0, 0];
+      e[a] = 1;
+      const u = dot(cam.right, e);
+      const v = dot(cam.up, e);
+      ctx.strokeStyle = colours[a];
+      ctx.fillStyle = colours[a];
+      ctx.beginPath();
+      ctx.moveTo(o[0], o[1]);
+      ctx.lineTo(o[0] + 26 * u, o[1] - 26 * v);
+      ctx.stroke();
+      ctx.fillText(name, o[0] + 35 * u - 4, o[1] - 35 * v + 4);
+    });
+  }
+
+  // Dragging rotates the camera; a double click restores the initial view.
+  let drag = null;
+  canvas.addEventListener("mousedown", (e) => {
+    drag = [e.clientX, e.clientY];
+    e.preventDefault();
+  });
+  window.addEventListener("mouseup", () => (drag = null));
+  window.addEventListener("mousemove", (e) => {
+    if (drag === null) return;
+    const dx = e.clientX - drag[0];
+    const dy = e.clientY - drag[1];
+    drag = [e.clientX, e.clientY];
+    if (dx === 0 && dy === 0) return;
+    const a = -dx * 0.01;
+    cam.right = normalize(rotate(cam.right, cam.up, a));
+    cam.toward = normalize(rotate(cam.toward, cam.up, a));
+    const bAngle = -dy * 0.01;
+    cam.up = normalize(rotate(cam.up, cam.right, bAngle));
+    cam.toward = normalize(rotate(cam.toward, cam.right, bAngle));
+    rotated = true;
+    draw();
+  });
+  canvas.addEventListener("dblclick", () => {
+    cam = { right: initial.right.slice(), up: initial.up.slice(), toward: initial.toward.slice() };
+    rotated = false;
+    draw();
+  });
 
   // Vertical time cursors over the inline SVG state plot, one per panel.
   const svg = document.querySelector("#plots svg");
@@ -189,6 +306,6 @@
       else play();
     }
   });
-  window.pydyViewer = { play, pause, seek, currentTime: () => time };
+  window.pydyViewer = { play, pause, seek, currentTime: () => time, camera: () => cam };
   draw();
 })();

@@ -1,0 +1,208 @@
+//! A small antialiased rasterizer for the animation's moving shapes, drawn straight into an
+//! RGB canvas at output resolution (no supersampling).
+//!
+//! Each shape has a coverage `a ∈ [0, 1]` per pixel from the signed distance `d` of the pixel's
+//! centre to the shape's edge (positive inside): `a = clamp(d + 1/2, 0, 1)`, a one-pixel ramp
+//! that gives the same smoothness as 2 × 2 supersampling. A pixel becomes
+//! `round((1 − a)·old + a·colour)`. Every shape grows the canvas's dirty rectangle, so that a
+//! frame is restored, quantized and compared only where something was drawn.
+
+/// An RGB colour.
+pub(crate) type Rgb = [u8; 3];
+
+/// An RGB canvas with a background to restore and a dirty rectangle.
+pub(crate) struct Canvas {
+    pub width: usize,
+    pub height: usize,
+    /// Pixels, `3 · width · height` bytes, row-major.
+    pub rgb: Vec<u8>,
+    /// The pixel rectangle `[x0, x1) × [y0, y1)` drawn since the last [`Canvas::restore`].
+    pub dirty: Rect,
+}
+
+/// A pixel rectangle `[x0, x1) × [y0, y1)`; empty when `x0 >= x1` or `y0 >= y1`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Rect {
+    pub x0: usize,
+    pub y0: usize,
+    pub x1: usize,
+    pub y1: usize,
+}
+
+impl Rect {
+    pub const EMPTY: Rect = Rect {
+        x0: usize::MAX,
+        y0: usize::MAX,
+        x1: 0,
+        y1: 0,
+    };
+
+    pub fn is_empty(&self) -> bool {
+        self.x0 >= self.x1 || self.y0 >= self.y1
+    }
+
+    /// The smallest rectangle holding both.
+    pub fn union(self, o: Rect) -> Rect {
+        if self.is_empty() {
+            return o;
+        }
+        if o.is_empty() {
+            return self;
+        }
+        Rect {
+            x0: self.x0.min(o.x0),
+            y0: self.y0.min(o.y0),
+            x1: self.x1.max(o.x1),
+            y1: self.y1.max(o.y1),
+        }
+    }
+}
+
+impl Canvas {
+    /// A canvas showing `background` (`3 · width · height` bytes).
+    pub fn new(background: &[u8], width: usize, height: usize) -> Canvas {
+        Canvas {
+            width,
+            height,
+            rgb: background.to_vec(),
+            dirty: Rect::EMPTY,
+        }
+    }
+
+    /// Copies the dirty rectangle back from `background` and empties it.
+    pub fn restore(&mut self, background: &[u8]) {
+        let r = self.dirty;
+        if !r.is_empty() {
+            for y in r.y0..r.y1 {
+                let row = 3 * (y * self.width + r.x0)..3 * (y * self.width + r.x1);
+                self.rgb[row.clone()].copy_from_slice(&background[row]);
+            }
+        }
+        self.dirty = Rect::EMPTY;
+    }
+
+    /// The pixel rectangle covering `[x0, x1] × [y0, y1]` (continuous coordinates, pixel
+    /// `(i, j)` spans `[i, i + 1) × [j, j + 1)`), clipped to the canvas, marked dirty.
+    fn region(&mut self, x0: f64, y0: f64, x1: f64, y1: f64) -> Rect {
+        let clip = |v: f64, n: usize| v.clamp(0.0, n as f64) as usize;
+        let r = Rect {
+            x0: clip(x0.floor(), self.width),
+            y0: clip(y0.floor(), self.height),
+            x1: clip(x1.ceil() + 1.0, self.width),
+            y1: clip(y1.ceil() + 1.0, self.height),
+        };
+        if !r.is_empty() {
+            self.dirty = self.dirty.union(r);
+        }
+        r
+    }
+
+    /// Blends `c` into pixel `(x, y)` with coverage `a`.
+    fn blend(&mut self, x: usize, y: usize, c: Rgb, a: f64) {
+        if a <= 0.0 {
+            return;
+        }
+        let i = 3 * (y * self.width + x);
+        let a = a.min(1.0);
+        for k in 0..3 {
+            let old = self.rgb[i + k] as f64;
+            self.rgb[i + k] = (old + a * (c[k] as f64 - old)).round() as u8;
+        }
+    }
+
+    /// Fills the shape whose signed distance (pixels, positive inside) at a pixel centre is
+    /// `sd(px, py)`, within `[x0, x1] × [y0, y1]`.
+    fn fill_sdf(&mut self, bbox: [f64; 4], c: Rgb, sd: impl Fn(f64, f64) -> f64) {
+        let r = self.region(bbox[0], bbox[1], bbox[2], bbox[3]);
+        for y in r.y0..r.y1 {
+            let py = y as f64 + 0.5;
+            for x in r.x0..r.x1 {
+                let a = sd(x as f64 + 0.5, py) + 0.5;
+                self.blend(x, y, c, a);
+            }
+        }
+    }
+
+    /// A filled disc of radius `r` about `(cx, cy)`.
+    pub fn disc(&mut self, cx: f64, cy: f64, r: f64, c: Rgb) {
+        let bbox = [cx - r - 1.0, cy - r - 1.0, cx + r + 1.0, cy + r + 1.0];
+        self.fill_sdf(bbox, c, |x, y| r - (x - cx).hypot(y - cy));
+    }
+
+    /// A circle line of width `w` whose outer edge has radius `r`.
+    pub fn ring(&mut self, cx: f64, cy: f64, r: f64, w: f64, c: Rgb) {
+        let bbox = [cx - r - 1.0, cy - r - 1.0, cx + r + 1.0, cy + r + 1.0];
+        let mid = r - 0.5 * w;
+        self.fill_sdf(bbox, c, |x, y| {
+            0.5 * w - ((x - cx).hypot(y - cy) - mid).abs()
+        });
+    }
+
+    /// A line of width `w` from `a` to `b` with round ends.
+    pub fn segment(&mut self, a: [f64; 2], b: [f64; 2], w: f64, c: Rgb) {
+        let h = 0.5 * w;
+        let bbox = [
+            a[0].min(b[0]) - h - 1.0,
+            a[1].min(b[1]) - h - 1.0,
+            a[0].max(b[0]) + h + 1.0,
+            a[1].max(b[1]) + h + 1.0,
+        ];
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let len2 = dx * dx + dy * dy;
+        self.fill_sdf(bbox, c, |x, y| {
+            let (px, py) = (x - a[0], y - a[1]);
+            let s = if len2 > 0.0 {
+                ((px * dx + py * dy) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            h - (px - s * dx).hypot(py - s * dy)
+        });
+    }
+
+    /// A filled axis-aligned rectangle `[x0, x1] × [y0, y1]`, coverage by area.
+    pub fn rect(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, c: Rgb) {
+        let r = self.region(x0, y0, x1, y1);
+        let overlap = |lo: f64, hi: f64, i: usize| {
+            let (p0, p1) = (i as f64, i as f64 + 1.0);
+            (hi.min(p1) - lo.max(p0)).max(0.0)
+        };
+        for y in r.y0..r.y1 {
+            let ay = overlap(y0, y1, y);
+            if ay <= 0.0 {
+                continue;
+            }
+            for x in r.x0..r.x1 {
+                self.blend(x, y, c, ay * overlap(x0, x1, x));
+            }
+        }
+    }
+
+    /// The outline of `[x0, x1] × [y0, y1]`, a line of width `w` centred on the edge.
+    pub fn rect_outline(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, w: f64, c: Rgb) {
+        let h = 0.5 * w;
+        self.rect(x0 - h, y0 - h, x1 + h, y0 + h, c);
+        self.rect(x0 - h, y1 - h, x1 + h, y1 + h, c);
+        self.rect(x0 - h, y0 + h, x0 + h, y1 - h, c);
+        self.rect(x1 - h, y0 + h, x1 + h, y1 - h, c);
+    }
+
+    /// Blends `c` through a coverage mask (`mw × mh` bytes, 255 = full) placed at `(x, y)`.
+    pub fn mask(&mut self, x: usize, y: usize, mask: &[u8], mw: usize, c: Rgb) {
+        let mh = mask.len() / mw.max(1);
+        let r = self.region(
+            x as f64,
+            y as f64,
+            (x + mw) as f64 - 1.0,
+            (y + mh) as f64 - 1.0,
+        );
+        for py in r.y0..r.y1 {
+            for px in r.x0..r.x1 {
+                let m = mask[(py - y) * mw + (px - x)];
+                if m > 0 {
+                    self.blend(px, py, c, m as f64 / 255.0);
+                }
+            }
+        }
+    }
+}
