@@ -6,115 +6,13 @@ use pydy_runtime::Trajectory;
 use pydy_runtime::viz::animate::{self, AnimationOptions};
 use pydy_runtime::viz::html::{self, HtmlOptions};
 use pydy_runtime::viz::plot::{self, PlotOptions};
-use pydy_runtime::viz::{
-    PointGeometry, Projection, Scene, SceneGeometry, ViewPlane, Visual, VizError,
-};
+use pydy_runtime::viz::{Projection, Scene, ViewPlane, Visual, VizError};
 use std::f64::consts::FRAC_PI_2;
 use std::path::PathBuf;
 
-/// An analytically damped swing of a two-link cart pendulum over `[0, t_end]`, `k` samples:
-/// q0 = 0.3 e^{-0.2t} sin 2t, q1 = π/2 + 1.2 e^{-0.3t} cos 3t, q2 = π/2 + 1.6 e^{-0.3t} cos(4t + 0.5),
-/// and u = q̇ exactly.
-fn damped_swing(t_end: f64, k: usize) -> Trajectory {
-    let mut t = Vec::new();
-    let mut x = Vec::new();
-    for i in 0..k {
-        let s = t_end * i as f64 / (k - 1) as f64;
-        let (e2, e3) = ((-0.2 * s).exp(), (-0.3 * s).exp());
-        let q = [
-            0.3 * e2 * (2.0 * s).sin(),
-            FRAC_PI_2 + 1.2 * e3 * (3.0 * s).cos(),
-            FRAC_PI_2 + 1.6 * e3 * (4.0 * s + 0.5).cos(),
-        ];
-        let u = [
-            0.3 * e2 * (2.0 * (2.0 * s).cos() - 0.2 * (2.0 * s).sin()),
-            1.2 * e3 * (-3.0 * (3.0 * s).sin() - 0.3 * (3.0 * s).cos()),
-            1.6 * e3 * (-4.0 * (4.0 * s + 0.5).sin() - 0.3 * (4.0 * s + 0.5).cos()),
-        ];
-        t.push(s);
-        x.push(q.iter().chain(&u).copied().collect());
-    }
-    Trajectory {
-        names: ["q0", "q1", "q2", "u0", "u1", "u2"]
-            .map(String::from)
-            .to_vec(),
-        nq: 3,
-        t,
-        x,
-    }
-}
-
-const LENGTHS: [f64; 2] = [0.5, 0.4];
-
-/// The cart pendulum drawn as a general model: points P0 (the cart, a box, at (q0, 0, 0)) and
-/// P1..Pn, Pi = P(i-1) + l(i-1) (cos qi, sin qi, 0), one chain P0..Pn, seen in the xy plane.
-fn cart(lengths: &[f64]) -> impl SceneGeometry {
-    let names: Vec<String> = (0..=lengths.len()).map(|i| format!("P{i}")).collect();
-    let chain = names.clone();
-    let visual = Visual::from_names(&names, &[chain], &names[..1], Some("xy")).unwrap();
-    let lengths = lengths.to_vec();
-    PointGeometry {
-        visual,
-        nq: Some(lengths.len() + 1),
-        positions: move |x: &[f64], out: &mut [[f64; 3]]| {
-            out[0] = [x[0], 0.0, 0.0];
-            for (i, l) in lengths.iter().enumerate() {
-                let p = out[i];
-                out[i + 1] = [p[0] + l * x[i + 1].cos(), p[1] + l * x[i + 1].sin(), 0.0];
-            }
-        },
-    }
-}
-
-/// A hand-made 3D model: a spinning top, its tip O at the origin, the centre C of its disc at
-/// height 0.4 along the symmetry axis (precessing at 1 rad/s, nutating 0.3 rad from vertical),
-/// two rim points R1, R2 at radius 0.25 spinning at 6 rad/s about the axis; chains O-C, R1-C-R2,
-/// no view plane (oblique 3D). State x = [t].
-fn spinning_top() -> impl SceneGeometry {
-    let visual = Visual::from_names(
-        &["O", "C", "R1", "R2"],
-        &[vec!["O", "C"], vec!["R1", "C", "R2"]],
-        &[],
-        None,
-    )
-    .unwrap();
-    PointGeometry {
-        visual,
-        nq: Some(1),
-        positions: |x: &[f64], out: &mut [[f64; 3]]| {
-            let (phi, theta, spin) = (x[0], 0.3_f64, 6.0 * x[0]);
-            let axis = [
-                theta.sin() * phi.cos(),
-                theta.sin() * phi.sin(),
-                theta.cos(),
-            ];
-            // An orthonormal pair perpendicular to the axis.
-            let e1 = [
-                theta.cos() * phi.cos(),
-                theta.cos() * phi.sin(),
-                -theta.sin(),
-            ];
-            let e2 = [-phi.sin(), phi.cos(), 0.0];
-            let c = axis.map(|a| 0.4 * a);
-            let rim = |s: f64| [0, 1, 2].map(|i| c[i] + 0.25 * (s.cos() * e1[i] + s.sin() * e2[i]));
-            out[0] = [0.0; 3];
-            out[1] = c;
-            out[2] = rim(spin);
-            out[3] = rim(spin + std::f64::consts::PI);
-        },
-    }
-}
-
-/// The top's trajectory: x = [t] over `[0, t_end]`, `k` samples.
-fn top_trajectory(t_end: f64, k: usize) -> Trajectory {
-    let t: Vec<f64> = (0..k).map(|i| t_end * i as f64 / (k - 1) as f64).collect();
-    Trajectory {
-        names: vec!["phi".into(), "u".into()],
-        nq: 1,
-        x: t.iter().map(|&s| vec![s, 1.0]).collect(),
-        t,
-    }
-}
+#[path = "viz_models/mod.rs"]
+mod models;
+use models::{LENGTHS, cart, damped_swing, spinning_top, top_trajectory};
 
 /// A fresh output directory under cargo's target tmp dir (kept for inspection).
 fn out_dir(name: &str) -> PathBuf {
@@ -541,9 +439,10 @@ fn html_is_self_contained() {
     assert_eq!(data["plot"]["panels"].as_array().unwrap().len(), 2);
 }
 
-/// Proves, in headless Chromium when it is installed, that the page runs without console
-/// errors, that `pydyViewer.play()` advances time, that seeking changes the drawn scene and the
-/// slider, and that pause stops time. A screenshot is written next to the page. Skipped with a
+/// Proves, in headless Chromium when it is installed, for the cart pendulum (view plane "xy")
+/// and the spinning top (3D), that the page runs without console errors, that
+/// `pydyViewer.play()` advances time, that seeking changes the drawn scene and the slider, that
+/// pause stops time, that the scene is drawn, and that dragging rotates the view. A screenshot is written next to the page. Skipped with a
 /// message when `/usr/bin/chromium` is missing.
 #[test]
 fn html_viewer_in_chromium() {
@@ -554,8 +453,31 @@ fn html_viewer_in_chromium() {
         );
         return;
     }
-    let dir = out_dir("chromium");
-    let page = write_viewer(&dir);
+    for (name, page) in [
+        ("cart", write_viewer(&out_dir("chromium"))),
+        ("top", write_top_viewer(&out_dir("chromium-top"))),
+    ] {
+        eprintln!("viewer of the {name}:");
+        check_viewer_in_chromium(chromium, &page);
+    }
+}
+
+/// Writes the viewer page for the spinning top (3D, no view plane) over 3 s and returns its path.
+fn write_top_viewer(dir: &std::path::Path) -> PathBuf {
+    let path = dir.join("viewer.html");
+    html::write_html(
+        &path,
+        &top_trajectory(3.0, 301),
+        &spinning_top(),
+        &HtmlOptions::default(),
+    )
+    .unwrap();
+    path
+}
+
+/// Drives the viewer `page` in headless Chromium (see [`html_viewer_in_chromium`]).
+fn check_viewer_in_chromium(chromium: &std::path::Path, page: &std::path::Path) {
+    let dir = page.parent().unwrap();
     // A test harness appended to a copy of the page: it drives the viewer and writes the
     // verdict into the DOM, which --dump-dom prints.
     let harness = r#"<script>
@@ -589,13 +511,28 @@ fn html_viewer_in_chromium() {
   const paused = v.currentTime();
   await sleep(200);
   check(v.currentTime() === paused, "pause stops time");
+  // The scene is drawn: many non-white pixels (links, bobs), not a blank canvas.
+  const img = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data;
+  let ink = 0;
+  for (let i = 0; i < img.length; i += 4) if (img[i] < 200 || img[i + 1] < 200) ink++;
+  check(ink > 500, "scene drawn: " + ink + " dark pixels");
+  // Dragging rotates the camera and redraws; a double click restores the initial view.
+  const right0 = v.camera().right.slice();
+  const beforeDrag = pixels();
+  canvas.dispatchEvent(new MouseEvent("mousedown", { clientX: 100, clientY: 100, bubbles: true }));
+  window.dispatchEvent(new MouseEvent("mousemove", { clientX: 160, clientY: 130 }));
+  window.dispatchEvent(new MouseEvent("mouseup", {}));
+  check(v.camera().right.some((c, i) => Math.abs(c - right0[i]) > 0.1), "drag rotates the camera");
+  check(pixels() !== beforeDrag, "drag redraws the scene");
+  canvas.dispatchEvent(new MouseEvent("dblclick", { bubbles: true }));
+  check(v.camera().right.every((c, i) => c === right0[i]), "double click resets the view");
   const res = document.createElement("pre");
   res.id = "test-result";
   res.textContent = out.join("\n") + "\nDONE";
   document.body.appendChild(res);
 })();
 </script></body>"#;
-    let text = std::fs::read_to_string(&page)
+    let text = std::fs::read_to_string(page)
         .unwrap()
         .replace("</body>", harness);
     let test_page = dir.join("viewer-test.html");

@@ -1,5 +1,6 @@
 //! GIF encoding of rendered frames: a fixed palette, a cached nearest-colour lookup, delta
-//! frames, and LZW compression on up to two threads with deterministic bytes.
+//! frames, and LZW compression ([`lzw`](super::lzw)) on up to two threads with deterministic
+//! bytes.
 //!
 //! Colours are mapped to one fixed global palette (greys, the drawing colours blended with
 //! white and black, a colour cube), through a lookup table over the top 6 bits of each channel,
@@ -152,7 +153,9 @@ fn encode_run(
             };
             frame.delay = frames.delays[k];
             frame.dispose = gif::DisposalMethod::Keep;
-            frame.make_lzw_pre_encoded();
+            let mut lzw = Vec::with_capacity(frame.buffer.len() / 4);
+            super::lzw::encode(&frame.buffer, 8, &mut lzw);
+            frame.buffer = lzw.into();
             emit(k, frame);
         }
         copy(&mut prev, &cur, changed);

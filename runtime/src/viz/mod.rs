@@ -66,6 +66,8 @@ mod font;
 #[cfg(feature = "viz")]
 pub mod html;
 #[cfg(feature = "viz")]
+mod lzw;
+#[cfg(feature = "viz")]
 pub mod plot;
 #[cfg(feature = "viz")]
 mod raster;

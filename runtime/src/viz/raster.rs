@@ -106,7 +106,7 @@ impl Canvas {
         let a = a.min(1.0);
         for k in 0..3 {
             let old = self.rgb[i + k] as f64;
-            self.rgb[i + k] = (old + a * (c[k] as f64 - old)).round() as u8;
+            self.rgb[i + k] = (old + a * (c[k] as f64 - old) + 0.5) as u8;
         }
     }
 
@@ -126,7 +126,9 @@ impl Canvas {
     /// A filled disc of radius `r` about `(cx, cy)`.
     pub fn disc(&mut self, cx: f64, cy: f64, r: f64, c: Rgb) {
         let bbox = [cx - r - 1.0, cy - r - 1.0, cx + r + 1.0, cy + r + 1.0];
-        self.fill_sdf(bbox, c, |x, y| r - (x - cx).hypot(y - cy));
+        self.fill_sdf(bbox, c, |x, y| {
+            r - ((x - cx).powi(2) + (y - cy).powi(2)).sqrt()
+        });
     }
 
     /// A circle line of width `w` whose outer edge has radius `r`.
@@ -134,7 +136,7 @@ impl Canvas {
         let bbox = [cx - r - 1.0, cy - r - 1.0, cx + r + 1.0, cy + r + 1.0];
         let mid = r - 0.5 * w;
         self.fill_sdf(bbox, c, |x, y| {
-            0.5 * w - ((x - cx).hypot(y - cy) - mid).abs()
+            0.5 * w - (((x - cx).powi(2) + (y - cy).powi(2)).sqrt() - mid).abs()
         });
     }
 
@@ -156,7 +158,7 @@ impl Canvas {
             } else {
                 0.0
             };
-            h - (px - s * dx).hypot(py - s * dy)
+            h - ((px - s * dx).powi(2) + (py - s * dy).powi(2)).sqrt()
         });
     }
 

@@ -88,11 +88,11 @@
     // Picture window [x_min, x_max] × [y_min, y_max]: the stored bounds in the initial view,
     // else a square around the motion's bounding sphere.
     let b = data.bounds;
-    if (rotated || data.view === null) {
+    if (rotated) {
       const cu = dot(cam.right, sphere.centre);
       const cv = dot(cam.up, sphere.centre);
-      const r = rotated ? sphere.r * 1.06 : null;
-      if (r !== null) b = { x_min: cu - r, x_max: cu + r, y_min: cv - r, y_max: cv + r };
+      const r = sphere.r * 1.06;
+      b = { x_min: cu - r, x_max: cu + r, y_min: cv - r, y_max: cv + r };
     }
     const scale = Math.min(w / (b.x_max - b.x_min), h / (b.y_max - b.y_min));
     const ox = (w - scale * (b.x_max - b.x_min)) / 2;
