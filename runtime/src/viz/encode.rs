@@ -13,6 +13,7 @@
 //! frame before its run, to diff against.
 
 use super::VizError;
+use super::lzw::Lzw;
 use super::raster::{Canvas, Rect, Rgb};
 use std::io::Write;
 use std::sync::mpsc;
@@ -120,6 +121,7 @@ fn encode_run(
     let mut cur = bg_idx.to_vec();
     let mut prev = bg_idx.to_vec();
     let mut prev_rect = Rect::EMPTY;
+    let mut dict = Lzw::new();
     let copy = |dst: &mut [u8], src: &[u8], r: Rect| {
         if !r.is_empty() {
             for y in r.y0..r.y1 {
@@ -133,9 +135,10 @@ fn encode_run(
         (frames.draw)(k, &mut canvas)?;
         let rect = canvas.dirty;
         copy(&mut cur, bg_idx, prev_rect);
-        if !rect.is_empty() {
-            for y in rect.y0..rect.y1 {
-                let (a, b) = (y * w + rect.x0, y * w + rect.x1);
+        // Only the shapes' own rectangles differ from the background inside `rect`.
+        for r in canvas.drawn.iter().filter(|r| !r.is_empty()) {
+            for y in r.y0..r.y1 {
+                let (a, b) = (y * w + r.x0, y * w + r.x1);
                 quant.map_into(&canvas.rgb[3 * a..3 * b], &mut cur[a..b]);
             }
         }
@@ -154,7 +157,7 @@ fn encode_run(
             frame.delay = frames.delays[k];
             frame.dispose = gif::DisposalMethod::Keep;
             let mut lzw = Vec::with_capacity(frame.buffer.len() / 4);
-            super::lzw::encode(&frame.buffer, 8, &mut lzw);
+            dict.encode(&frame.buffer, 8, &mut lzw);
             frame.buffer = lzw.into();
             emit(k, frame);
         }

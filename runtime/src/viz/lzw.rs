@@ -1,20 +1,47 @@
 //! GIF's LZW compression (variable-width codes, least significant bit first), with a dense
-//! dictionary: the child of code `c` by byte `b` is `table[256 c + b]`, one array read per
-//! input byte. Animation deltas are mostly long runs of the transparent index, which this
-//! compresses several times faster than a general-purpose encoder.
+//! dictionary: the child of code `c` by byte `b` is `table[4096 b + c]`, one array read per
+//! input byte. Animation deltas are mostly long runs of the transparent index, whose codes
+//! are consecutive and so neighbours in this layout; the table is kept between frames and only
+//! its used entries are cleared.
 //!
 //! Codes start `m + 1` bits wide (`m` the minimum code size), after a clear code `2^m`; a
 //! code is widened (up to 12 bits) once the next dictionary entry no longer fits, as GIF
 //! decoders expect; when the dictionary reaches code 4095 a clear code restarts it. The stream
 //! ends with the end code `2^m + 1`.
 
-/// Compresses `data` (indices below `2^m`) into `out`: the byte `m`, then the code stream, as
-/// `gif::Encoder::write_lzw_pre_encoded_frame` expects.
-pub(crate) fn encode(data: &[u8], m: u8, out: &mut Vec<u8>) {
+/// A reusable dictionary.
+pub(crate) struct Lzw {
+    table: Vec<u16>,
+    used: Vec<u32>,
+}
+
+impl Lzw {
+    pub fn new() -> Lzw {
+        Lzw {
+            table: vec![0; 4096 * 256],
+            used: Vec::with_capacity(4096),
+        }
+    }
+
+    fn reset(&mut self) {
+        for &i in &self.used {
+            self.table[i as usize] = 0;
+        }
+        self.used.clear();
+    }
+
+    /// Compresses `data` (indices below `2^m`) into `out`: the byte `m`, then the code
+    /// stream, as `gif::Encoder::write_lzw_pre_encoded_frame` expects.
+    pub fn encode(&mut self, data: &[u8], m: u8, out: &mut Vec<u8>) {
+        self.reset();
+        encode(self, data, m, out);
+    }
+}
+
+fn encode(dict: &mut Lzw, data: &[u8], m: u8, out: &mut Vec<u8>) {
     out.push(m);
     let clear = 1u32 << m;
     let end = clear + 1;
-    let mut table = vec![0u16; 4096 * 256];
     let mut bits = Bits { acc: 0, n: 0, out };
     let mut width = m as u32 + 1;
     let mut next = end + 1;
@@ -26,8 +53,8 @@ pub(crate) fn encode(data: &[u8], m: u8, out: &mut Vec<u8>) {
     };
     let mut prefix = first as u32;
     for &c in rest {
-        let slot = (prefix as usize) << 8 | c as usize;
-        let child = table[slot];
+        let slot = (c as usize) << 12 | prefix as usize;
+        let child = dict.table[slot];
         if child != 0 {
             prefix = child as u32;
             continue;
@@ -35,14 +62,15 @@ pub(crate) fn encode(data: &[u8], m: u8, out: &mut Vec<u8>) {
         bits.put(prefix, width);
         if next >= 4095 {
             bits.put(clear, width);
-            table.fill(0);
+            dict.reset();
             width = m as u32 + 1;
             next = end + 1;
         } else {
             if next >= 1 << width && width < 12 {
                 width += 1;
             }
-            table[slot] = next as u16;
+            dict.table[slot] = next as u16;
+            dict.used.push(slot as u32);
             next += 1;
         }
         prefix = c as u32;
@@ -111,13 +139,14 @@ mod tests {
             .map(|(&a, &b)| if a < 40 { a } else { b })
             .collect();
         let small: Vec<u8> = random.iter().map(|v| v & 3).collect();
+        let mut lzw = super::Lzw::new();
         for (data, m) in [(random, 8), (runs, 8), (mixed, 8), (small, 2)] {
             let palette: Vec<u8> = (0..(3usize << m)).map(|i| i as u8).collect();
             let mut file = Vec::new();
             {
                 let mut enc = gif::Encoder::new(&mut file, w, h, &palette).unwrap();
                 let mut buffer = Vec::new();
-                super::encode(&data, m, &mut buffer);
+                lzw.encode(&data, m, &mut buffer);
                 let frame = gif::Frame {
                     width: w,
                     height: h,

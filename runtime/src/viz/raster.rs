@@ -18,6 +18,8 @@ pub(crate) struct Canvas {
     pub rgb: Vec<u8>,
     /// The pixel rectangle `[x0, x1) × [y0, y1)` drawn since the last [`Canvas::restore`].
     pub dirty: Rect,
+    /// The rectangle of every shape drawn since then (their union is `dirty`).
+    pub drawn: Vec<Rect>,
 }
 
 /// A pixel rectangle `[x0, x1) × [y0, y1)`; empty when `x0 >= x1` or `y0 >= y1`.
@@ -66,6 +68,7 @@ impl Canvas {
             height,
             rgb: background.to_vec(),
             dirty: Rect::EMPTY,
+            drawn: Vec::new(),
         }
     }
 
@@ -79,6 +82,7 @@ impl Canvas {
             }
         }
         self.dirty = Rect::EMPTY;
+        self.drawn.clear();
     }
 
     /// The pixel rectangle covering `[x0, x1] × [y0, y1]` (continuous coordinates, pixel
@@ -93,6 +97,7 @@ impl Canvas {
         };
         if !r.is_empty() {
             self.dirty = self.dirty.union(r);
+            self.drawn.push(r);
         }
         r
     }
