@@ -205,14 +205,13 @@ fn delta_frame(prev: &[u8], next: &[u8], w: usize, within: Rect) -> gif::Frame<'
     }
     let mut buffer = Vec::with_capacity((x1 - x0 + 1) * (y1 - y0 + 1));
     for y in y0..=y1 {
-        for x in x0..=x1 {
-            let i = y * w + x;
-            buffer.push(if prev[i] == next[i] {
-                TRANSPARENT
-            } else {
-                next[i]
-            });
-        }
+        let row = y * w + x0..y * w + x1 + 1;
+        let (a, b) = (&prev[row.clone()], &next[row]);
+        buffer.extend(
+            a.iter()
+                .zip(b)
+                .map(|(&p, &q)| if p == q { TRANSPARENT } else { q }),
+        );
     }
     gif::Frame {
         left: x0 as u16,

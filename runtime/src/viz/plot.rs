@@ -118,22 +118,21 @@ pub(crate) fn downsample(rgb: &[u8], width: u32, height: u32, k: u32) -> Vec<u8>
     let big_w = w * k;
     let mut out = vec![0u8; 3 * w * h];
     let area = (k * k) as u32;
-    for y in 0..h {
-        for x in 0..w {
-            let mut sum = [0u32; 3];
-            for dy in 0..k {
-                let row = (y * k + dy) * big_w;
-                for dx in 0..k {
-                    let i = 3 * (row + x * k + dx);
-                    sum[0] += rgb[i] as u32;
-                    sum[1] += rgb[i + 1] as u32;
-                    sum[2] += rgb[i + 2] as u32;
+    let mut sums = vec![0u32; 3 * w];
+    for (y, out_row) in out.chunks_exact_mut(3 * w).enumerate() {
+        sums.fill(0);
+        for dy in 0..k {
+            let row = &rgb[3 * (y * k + dy) * big_w..3 * (y * k + dy + 1) * big_w];
+            for (sum, block) in sums.chunks_exact_mut(3).zip(row.chunks_exact(3 * k)) {
+                for px in block.chunks_exact(3) {
+                    sum[0] += px[0] as u32;
+                    sum[1] += px[1] as u32;
+                    sum[2] += px[2] as u32;
                 }
             }
-            let o = 3 * (y * w + x);
-            for c in 0..3 {
-                out[o + c] = ((sum[c] + area / 2) / area) as u8;
-            }
+        }
+        for (o, s) in out_row.iter_mut().zip(&sums) {
+            *o = ((s + area / 2) / area) as u8;
         }
     }
     out
