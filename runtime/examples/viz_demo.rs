@@ -8,7 +8,7 @@ use pydy_runtime::Trajectory;
 use pydy_runtime::viz::animate::{self, AnimationOptions};
 use pydy_runtime::viz::html::{self, HtmlOptions};
 use pydy_runtime::viz::plot::{self, PlotOptions};
-use pydy_runtime::viz::{CartPendulumScene, VizError};
+use pydy_runtime::viz::{PointGeometry, ViewPlane, Visual, VizError};
 use std::time::Instant;
 
 /// q0 = 0.5 e^{-0.2t} sin t, qi = π/2 + a_i e^{-0.3t} cos(w_i t + i), u = q̇, 100 samples/s.
@@ -56,7 +56,23 @@ fn main() -> Result<(), VizError> {
         source,
     })?;
     let traj = swing(links, t_end);
-    let geometry = CartPendulumScene::new(&vec![0.2; links]);
+    // Points P0 (the cart, a box) .. Pn, P(i) = P(i-1) + 0.2 (cos qi, sin qi, 0), in the xy plane.
+    let geometry = PointGeometry {
+        visual: Visual {
+            points: (0..=links).map(|i| format!("P{i}")).collect(),
+            chains: vec![(0..=links).collect()],
+            boxes: vec![0],
+            view: Some(ViewPlane::Xy),
+        },
+        nq: Some(links + 1),
+        positions: |x: &[f64], out: &mut [[f64; 3]]| {
+            out[0] = [x[0], 0.0, 0.0];
+            for i in 1..out.len() {
+                let p = out[i - 1];
+                out[i] = [p[0] + 0.2 * x[i].cos(), p[1] + 0.2 * x[i].sin(), 0.0];
+            }
+        },
+    };
     let timed = |what: &str, f: &mut dyn FnMut() -> Result<(), VizError>| -> Result<(), VizError> {
         let start = Instant::now();
         f()?;

@@ -109,9 +109,9 @@ impl Canvas {
         }
         let i = 3 * (y * self.width + x);
         let a = a.min(1.0);
-        for k in 0..3 {
-            let old = self.rgb[i + k] as f64;
-            self.rgb[i + k] = (old + a * (c[k] as f64 - old) + 0.5) as u8;
+        for (px, &ck) in self.rgb[i..i + 3].iter_mut().zip(&c) {
+            let old = *px as f64;
+            *px = (old + a * (ck as f64 - old) + 0.5) as u8;
         }
     }
 
