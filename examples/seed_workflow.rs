@@ -17,7 +17,7 @@ use pydy::codegen::{EmitOptions, compile, emit, systems::cart_pendulum};
 use pydy::runtime::ode::Method;
 use pydy::runtime::scenario::{self, StateWeight};
 use pydy::runtime::sim::Simulation;
-use pydy::runtime::viz::{animate, plot, scene::CartPendulumScene};
+use pydy::runtime::viz::{PointGeometry, ViewPlane, Visual, animate, plot};
 use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -108,7 +108,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(dir) = pictures {
         let dir = std::path::Path::new(&dir);
         let lengths: Vec<f64> = (0..n).map(|_| 1.0 / n as f64).collect();
-        let geometry = CartPendulumScene::new(&lengths);
+        // The cart P0 (a box) and the bobs Pi = P(i-1) + l (cos qi, sin qi, 0), in the xy plane.
+        let geometry = PointGeometry {
+            visual: Visual {
+                points: (0..=n).map(|i| format!("P{i}")).collect(),
+                chains: vec![(0..=n).collect()],
+                boxes: vec![0],
+                view: Some(ViewPlane::Xy),
+            },
+            nq: Some(n + 1),
+            positions: |x: &[f64], out: &mut [[f64; 3]]| {
+                out[0] = [x[0], 0.0, 0.0];
+                for (i, l) in lengths.iter().enumerate() {
+                    let p = out[i];
+                    out[i + 1] = [p[0] + l * x[i + 1].cos(), p[1] + l * x[i + 1].sin(), 0.0];
+                }
+            },
+        };
         let opts = plot::PlotOptions {
             title: format!("{n}-link cart pendulum balanced by LQR"),
             ..Default::default()
