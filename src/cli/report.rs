@@ -97,10 +97,11 @@ fn write_run(
     stem: &str,
     title: &str,
     model: &Model,
+    sys: &dyn pydy_runtime::System,
     run: &Run,
     ui: &Ui,
 ) -> anyhow::Result<()> {
-    let scene = simulate::scene_of(model);
+    let scene = simulate::scene_of(model, sys)?;
     let svg = dir.join(format!("{stem}.svg"));
     let opts = plot::PlotOptions {
         title: format!("{}: {title}", model.name),
@@ -157,7 +158,7 @@ pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let open = simulate::run(&model, sys.as_ref(), false, t_end, points, ui);
     spin.finish_and_clear();
     let open = open?;
-    write_run(dir, "open_loop", "open loop", &model, &open, ui)?;
+    write_run(dir, "open_loop", "open loop", &model, sys.as_ref(), &open, ui)?;
 
     let design = control::design(&model, sys.as_ref(), ui)?;
     let spin = ui.spinner("simulating the LQR closed loop");
@@ -167,7 +168,7 @@ pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     // reason to write no report.
     let closed_section = match &closed {
         Ok(run) => {
-            write_run(dir, "closed_loop", "LQR closed loop", &model, run, ui)?;
+            write_run(dir, "closed_loop", "LQR closed loop", &model, sys.as_ref(), run, ui)?;
             run_section(
                 "Closed loop: LQR balancing",
                 "closed_loop",

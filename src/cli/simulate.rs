@@ -8,11 +8,11 @@ use super::source;
 use super::system::runnable;
 use super::ui::Ui;
 use anyhow::Context as _;
-use pydy_codegen::model::Model;
+use pydy_codegen::model::{Model, View};
 use pydy_runtime::ode::{Method, Stats};
 use pydy_runtime::scenario::{self, LqrDesign};
 use pydy_runtime::sim::Simulation;
-use pydy_runtime::viz::{html, plot, scene::CartPendulumScene};
+use pydy_runtime::viz::{PointGeometry, SceneGeometry, ViewPlane, Visual, html, plot};
 use pydy_runtime::{System, Trajectory};
 use serde_json::json;
 use std::path::PathBuf;
@@ -101,20 +101,41 @@ pub fn run_json(run: &Run) -> serde_json::Value {
     v
 }
 
-/// The cart-pendulum scene of `model` (its link lengths).
-pub fn scene_of(model: &Model) -> CartPendulumScene {
-    // The link lengths l0..l(n-1) of the cart pendulum (the lead generalizes the scene).
-    let p = model.parameters();
-    let names = model.parameter_names();
-    let l: Vec<f64> = (0..model.links())
-        .filter_map(|i| {
-            names
-                .iter()
-                .position(|n| *n == format!("l{i}"))
-                .map(|k| p[k])
-        })
-        .collect();
-    CartPendulumScene::new(&l)
+/// The drawing of `model` from its `[visual]` section: the named points' positions come
+/// from the model's `point_positions` (generated code or the interpreter) at the current
+/// parameters. An input error if the model has no `[visual]` section.
+pub fn scene_of<'a>(model: &Model, sys: &'a dyn System) -> anyhow::Result<impl SceneGeometry + 'a> {
+    let Some(v) = model.visual() else {
+        return Err(super::error::input(format!(
+            "{} has no [visual] section, so there is nothing to draw (add one: chains = [[\"O\", \"P\"]])",
+            model.name
+        )));
+    };
+    let view = v.view.map(|w| match w {
+        View::Xy => ViewPlane::Xy,
+        View::Xz => ViewPlane::Xz,
+        View::Yz => ViewPlane::Yz,
+    });
+    let visual = Visual {
+        points: sys.visual_points(),
+        chains: v.chains,
+        boxes: v.boxes,
+        view,
+    };
+    let (nq, p) = (sys.nq(), model.parameters());
+    let len = 3 * visual.points.len();
+    Ok(PointGeometry {
+        visual,
+        nq: Some(nq),
+        positions: move |x: &[f64], out: &mut [[f64; 3]]| {
+            // Once per drawn frame, not per integration step: a small allocation is fine.
+            let mut buf = vec![0.0; len];
+            sys.point_positions(&x[..nq], &p, &mut buf);
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = [buf[3 * k], buf[3 * k + 1], buf[3 * k + 2]];
+            }
+        },
+    })
 }
 
 pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
@@ -134,6 +155,12 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let t_end = a.t_end.unwrap_or(model.simulation.t_end);
     let points = a.points.unwrap_or(model.simulation.points);
     let sys = runnable(&model, ui)?;
+    // Checked before the run: a model without a [visual] section cannot be drawn.
+    let scene = if a.animate.is_some() || a.html.is_some() {
+        Some(scene_of(&model, sys.as_ref())?)
+    } else {
+        None
+    };
     let t0 = std::time::Instant::now();
     let run = run(&model, sys.as_ref(), a.lqr, t_end, points, ui)?;
     ui.detail(&format!(
@@ -171,12 +198,11 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         plot::write_state_plot(p, traj, &opts).with_context(|| format!("--plot {}", shown(p)))?;
         ui.info(&format!("wrote {}", shown(p)));
     }
-    let scene = scene_of(&model);
-    if let Some(p) = &a.animate {
-        let frames = ui.progress_gif(p, traj, &scene)?;
+    if let (Some(p), Some(scene)) = (&a.animate, &scene) {
+        let frames = ui.progress_gif(p, traj, scene)?;
         ui.info(&format!("wrote {} ({frames} frames)", shown(p)));
     }
-    if let Some(p) = &a.html {
+    if let (Some(p), Some(scene)) = (&a.html, &scene) {
         let opts = html::HtmlOptions {
             title: format!(
                 "{}: {}",
@@ -189,7 +215,7 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
             ),
             ..Default::default()
         };
-        html::write_html(p, traj, &scene, &opts).with_context(|| format!("--html {}", shown(p)))?;
+        html::write_html(p, traj, scene, &opts).with_context(|| format!("--html {}", shown(p)))?;
         ui.info(&format!("wrote {}", shown(p)));
     }
     let none = outputs.iter().all(|(_, p)| p.is_none());
