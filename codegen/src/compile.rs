@@ -3,13 +3,19 @@
 //! [`compile`] derives every contract output ([`crate::outputs`]), lowers each generated
 //! function's outputs into its own program ([`crate::ir::lower`]; `rhs` lowers `M` and
 //! `F_full` together and appends the `LDLᵀ` solve of [`crate::ir::ldlt`]) and runs the pass
-//! pipeline ([`crate::ir::optimize`]). The result, a [`CompiledModel`], is what the emitter
+//! pipeline ([`crate::ir::optimize`]). The Jacobians are taken on the optimized n-ary
+//! programs of `F_full` and `M_full v` ([`crate::ir::diff`]), which `forcing_full` and both
+//! Jacobians of `F_full` share. [`compile_only`] compiles just the functions a caller needs
+//! (`eval` needs no `mass_matrix_full_times_jacobian_x`; a simulation without Jacobians
+//! needs none of them). The result, a [`CompiledModel`], is what the emitter
 //! writes and what the interpreter runs ([`CompiledModel::eval`]).
 
 use crate::emit::ident::{check_identifier, check_model_name};
 use crate::error::CodegenError;
 use crate::expr::{Context, ExprId, Matrix, Node};
-use crate::ir::{self, Args, Lowering, Output, PassStats, Program, Signature, interpret};
+use crate::ir::{
+    self, Args, Inst, Lowering, Output, PassStats, Program, Signature, Var, interpret,
+};
 use crate::mechanics::EquationsOfMotion;
 use crate::outputs::{Outputs, derive_outputs};
 
@@ -130,7 +136,8 @@ pub struct CompiledModel {
     pub inputs: Vec<String>,
     /// Default parameter values (finite).
     pub default_parameters: Vec<f64>,
-    /// The functions, in [`FnKind::ALL`] order (`total_energy` only when known).
+    /// The functions, in [`FnKind::ALL`] order (`total_energy` only when known; only the
+    /// requested ones after [`compile_only`]).
     pub functions: Vec<Function>,
     /// `mass_matrix_full` and `forcing_full` lowered and optimized as one program (for the
     /// op-count report: what they cost together).
@@ -155,6 +162,74 @@ fn lower_one(
         outs.push(l.matrix(m, name)?);
     }
     Ok(ir::optimize(l.finish(outs)))
+}
+
+/// A program lowered and through the n-ary stage of the pipeline, for several functions
+/// to continue from.
+type Staged = (Program, Vec<PassStats>);
+
+fn lower_nary(
+    ctx: &Context,
+    sig: &Signature,
+    m: &Matrix,
+    name: &str,
+) -> Result<Staged, CodegenError> {
+    let mut l = Lowering::new(ctx, sig);
+    let out = l.matrix(m, name)?;
+    Ok(ir::optimize_nary(l.finish(vec![out]), "lower"))
+}
+
+/// `M_full v` with `v` the input vector `Var::V`, through the n-ary stage.
+fn lower_mass_times_v(ctx: &Context, sig: &Signature, o: &Outputs) -> Result<Staged, CodegenError> {
+    let m = &o.mass_matrix_full;
+    let mut l = Lowering::new(ctx, sig);
+    let mut data = Vec::with_capacity(m.rows);
+    for i in 0..m.rows {
+        let mut terms = Vec::with_capacity(m.cols);
+        for j in 0..m.cols {
+            let e = m.get(i, j);
+            if ctx.is_zero(e) {
+                continue;
+            }
+            let mij = l.expr(e, "mass_matrix_full")?;
+            let b = l.builder();
+            let vj = b.push(Inst::Input(Var::V(j)));
+            let t = b.push(Inst::Prod {
+                coeff: ir::F64(1.0),
+                factors: if mij < vj {
+                    vec![(mij, 1), (vj, 1)]
+                } else {
+                    vec![(vj, 1), (mij, 1)]
+                },
+            });
+            terms.push((t, ir::F64(1.0)));
+        }
+        let b = l.builder();
+        data.push(match terms.as_slice() {
+            [] => b.constant(0.0),
+            _ => b.push(Inst::Sum {
+                constant: ir::F64(0.0),
+                terms,
+            }),
+        });
+    }
+    let out = Output {
+        name: "mass_matrix_full_times_v".into(),
+        rows: m.rows,
+        cols: 1,
+        data,
+    };
+    Ok(ir::optimize_nary(l.finish(vec![out]), "lower"))
+}
+
+/// The Jacobian of a staged program with respect to `wrt`, optimized; its statistics
+/// continue those of the program it differentiates.
+fn jacobian(base: &Staged, wrt: &[Var], name: &str) -> (Program, Vec<PassStats>) {
+    let j = ir::diff::jacobian(&base.0, wrt, name);
+    let (j, more) = ir::optimize_nary(j, "diff");
+    let mut stats = base.1.clone();
+    stats.extend(more);
+    ir::optimize_binary(j, stats)
 }
 
 /// The `rhs` program: `M_full ẋ = F_full` solved by blocks when `M_full` is block diagonal
@@ -222,8 +297,18 @@ fn check_names(what: &'static str, names: &[String]) -> Result<(), CodegenError>
     Ok(())
 }
 
-/// Compile `eom` (see the module docs).
+/// Compile `eom`: every function of the contract (see the module docs).
 pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledModel, CodegenError> {
+    compile_only(ctx, eom, &FnKind::ALL)
+}
+
+/// Compile only the functions in `kinds` (and the joint `M_full + F_full` report program);
+/// [`CompiledModel::function`] is `None` for the others.
+pub fn compile_only(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    kinds: &[FnKind],
+) -> Result<CompiledModel, CodegenError> {
     check_model_name(&eom.name)?;
     let o = derive_outputs(ctx, eom)?;
     let parameters: Vec<String> = o.p.iter().map(|&e| atom_name(ctx, e)).collect();
@@ -257,24 +342,43 @@ pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledMod
     }
     let sig = Signature::of(&o);
     let ctx = &*ctx;
+    let x: Vec<Var> = (0..o.q.len())
+        .map(Var::Q)
+        .chain((0..o.u.len()).map(Var::U))
+        .collect();
+    let r: Vec<Var> = (0..o.r.len()).map(Var::R).collect();
+    let needs_f = [
+        FnKind::ForcingFull,
+        FnKind::ForcingFullJacobianX,
+        FnKind::ForcingFullJacobianR,
+    ]
+    .iter()
+    .any(|k| kinds.contains(k));
+    let staged_f = match needs_f {
+        true => Some(lower_nary(
+            ctx,
+            &sig,
+            &o.forcing_full,
+            FnKind::ForcingFull.name(),
+        )?),
+        false => None,
+    };
+    let staged_f = || staged_f.as_ref().expect("forcing_full staged");
     let mut functions = Vec::new();
-    for kind in FnKind::ALL {
+    for kind in FnKind::ALL.into_iter().filter(|k| kinds.contains(k)) {
         let (program, stats) = match kind {
             FnKind::MassMatrix => lower_one(ctx, &sig, &[(&o.mass_matrix, kind.name())])?,
             FnKind::Forcing => lower_one(ctx, &sig, &[(&o.forcing, kind.name())])?,
             FnKind::MassMatrixFull => lower_one(ctx, &sig, &[(&o.mass_matrix_full, kind.name())])?,
-            FnKind::ForcingFull => lower_one(ctx, &sig, &[(&o.forcing_full, kind.name())])?,
-            FnKind::ForcingFullJacobianX => {
-                lower_one(ctx, &sig, &[(&o.forcing_full_jacobian_x, kind.name())])?
+            FnKind::ForcingFull => {
+                let (p, s) = staged_f().clone();
+                ir::optimize_binary(p, s)
             }
-            FnKind::ForcingFullJacobianR => {
-                lower_one(ctx, &sig, &[(&o.forcing_full_jacobian_r, kind.name())])?
+            FnKind::ForcingFullJacobianX => jacobian(staged_f(), &x, kind.name()),
+            FnKind::ForcingFullJacobianR => jacobian(staged_f(), &r, kind.name()),
+            FnKind::MassMatrixFullTimesJacobianX => {
+                jacobian(&lower_mass_times_v(ctx, &sig, &o)?, &x, kind.name())
             }
-            FnKind::MassMatrixFullTimesJacobianX => lower_one(
-                ctx,
-                &sig,
-                &[(&o.mass_matrix_full_times_jacobian_x, kind.name())],
-            )?,
             FnKind::Rhs => lower_rhs(ctx, &sig, &o)?,
             FnKind::TotalEnergy => match &o.total_energy {
                 Some(e) => lower_one(ctx, &sig, &[(e, kind.name())])?,

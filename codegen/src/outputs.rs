@@ -9,9 +9,13 @@
 //!   exact at any operating point, not only at equilibria,
 //! * `total_energy = T + V` when the mechanics layer provides the energies.
 //!
-//! All derivatives are symbolic and memoized on the DAG ([`Context::diff`]): each node is
-//! differentiated once per variable, and subexpressions free of a variable are skipped by
-//! their variable masks.
+//! [`derive_outputs`] gives the matrices that the compiler lowers, and the Jacobians as
+//! *what* they differentiate: [`compile`](crate::compile()) builds them on the optimized IR
+//! ([`crate::ir::diff`]), where the structure of `F_full` and `M_full v` is shared, not on
+//! the DAG, where each derivative of an n-ary product is multiplied out (`O(n⁴)` work at
+//! `n` links). The symbolic Jacobians on the DAG ([`Context::diff`], memoized per node and
+//! variable) are an independent route, filled in on request by
+//! [`Outputs::with_symbolic_jacobians`] (the tests compare the two).
 
 use crate::error::CodegenError;
 use crate::expr::{Context, ExprId, Matrix, Node};
@@ -42,12 +46,12 @@ pub struct Outputs {
     pub mass_matrix_full: Matrix,
     /// `F_full(x, r, t)`, `nx × 1`.
     pub forcing_full: Matrix,
-    /// `∂F_full/∂x`, `nx × nx`.
-    pub forcing_full_jacobian_x: Matrix,
-    /// `∂F_full/∂r`, `nx × nr`.
-    pub forcing_full_jacobian_r: Matrix,
-    /// `∂(M_full(x)·v)/∂x`, `nx × nx`.
-    pub mass_matrix_full_times_jacobian_x: Matrix,
+    /// `∂F_full/∂x`, `nx × nx`, on the DAG (only after [`Outputs::with_symbolic_jacobians`]).
+    pub forcing_full_jacobian_x: Option<Matrix>,
+    /// `∂F_full/∂r`, `nx × nr`, on the DAG (as above).
+    pub forcing_full_jacobian_r: Option<Matrix>,
+    /// `∂(M_full(x)·v)/∂x`, `nx × nx`, on the DAG (as above).
+    pub mass_matrix_full_times_jacobian_x: Option<Matrix>,
     /// `T + V`, `1 × 1`, if known.
     pub total_energy: Option<Matrix>,
 }
@@ -56,6 +60,31 @@ impl Outputs {
     /// `[q; u]`, the state atoms.
     pub fn x(&self) -> Vec<ExprId> {
         self.q.iter().chain(&self.u).copied().collect()
+    }
+
+    /// The same outputs with the three Jacobians computed symbolically on the DAG.
+    pub fn with_symbolic_jacobians(mut self, ctx: &mut Context) -> Result<Outputs, CodegenError> {
+        let x = self.x();
+        let nx = x.len();
+        let jx = self.forcing_full.jacobian(ctx, &x)?;
+        let jr = self.forcing_full.jacobian(ctx, &self.r)?;
+        let mut mv = Vec::with_capacity(nx);
+        for i in 0..nx {
+            let mut terms = Vec::with_capacity(nx);
+            for (j, &vj) in self.v.iter().enumerate() {
+                let m = self.mass_matrix_full.get(i, j);
+                if !ctx.is_zero(m) {
+                    terms.push(ctx.mul(m, vj));
+                }
+            }
+            mv.push(ctx.sum(terms));
+        }
+        let mvj = Matrix::column(mv).jacobian(ctx, &x)?;
+        ctx.check()?;
+        self.forcing_full_jacobian_x = Some(jx);
+        self.forcing_full_jacobian_r = Some(jr);
+        self.mass_matrix_full_times_jacobian_x = Some(mvj);
+        Ok(self)
     }
 }
 
@@ -118,25 +147,10 @@ pub fn derive_outputs(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<Outp
             ));
         }
     }
-    let x: Vec<ExprId> = eom.q.iter().chain(&eom.u).copied().collect();
-    let jx = eom.forcing_full.jacobian(ctx, &x)?;
-    let jr = eom.forcing_full.jacobian(ctx, &eom.r)?;
     let mut v = Vec::with_capacity(nx);
     for i in 0..nx {
         v.push(fresh_symbol(ctx, &format!("v{i}"))?);
     }
-    let mut mv = Vec::with_capacity(nx);
-    for i in 0..nx {
-        let mut terms = Vec::with_capacity(nx);
-        for (j, &vj) in v.iter().enumerate() {
-            let m = eom.mass_matrix_full.get(i, j);
-            if !ctx.is_zero(m) {
-                terms.push(ctx.mul(m, vj));
-            }
-        }
-        mv.push(ctx.sum(terms));
-    }
-    let mvj = Matrix::column(mv).jacobian(ctx, &x)?;
     let total_energy = eom.energy.map(|(t, v)| {
         let e = ctx.add(t, v);
         Matrix::column(vec![e])
@@ -154,9 +168,9 @@ pub fn derive_outputs(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<Outp
         forcing: eom.forcing.clone(),
         mass_matrix_full: eom.mass_matrix_full.clone(),
         forcing_full: eom.forcing_full.clone(),
-        forcing_full_jacobian_x: jx,
-        forcing_full_jacobian_r: jr,
-        mass_matrix_full_times_jacobian_x: mvj,
+        forcing_full_jacobian_x: None,
+        forcing_full_jacobian_r: None,
+        mass_matrix_full_times_jacobian_x: None,
         total_energy,
     })
 }

@@ -12,7 +12,7 @@ use anyhow::Context as _;
 use pydy_codegen::expr::Context;
 use pydy_codegen::mechanics::EquationsOfMotion;
 use pydy_codegen::model::quote;
-use pydy_codegen::{CompiledModel, FnKind, compile};
+use pydy_codegen::{CompiledModel, FnKind, compile_only};
 use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::fmt;
@@ -167,6 +167,17 @@ struct Output {
     cases: Vec<CaseResult>,
 }
 
+/// The functions [`evaluate_case`] runs: only these are compiled.
+const EVALUATED: [FnKind; 7] = [
+    FnKind::MassMatrix,
+    FnKind::Forcing,
+    FnKind::MassMatrixFull,
+    FnKind::ForcingFull,
+    FnKind::ForcingFullJacobianX,
+    FnKind::ForcingFullJacobianR,
+    FnKind::Rhs,
+];
+
 /// The compiled model: one optimized IR program per generated function, run by the IR
 /// interpreter, so `eval` checks exactly the programs the emitter writes.
 pub struct Evaluable {
@@ -175,7 +186,7 @@ pub struct Evaluable {
 
 impl Evaluable {
     pub fn new(mut ctx: Context, eom: EquationsOfMotion) -> anyhow::Result<Evaluable> {
-        let model = compile(&mut ctx, &eom)
+        let model = compile_only(&mut ctx, &eom, &EVALUATED)
             .map_err(|e| anyhow::anyhow!("cannot compile {}: {e}", eom.name))?;
         Ok(Evaluable { model })
     }

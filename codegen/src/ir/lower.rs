@@ -85,10 +85,7 @@ impl<'a> Lowering<'a> {
         if let Some(&v) = self.memo.get(&root) {
             return Ok(v);
         }
-        for e in self.ctx.topo_order(&[root]) {
-            if self.memo.contains_key(&e) {
-                continue;
-            }
+        for e in self.unlowered(root) {
             let inst = match self.ctx.node(e) {
                 Node::Num(r) => Inst::Const(F64(r.to_f64())),
                 Node::Sym(_) | Node::Dyn { .. } | Node::Time => {
@@ -143,6 +140,29 @@ impl<'a> Lowering<'a> {
             self.memo.insert(e, v);
         }
         Ok(self.memo[&root])
+    }
+
+    /// The nodes under `root` not lowered yet, children before parents: the DAG's
+    /// topological order with every lowered subgraph left out (its nodes are all lowered),
+    /// so lowering many outputs costs what is new in each, not the size of its subgraph.
+    fn unlowered(&self, root: ExprId) -> Vec<ExprId> {
+        let mut seen: crate::expr::hash::FxHashSet<ExprId> = Default::default();
+        let mut order = Vec::new();
+        let mut stack = vec![(root, false)];
+        while let Some((e, expanded)) = stack.pop() {
+            if expanded {
+                order.push(e);
+                continue;
+            }
+            if self.memo.contains_key(&e) || !seen.insert(e) {
+                continue;
+            }
+            stack.push((e, true));
+            let before = stack.len();
+            stack.extend(self.ctx.children(e).into_iter().map(|c| (c, false)));
+            stack[before..].reverse();
+        }
+        order
     }
 
     /// Lower a matrix into an [`Output`] named `name`.

@@ -29,6 +29,7 @@
 
 pub mod cse;
 pub mod dce;
+pub mod diff;
 pub mod factor;
 pub mod fold;
 pub mod interp;
@@ -367,28 +368,76 @@ pub(crate) fn remap_outputs(outputs: &[Output], map: &[Val]) -> Vec<Output> {
 /// A pass: a program in, a rewritten program out.
 pub type Pass = fn(&Program) -> Program;
 
+/// The n-ary stage: the passes that share structure before anything is made binary
+/// (what [`diff::jacobian`] differentiates).
+const NARY: [(&str, Pass); 3] = [
+    ("partial_sums", partial_sums::run),
+    ("factor", factor::run),
+    ("dce", dce::run),
+];
+
+/// The binary stage, after the n-ary one.
+const BINARY: [(&str, Pass); 8] = [
+    ("linearize", linearize::run),
+    ("fold", fold::run),
+    ("negation", negation::run),
+    ("powers", powers::run),
+    ("fold", fold::run),
+    ("sin_cos", sin_cos::run),
+    ("cse", cse::run),
+    ("dce", dce::run),
+];
+
+fn run_passes(
+    mut p: Program,
+    passes: &[(&'static str, Pass)],
+    stats: &mut Vec<PassStats>,
+) -> Program {
+    for &(name, pass) in passes {
+        p = pass(&p);
+        check(&p, name);
+        stats.push(PassStats::new(name, &p));
+    }
+    p
+}
+
+/// The IR validator after a pass: always under `cfg(test)` and in debug builds, and in any
+/// build when the environment variable `PYDY_VALIDATE_IR` is set (the integration tests
+/// set it, so a release test run validates every pass).
+fn check(p: &Program, after: &str) {
+    static FORCED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    let forced = *FORCED.get_or_init(|| std::env::var_os("PYDY_VALIDATE_IR").is_some());
+    if cfg!(any(test, debug_assertions)) || forced {
+        if let Err(e) = p.validate() {
+            panic!("invalid IR after {after}: {e}");
+        }
+    }
+}
+
+/// Run the n-ary stage on a lowered program (statistics start with `first`, the label of
+/// the program as given).
+pub fn optimize_nary(p: Program, first: &'static str) -> (Program, Vec<PassStats>) {
+    let mut stats = vec![PassStats::new(first, &p)];
+    let p = dce::run(&p);
+    check(&p, "dce");
+    let p = run_passes(p, &NARY, &mut stats);
+    (p, stats)
+}
+
+/// Run the binary stage on a program from [`optimize_nary`], appending to its statistics.
+pub fn optimize_binary(p: Program, mut stats: Vec<PassStats>) -> (Program, Vec<PassStats>) {
+    let p = run_passes(p, &BINARY, &mut stats);
+    (p, stats)
+}
+
 /// Run the whole pipeline on a lowered program; returns the optimized program and the
 /// operation counts after lowering and after each pass.
 pub fn optimize(p: Program) -> (Program, Vec<PassStats>) {
-    let mut stats = vec![PassStats::new("lower", &p)];
-    let passes: [(&str, Pass); 11] = [
-        ("partial_sums", partial_sums::run),
-        ("factor", factor::run),
-        ("dce", dce::run),
-        ("linearize", linearize::run),
-        ("fold", fold::run),
-        ("negation", negation::run),
-        ("powers", powers::run),
-        ("fold", fold::run),
-        ("sin_cos", sin_cos::run),
-        ("cse", cse::run),
-        ("dce", dce::run),
-    ];
-    let mut p = dce::run(&p);
-    for (name, pass) in passes {
-        p = pass(&p);
-        debug_assert_eq!(p.validate(), Ok(()), "after {name}");
-        stats.push(PassStats::new(name, &p));
-    }
-    (p, stats)
+    let (p, stats) = optimize_nary(p, "lower");
+    optimize_binary(p, stats)
+}
+
+/// The names of the passes [`optimize`] runs, in order (after the initial `dce`).
+pub fn pass_names() -> impl Iterator<Item = &'static str> {
+    NARY.iter().chain(&BINARY).map(|p| p.0)
 }
