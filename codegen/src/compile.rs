@@ -14,7 +14,7 @@ use crate::emit::ident::{check_identifier, check_model_name};
 use crate::error::CodegenError;
 use crate::expr::{Context, ExprId, Matrix, Node};
 use crate::ir::{
-    self, Args, Inst, Lowering, Output, PassStats, Program, Signature, Var, interpret,
+    self, Args, Inst, Lowering, Observer, Output, PassStats, Program, Signature, Var, interpret,
 };
 use crate::mechanics::EquationsOfMotion;
 use crate::outputs::{Outputs, derive_outputs};
@@ -155,13 +155,14 @@ fn lower_one(
     ctx: &Context,
     sig: &Signature,
     mats: &[(&Matrix, &str)],
+    obs: Observer<'_>,
 ) -> Result<(Program, Vec<PassStats>), CodegenError> {
     let mut l = Lowering::new(ctx, sig);
     let mut outs = Vec::new();
     for (m, name) in mats {
         outs.push(l.matrix(m, name)?);
     }
-    Ok(ir::optimize(l.finish(outs)))
+    Ok(ir::optimize_observed(l.finish(outs), obs))
 }
 
 /// A program lowered and through the n-ary stage of the pipeline, for several functions
@@ -173,14 +174,20 @@ fn lower_nary(
     sig: &Signature,
     m: &Matrix,
     name: &str,
+    obs: Observer<'_>,
 ) -> Result<Staged, CodegenError> {
     let mut l = Lowering::new(ctx, sig);
     let out = l.matrix(m, name)?;
-    Ok(ir::optimize_nary(l.finish(vec![out]), "lower"))
+    Ok(ir::optimize_nary(l.finish(vec![out]), "lower", obs))
 }
 
 /// `M_full v` with `v` the input vector `Var::V`, through the n-ary stage.
-fn lower_mass_times_v(ctx: &Context, sig: &Signature, o: &Outputs) -> Result<Staged, CodegenError> {
+fn lower_mass_times_v(
+    ctx: &Context,
+    sig: &Signature,
+    o: &Outputs,
+    obs: Observer<'_>,
+) -> Result<Staged, CodegenError> {
     let m = &o.mass_matrix_full;
     let mut l = Lowering::new(ctx, sig);
     let mut data = Vec::with_capacity(m.rows);
@@ -194,14 +201,15 @@ fn lower_mass_times_v(ctx: &Context, sig: &Signature, o: &Outputs) -> Result<Sta
             let mij = l.expr(e, "mass_matrix_full")?;
             let b = l.builder();
             let vj = b.push(Inst::Input(Var::V(j)));
-            let t = b.push(Inst::Prod {
-                coeff: ir::F64(1.0),
-                factors: if mij < vj {
-                    vec![(mij, 1), (vj, 1)]
-                } else {
-                    vec![(vj, 1), (mij, 1)]
-                },
-            });
+            // `M_ij v_j` as one product (as the DAG would multiply it), so that the n-ary
+            // passes see the factors of `M_ij` next to `v_j`.
+            let (coeff, mut factors) = match b.inst(mij) {
+                Inst::Prod { coeff, factors } => (*coeff, factors.clone()),
+                _ => (ir::F64(1.0), vec![(mij, 1)]),
+            };
+            factors.push((vj, 1));
+            factors.sort_unstable();
+            let t = b.push(Inst::Prod { coeff, factors });
             terms.push((t, ir::F64(1.0)));
         }
         let b = l.builder();
@@ -219,17 +227,22 @@ fn lower_mass_times_v(ctx: &Context, sig: &Signature, o: &Outputs) -> Result<Sta
         cols: 1,
         data,
     };
-    Ok(ir::optimize_nary(l.finish(vec![out]), "lower"))
+    Ok(ir::optimize_nary(l.finish(vec![out]), "lower", obs))
 }
 
 /// The Jacobian of a staged program with respect to `wrt`, optimized; its statistics
 /// continue those of the program it differentiates.
-fn jacobian(base: &Staged, wrt: &[Var], name: &str) -> (Program, Vec<PassStats>) {
+fn jacobian(
+    base: &Staged,
+    wrt: &[Var],
+    name: &str,
+    obs: Observer<'_>,
+) -> (Program, Vec<PassStats>) {
     let j = ir::diff::jacobian(&base.0, wrt, name);
-    let (j, more) = ir::optimize_nary(j, "diff");
+    let (j, more) = ir::optimize_nary(j, "diff", obs);
     let mut stats = base.1.clone();
     stats.extend(more);
-    ir::optimize_binary(j, stats)
+    ir::optimize_binary(j, stats, obs)
 }
 
 /// The `rhs` program: `M_full ẋ = F_full` solved by blocks when `M_full` is block diagonal
@@ -238,6 +251,7 @@ fn lower_rhs(
     ctx: &Context,
     sig: &Signature,
     o: &Outputs,
+    obs: Observer<'_>,
 ) -> Result<(Program, Vec<PassStats>), CodegenError> {
     let nq = o.q.len();
     let nx = nq + o.u.len();
@@ -287,7 +301,7 @@ fn lower_rhs(
         cols: 1,
         data: xdot,
     };
-    Ok(ir::optimize(l.finish(vec![out])))
+    Ok(ir::optimize_observed(l.finish(vec![out]), obs))
 }
 
 fn check_names(what: &'static str, names: &[String]) -> Result<(), CodegenError> {
@@ -308,6 +322,18 @@ pub fn compile_only(
     ctx: &mut Context,
     eom: &EquationsOfMotion,
     kinds: &[FnKind],
+) -> Result<CompiledModel, CodegenError> {
+    compile_observed(ctx, eom, kinds, &mut |_, _, _| {})
+}
+
+/// [`compile_only`], showing every intermediate program of every function to `observe`
+/// (the function, the stage and the program after it). The staged `forcing_full` that its
+/// Jacobians differentiate is shown once, as [`FnKind::ForcingFull`]'s.
+pub fn compile_observed(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    kinds: &[FnKind],
+    observe: &mut dyn FnMut(FnKind, &'static str, &Program),
 ) -> Result<CompiledModel, CodegenError> {
     check_model_name(&eom.name)?;
     let o = derive_outputs(ctx, eom)?;
@@ -360,28 +386,33 @@ pub fn compile_only(
             &sig,
             &o.forcing_full,
             FnKind::ForcingFull.name(),
+            &mut |s, p| observe(FnKind::ForcingFull, s, p),
         )?),
         false => None,
     };
     let staged_f = || staged_f.as_ref().expect("forcing_full staged");
     let mut functions = Vec::new();
     for kind in FnKind::ALL.into_iter().filter(|k| kinds.contains(k)) {
+        let obs = &mut |s: &'static str, p: &Program| observe(kind, s, p);
         let (program, stats) = match kind {
-            FnKind::MassMatrix => lower_one(ctx, &sig, &[(&o.mass_matrix, kind.name())])?,
-            FnKind::Forcing => lower_one(ctx, &sig, &[(&o.forcing, kind.name())])?,
-            FnKind::MassMatrixFull => lower_one(ctx, &sig, &[(&o.mass_matrix_full, kind.name())])?,
+            FnKind::MassMatrix => lower_one(ctx, &sig, &[(&o.mass_matrix, kind.name())], obs)?,
+            FnKind::Forcing => lower_one(ctx, &sig, &[(&o.forcing, kind.name())], obs)?,
+            FnKind::MassMatrixFull => {
+                lower_one(ctx, &sig, &[(&o.mass_matrix_full, kind.name())], obs)?
+            }
             FnKind::ForcingFull => {
                 let (p, s) = staged_f().clone();
-                ir::optimize_binary(p, s)
+                ir::optimize_binary(p, s, obs)
             }
-            FnKind::ForcingFullJacobianX => jacobian(staged_f(), &x, kind.name()),
-            FnKind::ForcingFullJacobianR => jacobian(staged_f(), &r, kind.name()),
+            FnKind::ForcingFullJacobianX => jacobian(staged_f(), &x, kind.name(), obs),
+            FnKind::ForcingFullJacobianR => jacobian(staged_f(), &r, kind.name(), obs),
             FnKind::MassMatrixFullTimesJacobianX => {
-                jacobian(&lower_mass_times_v(ctx, &sig, &o)?, &x, kind.name())
+                let mv = lower_mass_times_v(ctx, &sig, &o, obs)?;
+                jacobian(&mv, &x, kind.name(), obs)
             }
-            FnKind::Rhs => lower_rhs(ctx, &sig, &o)?,
+            FnKind::Rhs => lower_rhs(ctx, &sig, &o, obs)?,
             FnKind::TotalEnergy => match &o.total_energy {
-                Some(e) => lower_one(ctx, &sig, &[(e, kind.name())])?,
+                Some(e) => lower_one(ctx, &sig, &[(e, kind.name())], obs)?,
                 None => continue,
             },
         };
@@ -398,6 +429,7 @@ pub fn compile_only(
             (&o.mass_matrix_full, "mass_matrix_full"),
             (&o.forcing_full, "forcing_full"),
         ],
+        &mut |_, _| {},
     )?;
     let joint_full = Function {
         kind: FnKind::MassMatrixFull,

@@ -23,36 +23,98 @@
 use super::{Builder, F64, Inst, Output, Program, Val, Var};
 use crate::expr::{Func, Func2};
 
-/// `Σ cᵢ vᵢ` over the given terms (`None` is zero); constants are folded into the sum.
+/// A scaled value `c · s` written as the product `Prod{c, [s]}` (how a negated sum is
+/// returned), seen through: `(s, c)`.
+fn scaled(b: &Builder, v: Val) -> (Val, f64) {
+    match b.inst(v) {
+        Inst::Prod { coeff, factors } if factors.len() == 1 && factors[0].1 == 1 => {
+            (factors[0].0, coeff.0)
+        }
+        _ => (v, 1.0),
+    }
+}
+
+/// `Σ cᵢ vᵢ` over the given terms (`None` is zero), in a canonical form, so that sums that
+/// are equal up to sign are one value: constants folded, terms sorted by value and merged,
+/// and a sum whose first term is negative written as `−(−sum)`.
 fn sum(b: &mut Builder, terms: Vec<(Val, f64)>) -> Option<Val> {
     let mut constant = 0.0;
-    let mut ts: Vec<(Val, F64)> = Vec::with_capacity(terms.len());
+    let mut ts: Vec<(Val, f64)> = Vec::with_capacity(terms.len());
     for (v, c) in terms {
+        let (v, k) = scaled(b, v);
+        // A product's coefficient moves into the sum: `c·(k·Π) = (ck)·Π`.
+        let (v, k) = match b.inst(v) {
+            Inst::Prod { coeff, factors } if coeff.0 != 1.0 => {
+                let (kk, fs) = (coeff.0, factors.clone());
+                let v = b.push(Inst::Prod {
+                    coeff: F64(1.0),
+                    factors: fs,
+                });
+                (v, k * kk)
+            }
+            _ => (v, k),
+        };
         match b.as_const(v) {
-            Some(k) => constant += c * k,
-            None => ts.push((v, F64(c))),
+            Some(x) => constant += c * k * x,
+            None => ts.push((v, c * k)),
         }
     }
-    match ts.as_slice() {
-        [] if constant == 0.0 => None,
-        [] => Some(b.constant(constant)),
-        [(v, c)] if c.0 == 1.0 && constant == 0.0 => Some(*v),
-        _ => Some(b.push(Inst::Sum {
-            constant: F64(constant),
-            terms: ts,
-        })),
+    ts.sort_unstable_by_key(|t| t.0);
+    let mut merged: Vec<(Val, f64)> = Vec::with_capacity(ts.len());
+    for (v, c) in ts {
+        match merged.last_mut() {
+            Some(last) if last.0 == v => last.1 += c,
+            _ => merged.push((v, c)),
+        }
     }
+    merged.retain(|t| t.1 != 0.0);
+    match merged.as_slice() {
+        [] if constant == 0.0 => return None,
+        [] => return Some(b.constant(constant)),
+        [(v, c)] if constant == 0.0 => {
+            return Some(match *c {
+                1.0 => *v,
+                c => b.push(Inst::Prod {
+                    coeff: F64(c),
+                    factors: vec![(*v, 1)],
+                }),
+            });
+        }
+        _ => {}
+    }
+    let sign = if merged[0].1 < 0.0 { -1.0 } else { 1.0 };
+    let s = b.push(Inst::Sum {
+        constant: F64(sign * constant),
+        terms: merged
+            .into_iter()
+            .map(|(v, c)| (v, F64(sign * c)))
+            .collect(),
+    });
+    Some(if sign < 0.0 {
+        b.push(Inst::Prod {
+            coeff: F64(-1.0),
+            factors: vec![(s, 1)],
+        })
+    } else {
+        s
+    })
 }
 
 /// `c Π bᵢ^eᵢ`, with repeated bases merged, constants folded and factors sorted.
 fn prod(b: &mut Builder, coeff: f64, mut factors: Vec<(Val, i32)>) -> Val {
     let mut coeff = coeff;
+    for f in factors.iter_mut() {
+        let (v, c) = scaled(b, f.0);
+        f.0 = v;
+        coeff *= c.powi(f.1);
+    }
     factors.sort_unstable_by_key(|f| f.0);
     let mut fs: Vec<(Val, i32)> = Vec::with_capacity(factors.len());
     for (v, k) in factors {
         if k == 0 {
             continue;
         }
+
         if let Some(c) = b.as_const(v) {
             let ck = c.powi(k);
             if ck.is_finite() && ck != 0.0 {

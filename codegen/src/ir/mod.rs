@@ -388,56 +388,58 @@ const BINARY: [(&str, Pass); 8] = [
     ("dce", dce::run),
 ];
 
+/// Sees every intermediate program of the pipeline: the stage's name and the program
+/// after it (the tests interpret and validate each one).
+pub type Observer<'a> = &'a mut dyn FnMut(&'static str, &Program);
+
 fn run_passes(
     mut p: Program,
     passes: &[(&'static str, Pass)],
     stats: &mut Vec<PassStats>,
+    observe: Observer<'_>,
 ) -> Program {
     for &(name, pass) in passes {
         p = pass(&p);
-        check(&p, name);
+        debug_assert_eq!(p.validate(), Ok(()), "after {name}");
+        observe(name, &p);
         stats.push(PassStats::new(name, &p));
     }
     p
 }
 
-/// The IR validator after a pass: always under `cfg(test)` and in debug builds, and in any
-/// build when the environment variable `PYDY_VALIDATE_IR` is set (the integration tests
-/// set it, so a release test run validates every pass).
-fn check(p: &Program, after: &str) {
-    static FORCED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    let forced = *FORCED.get_or_init(|| std::env::var_os("PYDY_VALIDATE_IR").is_some());
-    if cfg!(any(test, debug_assertions)) || forced {
-        if let Err(e) = p.validate() {
-            panic!("invalid IR after {after}: {e}");
-        }
-    }
-}
-
 /// Run the n-ary stage on a lowered program (statistics start with `first`, the label of
 /// the program as given).
-pub fn optimize_nary(p: Program, first: &'static str) -> (Program, Vec<PassStats>) {
+pub fn optimize_nary(
+    p: Program,
+    first: &'static str,
+    observe: Observer<'_>,
+) -> (Program, Vec<PassStats>) {
+    observe(first, &p);
     let mut stats = vec![PassStats::new(first, &p)];
     let p = dce::run(&p);
-    check(&p, "dce");
-    let p = run_passes(p, &NARY, &mut stats);
+    observe("dce", &p);
+    let p = run_passes(p, &NARY, &mut stats, observe);
     (p, stats)
 }
 
 /// Run the binary stage on a program from [`optimize_nary`], appending to its statistics.
-pub fn optimize_binary(p: Program, mut stats: Vec<PassStats>) -> (Program, Vec<PassStats>) {
-    let p = run_passes(p, &BINARY, &mut stats);
+pub fn optimize_binary(
+    p: Program,
+    mut stats: Vec<PassStats>,
+    observe: Observer<'_>,
+) -> (Program, Vec<PassStats>) {
+    let p = run_passes(p, &BINARY, &mut stats, observe);
     (p, stats)
 }
 
 /// Run the whole pipeline on a lowered program; returns the optimized program and the
 /// operation counts after lowering and after each pass.
 pub fn optimize(p: Program) -> (Program, Vec<PassStats>) {
-    let (p, stats) = optimize_nary(p, "lower");
-    optimize_binary(p, stats)
+    optimize_observed(p, &mut |_, _| {})
 }
 
-/// The names of the passes [`optimize`] runs, in order (after the initial `dce`).
-pub fn pass_names() -> impl Iterator<Item = &'static str> {
-    NARY.iter().chain(&BINARY).map(|p| p.0)
+/// [`optimize`], showing every intermediate program to `observe`.
+pub fn optimize_observed(p: Program, observe: Observer<'_>) -> (Program, Vec<PassStats>) {
+    let (p, stats) = optimize_nary(p, "lower", observe);
+    optimize_binary(p, stats, observe)
 }
