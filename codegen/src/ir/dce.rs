@@ -18,9 +18,7 @@ pub fn live(p: &Program) -> Vec<bool> {
         if !live[i] {
             continue;
         }
-        for a in p.insts[i].operands() {
-            live[a as usize] = true;
-        }
+        p.insts[i].for_each_operand(|a| live[a as usize] = true);
     }
     // A live sine keeps its cosine: the pair is emitted as one statement.
     for i in 0..p.insts.len() {
@@ -41,10 +39,11 @@ pub fn run(p: &Program) -> Program {
             continue;
         }
         let m = inst.map(|a| map[a as usize]);
+        // The program is interned and the renumbering injective, so nothing merges.
         map[i] = match m {
             Inst::SinCos(a) => b.sin_cos(a).0,
             Inst::CosOf(s) => s + 1,
-            other => b.push(other),
+            other => b.push_new(other),
         };
     }
     let outputs = remap_outputs(&p.outputs, &map);

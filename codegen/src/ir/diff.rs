@@ -329,11 +329,11 @@ impl Deps {
                     }
                 }
             }
-            for a in inst.operands() {
+            inst.for_each_operand(|a| {
                 for w in 0..words {
                     bits[i * words + w] |= bits[a as usize * words + w];
                 }
-            }
+            });
         }
         Deps { words, bits }
     }

@@ -143,6 +143,29 @@ impl Inst {
         }
     }
 
+    /// Call `f` on every operand, in order (what [`Inst::operands`] lists, without
+    /// allocating).
+    pub fn for_each_operand(&self, mut f: impl FnMut(Val)) {
+        match self {
+            Inst::Input(_) | Inst::Const(_) => {}
+            Inst::Sum { terms, .. } => terms.iter().for_each(|t| f(t.0)),
+            Inst::Prod { factors, .. } => factors.iter().for_each(|x| f(x.0)),
+            Inst::Add(a, b)
+            | Inst::Sub(a, b)
+            | Inst::Mul(a, b)
+            | Inst::Div(a, b)
+            | Inst::Call2(_, a, b) => {
+                f(*a);
+                f(*b);
+            }
+            Inst::Neg(a)
+            | Inst::Powi(a, _)
+            | Inst::Call(_, a)
+            | Inst::SinCos(a)
+            | Inst::CosOf(a) => f(*a),
+        }
+    }
+
     /// The same instruction with every operand mapped by `f`.
     pub fn map(&self, f: impl Fn(Val) -> Val) -> Inst {
         match self {
@@ -202,9 +225,7 @@ impl Program {
     pub fn use_counts(&self) -> Vec<u32> {
         let mut uses = vec![0u32; self.insts.len()];
         for inst in &self.insts {
-            for a in inst.operands() {
-                uses[a as usize] += 1;
-            }
+            inst.for_each_operand(|a| uses[a as usize] += 1);
         }
         for o in &self.outputs {
             for &v in &o.data {
@@ -223,12 +244,16 @@ impl Program {
     /// `SinCos`, finite constants, outputs in range and of the right size.
     pub fn validate(&self) -> Result<(), String> {
         for (i, inst) in self.insts.iter().enumerate() {
-            for a in inst.operands() {
+            let mut late = None;
+            inst.for_each_operand(|a| {
                 if a as usize >= i {
-                    return Err(format!(
-                        "instruction {i} uses value {a} before it is defined"
-                    ));
+                    late = Some(a);
                 }
+            });
+            if let Some(a) = late {
+                return Err(format!(
+                    "instruction {i} uses value {a} before it is defined"
+                ));
             }
             let bad = match inst {
                 Inst::CosOf(s) => (*s as usize + 1 != i
@@ -260,10 +285,22 @@ impl Program {
 }
 
 /// Builds a program, interning instructions so that equal instructions get one value.
+///
+/// The intern table maps an instruction's hash to the last value with that hash; values
+/// with equal hashes are chained through `next`, so each instruction is stored once.
 #[derive(Default)]
 pub struct Builder {
     insts: Vec<Inst>,
-    memo: FxHashMap<Inst, Val>,
+    heads: FxHashMap<u64, Val>,
+    next: Vec<Val>,
+}
+
+const NONE: Val = Val::MAX;
+
+fn hash_of(inst: &Inst) -> u64 {
+    let mut h = crate::expr::hash::FxHasher::default();
+    inst.hash(&mut h);
+    h.finish()
 }
 
 impl Builder {
@@ -285,16 +322,40 @@ impl Builder {
         }
     }
 
+    fn find(&self, h: u64, inst: &Inst) -> Option<Val> {
+        let mut v = *self.heads.get(&h)?;
+        while v != NONE {
+            if self.insts[v as usize] == *inst {
+                return Some(v);
+            }
+            v = self.next[v as usize];
+        }
+        None
+    }
+
+    fn append(&mut self, h: u64, inst: Inst) -> Val {
+        let v = self.insts.len() as Val;
+        self.insts.push(inst);
+        let prev = self.heads.insert(h, v).unwrap_or(NONE);
+        self.next.push(prev);
+        v
+    }
+
     /// Intern `inst` (a `SinCos` must be pushed with [`Builder::sin_cos`]).
     pub fn push(&mut self, inst: Inst) -> Val {
         debug_assert!(!matches!(inst, Inst::SinCos(_) | Inst::CosOf(_)));
-        if let Some(&v) = self.memo.get(&inst) {
+        let h = hash_of(&inst);
+        if let Some(v) = self.find(h, &inst) {
             return v;
         }
-        let v = self.insts.len() as Val;
-        self.insts.push(inst.clone());
-        self.memo.insert(inst, v);
-        v
+        self.append(h, inst)
+    }
+
+    /// Append `inst` without looking it up: the caller knows it is new (a program that is
+    /// already interned, copied in order with an injective renumbering).
+    pub(crate) fn push_new(&mut self, inst: Inst) -> Val {
+        let h = hash_of(&inst);
+        self.append(h, inst)
     }
 
     /// The constant `c` (must be finite).
@@ -306,13 +367,15 @@ impl Builder {
 
     /// `(sin a, cos a)` by one `sin_cos`.
     pub fn sin_cos(&mut self, a: Val) -> (Val, Val) {
-        if let Some(&s) = self.memo.get(&Inst::SinCos(a)) {
+        let inst = Inst::SinCos(a);
+        let h = hash_of(&inst);
+        if let Some(s) = self.find(h, &inst) {
             return (s, s + 1);
         }
-        let s = self.insts.len() as Val;
-        self.insts.push(Inst::SinCos(a));
+        let s = self.append(h, inst);
+        // The cosine half is never looked up: it is always `s + 1`.
         self.insts.push(Inst::CosOf(s));
-        self.memo.insert(Inst::SinCos(a), s);
+        self.next.push(NONE);
         (s, s + 1)
     }
 
