@@ -48,7 +48,8 @@ struct Index {
     /// a subset of `A` must have its rarest key in `A`, so scanning the lists of `A`'s keys
     /// finds every candidate, each list entry at most once.
     by_rarest: FxHashMap<(bool, Val, u64), Vec<Val>>,
-    size: FxHashMap<Val, usize>,
+    /// Number of items of each instruction (0 for those not indexed).
+    size: Vec<u32>,
 }
 
 impl Index {
@@ -63,14 +64,14 @@ impl Index {
             }
         }
         let mut by_rarest: FxHashMap<(bool, Val, u64), Vec<Val>> = FxHashMap::default();
-        let mut size = FxHashMap::default();
+        let mut size = vec![0u32; p.insts.len()];
         for (i, inst) in p.insts.iter().enumerate() {
             if !reusable(inst) {
                 continue;
             }
             let is_prod = matches!(inst, Inst::Prod { .. });
             let it = items(inst).expect("n-ary");
-            size.insert(i as Val, it.len());
+            size[i] = it.len() as u32;
             let rarest = it
                 .iter()
                 .map(|&(v, k)| (freq[&(is_prod, v, k)], v, k))
@@ -140,6 +141,19 @@ impl Rewriter<'_> {
     }
 }
 
+/// Are all items of the n-ary `inst` in `set`? (No allocation: this is the inner loop.)
+fn all_in(inst: &Inst, set: &FxHashSet<(Val, u64)>) -> bool {
+    match inst {
+        Inst::Sum { terms, .. } => terms
+            .iter()
+            .all(|&(t, c)| set.contains(&(t, c.0.to_bits()))),
+        Inst::Prod { factors, .. } => factors
+            .iter()
+            .all(|&(b, k)| set.contains(&(b, k as i64 as u64))),
+        _ => false,
+    }
+}
+
 /// Disjoint existing subsets covering part of instruction `a`, largest first (ties to the
 /// lowest value), and the items left over.
 fn decompose(index: &Index, p: &Program, a: Val, inst: &Inst) -> (Vec<Val>, Vec<(Val, u64)>) {
@@ -163,7 +177,7 @@ fn decompose(index: &Index, p: &Program, a: Val, inst: &Inst) -> (Vec<Val>, Vec<
                 if scanned > SCAN_BUDGET {
                     break 'keys;
                 }
-                let s = index.size[&c];
+                let s = index.size[c as usize] as usize;
                 if c == a || s >= n || s > remaining.len() {
                     continue;
                 }
@@ -171,10 +185,7 @@ fn decompose(index: &Index, p: &Program, a: Val, inst: &Inst) -> (Vec<Val>, Vec<
                 if best.is_some_and(|b| b >= cand) {
                     continue;
                 }
-                let fits = items(&p.insts[c as usize])
-                    .expect("n-ary")
-                    .iter()
-                    .all(|k| remaining.contains(k));
+                let fits = all_in(&p.insts[c as usize], &remaining);
                 if fits {
                     best = Some(cand);
                 }
