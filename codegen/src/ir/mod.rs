@@ -13,6 +13,9 @@
 //!    terms (factors) of another one is rewritten to reuse it (suffix sums of masses become
 //!    an incremental chain).
 //!    Then [`factor`]: common factors pulled out of sums (greedy multivariate Horner).
+//!    The Jacobians branch off here: [`diff`] differentiates the shared n-ary program
+//!    (forward mode, one sweep per input over the values that depend on it) and the
+//!    derivative program runs the whole pipeline again from step 2.
 //! 3. [`linearize`]: n-ary instructions become binary ones (`+ − × ÷`, `powi`).
 //! 4. [`fold`]: constant folding and the identities `x·1`, `x·0`, `x+0`, `x·(−1) = −x`.
 //! 5. [`negation`]: negations pushed outward and folded into subtractions.
