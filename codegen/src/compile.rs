@@ -3,7 +3,11 @@
 //! [`compile`] derives every contract output ([`crate::outputs`]), lowers each generated
 //! function's outputs into its own program ([`crate::ir::lower`]; `rhs` lowers `M` and
 //! `F_full` together and appends the `LDLᵀ` solve of [`crate::ir::ldlt`]) and runs the pass
-//! pipeline ([`crate::ir::optimize`]). The result, a [`CompiledModel`], is what the emitter
+//! pipeline ([`crate::ir::optimize`]). The Jacobians are taken on the optimized n-ary
+//! programs of `F_full` and `M_full v` ([`crate::ir::diff`]), which `forcing_full` and both
+//! Jacobians of `F_full` share. [`compile_only`] compiles just the functions a caller needs
+//! (`eval` needs no `mass_matrix_full_times_jacobian_x`; a simulation without Jacobians
+//! needs none of them). The result, a [`CompiledModel`], is what the emitter
 //! writes and what the interpreter runs ([`CompiledModel::eval`]).
 
 use crate::contract::{Presence, Sizes};
@@ -11,7 +15,8 @@ use crate::emit::ident::{check_identifier, check_model_name};
 use crate::error::CodegenError;
 use crate::expr::{Context, ExprId, Matrix, Node};
 use crate::ir::{
-    self, Args, Inst, Lowering, Output, PassStats, Program, Signature, interpret_into,
+    self, Args, Inst, Lowering, Observer, Output, PassStats, Program, Signature, Var,
+    interpret_into,
 };
 use crate::mechanics::EquationsOfMotion;
 use crate::outputs::{Outputs, derive_outputs};
@@ -60,7 +65,7 @@ pub struct CompiledModel {
     /// [`ir::lu::lu_solve`]).
     pub rhs_solve: RhsSolve,
     /// The functions with a program, in [`FnKind::ALL`] order (each present per
-    /// [`FnKind::presence`]).
+    /// [`FnKind::presence`]; only the requested ones after [`compile_only`]).
     pub functions: Vec<Function>,
     /// `mass_matrix_full` and `forcing_full` lowered and optimized as one program (for the
     /// op-count report: what they cost together).
@@ -78,13 +83,94 @@ fn lower_one(
     ctx: &Context,
     sig: &Signature,
     mats: &[(&Matrix, &str)],
+    obs: Observer<'_>,
 ) -> Result<(Program, Vec<PassStats>), CodegenError> {
     let mut l = Lowering::new(ctx, sig);
     let mut outs = Vec::new();
     for (m, name) in mats {
         outs.push(l.matrix(m, name)?);
     }
-    Ok(ir::optimize(l.finish(outs)))
+    Ok(ir::optimize_observed(l.finish(outs), obs))
+}
+
+/// A program lowered and through the n-ary stage of the pipeline, for several functions
+/// to continue from.
+type Staged = (Program, Vec<PassStats>);
+
+fn lower_nary(
+    ctx: &Context,
+    sig: &Signature,
+    m: &Matrix,
+    name: &str,
+    obs: Observer<'_>,
+) -> Result<Staged, CodegenError> {
+    let mut l = Lowering::new(ctx, sig);
+    let out = l.matrix(m, name)?;
+    Ok(ir::optimize_nary(l.finish(vec![out]), "lower", obs))
+}
+
+/// `M_full v` with `v` the input vector `Var::V`, through the n-ary stage.
+fn lower_mass_times_v(
+    ctx: &Context,
+    sig: &Signature,
+    o: &Outputs,
+    obs: Observer<'_>,
+) -> Result<Staged, CodegenError> {
+    let m = &o.mass_matrix_full;
+    let mut l = Lowering::new(ctx, sig);
+    let mut data = Vec::with_capacity(m.rows);
+    for i in 0..m.rows {
+        let mut terms = Vec::with_capacity(m.cols);
+        for j in 0..m.cols {
+            let e = m.get(i, j);
+            if ctx.is_zero(e) {
+                continue;
+            }
+            let mij = l.expr(e, "mass_matrix_full")?;
+            let b = l.builder();
+            let vj = b.push(Inst::Input(Var::V(j)));
+            // `M_ij v_j` as one product (as the DAG would multiply it), so that the n-ary
+            // passes see the factors of `M_ij` next to `v_j`.
+            let (coeff, mut factors) = match b.inst(mij) {
+                Inst::Prod { coeff, factors } => (*coeff, factors.clone()),
+                _ => (ir::F64(1.0), vec![(mij, 1)]),
+            };
+            factors.push((vj, 1));
+            factors.sort_unstable();
+            let t = b.push(Inst::Prod { coeff, factors });
+            terms.push((t, ir::F64(1.0)));
+        }
+        let b = l.builder();
+        data.push(match terms.as_slice() {
+            [] => b.constant(0.0),
+            _ => b.push(Inst::Sum {
+                constant: ir::F64(0.0),
+                terms,
+            }),
+        });
+    }
+    let out = Output {
+        name: "mass_matrix_full_times_v".into(),
+        rows: m.rows,
+        cols: 1,
+        data,
+    };
+    Ok(ir::optimize_nary(l.finish(vec![out]), "lower", obs))
+}
+
+/// The Jacobian of a staged program with respect to `wrt`, optimized; its statistics
+/// continue those of the program it differentiates.
+fn jacobian(
+    base: &Staged,
+    wrt: &[Var],
+    name: &str,
+    obs: Observer<'_>,
+) -> (Program, Vec<PassStats>) {
+    let j = ir::diff::jacobian(&base.0, wrt, name);
+    let (j, more) = ir::optimize_nary(j, "diff", obs);
+    let mut stats = base.1.clone();
+    stats.extend(more);
+    ir::optimize_binary(j, stats, obs)
 }
 
 /// Is `M_full` structurally symmetric (equal ids across the diagonal)?
@@ -98,6 +184,7 @@ fn lower_rhs(
     ctx: &Context,
     sig: &Signature,
     o: &Outputs,
+    obs: Observer<'_>,
 ) -> Result<(Program, Vec<PassStats>), CodegenError> {
     let nq = o.q.len();
     let nx = nq + o.u.len();
@@ -138,7 +225,7 @@ fn lower_rhs(
         cols: 1,
         data: xdot,
     };
-    Ok(ir::optimize(l.finish(vec![out])))
+    Ok(ir::optimize_observed(l.finish(vec![out]), obs))
 }
 
 fn check_names(what: &'static str, names: &[String]) -> Result<(), CodegenError> {
@@ -182,8 +269,30 @@ fn check_inputs(kind: FnKind, p: &Program, names: &InputNames<'_>) -> Result<(),
     Ok(())
 }
 
-/// Compile `eom` (see the module docs).
+/// Compile `eom`: every function of the contract (see the module docs).
 pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledModel, CodegenError> {
+    compile_only(ctx, eom, &FnKind::ALL)
+}
+
+/// Compile only the functions in `kinds` (and the joint `M_full + F_full` report program);
+/// [`CompiledModel::function`] is `None` for the others.
+pub fn compile_only(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    kinds: &[FnKind],
+) -> Result<CompiledModel, CodegenError> {
+    compile_observed(ctx, eom, kinds, &mut |_, _, _| {})
+}
+
+/// [`compile_only`], showing every intermediate program of every function to `observe`
+/// (the function, the stage and the program after it). The staged `forcing_full` that its
+/// Jacobians differentiate is shown once, as [`FnKind::ForcingFull`]'s.
+pub fn compile_observed(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    kinds: &[FnKind],
+    observe: &mut dyn FnMut(FnKind, &'static str, &Program),
+) -> Result<CompiledModel, CodegenError> {
     check_model_name(&eom.name)?;
     let o = derive_outputs(ctx, eom)?;
     let parameters: Vec<String> = o.p.iter().map(|&e| atom_name(ctx, e)).collect();
@@ -228,41 +337,80 @@ pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledMod
         r: &inputs,
         p: &parameters,
     };
+    let x: Vec<Var> = (0..o.q.len())
+        .map(Var::Q)
+        .chain((0..o.u.len()).map(Var::U))
+        .collect();
+    let r: Vec<Var> = (0..o.r.len()).map(Var::R).collect();
+    let needs_f = [
+        FnKind::ForcingFull,
+        FnKind::ForcingFullJacobianX,
+        FnKind::ForcingFullJacobianR,
+    ]
+    .iter()
+    .any(|k| kinds.contains(k));
+    let staged_f = match needs_f {
+        true => Some(lower_nary(
+            ctx,
+            &sig,
+            &o.forcing_full,
+            FnKind::ForcingFull.name(),
+            &mut |s, p| observe(FnKind::ForcingFull, s, p),
+        )?),
+        false => None,
+    };
+    let staged_f = || staged_f.as_ref().expect("forcing_full staged");
     let mut functions = Vec::new();
-    for kind in FnKind::ALL {
+    for kind in FnKind::ALL.into_iter().filter(|k| kinds.contains(k)) {
         let c = o.constraints.as_ref();
-        let one = |m: &Matrix| lower_one(ctx, &sig, &[(m, kind.name())]).map(Some);
+        let obs = &mut |s: &'static str, p: &Program| observe(kind, s, p);
+        let one = |m: &Matrix, obs: Observer<'_>| {
+            lower_one(ctx, &sig, &[(m, kind.name())], obs).map(Some)
+        };
         let lowered = match kind {
-            FnKind::MassMatrix => one(&o.mass_matrix)?,
-            FnKind::Forcing => one(&o.forcing)?,
-            FnKind::MassMatrixFull => one(&o.mass_matrix_full)?,
-            FnKind::ForcingFull => one(&o.forcing_full)?,
-            FnKind::ForcingFullJacobianX => one(&o.forcing_full_jacobian_x)?,
-            FnKind::ForcingFullJacobianR => one(&o.forcing_full_jacobian_r)?,
-            FnKind::MassMatrixFullTimesJacobianX => one(&o.mass_matrix_full_times_jacobian_x)?,
+            FnKind::MassMatrix => one(&o.mass_matrix, obs)?,
+            FnKind::Forcing => one(&o.forcing, obs)?,
+            FnKind::MassMatrixFull => one(&o.mass_matrix_full, obs)?,
+            FnKind::ForcingFull => {
+                let (p, s) = staged_f().clone();
+                Some(ir::optimize_binary(p, s, obs))
+            }
+            FnKind::ForcingFullJacobianX => Some(jacobian(staged_f(), &x, kind.name(), obs)),
+            FnKind::ForcingFullJacobianR => Some(jacobian(staged_f(), &r, kind.name(), obs)),
+            FnKind::MassMatrixFullTimesJacobianX => {
+                let mv = lower_mass_times_v(ctx, &sig, &o, obs)?;
+                Some(jacobian(&mv, &x, kind.name(), obs))
+            }
             FnKind::Rhs => match rhs_solve {
-                RhsSolve::Ldlt => Some(lower_rhs(ctx, &sig, &o)?),
+                RhsSolve::Ldlt => Some(lower_rhs(ctx, &sig, &o, obs)?),
                 RhsSolve::Lu => None,
             },
-            FnKind::TotalEnergy => o.total_energy.as_ref().map(one).transpose()?.flatten(),
+            FnKind::TotalEnergy => match &o.total_energy {
+                Some(e) => one(e, obs)?,
+                None => None,
+            },
             FnKind::PointPositions if o.point_names.is_empty() => None,
-            FnKind::PointPositions => one(&o.point_positions)?,
-            FnKind::ConfigurationConstraints => {
-                c.map(|c| one(&c.configuration)).transpose()?.flatten()
-            }
-            FnKind::ConfigurationConstraintsJacobianQ => c
-                .map(|c| one(&c.configuration_jacobian_q))
-                .transpose()?
-                .flatten(),
-            FnKind::VelocityConstraints => c.map(|c| one(&c.velocity)).transpose()?.flatten(),
-            FnKind::VelocityConstraintsJacobianQ => c
-                .map(|c| one(&c.velocity_jacobian_q))
-                .transpose()?
-                .flatten(),
-            FnKind::VelocityConstraintsJacobianU => c
-                .map(|c| one(&c.velocity_jacobian_u))
-                .transpose()?
-                .flatten(),
+            FnKind::PointPositions => one(&o.point_positions, obs)?,
+            FnKind::ConfigurationConstraints => match c {
+                Some(c) => one(&c.configuration, obs)?,
+                None => None,
+            },
+            FnKind::ConfigurationConstraintsJacobianQ => match c {
+                Some(c) => one(&c.configuration_jacobian_q, obs)?,
+                None => None,
+            },
+            FnKind::VelocityConstraints => match c {
+                Some(c) => one(&c.velocity, obs)?,
+                None => None,
+            },
+            FnKind::VelocityConstraintsJacobianQ => match c {
+                Some(c) => one(&c.velocity_jacobian_q, obs)?,
+                None => None,
+            },
+            FnKind::VelocityConstraintsJacobianU => match c {
+                Some(c) => one(&c.velocity_jacobian_u, obs)?,
+                None => None,
+            },
         };
         let Some((program, stats)) = lowered else {
             continue;
@@ -281,6 +429,7 @@ pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledMod
             (&o.mass_matrix_full, "mass_matrix_full"),
             (&o.forcing_full, "forcing_full"),
         ],
+        &mut |_, _| {},
     )?;
     let joint_full = Function {
         kind: FnKind::MassMatrixFull,
