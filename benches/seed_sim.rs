@@ -7,20 +7,25 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::DMatrix;
 use pydy::runtime::ode::Method;
-use pydy::runtime::scenario::{
-    StateWeight, cart_pendulum_start, cart_pendulum_upright, closed_loop, design_lqr,
-};
+use pydy::codegen::model::Model;
+use pydy::runtime::scenario::{StateWeight, closed_loop, design_lqr};
 use pydy::runtime::sim::Simulation;
 use std::hint::black_box;
+
+/// The seed model's operating point (upright), from its model file.
+fn equilibrium(n: usize) -> Vec<f64> {
+    let op = Model::cart_pendulum(n).operating_point();
+    op.q.into_iter().chain(op.u).collect()
+}
 
 fn seed_closed_loop(c: &mut Criterion) {
     let n = 5;
     let sys = pydy::bundled_cart_pendulum(n).unwrap();
     let p = pydy::codegen::systems::seed_parameters(n);
-    let x_eq = cart_pendulum_upright(n + 1);
+    let x_eq = equilibrium(n);
     let r = DMatrix::from_element(1, 1, 1.0);
     let d = design_lqr(sys.as_ref(), &p, &x_eq, &[0.0], &StateWeight::Ones, &r).unwrap();
-    let x0 = cart_pendulum_start(n + 1, 1.0);
+    let x0 = Model::cart_pendulum(n).initial_state(true);
     let mut g = c.benchmark_group("seed_closed_loop_n5");
     g.sample_size(10);
     for (name, method) in [("radau5", Method::Radau5), ("dopri5", Method::Dopri5)] {
@@ -45,7 +50,7 @@ fn lqr_design(c: &mut Criterion) {
     for n in [5usize, 20] {
         let sys = pydy::bundled_cart_pendulum(n).unwrap();
         let p = pydy::codegen::systems::seed_parameters(n);
-        let x_eq = cart_pendulum_upright(n + 1);
+        let x_eq = equilibrium(n);
         let r = DMatrix::from_element(1, 1, 1.0);
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             b.iter(|| {

@@ -13,7 +13,7 @@
 use nalgebra::DMatrix;
 use pydy::InterpretedModel;
 use pydy::codegen::expr::Context;
-use pydy::codegen::{EmitOptions, compile, emit, systems::cart_pendulum};
+use pydy::codegen::{EmitOptions, compile, emit};
 use pydy::runtime::ode::Method;
 use pydy::runtime::scenario::{self, StateWeight};
 use pydy::runtime::sim::Simulation;
@@ -28,7 +28,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // 1. Derive the equations of motion with Kane's method.
     let t0 = Instant::now();
     let mut ctx = Context::new();
-    let eom = cart_pendulum(&mut ctx, n)?;
+    let model = pydy::codegen::model::Model::cart_pendulum(n);
+    let eom = model.derive(&mut ctx)?;
     println!(
         "derived the {n}-link cart pendulum in {:.2} ms ({} DAG nodes)",
         t0.elapsed().as_secs_f64() * 1e3,
@@ -57,7 +58,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let open = scenario::open_loop(
         &sys,
         &p,
-        &scenario::cart_pendulum_start(n + 1, 1e-3),
+        &model.initial_state(false),
         &Simulation::linspace(0.0, 10.0, 1000)
             .method(Method::Dopri5)
             .tolerances(1e-10, 1e-10),
@@ -69,7 +70,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
 
     // 4. Linearize about upright, check controllability, design the LQR gain (Q = ones, R = 1).
-    let x_eq = scenario::cart_pendulum_upright(n + 1);
+    let op = model.operating_point();
+    let x_eq: Vec<f64> = op.q.iter().chain(&op.u).copied().collect();
     let r = DMatrix::from_element(1, 1, 1.0);
     let design = scenario::design_lqr(&sys, &p, &x_eq, &[0.0], &StateWeight::Ones, &r)?;
     println!(
@@ -90,7 +92,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &sys,
         &p,
         &design,
-        &scenario::cart_pendulum_start(n + 1, 1.0),
+        &model.initial_state(true),
         &sim,
     )?;
     let last = traj.x.last().unwrap();

@@ -2,6 +2,8 @@
 //! `lqr`, `report`, and quiet piped output. Each output file is opened the way its consumer
 //! would open it (PNG and GIF decoders, an XML parser for SVG) and checked.
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -82,7 +84,7 @@ fn simulate_lqr_writes_every_output() {
         .iter()
         .map(|z| z.as_f64().unwrap())
         .collect();
-    let upright = pydy::runtime::scenario::cart_pendulum_upright(6);
+    let upright = common::seed_upright(5);
     let dev = last
         .iter()
         .zip(&upright)

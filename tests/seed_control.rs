@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 use pydy::runtime::ode::Method;
 use pydy::runtime::scenario::ScenarioError;
 use pydy::runtime::scenario::{
-    StateWeight, cart_pendulum_start, cart_pendulum_upright, closed_loop, design_lqr, open_loop,
+    StateWeight, closed_loop, design_lqr, open_loop,
 };
 use pydy::runtime::sim::{SimError, Simulation};
 use serde_json::Value;
@@ -69,7 +69,7 @@ fn linearization_and_lqr_match_sympy_and_python_control() {
         let n = case["n"].as_u64().unwrap() as usize;
         let sys = pydy::bundled_cart_pendulum(n).unwrap();
         let p = params(case, n);
-        let x_eq = cart_pendulum_upright(n + 1);
+        let x_eq = common::seed_upright(n);
         assert_eq!(x_eq, vecf(&case["x_eq"]));
         let r = DMatrix::from_element(1, 1, 1.0);
         let d = design_lqr(sys.as_ref(), &p, &x_eq, &[0.0], &StateWeight::Ones, &r).unwrap();
@@ -135,14 +135,14 @@ fn seed_closed_loop_balances_n_1_to_5_and_matches_odeint() {
         let n = case["n"].as_u64().unwrap() as usize;
         let sys = pydy::bundled_cart_pendulum(n).unwrap();
         let p = params(case, n);
-        let x_eq = cart_pendulum_upright(n + 1);
+        let x_eq = common::seed_upright(n);
         let r = DMatrix::from_element(1, 1, 1.0);
         let d = design_lqr(sys.as_ref(), &p, &x_eq, &[0.0], &StateWeight::Ones, &r).unwrap();
         let sim = Simulation::linspace(0.0, 10.0, 1000)
             .method(Method::Radau5)
             .tolerances(1e-10, 1e-12);
         let (traj, _) =
-            closed_loop(sys.as_ref(), &p, &d, &cart_pendulum_start(n + 1, 1.0), &sim).unwrap();
+            closed_loop(sys.as_ref(), &p, &d, &common::seed_start(n, true), &sim).unwrap();
         assert_eq!(traj.t.len(), 1000);
         let last = traj.x.last().unwrap();
         let want = vecf(&case["simulations"]["closed_loop_tol1e-12"]["final_state"]);
@@ -168,7 +168,7 @@ fn seed_closed_loop_at_n_6_is_reported_as_divergence() {
     let n = 6;
     let sys = pydy::bundled_cart_pendulum(n).unwrap();
     let p = pydy::codegen::systems::seed_parameters(n);
-    let x_eq = cart_pendulum_upright(n + 1);
+    let x_eq = common::seed_upright(n);
     let r = DMatrix::from_element(1, 1, 1.0);
     let d = design_lqr(sys.as_ref(), &p, &x_eq, &[0.0], &StateWeight::Ones, &r).unwrap();
     for method in [Method::Radau5, Method::Dopri5] {
@@ -177,7 +177,7 @@ fn seed_closed_loop_at_n_6_is_reported_as_divergence() {
             .tolerances(1e-8, 1e-10)
             .max_steps(200_000);
         let start = std::time::Instant::now();
-        let res = closed_loop(sys.as_ref(), &p, &d, &cart_pendulum_start(n + 1, 1.0), &sim);
+        let res = closed_loop(sys.as_ref(), &p, &d, &common::seed_start(n, true), &sim);
         match res {
             Err(ScenarioError::Simulation(SimError::Diverged { t, deviation, .. })) => {
                 assert!(
@@ -206,7 +206,7 @@ fn seed_open_loop_conserves_energy() {
         let sim = Simulation::linspace(0.0, 10.0, 1000)
             .method(Method::Dopri5)
             .tolerances(1e-10, 1e-10);
-        let ol = open_loop(sys.as_ref(), &p, &cart_pendulum_start(n + 1, 1e-3), &sim).unwrap();
+        let ol = open_loop(sys.as_ref(), &p, &common::seed_start(n, false), &sim).unwrap();
         let drift = ol.energy_drift.unwrap();
         assert!(drift < 1e-8, "n = {n}: energy drift {drift:e}");
     }

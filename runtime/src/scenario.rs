@@ -9,9 +9,8 @@
 //!   `δr = −K δx` (see [`crate::lqr`]).
 //! * [`closed_loop`]: simulate the nonlinear system under `r = r_eq + K (x_eq − x)`.
 //!
-//! For the cart pendulum, [`cart_pendulum_upright`] is the equilibrium (`q0 = 0`,
-//! `qᵢ = π/2`, `u = 0`) and [`cart_pendulum_start`] the seed's initial states
-//! (`qᵢ = π/2` and every speed equal to a given value: 1e-3 open loop, 1 closed loop).
+//! The equilibrium and the initial states are the model's (its `[operating_point]` and
+//! `[simulation]` sections): nothing here knows a particular system.
 
 use nalgebra::DMatrix;
 
@@ -70,26 +69,6 @@ impl StateWeight {
             }
         })
     }
-}
-
-/// The cart pendulum's upright equilibrium for `nq = n + 1` coordinates:
-/// `q0 = 0`, `q1..qn = π/2`, `u = 0`.
-pub fn cart_pendulum_upright(nq: usize) -> Vec<f64> {
-    let mut x = vec![0.0; 2 * nq];
-    for q in x.iter_mut().take(nq).skip(1) {
-        *q = std::f64::consts::FRAC_PI_2;
-    }
-    x
-}
-
-/// The seed's initial states: upright angles, cart at 0, every speed equal to `speed`
-/// (1e-3 for the open loop, 1 for the closed loop).
-pub fn cart_pendulum_start(nq: usize, speed: f64) -> Vec<f64> {
-    let mut x = cart_pendulum_upright(nq);
-    for u in x.iter_mut().skip(nq) {
-        *u = speed;
-    }
-    x
 }
 
 /// An open-loop run and its energy diagnostic.

@@ -8,7 +8,7 @@ use anyhow::Context as _;
 use nalgebra::DMatrix;
 use pydy_codegen::model::{Model, QWeight, RWeight};
 use pydy_runtime::System;
-use pydy_runtime::scenario::{LqrDesign, StateWeight, cart_pendulum_upright, design_lqr};
+use pydy_runtime::scenario::{LqrDesign, StateWeight, design_lqr};
 use serde_json::{Value, json};
 
 /// The model's LQR weights as matrices for `sys`.
@@ -34,11 +34,25 @@ pub fn weights(model: &Model, sys: &dyn System) -> anyhow::Result<(StateWeight, 
     Ok((q, r))
 }
 
-/// Linearize about the upright equilibrium and design the LQR gain.
+/// Linearize about the model's operating point and design the LQR gain.
 pub fn design(model: &Model, sys: &dyn System, ui: &Ui) -> anyhow::Result<LqrDesign> {
+    if sys.nr() == 0 {
+        return Err(input(format!(
+            "{} has no inputs, so there is no controller to design (add an [inputs] section)",
+            model.name
+        )));
+    }
+    if sys.n_dependent_q() + sys.n_dependent_u() > 0 {
+        return Err(input(format!(
+            "{} has dependent coordinates or speeds: LQR design is for unconstrained models \
+             (its linearization in the independent states: pydy-gen linearize)",
+            model.name
+        )));
+    }
     let p = model.parameters();
-    let x_eq = cart_pendulum_upright(sys.nq());
-    let r_eq = vec![0.0; sys.nr()];
+    let op = model.operating_point();
+    let x_eq: Vec<f64> = op.q.iter().chain(&op.u).copied().collect();
+    let r_eq = op.r;
     let (q, r) = weights(model, sys)?;
     let d = design_lqr(sys, &p, &x_eq, &r_eq, &q, &r)
         .with_context(|| format!("LQR design for {} failed", model.name))?;

@@ -11,7 +11,7 @@ mod error;
 mod eval;
 mod expand;
 mod generate;
-mod linearize;
+pub mod linearize;
 mod output;
 mod report;
 mod simulate;

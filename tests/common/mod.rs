@@ -126,3 +126,18 @@ pub fn skip_or_fail_under_ci(test: &str, why: &str) {
     }
     eprintln!("SKIPPED {test}: {why} (this would fail under CI=true)");
 }
+
+/// The seed's upright equilibrium `[q; u]` for `n` links, from its model's
+/// `[operating_point]` (the model file is the one place that knows it).
+#[allow(dead_code)]
+pub fn seed_upright(n: usize) -> Vec<f64> {
+    let op = pydy::codegen::model::Model::cart_pendulum(n).operating_point();
+    op.q.into_iter().chain(op.u).collect()
+}
+
+/// The seed's initial state for `n` links from its model's `[simulation]`: the open loop's
+/// (u = 1e-3) or the closed loop's (u = 1).
+#[allow(dead_code)]
+pub fn seed_start(n: usize, closed_loop: bool) -> Vec<f64> {
+    pydy::codegen::model::Model::cart_pendulum(n).initial_state(closed_loop)
+}
