@@ -6,8 +6,8 @@
 //! 0.4 s of CPU at its default tolerance and 3.2 s at 1e-12 (31 528 rhs evaluations).
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::DMatrix;
-use pydy::runtime::ode::Method;
 use pydy::codegen::model::Model;
+use pydy::runtime::ode::Method;
 use pydy::runtime::scenario::{StateWeight, closed_loop, design_lqr};
 use pydy::runtime::sim::Simulation;
 use std::hint::black_box;

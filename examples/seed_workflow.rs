@@ -88,13 +88,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sim = Simulation::linspace(0.0, 10.0, 1000)
         .method(Method::Radau5)
         .tolerances(1e-8, 1e-10);
-    let (traj, stats) = scenario::closed_loop(
-        &sys,
-        &p,
-        &design,
-        &model.initial_state(true),
-        &sim,
-    )?;
+    let (traj, stats) = scenario::closed_loop(&sys, &p, &design, &model.initial_state(true), &sim)?;
     let last = traj.x.last().unwrap();
     let dev = last
         .iter()

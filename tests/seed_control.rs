@@ -5,9 +5,7 @@
 use nalgebra::DMatrix;
 use pydy::runtime::ode::Method;
 use pydy::runtime::scenario::ScenarioError;
-use pydy::runtime::scenario::{
-    StateWeight, closed_loop, design_lqr, open_loop,
-};
+use pydy::runtime::scenario::{StateWeight, closed_loop, design_lqr, open_loop};
 use pydy::runtime::sim::{SimError, Simulation};
 use serde_json::Value;
 

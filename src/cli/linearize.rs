@@ -11,7 +11,9 @@ use anyhow::Context as _;
 use nalgebra::{Complex, DMatrix};
 use pydy_codegen::model::Model;
 use pydy_runtime::System;
-use pydy_runtime::constraints::{Consistency, ReducedLinearModel, linearize_reduced, make_consistent};
+use pydy_runtime::constraints::{
+    Consistency, ReducedLinearModel, linearize_reduced, make_consistent,
+};
 use pydy_runtime::eig::{balanced_norm, eigenvalues, sort_eigenvalues};
 use pydy_runtime::sweep;
 use serde_json::{Value, json};
@@ -29,8 +31,15 @@ pub fn operating_point(model: &Model, sys: &dyn System) -> anyhow::Result<(Vec<f
     let op = model.operating_point();
     let mut x: Vec<f64> = op.q.iter().chain(&op.u).copied().collect();
     if sys.n_dependent_q() + sys.n_dependent_u() > 0 {
-        make_consistent(sys, &mut x, &op.r, 0.0, &model.parameters(), &Consistency::default())
-            .with_context(|| format!("the operating point of {} is not consistent", model.name))?;
+        make_consistent(
+            sys,
+            &mut x,
+            &op.r,
+            0.0,
+            &model.parameters(),
+            &Consistency::default(),
+        )
+        .with_context(|| format!("the operating point of {} is not consistent", model.name))?;
     }
     Ok((x, op.r))
 }
@@ -72,7 +81,11 @@ pub fn state_names(sys: &dyn System, lin: &ReducedLinearModel) -> Vec<String> {
 }
 
 /// The `linearize` document of one linearization.
-pub fn linearization_json(model: &Model, sys: &dyn System, lin: &ReducedLinearModel) -> anyhow::Result<Value> {
+pub fn linearization_json(
+    model: &Model,
+    sys: &dyn System,
+    lin: &ReducedLinearModel,
+) -> anyhow::Result<Value> {
     let nq = sys.nq();
     let x0 = &lin.full.x0;
     Ok(json!({
@@ -108,14 +121,23 @@ pub fn run(a: &LinearizeArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     }
     let sys = runnable(&model, ui)?;
     let doc = match &a.sweep {
-        None => linearization_json(&model, sys.as_ref(), &linearize_at_op(&model, sys.as_ref())?)?,
+        None => linearization_json(
+            &model,
+            sys.as_ref(),
+            &linearize_at_op(&model, sys.as_ref())?,
+        )?,
         Some(s) => sweep_json(&model, sys.as_ref(), s, a, ui)?,
     };
     output::print_stdout(&serde_json::to_string_pretty(&doc)?)
 }
 
 /// The spectrum at parameter value `v` (the model's other parameters as given).
-fn spectrum_at(model: &Model, sys: &dyn System, name: &str, v: f64) -> anyhow::Result<(Vec<Complex<f64>>, f64)> {
+fn spectrum_at(
+    model: &Model,
+    sys: &dyn System,
+    name: &str,
+    v: f64,
+) -> anyhow::Result<(Vec<Complex<f64>>, f64)> {
     let mut m = model.clone();
     m.set_parameter(name, v)
         .map_err(|e| super::error::input(format!("--sweep {name}={v}: {e}")))?;
@@ -124,7 +146,13 @@ fn spectrum_at(model: &Model, sys: &dyn System, name: &str, v: f64) -> anyhow::R
     Ok((sorted_eigenvalues(&lin.a)?, scale))
 }
 
-fn sweep_json(model: &Model, sys: &dyn System, s: &Sweep, a: &LinearizeArgs, ui: &Ui) -> anyhow::Result<Value> {
+fn sweep_json(
+    model: &Model,
+    sys: &dyn System,
+    s: &Sweep,
+    a: &LinearizeArgs,
+    ui: &Ui,
+) -> anyhow::Result<Value> {
     let n = s.count;
     let values: Vec<f64> = (0..n)
         .map(|i| s.start + (s.stop - s.start) * i as f64 / (n - 1) as f64)
@@ -138,7 +166,10 @@ fn sweep_json(model: &Model, sys: &dyn System, s: &Sweep, a: &LinearizeArgs, ui:
     }
     let zero_tol = ZERO_REL * scale;
     let zeros = sweep::structural_zeros(&spectra, zero_tol);
-    let rates: Vec<f64> = spectra.iter().map(|e| sweep::growth_rate(e, zeros)).collect();
+    let rates: Vec<f64> = spectra
+        .iter()
+        .map(|e| sweep::growth_rate(e, zeros))
+        .collect();
     let rate = |v: f64| -> anyhow::Result<f64> {
         let (ev, _) = spectrum_at(model, sys, &s.name, v)?;
         Ok(sweep::growth_rate(&ev, zeros))

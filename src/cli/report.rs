@@ -158,7 +158,15 @@ pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let open = simulate::run(&model, sys.as_ref(), false, t_end, points, ui);
     spin.finish_and_clear();
     let open = open?;
-    write_run(dir, "open_loop", "open loop", &model, sys.as_ref(), &open, ui)?;
+    write_run(
+        dir,
+        "open_loop",
+        "open loop",
+        &model,
+        sys.as_ref(),
+        &open,
+        ui,
+    )?;
 
     let names: Vec<String> = sys
         .coordinate_names()
@@ -191,7 +199,12 @@ pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         .iter()
         .zip(x0.iter())
         .map(|(n, v)| format!("{n} = {v:.6}"))
-        .chain(inputs.iter().zip(lin.full.r0.iter()).map(|(n, v)| format!("{n} = {v:.6}")))
+        .chain(
+            inputs
+                .iter()
+                .zip(lin.full.r0.iter())
+                .map(|(n, v)| format!("{n} = {v:.6}")),
+        )
         .collect();
     let (control_section, closed) = control_part(&model, sys.as_ref(), dir, t_end, points, ui)?;
     let nqd = sys.n_dependent_q();
@@ -235,7 +248,11 @@ M_full ẋ = F_full over x = [q; u]). The nonzero entries:</p>
         version = env!("CARGO_PKG_VERSION"),
         coords = esc(&sys.coordinate_names().join(", ")),
         speeds = esc(&sys.speed_names().join(", ")),
-        inputs = if inputs.is_empty() { "none".to_string() } else { esc(&inputs.join(", ")) },
+        inputs = if inputs.is_empty() {
+            "none".to_string()
+        } else {
+            esc(&inputs.join(", "))
+        },
         params = esc(&params.join(", ")),
         eqs = esc(&eqs),
         open_section = run_section(

@@ -36,7 +36,9 @@ pub fn write_sweep_plot(path: impl AsRef<Path>, plot: &SweepPlot<'_>) -> Result<
             {
                 let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
                 draw(&root, plot, 1).map_err(|e| e.at(path))?;
-                root.present().map_err(VizError::draw).map_err(|e| e.at(path))?;
+                root.present()
+                    .map_err(VizError::draw)
+                    .map_err(|e| e.at(path))?;
             }
             write_atomically(path, |f| write_all(f, svg.as_bytes()))
         }
@@ -46,7 +48,9 @@ pub fn write_sweep_plot(path: impl AsRef<Path>, plot: &SweepPlot<'_>) -> Result<
             {
                 let root = BitMapBackend::with_buffer(&mut buf, (sw, sh)).into_drawing_area();
                 draw(&root, plot, SUPERSAMPLE).map_err(|e| e.at(path))?;
-                root.present().map_err(VizError::draw).map_err(|e| e.at(path))?;
+                root.present()
+                    .map_err(VizError::draw)
+                    .map_err(|e| e.at(path))?;
             }
             let rgb = downsample(&buf, w, h, SUPERSAMPLE);
             write_atomically(path, |f| encode_png(f, &rgb, w, h))
@@ -88,7 +92,7 @@ fn draw<DB: DrawingBackend>(
     let pad = 0.05 * (hi - lo);
     let ks = k as i32;
     let mut chart = ChartBuilder::on(root)
-        .caption(plot.title, ("DejaVu Sans", 20 * ks))
+        .caption(plot.title, ("sans-serif", 20 * ks))
         .margin(10 * ks)
         .x_label_area_size(40 * ks)
         .y_label_area_size(60 * ks)
@@ -106,7 +110,7 @@ fn draw<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc(plot.parameter)
         .y_desc("eigenvalue (1/s)")
-        .label_style(("DejaVu Sans", 14 * ks))
+        .label_style(("sans-serif", 14 * ks))
         .draw()
         .map_err(VizError::draw)?;
     let re = TAB10[0];
@@ -134,7 +138,7 @@ fn draw<DB: DrawingBackend>(
         .legend(move |(x, y)| Circle::new((x, y), 3 * ks, im.filled()));
     chart
         .configure_series_labels()
-        .label_font(("DejaVu Sans", 14 * ks))
+        .label_font(("sans-serif", 14 * ks))
         .border_style(BLACK)
         .background_style(WHITE.mix(0.8))
         .draw()
