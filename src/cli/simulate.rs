@@ -43,7 +43,20 @@ pub fn run(
     ui: &Ui,
 ) -> anyhow::Result<Run> {
     let p = model.parameters();
-    let x0 = model.initial_state(closed);
+    let mut x0 = model.initial_state(closed);
+    if sys.n_dependent_q() + sys.n_dependent_u() > 0 {
+        // Dependent entries of the start are solved from the constraints (MODEL_FORMAT).
+        let r0 = model.operating_point().r;
+        pydy_runtime::constraints::make_consistent(
+            sys,
+            &mut x0,
+            &r0,
+            0.0,
+            &p,
+            &pydy_runtime::constraints::Consistency::default(),
+        )
+        .with_context(|| format!("the initial state of {} is not consistent", model.name))?;
+    }
     if closed {
         let d = control::design(model, sys, ui)?;
         let (rtol, atol) = CLOSED_LOOP_TOL;
@@ -91,6 +104,14 @@ pub fn run_json(run: &Run) -> serde_json::Value {
             "method": run.method,
         },
     });
+    if let Some(pr) = &run.stats.projection {
+        v["stats"]["projection"] = json!({
+            "count": pr.count,
+            "max_residual_before": {"configuration": pr.max_before[0], "velocity": pr.max_before[1]},
+            "max_residual_after": {"configuration": pr.max_after[0], "velocity": pr.max_after[1]},
+            "failures": pr.failures,
+        });
+    }
     if let Some(d) = &run.design {
         let k = d.gain_rows();
         v["gain"] = if k.len() == 1 { json!(k[0]) } else { json!(k) };

@@ -135,7 +135,7 @@ impl Options {
 }
 
 /// Work counters of one integration.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Stats {
     /// Evaluations of `f` (including those for finite-difference Jacobians).
     pub rhs_evals: usize,
@@ -147,6 +147,22 @@ pub struct Stats {
     pub jacobian_evals: usize,
     /// LU decompositions (one real + one complex counts as one, as in Hairer's RADAU5).
     pub lu_decompositions: usize,
+    /// Projections onto a manifold ([`OdeRhs::project`]), if the caller projects.
+    pub projection: Option<Projection>,
+}
+
+/// What projecting onto a constraint manifold did over a run: the largest residuals
+/// (`max |f_c|`, `max |f_v|`) seen before and after each projection.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Projection {
+    /// Projections made (accepted steps and output points).
+    pub count: usize,
+    /// Largest configuration and velocity residuals before projecting.
+    pub max_before: [f64; 2],
+    /// Largest residuals after projecting.
+    pub max_after: [f64; 2],
+    /// Projections that failed (the state was left as it was).
+    pub failures: usize,
 }
 
 /// Why an integration stopped early.

@@ -37,6 +37,9 @@ pub struct ClosedLoop<'a, S: System + ?Sized, C: Controller> {
     fault: Option<(f64, FaultSite)>,
     fault_x: Vec<f64>,
     fault_r: Vec<f64>,
+    // Constraint projection (constrained systems only).
+    project: bool,
+    pub(super) projection: crate::ode::Projection,
 }
 
 /// Where [`ClosedLoop::rhs`] last saw a non-finite value.
@@ -73,6 +76,44 @@ impl<'a, S: System + ?Sized, C: Controller> ClosedLoop<'a, S, C> {
             fault: None,
             fault_x: vec![0.0; nx],
             fault_r: vec![0.0; nr],
+            project: sys.n_dependent_q() + sys.n_dependent_u() > 0,
+            projection: crate::ode::Projection::default(),
+        }
+    }
+
+    /// Project onto the constraint manifold after every accepted step (the default for
+    /// constrained systems; see [`crate::constraints`]).
+    pub fn with_projection(mut self, on: bool) -> Self {
+        self.project = on && self.sys.n_dependent_q() + self.sys.n_dependent_u() > 0;
+        self
+    }
+
+    /// Is projection on?
+    pub fn projects(&self) -> bool {
+        self.project
+    }
+
+    /// Make `x` consistent with the constraints (dependent coordinates by Newton from their
+    /// current values, dependent speeds by a linear solve), recording the residuals before
+    /// and after. This allocates (a few vectors of the constraint sizes): constrained runs
+    /// pay it once per accepted step.
+    pub(super) fn project_state(&mut self, t: f64, x: &mut [f64]) -> bool {
+        self.controller.control(t, x, &mut self.r);
+        let opts = crate::constraints::Consistency::default();
+        let rec = &mut self.projection;
+        rec.count += 1;
+        match crate::constraints::make_consistent(self.sys, x, &self.r, t, self.p, &opts) {
+            Ok(res) => {
+                rec.max_before[0] = rec.max_before[0].max(res.configuration.0);
+                rec.max_before[1] = rec.max_before[1].max(res.velocity.0);
+                rec.max_after[0] = rec.max_after[0].max(res.configuration.1);
+                rec.max_after[1] = rec.max_after[1].max(res.velocity.1);
+                true
+            }
+            Err(_) => {
+                rec.failures += 1;
+                false
+            }
         }
     }
 
@@ -237,6 +278,10 @@ impl<S: System + ?Sized, C: Controller> OdeRhs for ClosedLoop<'_, S, C> {
             }
         }
         true
+    }
+
+    fn project(&mut self, t: f64, x: &mut [f64]) -> bool {
+        self.project && self.project_state(t, x)
     }
 
     fn accept_step(&mut self, t: f64, x: &[f64]) -> bool {

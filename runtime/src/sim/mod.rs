@@ -78,6 +78,10 @@ pub struct Simulation {
     /// Use the model's Jacobians for Radau5 when the controller knows `∂r/∂x` (default `true`);
     /// `false` forces finite differences.
     pub analytic_jacobian: bool,
+    /// Project onto the constraint manifold after every accepted step and at every output
+    /// (default `true`; only constrained systems are affected). The residuals before and
+    /// after are in [`Stats::projection`].
+    pub project: bool,
 }
 
 impl Simulation {
@@ -95,7 +99,14 @@ impl Simulation {
             divergence_limit: 1e6,
             x_ref: None,
             analytic_jacobian: true,
+            project: true,
         }
+    }
+
+    /// Turn constraint projection on or off (see [`Simulation::project`]).
+    pub fn projection(mut self, on: bool) -> Self {
+        self.project = on;
+        self
     }
 
     /// Outputs at `points` evenly spaced times in `[t0, t_end]` (both included).
@@ -213,16 +224,26 @@ impl Simulation {
             .or_else(|| controller.reference().map(<[f64]>::to_vec));
         let mut cl = ClosedLoop::new(sys, p, controller)
             .with_divergence_limit(self.divergence_limit, x_ref)
-            .with_analytic_jacobian(self.analytic_jacobian);
+            .with_analytic_jacobian(self.analytic_jacobian)
+            .with_projection(self.project);
         cl.start_at(t0, x0);
-        let sol = ode::solve(self.method, &mut cl, t0, x0, &self.t_eval, &self.options())
+        let mut sol = ode::solve(self.method, &mut cl, t0, x0, &self.t_eval, &self.options())
             .map_err(|e| cl.failure(e))?;
         let mut names = sys.coordinate_names();
         names.extend(sys.speed_names());
+        let mut rows = sol.rows();
+        if cl.projects() {
+            // The output points are interpolated between accepted (projected) states: project
+            // them as well, so that every reported state is consistent.
+            for (row, &t) in rows.iter_mut().zip(&sol.t) {
+                cl.project_state(t, row);
+            }
+            sol.stats.projection = Some(cl.projection);
+        }
         let traj = Trajectory {
             names,
             nq: sys.nq(),
-            x: sol.rows(),
+            x: rows,
             t: sol.t,
         };
         Ok((traj, sol.stats))
