@@ -134,7 +134,15 @@ fn every_pass_preserves_values() {
                     FnKind::ForcingFullJacobianR => (&c.jr, 1e-12, 0.0),
                     FnKind::MassMatrixFullTimesJacobianX => (&mvj_want, 1e-12, 0.0),
                     FnKind::Rhs => (&c.xdot, 1e-11, 1.0),
-                    FnKind::TotalEnergy => continue,
+                    // No SymPy reference for these (the seed has no constraints; its drawn
+                    // points are checked against the model in the viz and CLI tests).
+                    FnKind::TotalEnergy
+                    | FnKind::PointPositions
+                    | FnKind::ConfigurationConstraints
+                    | FnKind::ConfigurationConstraintsJacobianQ
+                    | FnKind::VelocityConstraints
+                    | FnKind::VelocityConstraintsJacobianQ
+                    | FnKind::VelocityConstraintsJacobianU => continue,
                 };
                 // The first stages of `mass_matrix_full_times_jacobian_x` are `M_full v`,
                 // before it is differentiated: checked against `M_full · v`.
