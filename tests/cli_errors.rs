@@ -269,7 +269,7 @@ fn model_file_errors() {
         &format!("name = \"p\"\n{HEAD}[parameters]\nmass = 1\n"),
         "m.toml:6:1: unknown field `mass`",
     );
-    bad_model("name = \"p\"\n", "missing field `system`");
+    bad_model("name = \"p\"\n", "missing field `coordinates`");
     bad_model(
         &format!("name = 5\n{HEAD}"),
         "m.toml:1:8: invalid type: integer `5`",

@@ -87,7 +87,9 @@ fn lqr_where_the_model_has_inputs() {
     for m in models() {
         let text = std::fs::read_to_string(&m).unwrap();
         let r = common::run(&["lqr", m.to_str().unwrap()], "");
-        let constrained = text.contains("dependent");
+        let constrained = text
+            .lines()
+            .any(|l| l.trim_start().starts_with("dependent"));
         let inputs = text.contains("[inputs]");
         if inputs && !constrained {
             assert_eq!(r.code, 0, "{}: {}", m.display(), r.stderr);

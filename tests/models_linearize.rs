@@ -72,13 +72,52 @@ fn every_shipped_model_linearizes_as_sympy() {
         assert!(da < 1e-9, "{stem}: A differs by {da:e} (relative)");
         let db = max_diff(&flat(&ours["B"]), &flat(&lin["B"])) / scale;
         assert!(db < 1e-9, "{stem}: B differs by {db:e} (relative)");
-        let de = max_diff(&flat(&ours["eigenvalues"]), &flat(&lin["eigenvalues"])) / scale;
-        // Repeated zero eigenvalues (the rolling disc at its critical speed) are defective,
-        // so their computed values spread like sqrt(ε·|A|): allow 1e-7 there.
-        assert!(de < 1e-7, "{stem}: eigenvalues differ by {de:e}");
+        // Eigenvalues: 1e-7 relative for the simple ones. Zero eigenvalues of these models
+        // are repeated and defective (the rolling discs at their critical speeds: Jordan
+        // blocks up to size 4), and a Jordan block of size k moves by δ^(1/k) under a
+        // perturbation δ, so with δ ~ 1e-15 (A's rounding) they can spread to ~1e-4: allow
+        // 1e-3 for reference eigenvalues below 1e-3. A itself is the sharp check (above).
+        for (size, d) in spectrum_distance(&ours["eigenvalues"], &lin["eigenvalues"]) {
+            let tol = if size < 1e-3 * scale {
+                1e-3
+            } else {
+                1e-7 * scale
+            };
+            assert!(
+                d < tol,
+                "{stem}: an eigenvalue of modulus {size:e} differs by {d:e}"
+            );
+        }
         checked.push(stem.to_string());
     }
     assert!(checked.len() >= 14, "checked {checked:?}");
+}
+
+/// Per reference eigenvalue, its modulus and its distance to ours, the spectra matched greedily (each reference
+/// eigenvalue to the nearest unused one of ours): sorting by real part is not stable for
+/// the pure-imaginary pairs of an undamped model, whose real parts are rounding noise.
+fn spectrum_distance(ours: &Value, theirs: &Value) -> Vec<(f64, f64)> {
+    let pairs = |v: &Value| -> Vec<(f64, f64)> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|z| (z[0].as_f64().unwrap(), z[1].as_f64().unwrap()))
+            .collect()
+    };
+    let (mut a, b) = (pairs(ours), pairs(theirs));
+    assert_eq!(a.len(), b.len(), "spectrum sizes");
+    let mut out = Vec::with_capacity(b.len());
+    for z in b {
+        let (k, d) = a
+            .iter()
+            .enumerate()
+            .map(|(k, w)| (k, (w.0 - z.0).hypot(w.1 - z.1)))
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+            .unwrap();
+        out.push((z.0.hypot(z.1), d));
+        a.swap_remove(k);
+    }
+    out
 }
 
 fn meijaard() -> Value {

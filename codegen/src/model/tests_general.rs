@@ -194,7 +194,8 @@ fn syntax_errors_are_located_inside_the_string() {
         "angle = \"q\"",
         "angle = \"(q\"",
         ModelErrorKind::Expression,
-        "\"(q\"",
+        // At the end of the expression, where the `)` is missing (the closing quote).
+        "\"\nang_vel",
         "expected `)`",
     );
     bad(
@@ -365,7 +366,8 @@ fn duplicates_across_namespaces() {
         "name = \"P\"",
         "name = \"A\"",
         ModelErrorKind::Name,
-        "name = \"A\"\norigin",
+        // At the duplicate name itself.
+        "\"A\"\norigin",
         "declared twice",
     );
     bad(

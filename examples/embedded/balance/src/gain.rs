@@ -6,14 +6,16 @@ pub const NX: usize = 6;
 pub const NR: usize = 1;
 /// The LQR gain of `cart_pendulum_2` about its operating point (`1 × 6`, row-major: row i is input i).
 #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
-pub const K: [[f64; NX]; NR] = [[
-    0.9999999999985789f64,
-    33.2450640814518f64,
-    -52.46221331296738f64,
-    2.3142205082864393f64,
-    0.398114912965184f64,
-    -8.996691222063191f64,
-]];
+pub const K: [[f64; NX]; NR] = [
+    [
+        0.9999999999985789f64,
+        33.2450640814518f64,
+        -52.46221331296738f64,
+        2.3142205082864393f64,
+        0.398114912965184f64,
+        -8.996691222063191f64,
+    ],
+];
 /// The operating point's state `X_EQ`.
 #[allow(
     clippy::excessive_precision,

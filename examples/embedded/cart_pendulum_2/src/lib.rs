@@ -18,6 +18,10 @@ pub const NR: usize = 1;
 pub const NP: usize = 6;
 /// Length of the state `x = [q; u]`.
 pub const NX: usize = NQ + NU;
+/// Number of drawn points.
+pub const NVP: usize = 3;
+/// Names of the drawn points, the rows of [`point_positions`].
+pub const VISUAL_POINTS: [&str; NVP] = ["P0", "P1", "P2"];
 /// Parameter names, in the order of `p`.
 pub const PARAMETERS: [&str; NP] = ["g", "m0", "l0", "m1", "l1", "m2"];
 /// Coordinate names, in the order of `q`.
@@ -172,45 +176,47 @@ pub fn forcing_full_jacobian_x(
     _t: f64,
     p: &[f64; NP],
 ) -> [[f64; NX]; NX] {
-    let (w6, w7) = libm::sincos(x[1]);
-    let w9 = p[2] * (x[4] * x[4]);
-    let w10 = w6 * w9;
-    let w13 = p[3] + p[5];
-    let (w19, w20) = libm::sincos(x[2]);
-    let w22 = p[4] * (x[5] * x[5]);
-    let w23 = w19 * w22;
-    let w27 = p[2] * (x[4] * p[5]);
-    let w41 = w7 * w9;
-    let w42 = w20 * w22;
-    let w43 = w41 + w42;
-    let w44 = w10 + w23;
+    let (w5, w6) = libm::sincos(x[1]);
+    let w8 = p[2] * (x[4] * x[4]);
+    let w9 = w6 * w8;
+    let (w14, w15) = libm::sincos(x[2]);
+    let w17 = p[4] * (x[5] * x[5]);
+    let w18 = w15 * w17;
+    let w21 = p[5] * (w9 + w18);
+    let w24 = w5 * w8;
+    let w25 = w14 * w17;
+    let w26 = w24 + w25;
+    let w32 = p[5] * w24;
+    let w49 = p[5] * w25;
+    let w65 = x[4] * p[2];
+    let w66 = w6 * w65;
+    let w71 = 2f64 * (p[5] * w66);
+    let w73 = w5 * w65;
+    let w87 = x[5] * p[4];
+    let w90 = 2f64 * (p[5] * (w15 * w87));
+    let w91 = w14 * w87;
     [
         [0f64, 0f64, 0f64, 1f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 1f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 0f64, 1f64],
+        [0f64, -(p[3] * w24 + w32), -w49, 0f64, p[3] * (w66 * 2f64) + w71, w90],
         [
             0f64,
-            -(w10 * w13),
-            -(p[5] * w23),
+            p[2]
+                * (w6 * (w9 * p[5]) - w5 * (p[5] * w26 - p[0] * (p[3] + p[5]))
+                    + (w5 * w32 - w6 * w21)),
+            p[2] * (w6 * (p[5] * w18) + w5 * w49),
             0f64,
-            x[4] * (p[2] * (w7 * (p[3] * 2f64 + p[5] * 2f64))),
-            2f64 * (w20 * (p[4] * (p[5] * x[5]))),
+            -(p[2] * (w5 * w71 - 2f64 * (w6 * (p[5] * w73)))),
+            -(p[2] * (w5 * w90 - 2f64 * (w6 * (p[5] * w91)))),
         ],
         [
             0f64,
-            p[2] * (p[5] * (w9 - (w7 * w43 + w6 * w44)) + w13 * (w6 * p[0])),
-            p[2] * (p[5] * (w6 * w23 + w7 * w42)),
+            p[4] * (p[5] * (w9 * w15) + w14 * w32),
+            p[4] * (p[5] * (w15 * w18 - w14 * (w26 - p[0])) + (w14 * w49 - w15 * w21)),
             0f64,
-            0f64,
-            p[2] * (p[5] * (x[5] * (p[4] * (2f64 * (w7 * w19) - 2f64 * (w6 * w20))))),
-        ],
-        [
-            0f64,
-            p[4] * (w10 * p[5] * w19 + w20 * (p[5] * w41)),
-            p[5] * (p[4] * (w19 * (w23 + p[0] - w44) + w20 * (w42 - w43))),
-            0f64,
-            p[4] * (2f64 * (w20 * (w6 * w27)) - 2f64 * (w19 * (w7 * w27))),
-            0f64,
+            p[4] * (p[5] * (2f64 * (w15 * w73)) - w14 * w71),
+            p[4] * (p[5] * (2f64 * (w15 * w91)) - w14 * w90),
         ],
     ]
 }
@@ -249,20 +255,26 @@ pub fn mass_matrix_full_times_jacobian_x(
     v: &[f64; NX],
     p: &[f64; NP],
 ) -> [[f64; NX]; NX] {
-    let (w3, w4) = libm::sincos(x[1]);
-    let w10 = (p[3] + p[5]) * (p[2] * w4);
-    let (w15, w16) = libm::sincos(x[2]);
-    let w19 = w16 * (p[5] * p[4]);
-    let w29 = p[2] * (p[5] * (p[4] * (w4 * w15 - w3 * w16)));
-    let w30 = v[5] * w29;
-    let w33 = v[4] * w29;
+    let w2 = p[3] + p[5];
+    let (w7, w8) = libm::sincos(x[1]);
+    let (w12, w13) = libm::sincos(x[2]);
+    let w24 = p[5] * (p[2] * (p[4] * (w8 * w12 - w7 * w13)));
+    let w25 = v[5] * w24;
+    let w30 = v[4] * w24;
     [
         [0f64, 0f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 0f64, 0f64],
-        [0f64, -(v[4] * w10), -(v[5] * w19), 0f64, 0f64, 0f64],
-        [0f64, w30 - w10 * v[3], -w30, 0f64, 0f64, 0f64],
-        [0f64, w33, -(w33 + w19 * v[3]), 0f64, 0f64, 0f64],
+        [
+            0f64,
+            -(w8 * (v[4] * (w2 * p[2]))),
+            -(w13 * (v[5] * (p[5] * p[4]))),
+            0f64,
+            0f64,
+            0f64,
+        ],
+        [0f64, w25 - w8 * (p[2] * (w2 * v[3])), -w25, 0f64, 0f64, 0f64],
+        [0f64, w30, -(w30 + w13 * (p[4] * (p[5] * v[3]))), 0f64, 0f64, 0f64],
     ]
 }
 /// The state derivative `ẋ` of `cart_pendulum_2` (length `NX`): solves `M_full(x) ẋ = F_full(x, r, t)`.
@@ -314,16 +326,36 @@ pub fn rhs(_t: f64, x: &[f64; NX], r: &[f64; NR], p: &[f64; NP]) -> [f64; NX] {
     clippy::similar_names
 )]
 pub fn total_energy(x: &[f64; NX], p: &[f64; NP]) -> f64 {
-    let (w8, w9) = libm::sincos(x[1]);
-    let w10 = p[2] * w8;
-    let w12 = x[3] - x[4] * w10;
-    let (w24, w25) = libm::sincos(x[2]);
-    let w26 = p[4] * w24;
-    let w28 = w12 - x[5] * w26;
-    let w34 = w9 * (x[4] * p[2]) + w25 * (x[5] * p[4]);
-    p[3] * (w10 * p[0] + (w12 * w12 + w9 * w9 * (x[4] * x[4] * (p[2] * p[2]))) * 0.5f64)
-        + (p[5] * (p[0] * (w10 + w26) + (w28 * w28 + w34 * w34) * 0.5f64)
+    let (w4, w5) = libm::sincos(x[1]);
+    let (w11, w12) = libm::sincos(x[2]);
+    let w22 = p[2] * x[4];
+    let w24 = x[3] - w4 * w22;
+    let w33 = p[4] * x[5];
+    let w35 = w24 - w11 * w33;
+    let w39 = w5 * w22 + w12 * w33;
+    p[3]
+        * (w4 * (p[0] * p[2])
+            + (w24 * w24 + w5 * w5 * (p[2] * p[2] * (x[4] * x[4]))) * 0.5f64)
+        + (p[5] * (p[0] * (p[2] * w4 + p[4] * w11) + (w35 * w35 + w39 * w39) * 0.5f64)
             + p[1] * (x[3] * x[3]) * 0.5f64)
+}
+/// The positions of the drawn points of `cart_pendulum_2` (`NVP × 3`: row k is point [`VISUAL_POINTS`]`[k]`, its x, y, z in the inertial frame).
+///
+/// Arguments: `q` (coordinates, order of [`COORDINATES`]), `p` (parameters, order of [`PARAMETERS`]).
+#[allow(
+    clippy::too_many_lines,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::unreadable_literal,
+    clippy::many_single_char_names,
+    clippy::similar_names
+)]
+pub fn point_positions(q: &[f64; NQ], p: &[f64; NP]) -> [[f64; 3]; NVP] {
+    let (w4, w5) = libm::sincos(q[1]);
+    let w7 = q[0] + p[2] * w5;
+    let w8 = p[2] * w4;
+    let (w11, w12) = libm::sincos(q[2]);
+    [[q[0], 0f64, 0f64], [w7, w8, 0f64], [w7 + p[4] * w12, w8 + p[4] * w11, 0f64]]
 }
 /// One classical Runge–Kutta (RK4) step of `ẋ = rhs(t, x, r, p)` from `t` to `t + dt`, with the input `r` held over the step; `x` is updated in place (no allocation):
 ///
