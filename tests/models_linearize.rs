@@ -120,6 +120,9 @@ fn spectrum_distance(ours: &Value, theirs: &Value) -> Vec<(f64, f64)> {
     out
 }
 
+/// An eigenvalue as (re, im).
+type Z = (f64, f64);
+
 fn meijaard() -> Value {
     json(include_str!("data/bicycle_meijaard.json"))
 }
@@ -165,8 +168,7 @@ fn bicycle_matches_meijaard_table_2() {
             .iter()
             .map(|z| (z[0].as_f64().unwrap(), z[1].as_f64().unwrap()))
             .collect();
-        let (zero, mut modes): (Vec<&(f64, f64)>, Vec<&(f64, f64)>) =
-            ev.iter().partition(|z| z.0.hypot(z.1) < 1e-8);
+        let (zero, mut modes): (Vec<&Z>, Vec<&Z>) = ev.iter().partition(|z| z.0.hypot(z.1) < 1e-8);
         modes.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
         let want = table(v);
         assert_eq!(

@@ -339,7 +339,7 @@ fn parse_sweep(s: &str) -> Result<Sweep, String> {
         return Err(format!("COUNT in `{s}` must be 2 to {MAX_SWEEP}"));
     }
     let (start, stop) = (num(a)?, num(b)?);
-    if !(stop > start) {
+    if stop.partial_cmp(&start) != Some(std::cmp::Ordering::Greater) {
         return Err(format!("`{s}`: STOP must be greater than START"));
     }
     Ok(Sweep {

@@ -154,7 +154,7 @@ pub(super) fn plan(p: &Program, opts: &EmitOptions) -> Plan {
             .map(|s| s..(s + size).min(stmts.len()))
             .collect()
     } else {
-        vec![0..stmts.len()]
+        std::iter::once(0..stmts.len()).collect()
     };
     let mut def_chunk = vec![0usize; n];
     let mut last_use = vec![0usize; n];

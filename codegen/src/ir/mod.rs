@@ -444,7 +444,7 @@ const NARY: [(&str, Pass); 3] = [
 ];
 
 /// The binary stage, after the n-ary one.
-const BINARY: [(&str, Pass); 8] = [
+const BINARY: [(&str, Pass); 9] = [
     ("linearize", linearize::run),
     ("fold", fold::run),
     ("negation", negation::run),
@@ -452,6 +452,8 @@ const BINARY: [(&str, Pass); 8] = [
     ("fold", fold::run),
     ("sin_cos", sin_cos::run),
     ("cse", cse::run),
+    // CSE can make the operands of a subtraction equal (`x − x`): fold them away again.
+    ("fold", fold::run),
     ("dce", dce::run),
 ];
 

@@ -111,7 +111,10 @@ fn singular_at(ctx: &Context, ev: &Evaluator, rows: &[Vec<(usize, ExprId)>]) -> 
     cols.dedup();
     let value = |e: ExprId| ev.eval(ctx, &[e]).map_or(f64::NAN, |v| v[0]);
     if cols.len() == n && rows.iter().all(|r| r.len() == 1) {
-        return rows.iter().any(|r| !(value(r[0].1).abs() > 1e-12));
+        // Singular unless every pivot is clearly non-zero (NaN counts as singular).
+        return rows
+            .iter()
+            .any(|r| value(r[0].1).abs().partial_cmp(&1e-12) != Some(std::cmp::Ordering::Greater));
     }
     let mut a = vec![vec![0.0; n]; n];
     for (i, r) in rows.iter().enumerate() {
@@ -123,7 +126,7 @@ fn singular_at(ctx: &Context, ev: &Evaluator, rows: &[Vec<(usize, ExprId)>]) -> 
         return true;
     }
     let (d, s) = det_and_scale(a);
-    !(d.abs() > 1e-10 * s)
+    d.abs().partial_cmp(&(1e-10 * s)) != Some(std::cmp::Ordering::Greater)
 }
 
 /// `det(a)` by Gaussian elimination with partial pivoting, and the product of the row
@@ -147,10 +150,11 @@ fn det_and_scale(mut a: Vec<Vec<f64>>) -> (f64, f64) {
             det = -det;
         }
         det *= a[c][c];
-        for r in c + 1..n {
-            let f = a[r][c] / a[c][c];
-            for k in c..n {
-                a[r][k] -= f * a[c][k];
+        let pivot_row = a[c].clone();
+        for row in a.iter_mut().skip(c + 1) {
+            let f = row[c] / pivot_row[c];
+            for (x, p) in row.iter_mut().zip(&pivot_row).skip(c) {
+                *x -= f * p;
             }
         }
     }

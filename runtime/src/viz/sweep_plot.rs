@@ -84,7 +84,7 @@ fn draw<DB: DrawingBackend>(
             }
         }
     }
-    if !(lo < hi) {
+    if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
         (lo, hi) = (-1.0, 1.0);
     }
     // Clip very fast modes so that the slow ones stay readable (Meijaard's −10..10).
