@@ -151,7 +151,7 @@ pub enum Command {
     ///   pydy-gen simulate models/cart_pendulum_2.toml --t-end 5 --points 501 --csv x.csv
     #[command(verbatim_doc_comment)]
     Simulate(SimulateArgs),
-    /// Linearize about the upright equilibrium and design the LQR gain; prints JSON with
+    /// Linearize about the model's operating point and design the LQR gain; prints JSON with
     /// A, B, the controllability check, K, the Riccati solution X and the closed-loop poles.
     ///
     /// Example:
@@ -242,7 +242,7 @@ pub struct EvalArgs {
 pub struct SimulateArgs {
     #[command(flatten)]
     pub source: Source,
-    /// Close the loop with the LQR gain about the upright equilibrium (Q, R from the model,
+    /// Close the loop with the LQR gain about the model's operating point (Q, R from the model,
     /// the seed's Q = ones, R = 1 by default). Example: `--lqr`.
     #[arg(long)]
     pub lqr: bool,

@@ -1,9 +1,9 @@
 //! `pydy-gen report -o DIR`: the seed notebook as one HTML page and its pictures.
 //!
 //! `DIR/index.html` shows the model, the equations of motion (readable text), the open-loop
-//! fall (plot, GIF and interactive viewer), the linearization `A`, `B` about the upright
-//! equilibrium, the controllability check, the LQR gain and closed-loop poles, and the
-//! balanced closed loop (plot, GIF, viewer). Everything is local to `DIR`: no network access
+//! fall (plot, GIF and interactive viewer), the linearization `A`, `B` about the model's
+//! operating point, and, for models with inputs and no constraints, the controllability
+//! check, the LQR gain and closed-loop poles and the closed loop (plot, GIF, viewer). Everything is local to `DIR`: no network access
 //! is needed to view it. Each file is written atomically; `DIR` gets the marker
 //! `.pydy-gen-report` so that a later run may replace it without `--force`.
 
