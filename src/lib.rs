@@ -4,6 +4,7 @@
 //! (simulate, linearize, control), and hosts the `pydy-gen` command-line tool.
 #![forbid(unsafe_code)]
 
+pub mod analysis;
 mod interpreted;
 
 pub use interpreted::InterpretedModel;
@@ -19,24 +20,41 @@ pub mod models {
     include!(concat!(env!("OUT_DIR"), "/models.rs"));
 }
 
-/// The bundled, compiled `n`-link cart pendulum behind the runtime's [`System`] trait, if this
-/// build has one (n = 1..8, 10, 20). Parameters are passed at run time, so it serves any
-/// parameter values, not only the defaults it was generated with.
+/// One bundled model: compiled code for one model structure.
+pub struct Bundled {
+    /// The module under [`models`].
+    pub name: &'static str,
+    /// Its [`Model::structure_key`](pydy_codegen::model::Model::structure_key).
+    pub structure: &'static str,
+    /// A new instance behind the runtime's [`System`](pydy_runtime::System) trait.
+    pub new: fn() -> Box<dyn pydy_runtime::System>,
+}
+
+mod bundled_index {
+    include!(concat!(env!("OUT_DIR"), "/bundled.rs"));
+}
+
+pub use bundled_index::BUNDLED;
+
+/// The bundled compiled code for `model`'s structure, if this build has it. Parameters,
+/// inputs and states are passed at run time, so it serves any model with the same
+/// [`Model::structure_key`](pydy_codegen::model::Model::structure_key): a shipped model
+/// file with other parameter values or another operating point, a shorthand cart pendulum.
+pub fn bundled(model: &pydy_codegen::model::Model) -> Option<Box<dyn pydy_runtime::System>> {
+    let key = model.structure_key();
+    BUNDLED
+        .iter()
+        .find(|b| b.structure == key)
+        .map(|b| (b.new)())
+}
+
+/// The bundled, compiled seed `n`-link cart pendulum (`cart_pendulum_<n>`) behind the
+/// runtime's [`System`] trait, if this build has one (n = 1..8, 10, 20). Parameters are
+/// passed at run time, so it serves any parameter values, not only the defaults it was
+/// generated with.
 ///
 /// [`System`]: pydy_runtime::System
 pub fn bundled_cart_pendulum(links: usize) -> Option<Box<dyn pydy_runtime::System>> {
-    use models::*;
-    Some(match links {
-        1 => Box::new(cart_pendulum_1::Model::default()),
-        2 => Box::new(cart_pendulum_2::Model::default()),
-        3 => Box::new(cart_pendulum_3::Model::default()),
-        4 => Box::new(cart_pendulum_4::Model::default()),
-        5 => Box::new(cart_pendulum_5::Model::default()),
-        6 => Box::new(cart_pendulum_6::Model::default()),
-        7 => Box::new(cart_pendulum_7::Model::default()),
-        8 => Box::new(cart_pendulum_8::Model::default()),
-        10 => Box::new(cart_pendulum_10::Model::default()),
-        20 => Box::new(cart_pendulum_20::Model::default()),
-        _ => return None,
-    })
+    let name = format!("cart_pendulum_{links}");
+    BUNDLED.iter().find(|b| b.name == name).map(|b| (b.new)())
 }

@@ -11,51 +11,18 @@ use anyhow::Context as _;
 use nalgebra::{Complex, DMatrix};
 use pydy_codegen::model::Model;
 use pydy_runtime::System;
-use pydy_runtime::constraints::{
-    Consistency, ReducedLinearModel, linearize_reduced, make_consistent,
-};
-use pydy_runtime::eig::{balanced_norm, eigenvalues, sort_eigenvalues};
-use pydy_runtime::sweep;
+use pydy::analysis::{self, AnalysisError};
+use pydy_runtime::constraints::ReducedLinearModel;
 use serde_json::{Value, json};
 
-/// Bisection tolerance on the ends of a stable range (in the parameter's units).
-const END_TOL: f64 = 1e-12;
-
-/// An eigenvalue is structurally zero (an ignorable coordinate or speed) when its modulus
-/// is at most this times max(1, ‖A‖) of the balanced matrix: far above the ~1e-15 rounding
-/// of such eigenvalues, far below any physical mode of a model in SI units.
-const ZERO_REL: f64 = 1e-8;
-
-/// The operating point of `model`, consistent with its constraints: `x0 = [q; u]`, `r0`.
-pub fn operating_point(model: &Model, sys: &dyn System) -> anyhow::Result<(Vec<f64>, Vec<f64>)> {
-    let op = model.operating_point();
-    let mut x: Vec<f64> = op.q.iter().chain(&op.u).copied().collect();
-    if sys.n_dependent_q() + sys.n_dependent_u() > 0 {
-        make_consistent(
-            sys,
-            &mut x,
-            &op.r,
-            0.0,
-            &model.parameters(),
-            &Consistency::default(),
-        )
-        .with_context(|| format!("the operating point of {} is not consistent", model.name))?;
-    }
-    Ok((x, op.r))
-}
-
-/// Linearize `model` at its operating point in the independent states.
+/// `model` linearized at its operating point ([`pydy::analysis::linearize_at_op`]).
 pub fn linearize_at_op(model: &Model, sys: &dyn System) -> anyhow::Result<ReducedLinearModel> {
-    let (x, r) = operating_point(model, sys)?;
-    linearize_reduced(sys, &x, &r, 0.0, &model.parameters())
-        .with_context(|| format!("cannot linearize {} at its operating point", model.name))
+    Ok(analysis::linearize_at_op(model, sys)?)
 }
 
 /// Eigenvalues of `a`, sorted by real then imaginary part.
 pub fn sorted_eigenvalues(a: &DMatrix<f64>) -> anyhow::Result<Vec<Complex<f64>>> {
-    let mut ev = eigenvalues(a).context("the eigenvalue iteration did not converge")?;
-    sort_eigenvalues(&mut ev);
-    Ok(ev)
+    Ok(analysis::sorted_eigenvalues(a)?)
 }
 
 fn rows(m: &DMatrix<f64>) -> Value {
@@ -131,21 +98,6 @@ pub fn run(a: &LinearizeArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     output::print_stdout(&serde_json::to_string_pretty(&doc)?)
 }
 
-/// The spectrum at parameter value `v` (the model's other parameters as given).
-fn spectrum_at(
-    model: &Model,
-    sys: &dyn System,
-    name: &str,
-    v: f64,
-) -> anyhow::Result<(Vec<Complex<f64>>, f64)> {
-    let mut m = model.clone();
-    m.set_parameter(name, v)
-        .map_err(|e| super::error::input(format!("--sweep {name}={v}: {e}")))?;
-    let lin = linearize_at_op(&m, sys)?;
-    let scale = balanced_norm(&lin.a).max(1.0);
-    Ok((sorted_eigenvalues(&lin.a)?, scale))
-}
-
 fn sweep_json(
     model: &Model,
     sys: &dyn System,
@@ -157,24 +109,16 @@ fn sweep_json(
     let values: Vec<f64> = (0..n)
         .map(|i| s.start + (s.stop - s.start) * i as f64 / (n - 1) as f64)
         .collect();
-    let mut spectra = Vec::with_capacity(n);
-    let mut scale: f64 = 1.0;
-    for &v in &values {
-        let (ev, sc) = spectrum_at(model, sys, &s.name, v)?;
-        scale = scale.max(sc);
-        spectra.push(ev);
-    }
-    let zero_tol = ZERO_REL * scale;
-    let zeros = sweep::structural_zeros(&spectra, zero_tol);
-    let rates: Vec<f64> = spectra
-        .iter()
-        .map(|e| sweep::growth_rate(e, zeros))
-        .collect();
-    let rate = |v: f64| -> anyhow::Result<f64> {
-        let (ev, _) = spectrum_at(model, sys, &s.name, v)?;
-        Ok(sweep::growth_rate(&ev, zeros))
-    };
-    let stable = sweep::stable_ranges(&values, &rates, rate, END_TOL)?;
+    let result = analysis::sweep(model, sys, &s.name, &values).map_err(|e| match e {
+        AnalysisError::Parameter(e) => super::error::input(format!("--sweep {}: {e}", s.name)),
+        e => anyhow::Error::new(e),
+    })?;
+    let analysis::Sweep {
+        values,
+        spectra,
+        zeros,
+        stable,
+    } = result;
     ui.detail(&format!(
         "sweep of {} over {} values: {zeros} structurally zero eigenvalues left out, {} stable range(s)",
         s.name,

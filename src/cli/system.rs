@@ -1,25 +1,22 @@
 //! The model as something the runtime can run: the bundled compiled code when this build has
-//! it for the model's structure, else the IR interpreter over a fresh derivation.
+//! it for the model's structure ([`pydy::bundled`]), else the IR interpreter over a fresh
+//! derivation.
 
 use super::source;
 use super::ui::Ui;
 use anyhow::Context as _;
 use pydy::InterpretedModel;
-use pydy_codegen::model::{Model, SystemKind};
+use pydy_codegen::model::Model;
 use pydy_runtime::System;
 
 /// The runnable system for `model`. Parameters are not baked in (they are passed at run
 /// time), so the bundled code serves any parameter values of the same structure.
 pub fn runnable(model: &Model, ui: &Ui) -> anyhow::Result<Box<dyn System>> {
-    let bundled = match model.system.as_ref().map(|s| s.kind) {
-        Some(SystemKind::CartPendulum) => pydy::bundled_cart_pendulum(model.links()),
-        #[allow(unreachable_patterns)]
-        _ => None,
-    };
-    if let Some(sys) = bundled {
+    if let Some(sys) = pydy::bundled(model) {
         ui.detail(&format!(
-            "using the bundled compiled code for {} links",
-            model.links()
+            "using the bundled compiled code of {} for {}",
+            sys.name(),
+            model.name
         ));
         return Ok(sys);
     }

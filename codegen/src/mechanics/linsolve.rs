@@ -11,6 +11,7 @@
 //! with memoized minors; cores larger than [`MAX_CORE`] are refused.
 
 use crate::expr::hash::{FxHashMap, FxHashSet};
+use crate::expr::rational::Rational;
 use crate::expr::{Context, Evaluator, ExprId, Matrix, Node};
 
 /// Largest coupled core solved by Cramer's rule.
@@ -93,7 +94,6 @@ pub fn solve(ctx: &mut Context, k: &Matrix, b: &Matrix) -> Result<Matrix, SolveE
         if is_singular(ctx, det) {
             return Err(SolveError::Singular);
         }
-        let inv_det = ctx.pow(det, -1);
         let rhs: Vec<Vec<ExprId>> = rows
             .iter()
             .map(|&r| reduced_rhs(ctx, k, b, &x, r, m))
@@ -107,7 +107,7 @@ pub fn solve(ctx: &mut Context, k: &Matrix, b: &Matrix) -> Result<Matrix, SolveE
                         .map(|(e, r)| ctx.mul(adj.get(a, e), r[col]))
                         .collect();
                     let s = ctx.sum(terms);
-                    ctx.mul(s, inv_det)
+                    quotient(ctx, s, det)
                 })
                 .collect();
             x[c] = Some(sol);
@@ -164,8 +164,73 @@ fn back_substitute(
 ) -> Vec<ExprId> {
     let rhs = reduced_rhs(ctx, k, b, x, r, m);
     let piv = k.get(r, c);
-    let inv = ctx.pow(piv, -1);
-    rhs.into_iter().map(|v| ctx.mul(v, inv)).collect()
+    rhs.into_iter().map(|v| quotient(ctx, v, piv)).collect()
+}
+
+/// The factors `(base, exponent)` of one product term (none for a number, the term itself
+/// when it is not a product).
+fn factors_of(ctx: &Context, e: ExprId) -> Vec<(ExprId, i32)> {
+    match ctx.node(e) {
+        Node::Mul { factors, .. } => factors.to_vec(),
+        Node::Num(_) => Vec::new(),
+        _ => vec![(e, 1)],
+    }
+}
+
+/// The terms `(term, coefficient)` of a sum without a constant, or `e` as its only term;
+/// `None` for a sum with a constant or a number (no monomial divides them).
+fn terms_of(ctx: &Context, e: ExprId) -> Option<Vec<(ExprId, Rational)>> {
+    match ctx.node(e) {
+        Node::Add { constant, terms } if constant.is_zero() => Some(terms.to_vec()),
+        Node::Add { .. } | Node::Num(_) => None,
+        _ => Some(vec![(e, Rational::ONE)]),
+    }
+}
+
+/// `n / d`, with the monomial factors common to every term of `n` and of `d` cancelled
+/// first: `(c·a + c·b) / (c·e + c·f) = (a + b) / (e + f)`. Cramer's cofactors and
+/// determinants share such factors (`cos q₂` for a Z-X-Y gimbal's rates), which no later
+/// pass would cancel. Exact where `d ≠ 0`, the only place the quotient is defined.
+pub(crate) fn quotient(ctx: &mut Context, n: ExprId, d: ExprId) -> ExprId {
+    let plain = |ctx: &mut Context| {
+        let inv = ctx.pow(d, -1);
+        ctx.mul(n, inv)
+    };
+    let (Some(nt), Some(dt)) = (terms_of(ctx, n), terms_of(ctx, d)) else {
+        return plain(ctx);
+    };
+    let mut common: Vec<(ExprId, i32)> = factors_of(ctx, dt[0].0)
+        .into_iter()
+        .filter(|f| f.1 > 0)
+        .collect();
+    for &(t, _) in nt.iter().chain(&dt[1..]) {
+        let tf = factors_of(ctx, t);
+        common.retain_mut(|(b, e)| match tf.iter().find(|f| f.0 == *b && f.1 > 0) {
+            Some(f) => {
+                *e = (*e).min(f.1);
+                true
+            }
+            None => false,
+        });
+        if common.is_empty() {
+            return plain(ctx);
+        }
+    }
+    let inv: Vec<ExprId> = common.iter().map(|&(b, e)| ctx.pow(b, -e)).collect();
+    let divided = |ctx: &mut Context, terms: &[(ExprId, Rational)]| {
+        let reduced: Vec<ExprId> = terms
+            .iter()
+            .map(|&(t, c)| {
+                let scaled = ctx.scale(t, c);
+                ctx.product(std::iter::once(scaled).chain(inv.iter().copied()))
+            })
+            .collect();
+        ctx.sum(reduced)
+    };
+    let num = divided(ctx, &nt);
+    let den = divided(ctx, &dt);
+    let inv_den = ctx.pow(den, -1);
+    ctx.mul(num, inv_den)
 }
 
 fn sub_matrix(k: &Matrix, rows: &[usize], cols: &[usize]) -> Matrix {
@@ -333,7 +398,7 @@ mod tests {
         let mut ctx = Context::new();
         let a = ctx.symbol("a").unwrap();
         let z = ctx.zero();
-        let two_a = ctx.scale(a, crate::expr::Rational::int(2));
+        let two_a = ctx.scale(a, Rational::int(2));
         // Rows (a, 2a) and (1, 2) are proportional.
         let one = ctx.one();
         let two = ctx.int(2);

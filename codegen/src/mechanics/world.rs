@@ -351,20 +351,40 @@ impl World {
         a: &Vector,
         b: &Vector,
     ) -> Result<Vector, MechanicsError> {
+        self.cross_in(ctx, a, b, false)
+    }
+
+    /// `a × b`, each result component in the frame of `a`'s component, or with `in_b` in
+    /// the frame of `b`'s (SymPy's `Vector.cross` convention).
+    fn cross_in(
+        &mut self,
+        ctx: &mut Context,
+        a: &Vector,
+        b: &Vector,
+        in_b: bool,
+    ) -> Result<Vector, MechanicsError> {
         let mut out = Vector::zero();
         for &(fa, ca) in a.parts() {
             for &(fb, cb) in b.parts() {
-                let r = self.dcm(ctx, fa, fb)?;
-                let cb_in_a = matvec(ctx, &r, cb);
-                let c = cross3(ctx, ca, cb_in_a);
-                let v = Vector::new(ctx, fa, c);
+                let v = if in_b {
+                    let r = self.dcm(ctx, fb, fa)?;
+                    let ca_in_b = matvec(ctx, &r, ca);
+                    let c = cross3(ctx, ca_in_b, cb);
+                    Vector::new(ctx, fb, c)
+                } else {
+                    let r = self.dcm(ctx, fa, fb)?;
+                    let cb_in_a = matvec(ctx, &r, cb);
+                    let c = cross3(ctx, ca, cb_in_a);
+                    Vector::new(ctx, fa, c)
+                };
                 out = out.add(ctx, &v);
             }
         }
         Ok(out)
     }
 
-    /// `ᴺd/dt v`, the time derivative of `v` in frame `n`.
+    /// `ᴺd/dt v`, the time derivative of `v` in frame `n`, part by part with the transport
+    /// theorem: `ᴺd/dt (c·F) = (d/dt c)·F + ᴺω_F × (c·F)`, both terms in `F`.
     pub fn dt(
         &mut self,
         ctx: &mut Context,
@@ -379,7 +399,10 @@ impl World {
             let w = self.ang_vel(ctx, f, n)?;
             if !w.is_zero() {
                 let cv = Vector::new(ctx, f, c);
-                let tr = self.cross(ctx, &w, &cv)?;
+                // The transport term stays in `f`, where `v`'s part is given: in `n` its
+                // components would carry the outer rotations (a yaw angle) into terms where
+                // they cancel only by sin² + cos² = 1 (the rolling disc: 82 → 36 ops).
+                let tr = self.cross_in(ctx, &w, &cv, true)?;
                 out = out.add(ctx, &tr);
             }
         }

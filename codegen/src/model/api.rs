@@ -4,13 +4,12 @@ use super::derive::{Extras, derive, drawn_positions};
 use super::error::{ModelError, ModelErrorKind, quote};
 use super::lower::{Names, build, declare_all};
 use super::raw::RawModel;
-use super::schema::{Doc, Ordered, StateSpec};
+use super::schema::{Doc, Ordered};
 use super::sections::{self, Constants, VisualParts};
 use super::source::Src;
-use super::value::Sym;
+use super::values::{check_masses, operating_point, starts};
 use super::{
-    Controller, Limits, MAX_FILE_BYTES, OperatingPoint, QWeight, RWeight, Simulation,
-    SimulationSetup, System, Visual, identifier_problem,
+    Controller, Limits, MAX_FILE_BYTES, QWeight, RWeight, Simulation, System, Visual, identifier_problem,
 };
 use crate::expr::Context;
 use crate::mechanics::{EquationsOfMotion, MechanicsError, PointId};
@@ -32,12 +31,12 @@ pub struct Model {
     pub controller: Controller,
     /// `[simulation]`'s times.
     pub simulation: Simulation,
-    doc: Doc,
-    path: String,
-    text: String,
-    values: Vec<f64>,
-    names: Names,
-    visual: Option<VisualParts>,
+    pub(super) doc: Doc,
+    pub(super) path: String,
+    pub(super) text: String,
+    pub(super) values: Vec<f64>,
+    pub(super) names: Names,
+    pub(super) visual: Option<VisualParts>,
 }
 
 impl PartialEq for Model {
@@ -46,17 +45,6 @@ impl PartialEq for Model {
     fn eq(&self, other: &Model) -> bool {
         self.system == other.system && self.to_toml_string() == other.to_toml_string()
     }
-}
-
-/// Where a name sits among the coordinates / speeds / inputs (for tables by name).
-fn coord(s: Sym) -> Option<usize> {
-    if let Sym::Coord(i) = s { Some(i) } else { None }
-}
-fn speed(s: Sym) -> Option<usize> {
-    if let Sym::Speed(i) = s { Some(i) } else { None }
-}
-fn input(s: Sym) -> Option<usize> {
-    if let Sym::Input(i) = s { Some(i) } else { None }
 }
 
 fn keys<V>(t: &Option<Spanned<Ordered<V>>>) -> Vec<String> {
@@ -227,6 +215,26 @@ impl Model {
         toml::to_string(&doc).unwrap_or_else(|e| format!("# cannot write the model: {e}\n"))
     }
 
+    /// What the generated code of this model depends on, as text: the general document
+    /// without its name, description, parameter and input values, operating point,
+    /// controller and simulation (all passed to the code at run time, or not used by it).
+    /// Two models with the same key have the same generated functions up to their names
+    /// and defaults, so compiled code of one serves the other (the CLI's bundled models).
+    pub fn structure_key(&self) -> String {
+        let mut doc = self.doc.clone();
+        doc.name = Spanned::new(0..0, String::new());
+        doc.description = None;
+        for table in [&mut doc.parameters, &mut doc.inputs].into_iter().flatten() {
+            for (_, v) in &mut table.get_mut().0 {
+                *v = Spanned::new(0..0, 0.0);
+            }
+        }
+        doc.operating_point = None;
+        doc.controller = None;
+        doc.simulation = None;
+        toml::to_string(&doc).unwrap_or_else(|e| format!("# cannot write the model: {e}\n"))
+    }
+
     /// Derive the equations of motion (Kane's method) with the current parameter values as
     /// defaults.
     pub fn derive(&self, ctx: &mut Context) -> Result<EquationsOfMotion, MechanicsError> {
@@ -257,51 +265,9 @@ impl Model {
         )
     }
 
-    /// Set a parameter's value (`--param NAME=VALUE`); the model is checked again (masses
-    /// must stay positive, the operating point finite). Unknown names list the known ones.
-    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), ModelError> {
-        let names = self.parameter_names();
-        let Some(i) = names.iter().position(|n| n == name) else {
-            return Err(ModelError::whole_file(
-                &self.path,
-                ModelErrorKind::Name,
-                format!(
-                    "{} is not a parameter of {}; its parameters are: {}",
-                    quote(name),
-                    self.name,
-                    names.join(", ")
-                ),
-            ));
-        };
-        if !value.is_finite() {
-            return Err(ModelError::whole_file(
-                &self.path,
-                ModelErrorKind::Value,
-                format!("parameter {name} = {value} must be finite"),
-            ));
-        }
-        let mut values = self.values.clone();
-        values[i] = value;
-        let src = Src {
-            path: &self.path,
-            text: &self.text,
-        };
-        let (_, _, _, visual) = validate_doc(&src, &self.doc, &values).map_err(|e| {
-            ModelError::whole_file(&self.path, e.kind, format!("with {name} = {value}: {e}"))
-        })?;
-        self.values = values;
-        self.visual = visual;
-        Ok(())
-    }
-
     /// Parameter names in the model's order (the `PARAMETERS` order).
     pub fn parameter_names(&self) -> Vec<String> {
         keys(&self.doc.parameters)
-    }
-
-    /// The current parameter values, in [`Model::parameter_names`] order.
-    pub fn parameters(&self) -> Vec<f64> {
-        self.values.clone()
     }
 
     /// Coordinate names: independent, then dependent.
@@ -370,63 +336,6 @@ impl Model {
         self.nq() + self.nu()
     }
 
-    fn constants(&self) -> (Src<'_>, &Names, &[f64]) {
-        (
-            Src {
-                path: &self.path,
-                text: &self.text,
-            },
-            &self.names,
-            &self.values,
-        )
-    }
-
-    /// The value of a constant expression at the current parameter values (tests).
-    #[cfg(test)]
-    pub(crate) fn constant(&self, e: &str) -> f64 {
-        let (src, names, values) = self.constants();
-        let v = Spanned::new(0..0, super::schema::NumOrExpr::Expr(e.into()));
-        Constants { src, names, values }.value(&v, "test").unwrap()
-    }
-
-    /// The operating point at the current parameter values.
-    pub fn operating_point(&self) -> OperatingPoint {
-        let (src, names, values) = self.constants();
-        operating_point(&Constants { src, names, values }, &self.doc).unwrap_or_else(|_| {
-            OperatingPoint {
-                q: vec![0.0; self.nq()],
-                u: vec![0.0; self.nu()],
-                r: vec![0.0; self.nr()],
-            }
-        })
-    }
-
-    /// `[simulation]` with every default filled in, at the current parameter values.
-    pub fn simulation(&self) -> SimulationSetup {
-        let (src, names, values) = self.constants();
-        let c = Constants { src, names, values };
-        let op = self.operating_point();
-        starts(&c, &self.doc, &op, &self.simulation).unwrap_or_else(|_| SimulationSetup {
-            t_end: self.simulation.t_end,
-            points: self.simulation.points,
-            q0: op.q.clone(),
-            u0: op.u.clone(),
-            lqr_q0: op.q.clone(),
-            lqr_u0: op.u,
-        })
-    }
-
-    /// The initial state `x0 = [q0; u0]` of the open loop, or of the closed loop
-    /// (`[simulation.lqr]`).
-    pub fn initial_state(&self, closed_loop: bool) -> Vec<f64> {
-        let s = self.simulation();
-        if closed_loop {
-            s.lqr_q0.into_iter().chain(s.lqr_u0).collect()
-        } else {
-            s.q0.into_iter().chain(s.u0).collect()
-        }
-    }
-
     /// `[visual]`, as indices into the derived [`EquationsOfMotion::points`].
     pub fn visual(&self) -> Option<Visual> {
         self.visual.as_ref().map(|(_, chains, boxes, view)| Visual {
@@ -475,88 +384,6 @@ fn schema_error(src: &Src<'_>, e: &toml::de::Error) -> ModelError {
     ModelError::at(src.path, src.text, at, ModelErrorKind::Schema, e.message())
 }
 
-fn operating_point(c: &Constants<'_>, doc: &Doc) -> Result<OperatingPoint, ModelError> {
-    let c_n = doc.coordinates.get_ref();
-    let s_n = doc.speeds.get_ref();
-    let nq = c_n.independent.len() + c_n.dependent.len();
-    let nu = s_n.independent.len() + s_n.dependent.len();
-    let nr = doc.inputs.as_ref().map_or(0, |t| t.get_ref().0.len());
-    let mut op = OperatingPoint {
-        q: vec![0.0; nq],
-        u: vec![0.0; nu],
-        r: vec![0.0; nr],
-    };
-    if let Some(o) = &doc.operating_point {
-        let o = o.get_ref();
-        if let Some(t) = &o.q {
-            op.q = c.table(
-                t.get_ref(),
-                "operating_point.q",
-                coord,
-                "coordinates",
-                &op.q,
-            )?;
-        }
-        if let Some(t) = &o.u {
-            op.u = c.table(t.get_ref(), "operating_point.u", speed, "speeds", &op.u)?;
-        }
-        if let Some(t) = &o.r {
-            op.r = c.table(t.get_ref(), "operating_point.r", input, "inputs", &op.r)?;
-        }
-    }
-    Ok(op)
-}
-
-fn starts(
-    c: &Constants<'_>,
-    doc: &Doc,
-    op: &OperatingPoint,
-    times: &Simulation,
-) -> Result<SimulationSetup, ModelError> {
-    let nqi = doc.coordinates.get_ref().independent.len();
-    let nui = doc.speeds.get_ref().independent.len();
-    let sim = doc.simulation.as_ref().map(|s| s.get_ref());
-    let pick = |spec: Option<&Spanned<StateSpec>>, what: &str, q: bool, default: &[f64]| match spec
-    {
-        Some(s) if q => c.state(s, what, coord, "coordinates", default, nqi),
-        Some(s) => c.state(s, what, speed, "speeds", default, nui),
-        None => Ok(default.to_vec()),
-    };
-    let q0 = pick(
-        sim.and_then(|s| s.q0.as_ref()),
-        "simulation.q0",
-        true,
-        &op.q,
-    )?;
-    let u0 = pick(
-        sim.and_then(|s| s.u0.as_ref()),
-        "simulation.u0",
-        false,
-        &op.u,
-    )?;
-    let lqr = sim.and_then(|s| s.lqr.as_ref()).map(|l| l.get_ref());
-    let lqr_q0 = pick(
-        lqr.and_then(|l| l.q0.as_ref()),
-        "simulation.lqr.q0",
-        true,
-        &q0,
-    )?;
-    let lqr_u0 = pick(
-        lqr.and_then(|l| l.u0.as_ref()),
-        "simulation.lqr.u0",
-        false,
-        &u0,
-    )?;
-    Ok(SimulationSetup {
-        t_end: times.t_end,
-        points: times.points,
-        q0,
-        u0,
-        lqr_q0,
-        lqr_u0,
-    })
-}
-
 /// Everything checked about a general document at parameter values `values`: the
 /// validator of files and of models built in code alike.
 fn validate_doc(
@@ -587,6 +414,12 @@ fn validate_doc(
         }
     }
     let names = declare_all(src, doc)?;
+    let c = Constants {
+        src: *src,
+        names: &names,
+        values,
+    };
+    check_masses(&c, doc)?;
     let mut ctx = Context::new();
     let mut b = build(&mut ctx, *src, doc)?;
     super::check::check(&mut ctx, src, doc, &b, values)?;
@@ -599,11 +432,6 @@ fn validate_doc(
         sim.and_then(|s| s.points.as_ref()),
     )?;
     let simulation = Simulation { t_end, points };
-    let c = Constants {
-        src: *src,
-        names: &names,
-        values,
-    };
     let op = operating_point(&c, doc)?;
     starts(&c, doc, &op, &simulation)?;
     let visual = sections::visual(src, doc, &names)?;

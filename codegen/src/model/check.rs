@@ -1,5 +1,5 @@
-//! The numeric rules of a model (MODEL_FORMAT.md), on what [`super::lower::build`] built:
-//! masses finite and positive at the parameter values; one kinematic equation per
+//! The rules of a model's form (MODEL_FORMAT.md), on what [`super::lower::build`] built
+//! (masses are checked with the other value rules, in [`super::values`]): one kinematic equation per
 //! coordinate, each linear in the rates `q'` (`∂²eᵢ/∂q'ⱼ∂q'ₖ = 0`) and solvable for them
 //! (`det k_q̇ ≠ 0` at random states); configuration constraints one per dependent coordinate,
 //! velocity-level ones (their derivatives, then the velocity constraints) one per dependent
@@ -172,24 +172,6 @@ pub(crate) fn check(
     let fail = |e: &Expr, kind, msg: String| src.in_expr(e, 0, kind, msg);
     let whole = |msg: String| src.at(&doc.kinematics.span(), ModelErrorKind::Equations, msg);
     let sym = |e: crate::expr::ExprError| whole(format!("cannot differentiate: {e}"));
-    // Masses.
-    let mut ev = Evaluator::new();
-    for (&s, &v) in b.params.iter().zip(params) {
-        ev.set(ctx, s, v);
-    }
-    for (m, e) in &b.masses {
-        let v = ev.eval(ctx, &[*m]).map_or(f64::NAN, |v| v[0]);
-        if !(v.is_finite() && v > 0.0) {
-            return Err(fail(
-                e,
-                ModelErrorKind::Value,
-                format!(
-                    "mass {} = {v} at the parameter values; a mass must be finite and positive",
-                    quote(e.get_ref())
-                ),
-            ));
-        }
-    }
     let states = random_states(ctx, b, params);
     // Kinematics.
     let eqs = &doc.kinematics.get_ref().equations;

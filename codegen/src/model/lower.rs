@@ -36,8 +36,6 @@ pub(crate) struct Built {
     pub kd: Vec<ExprId>,
     pub configuration: Vec<ExprId>,
     pub velocity: Vec<ExprId>,
-    /// Masses with the span of their expression (for the positivity check).
-    pub masses: Vec<(ExprId, Spanned<String>)>,
     /// Every declared point, by declaration order (0 = origin), with its name.
     pub point_names: Vec<(String, PointId)>,
 }
@@ -554,13 +552,11 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
         l.point(i, p)?;
     }
     let mut bodies = Vec::new();
-    let mut masses = Vec::new();
     for (i, p) in doc.particles.iter().enumerate() {
         let p = p.get_ref();
         let what = format!("particles[{i}] {}", quote(p.name.get_ref()));
         let point = l.point_ref(&p.point, &format!("{what} point"))?;
         let mass = l.scalar(&p.mass, &format!("{what} mass"), Allow::Constants)?;
-        masses.push((mass, p.mass.clone()));
         bodies.push(Body::Particle(Particle {
             name: p.name.get_ref().clone(),
             point,
@@ -573,7 +569,6 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
         let masscenter = l.point_ref(&b.masscenter, &format!("{what} masscenter"))?;
         let frame = l.frame_ref(&b.frame, &format!("{what} frame"))?;
         let mass = l.scalar(&b.mass, &format!("{what} mass"), Allow::Constants)?;
-        masses.push((mass, b.mass.clone()));
         let ine = b.inertia.get_ref();
         let iframe = match &ine.frame {
             Some(f) => l.frame_ref(f, &format!("{what} inertia frame"))?,
@@ -692,7 +687,6 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
         kd,
         configuration,
         velocity,
-        masses,
         point_names,
     })
 }

@@ -45,7 +45,10 @@ mod source;
 mod tests;
 #[cfg(test)]
 mod tests_general;
+#[cfg(test)]
+mod tests_values;
 mod value;
+mod values;
 
 pub use api::Model;
 pub use error::{

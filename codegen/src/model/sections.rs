@@ -216,6 +216,13 @@ impl Constants<'_> {
             .collect();
         keys.sort_by_key(|k| k.1);
         for (k, i) in keys {
+            // A parameter whose name is not in the text cannot be referred to: it needs no
+            // symbol (the slot is never read). This keeps one value at O(its own size)
+            // rather than O(number of parameters), for sweeps.
+            if !e.get_ref().contains(k.as_str()) {
+                params.push(ctx.zero());
+                continue;
+            }
             let s = ctx.symbol(k).map_err(|err| {
                 self.src
                     .at(&v.span(), ModelErrorKind::Value, format!("{what}: {err}"))
