@@ -7,10 +7,10 @@ use nalgebra::{Complex, DMatrix};
 use pydy_codegen::model::{Model, ModelError};
 use pydy_runtime::System;
 use pydy_runtime::constraints::{
-    ConstraintError, Consistency, ReducedLinearModel, linearize_reduced, make_consistent,
+    Consistency, ConstraintError, ReducedLinearModel, linearize_reduced, make_consistent,
 };
-use pydy_runtime::linearize::LinearizeError;
 use pydy_runtime::eig::{balanced_norm, eigenvalues, sort_eigenvalues};
+use pydy_runtime::linearize::LinearizeError;
 use pydy_runtime::sweep::{self, Spectrum};
 
 /// Bisection tolerance on the ends of a stable range (in the parameter's units).
@@ -28,7 +28,7 @@ pub enum AnalysisError {
     #[error("{0}")]
     Parameter(#[from] ModelError),
     /// The operating point cannot be made consistent with the constraints.
-    #[error("the operating point of {model} is not consistent: {source}")]
+    #[error("the operating point of {model} is not consistent")]
     Consistency {
         /// The model's name.
         model: String,
@@ -36,7 +36,7 @@ pub enum AnalysisError {
         source: ConstraintError,
     },
     /// The linearization failed (a singular mass matrix, say).
-    #[error("cannot linearize {model} at its operating point: {source}")]
+    #[error("cannot linearize {model} at its operating point")]
     Linearize {
         /// The model's name.
         model: String,

@@ -33,8 +33,14 @@ fn structure_decides() {
     let extra = text.replacen("[parameters]\n", "[parameters]\nunused_k = 1.0\n", 1);
     assert_ne!(extra, text, "the bicycle file has a [parameters] table");
     let m = Model::from_str(&extra, "bike.toml").unwrap();
-    assert!(pydy::bundled(&m).is_none(), "a 29th parameter changes the code");
-    assert!(pydy::bundled(&Model::cart_pendulum(9)).is_none(), "n = 9 is not bundled");
+    assert!(
+        pydy::bundled(&m).is_none(),
+        "a 29th parameter changes the code"
+    );
+    assert!(
+        pydy::bundled(&Model::cart_pendulum(9)).is_none(),
+        "n = 9 is not bundled"
+    );
     let five = pydy::bundled(&Model::cart_pendulum(5)).unwrap();
     assert_eq!(five.nq(), 6);
 }

@@ -5,60 +5,7 @@
 
 mod common;
 
-use common::{Run, Scratch, run_in};
-
-/// Words that only a panic or backtrace would print.
-const PANIC_TEXT: [&str; 5] = [
-    "panicked",
-    "backtrace",
-    "RUST_BACKTRACE",
-    "thread '",
-    "unwrap",
-];
-
-fn check_failure(r: &Run, code: i32, needle: &str, what: &str) {
-    assert_eq!(r.code, code, "{what}: exit code (stderr: {})", r.stderr);
-    assert!(r.stdout.is_empty(), "{what}: wrote to stdout: {}", r.stdout);
-    let lines: Vec<&str> = r.stderr.lines().collect();
-    assert_eq!(
-        lines.len(),
-        1,
-        "{what}: stderr is not one line: {:?}",
-        r.stderr
-    );
-    assert!(r.stderr.ends_with('\n'), "{what}: {:?}", r.stderr);
-    let line = lines[0];
-    assert!(line.starts_with("pydy-gen: error: "), "{what}: {line}");
-    assert!(
-        line.contains(needle),
-        "{what}: {line:?} does not mention {needle:?}"
-    );
-    for p in PANIC_TEXT {
-        assert!(!line.contains(p), "{what}: panic text {p:?} in {line}");
-    }
-    // Nothing a terminal would interpret: printable ASCII and ordinary Unicode only.
-    assert!(
-        !line.chars().any(|c| c.is_control()
-            || ('\u{202a}'..='\u{202e}').contains(&c)
-            || ('\u{2066}'..='\u{2069}').contains(&c)
-            || c == '\u{200b}'
-            || c == '\u{feff}'),
-        "{what}: control characters in {line:?}"
-    );
-}
-
-/// Run in a scratch directory holding only `files`; check the failure and that nothing new
-/// appeared there.
-fn fails_with(args: &[&str], stdin: &str, files: &[(&str, &[u8])], code: i32, needle: &str) {
-    let dir = Scratch::new("err");
-    for (name, body) in files {
-        std::fs::write(dir.path().join(name), body).unwrap();
-    }
-    let before = dir.listing();
-    let r = run_in(dir.path(), args, stdin);
-    check_failure(&r, code, needle, &format!("{args:?} <<< {stdin:?}"));
-    assert_eq!(dir.listing(), before, "{args:?}: files were written");
-}
+use common::{Scratch, check_failure, fails_with, run_in};
 
 fn usage(args: &[&str], needle: &str) {
     fails_with(args, "", &[], 2, needle);

@@ -9,9 +9,9 @@ use super::system::runnable;
 use super::ui::Ui;
 use anyhow::Context as _;
 use nalgebra::{Complex, DMatrix};
+use pydy::analysis::{self, AnalysisError};
 use pydy_codegen::model::Model;
 use pydy_runtime::System;
-use pydy::analysis::{self, AnalysisError};
 use pydy_runtime::constraints::ReducedLinearModel;
 use serde_json::{Value, json};
 

@@ -355,8 +355,12 @@ impl World {
     }
 
     /// `a × b`, each result component in the frame of `a`'s component, or with `in_b` in
-    /// the frame of `b`'s (SymPy's `Vector.cross` convention).
-    fn cross_in(
+    /// the frame of `b`'s (SymPy's `Vector.cross` convention, which model files' `cross`
+    /// follows: it keeps a constraint's `ω × r` in the body frame, and the dependent
+    /// rolling disc's M_full + F_full at 98 operations instead of 230). The two-point
+    /// theorems use `a`'s frame: the seed's link velocities then sum in the inertial frame
+    /// (n = 10: 569 operations against 753).
+    pub fn cross_in(
         &mut self,
         ctx: &mut Context,
         a: &Vector,

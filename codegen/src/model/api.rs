@@ -9,7 +9,8 @@ use super::sections::{self, Constants, VisualParts};
 use super::source::Src;
 use super::values::{check_masses, operating_point, starts};
 use super::{
-    Controller, Limits, MAX_FILE_BYTES, QWeight, RWeight, Simulation, System, Visual, identifier_problem,
+    Controller, Limits, MAX_FILE_BYTES, QWeight, RWeight, Simulation, System, Visual,
+    identifier_problem,
 };
 use crate::expr::Context;
 use crate::mechanics::{EquationsOfMotion, MechanicsError, PointId};

@@ -81,7 +81,10 @@ fn structure_keys() {
         .replace("name = \"pend\"", "name = \"other\"\ndescription = \"d\"")
         .replace("u = { u = \"w/l\" }", "u = { u = \"1\" }")
         .replace("q0 = { q = \"pi/l\" }", "q0 = { q = \"1\" }");
-    assert_eq!(Model::from_str(&renamed, "p.toml").unwrap().structure_key(), key);
+    assert_eq!(
+        Model::from_str(&renamed, "p.toml").unwrap().structure_key(),
+        key
+    );
     for (from, to) in [
         ("mass = \"2*m\"", "mass = \"3*m\""),
         ("pos = \"l*A.x\"", "pos = \"l*A.y\""),

@@ -294,7 +294,11 @@ impl Scope<'_> {
                         if name == "dot" {
                             Val::S(world.dot(ctx, &a, &b).map_err(|e| mech(at, sp, e))?)
                         } else {
-                            Val::V(world.cross(ctx, &a, &b).map_err(|e| mech(at, sp, e))?)
+                            Val::V(
+                                world
+                                    .cross_in(ctx, &a, &b, true)
+                                    .map_err(|e| mech(at, sp, e))?,
+                            )
                         }
                     }
                     "magnitude" | "normalize" => {

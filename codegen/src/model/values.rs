@@ -34,7 +34,10 @@ pub(super) fn check_masses(c: &Constants<'_>, doc: &Doc) -> Result<(), ModelErro
     let bodies = doc.bodies.iter().map(|b| &b.get_ref().mass);
     for e in particles.chain(bodies) {
         let what = format!("mass {}", quote(e.get_ref()));
-        let v = c.value(&Spanned::new(e.span(), NumOrExpr::Expr(e.get_ref().clone())), &what)?;
+        let v = c.value(
+            &Spanned::new(e.span(), NumOrExpr::Expr(e.get_ref().clone())),
+            &what,
+        )?;
         if v <= 0.0 {
             return Err(c.src.in_expr(
                 e,
