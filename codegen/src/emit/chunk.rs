@@ -7,7 +7,9 @@
 //! the public function zero-initializes `out` and calls the parts in order.
 
 use super::EmitOptions;
+use super::ast;
 use super::expr::{ExprWriter, Math, lit_usize};
+use super::format::{Formatter, function};
 use super::module::doc_lines;
 use super::plan::{Plan, Stmt, plan};
 use crate::compile::{CompiledModel, Function};
@@ -108,13 +110,14 @@ pub(super) fn doc_of(model: &CompiledModel, kind: FnKind) -> TokenStream {
     doc_lines(&text)
 }
 
-/// Emit one public function (and its parts).
+/// Emit one public function (and its parts) into `fmt`, part by part.
 pub(super) fn emit_function(
     model: &CompiledModel,
     f: &Function,
     opts: &EmitOptions,
     math: Math,
-) -> Result<TokenStream, CodegenError> {
+    fmt: &mut Formatter,
+) -> Result<(), CodegenError> {
     let p = &f.program;
     let pl = plan(p, opts);
     let mut w = ExprWriter {
@@ -134,7 +137,7 @@ pub(super) fn emit_function(
     let allow = allow();
     if !pl.chunked() {
         let out = &p.outputs[0];
-        let mut body = Vec::new();
+        let mut body = Vec::with_capacity(pl.stmts.len() + 1);
         for s in &pl.stmts {
             if let Stmt::Let(v) = *s {
                 body.push(w.let_stmt(v)?);
@@ -146,33 +149,35 @@ pub(super) fn emit_function(
         }
         let value = match sh {
             Shape::Scalar => entries.pop().expect("one entry"),
-            Shape::Vector(_) => quote!([#(#entries),*]),
+            Shape::Vector(_) => ast::array(entries),
             Shape::Matrix(..) => {
                 if out.cols == 0 {
-                    let rows = (0..out.rows).map(|_| quote!([]));
-                    quote!([#(#rows),*])
+                    ast::array((0..out.rows).map(|_| ast::array(Vec::new())).collect())
                 } else {
-                    let rows = entries.chunks(out.cols).map(|r| quote!([#(#r),*]));
-                    quote!([#(#rows),*])
+                    let mut rows = Vec::with_capacity(out.rows);
+                    let mut it = entries.into_iter();
+                    for _ in 0..out.rows {
+                        rows.push(ast::array(it.by_ref().take(out.cols).collect()));
+                    }
+                    ast::array(rows)
                 }
             }
         };
+        body.push(ast::tail(value));
         let ps = params(f.kind, &w.used_args);
-        return Ok(quote! {
+        let head = quote! {
             #doc
             #allow
-            pub fn #fname(#(#ps),*) -> #ret {
-                #(#body)*
-                #value
-            }
-        });
+            pub fn #fname(#(#ps),*) -> #ret
+        };
+        fmt.item(function(head, body)?);
+        return Ok(());
     }
-    let (items, calls) = parts(f, &pl, &mut w, opts)?;
+    let calls = parts(f, &pl, &mut w, opts, fmt)?;
     // Constant outputs wait for no statement: they are written by the first part.
     let zero = shape_zero(sh);
     let ps = params(f.kind, f.kind.args());
-    Ok(quote! {
-        #(#items)*
+    fmt.tokens(quote! {
         #doc
         #allow
         pub fn #fname(#(#ps),*) -> #ret {
@@ -183,67 +188,54 @@ pub(super) fn emit_function(
     })
 }
 
-/// The parts of a chunked function and the calls of them.
+/// Write the parts of a chunked function into `fmt`; returns the calls of them.
 fn parts(
     f: &Function,
     pl: &Plan,
     w: &mut ExprWriter<'_>,
     opts: &EmitOptions,
-) -> Result<(Vec<TokenStream>, Vec<TokenStream>), CodegenError> {
+    fmt: &mut Formatter,
+) -> Result<Vec<TokenStream>, CodegenError> {
     let p = &f.program;
     let out = &p.outputs[0];
-    let n = p.insts.len();
     let sh = f.kind.shape();
     let ret = shape_type(sh);
     let allow = allow();
-    let target = |k: usize| -> TokenStream {
+    let target = |k: usize| -> syn::Expr {
+        let o = ast::path(&[&ast::ident("out")]);
         match sh {
-            Shape::Scalar => quote!(*out),
-            Shape::Vector(_) => {
-                let i = lit_usize(k);
-                quote!(out[#i])
-            }
-            Shape::Matrix(..) => {
-                let (i, j) = (lit_usize(k / out.cols), lit_usize(k % out.cols));
-                quote!(out[#i][#j])
-            }
+            Shape::Scalar => ast::deref(o),
+            Shape::Vector(_) => ast::index(o, k),
+            Shape::Matrix(..) => ast::index(ast::index(o, k / out.cols), k % out.cols),
         }
     };
     let nchunks = pl.chunks.len();
-    let mut items = Vec::new();
+    let carries = carries(pl);
     let mut calls = Vec::new();
-    let mut carry_prev: Vec<Val> = Vec::new();
+    let mut carry_prev: &[Val] = &[];
     for (ci, range) in pl.chunks.iter().enumerate() {
         let ch = &pl.stmts[range.clone()];
         w.chunk = ci;
-        w.carry_in = carry_prev.clone();
+        w.carry_in = carry_prev.to_vec();
         w.used_args.clear();
-        let mut body = Vec::new();
+        let mut body = Vec::with_capacity(ch.len() + 1);
         for s in ch {
             match *s {
                 Stmt::Let(v) => body.push(w.let_stmt(v)?),
                 Stmt::Out(k) => {
                     let e = w.expr(out.data[k])?.0;
-                    let t = target(k);
-                    body.push(quote!(#t = #e;));
+                    body.push(ast::assign(target(k), e));
                 }
             }
         }
         // Values defined so far and needed after this chunk.
-        let carry_out: Vec<Val> = if ci + 1 < nchunks {
-            (0..n as Val)
-                .filter(|&v| {
-                    pl.is_let[v as usize]
-                        && pl.def_chunk[v as usize] <= ci
-                        && pl.last_use[v as usize] > ci
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let mut ret_vals = Vec::with_capacity(carry_out.len());
-        for &v in &carry_out {
-            ret_vals.push(w.expr(v)?.0);
+        let carry_out: &[Val] = &carries[ci];
+        if ci + 1 < nchunks {
+            let mut ret_vals = Vec::with_capacity(carry_out.len());
+            for &v in carry_out {
+                ret_vals.push(w.expr(v)?.0);
+            }
+            body.push(ast::tail(ast::array(ret_vals)));
         }
         let part = format_ident!("{}_part_{}", f.kind.name(), ci);
         let mut ps = params(f.kind, &w.used_args);
@@ -271,10 +263,10 @@ fn parts(
             call_args.push(quote!(&mut out));
         }
         let kout = lit_usize(carry_out.len());
-        let (ret_ty, ret_expr) = if ci + 1 < nchunks {
-            (quote!(-> [f64; #kout]), quote!([#(#ret_vals),*]))
+        let ret_ty = if ci + 1 < nchunks {
+            quote!(-> [f64; #kout])
         } else {
-            (quote!(), quote!())
+            quote!()
         };
         let part_doc = format!(
             "Part {} of {} of [`{}`]: statements {}..{} of its straight-line program.",
@@ -284,14 +276,12 @@ fn parts(
             ci * opts.chunk_statements,
             ci * opts.chunk_statements + ch.len()
         );
-        items.push(quote! {
+        let head = quote! {
             #[doc = #part_doc]
             #allow
-            fn #part(#(#ps),*) #ret_ty {
-                #(#body)*
-                #ret_expr
-            }
-        });
+            fn #part(#(#ps),*) #ret_ty
+        };
+        fmt.item(function(head, body)?);
         if ci + 1 < nchunks {
             let next = format_ident!("c{}", ci + 1);
             calls.push(quote!(let #next = #part(#(#call_args),*);));
@@ -300,5 +290,22 @@ fn parts(
         }
         carry_prev = carry_out;
     }
-    Ok((items, calls))
+    Ok(calls)
+}
+
+/// Per chunk: the lets defined in it or before and used after it, in value order (empty
+/// for the last chunk). One sweep over the lets, not one per chunk.
+fn carries(pl: &Plan) -> Vec<Vec<Val>> {
+    let nchunks = pl.chunks.len();
+    let mut out = vec![Vec::new(); nchunks];
+    for (v, &is_let) in pl.is_let.iter().enumerate() {
+        if !is_let {
+            continue;
+        }
+        let (def, last) = (pl.def_chunk[v], pl.last_use[v]);
+        for c in out.iter_mut().take(last.min(nchunks)).skip(def) {
+            c.push(v as Val);
+        }
+    }
+    out
 }

@@ -9,12 +9,14 @@
 //! `#![no_std]` code; with [`Math::Std`] they are `f64` methods (`a.sin()`, `a.powi(k)`),
 //! which is what the interpreter computes bit for bit.
 
+use super::ast::{self, Op};
 use super::plan::Plan;
 use crate::contract::{Arg, FnKind};
 use crate::error::CodegenError;
 use crate::ir::{Inst, Program, Val};
 use proc_macro2::{Ident, Literal, TokenStream};
-use quote::{format_ident, quote};
+use quote::quote;
+use syn::{Expr, Stmt};
 
 /// Where the math functions come from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -27,18 +29,23 @@ pub(super) enum Math {
 
 /// A finite `f64` literal (negative values as a negated literal).
 pub(super) fn lit_f64(c: f64) -> Result<TokenStream, CodegenError> {
+    let l = finite(c)?;
+    Ok(if c.is_sign_negative() && c != 0.0 {
+        quote!(-#l)
+    } else {
+        quote!(#l)
+    })
+}
+
+/// The literal of `|c|` after a finiteness check.
+fn finite(c: f64) -> Result<Literal, CodegenError> {
     if !c.is_finite() {
         return Err(CodegenError::NonFinite {
             what: "a constant of the generated code".into(),
             value: c,
         });
     }
-    let l = Literal::f64_suffixed(c.abs());
-    Ok(if c.is_sign_negative() && c != 0.0 {
-        quote!(-#l)
-    } else {
-        quote!(#l)
-    })
+    Ok(Literal::f64_suffixed(c.abs()))
 }
 
 /// An unsuffixed index literal.
@@ -70,7 +77,7 @@ pub(super) struct ExprWriter<'a> {
 }
 
 impl ExprWriter<'_> {
-    fn input(&mut self, v: crate::ir::Var) -> Result<TokenStream, CodegenError> {
+    fn input(&mut self, v: crate::ir::Var) -> Result<Expr, CodegenError> {
         let (arg, idx) = self.kind.locate(v, self.nq).ok_or_else(|| {
             CodegenError::Invalid(format!(
                 "`{}` reads an input that is not among its arguments",
@@ -80,107 +87,103 @@ impl ExprWriter<'_> {
         if !self.used_args.contains(&arg) {
             self.used_args.push(arg);
         }
-        let name = format_ident!("{}", arg.name());
+        let name = ast::path(&[&ast::ident(arg.name())]);
         if arg == Arg::T {
-            return Ok(quote!(#name));
+            return Ok(name);
         }
-        let i = lit_usize(idx);
-        Ok(quote!(#name[#i]))
+        Ok(ast::index(name, idx))
     }
 
     /// The name of a `let` value.
     pub fn name(v: Val) -> Ident {
-        format_ident!("w{}", v)
+        ast::ident(&format!("w{v}"))
     }
 
     /// The expression for value `v` and its precedence.
-    pub fn expr(&mut self, v: Val) -> Result<(TokenStream, Prec), CodegenError> {
+    pub fn expr(&mut self, v: Val) -> Result<(Expr, Prec), CodegenError> {
         if self.plan.is_let[v as usize] {
             if self.plan.def_chunk[v as usize] < self.chunk {
                 let k = self
                     .carry_in
                     .binary_search(&v)
                     .expect("value carried into the chunk");
-                let k = lit_usize(k);
-                return Ok((quote!(c[#k]), Prec::Atom));
+                return Ok((ast::index(ast::path(&[&ast::ident("c")]), k), Prec::Atom));
             }
-            let n = Self::name(v);
-            return Ok((quote!(#n), Prec::Atom));
+            return Ok((ast::path(&[&Self::name(v)]), Prec::Atom));
         }
         let inst = &self.p.insts[v as usize];
         self.inline(inst)
     }
 
-    fn operand(&mut self, v: Val, min: Prec) -> Result<TokenStream, CodegenError> {
+    fn operand(&mut self, v: Val, min: Prec) -> Result<Expr, CodegenError> {
         let (t, p) = self.expr(v)?;
-        Ok(if p < min { quote!((#t)) } else { t })
+        Ok(if p < min { ast::paren(t) } else { t })
     }
 
-    fn inline(&mut self, inst: &Inst) -> Result<(TokenStream, Prec), CodegenError> {
+    fn inline(&mut self, inst: &Inst) -> Result<(Expr, Prec), CodegenError> {
         let libm = self.math == Math::Libm;
         Ok(match *inst {
             Inst::Input(v) => (self.input(v)?, Prec::Atom),
             Inst::Const(c) => {
-                let t = lit_f64(c.0)?;
-                let p = if c.0 < 0.0 { Prec::Unary } else { Prec::Atom };
-                (t, p)
+                let l = ast::lit(finite(c.0)?);
+                if c.0.is_sign_negative() && c.0 != 0.0 {
+                    (ast::neg(l), Prec::Unary)
+                } else {
+                    (l, Prec::Atom)
+                }
             }
             Inst::Add(a, b) | Inst::Sub(a, b) => {
                 let a = self.operand(a, Prec::Sum)?;
                 let b = self.operand(b, Prec::Product)?;
-                let t = if matches!(inst, Inst::Add(..)) {
-                    quote!(#a + #b)
-                } else {
-                    quote!(#a - #b)
+                let op = match inst {
+                    Inst::Add(..) => Op::Add,
+                    _ => Op::Sub,
                 };
-                (t, Prec::Sum)
+                (ast::binary(a, op, b), Prec::Sum)
             }
             Inst::Mul(a, b) | Inst::Div(a, b) => {
                 let a = self.operand(a, Prec::Product)?;
                 let b = self.operand(b, Prec::Unary)?;
-                let t = if matches!(inst, Inst::Mul(..)) {
-                    quote!(#a * #b)
-                } else {
-                    quote!(#a / #b)
+                let op = match inst {
+                    Inst::Mul(..) => Op::Mul,
+                    _ => Op::Div,
                 };
-                (t, Prec::Product)
+                (ast::binary(a, op, b), Prec::Product)
             }
             Inst::Neg(a) => {
                 let a = self.operand(a, Prec::Atom)?;
-                (quote!(-#a), Prec::Unary)
+                (ast::neg(a), Prec::Unary)
             }
             Inst::Powi(a, k) => {
-                let kl = Literal::i32_unsuffixed(k.abs());
-                let k = if k < 0 { quote!(-#kl) } else { quote!(#kl) };
+                let kl = ast::lit(Literal::i32_unsuffixed(k.abs()));
+                let k = if k < 0 { ast::neg(kl) } else { kl };
                 if libm {
                     let a = self.operand(a, Prec::Sum)?;
-                    (quote!(powi(#a, #k)), Prec::Atom)
+                    let f = ast::path(&[&ast::ident("powi")]);
+                    (ast::call(f, vec![a, k]), Prec::Atom)
                 } else {
                     let a = self.operand(a, Prec::Atom)?;
-                    (quote!(#a.powi(#k)), Prec::Atom)
+                    (ast::method(a, "powi", vec![k]), Prec::Atom)
                 }
             }
             Inst::Call(f, a) => {
                 if libm {
                     let a = self.operand(a, Prec::Sum)?;
-                    let m = format_ident!("{}", f.name());
-                    (quote!(libm::#m(#a)), Prec::Atom)
+                    (ast::call(libm_fn(f.name()), vec![a]), Prec::Atom)
                 } else {
                     let a = self.operand(a, Prec::Atom)?;
-                    let m = format_ident!("{}", f.rust_name());
-                    (quote!(#a.#m()), Prec::Atom)
+                    (ast::method(a, f.rust_name(), Vec::new()), Prec::Atom)
                 }
             }
             Inst::Call2(f, a, b) => {
-                let m = format_ident!("{}", f.name());
                 if libm {
                     let a = self.operand(a, Prec::Sum)?;
                     let b = self.operand(b, Prec::Sum)?;
-                    (quote!(libm::#m(#a, #b)), Prec::Atom)
+                    (ast::call(libm_fn(f.name()), vec![a, b]), Prec::Atom)
                 } else {
                     let a = self.operand(a, Prec::Atom)?;
                     let b = self.operand(b, Prec::Sum)?;
-                    (quote!(#a.#m(#b)), Prec::Atom)
+                    (ast::method(a, f.name(), vec![b]), Prec::Atom)
                 }
             }
             Inst::SinCos(_) | Inst::CosOf(_) => unreachable!("a sin_cos pair is always a let"),
@@ -193,30 +196,29 @@ impl ExprWriter<'_> {
     }
 
     /// The `let` statement of value `v`.
-    pub fn let_stmt(&mut self, v: Val) -> Result<TokenStream, CodegenError> {
-        let inst = self.p.insts[v as usize].clone();
+    pub fn let_stmt(&mut self, v: Val) -> Result<Stmt, CodegenError> {
+        let p = self.p;
+        let inst = &p.insts[v as usize];
         let uses = &self.plan.uses;
-        if let Inst::SinCos(a) = inst {
-            let s = if uses[v as usize] > 0 {
-                Self::name(v)
-            } else {
-                format_ident!("_")
-            };
-            let c = if uses[v as usize + 1] > 0 {
-                Self::name(v + 1)
-            } else {
-                format_ident!("_")
-            };
-            return Ok(if self.math == Math::Libm {
+        if let Inst::SinCos(a) = *inst {
+            let s = (uses[v as usize] > 0).then(|| Self::name(v));
+            let c = (uses[v as usize + 1] > 0).then(|| Self::name(v + 1));
+            let pair = ast::pat_pair(ast::pat(s), ast::pat(c));
+            let e = if self.math == Math::Libm {
                 let a = self.operand(a, Prec::Sum)?;
-                quote!(let (#s, #c) = libm::sincos(#a);)
+                ast::call(libm_fn("sincos"), vec![a])
             } else {
                 let a = self.operand(a, Prec::Atom)?;
-                quote!(let (#s, #c) = #a.sin_cos();)
-            });
+                ast::method(a, "sin_cos", Vec::new())
+            };
+            return Ok(ast::let_stmt(pair, e));
         }
-        let (e, _) = self.inline(&inst)?;
-        let n = Self::name(v);
-        Ok(quote!(let #n = #e;))
+        let (e, _) = self.inline(inst)?;
+        Ok(ast::let_stmt(ast::pat(Some(Self::name(v))), e))
     }
+}
+
+/// The path `libm::name`.
+fn libm_fn(name: &str) -> Expr {
+    ast::path(&[&ast::ident("libm"), &ast::ident(name)])
 }

@@ -21,8 +21,10 @@
 //! (constants, types, helpers, header) and [`runtime`] (the `System` impl), all reading
 //! the contract table [`crate::contract`].
 
+mod ast;
 mod chunk;
 mod expr;
+mod format;
 mod gain;
 pub mod ident;
 mod module;
