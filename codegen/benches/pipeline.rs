@@ -4,8 +4,8 @@
 //! crate (formatted Rust source) into a temporary directory, in a fresh context each
 //! iteration. `compile` alone is benchmarked too, since it is what `eval` and the
 //! interpreter pay. The targets (issue 11) on this 2-core machine: n = 50 under 1 s,
-//! n = 100 under 5 s, n = 200 under 60 s; peak memory is measured with `/usr/bin/time -v`
-//! on the CLI (README, "Compiler scaling").
+//! n = 100 under 5 s, n = 200 under 60 s. Large n and peak memory are measured one process
+//! per n by `benches/pipeline_memory.sh` on the CLI (README, "Compiler scaling").
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use pydy_codegen::expr::Context;
 use pydy_codegen::systems::cart_pendulum;
@@ -13,11 +13,12 @@ use pydy_codegen::{CrateOptions, compile, write_crate};
 use std::hint::black_box;
 
 fn sizes() -> Vec<usize> {
-    // `PYDY_BENCH_LINKS=20,50` picks the sizes; the default stops at 100 to keep a run short.
+    // `PYDY_BENCH_LINKS=20,100` picks the sizes; the default stops at 50 to keep a run short
+    // (larger n: `benches/pipeline_memory.sh`).
     std::env::var("PYDY_BENCH_LINKS")
         .ok()
         .map(|s| s.split(',').filter_map(|x| x.trim().parse().ok()).collect())
-        .unwrap_or_else(|| vec![10, 20, 50, 100])
+        .unwrap_or_else(|| vec![10, 20, 50])
 }
 
 fn pipeline(c: &mut Criterion) {

@@ -16,7 +16,7 @@
 //! changed ([`crate::write::write_if_changed`]); for model files `cargo:rerun-if-changed`
 //! lines are printed when running under cargo.
 
-use crate::compile::compile;
+use crate::compile::{FnKind, compile_only};
 use crate::emit::{EmitOptions, RuntimeImpl, emit};
 use crate::error::CodegenError;
 use crate::expr::Context;
@@ -151,7 +151,7 @@ impl Build {
                 }
                 Source::Equations(b) => *b,
             };
-            let model = compile(&mut ctx, &eom)?;
+            let model = compile_only(&mut ctx, &eom, &FnKind::ALL)?;
             if names.iter().any(|(n, _)| *n == model.name) {
                 return Err(CodegenError::Model(format!(
                     "two models are named `{}`",

@@ -12,7 +12,7 @@
 //! its content changed; the marker is written last, so a crate interrupted mid-write is
 //! still recognized (by its old marker) or refused.
 
-use crate::compile::{CompiledModel, compile};
+use crate::compile::{CompiledModel, FnKind, compile_only};
 use crate::emit::{EmitOptions, RuntimeImpl, Target, emit};
 use crate::error::CodegenError;
 use crate::expr::Context;
@@ -58,7 +58,7 @@ pub fn write_crate_from_equations(
     eom: &EquationsOfMotion,
     options: &CrateOptions,
 ) -> Result<Vec<PathBuf>, CodegenError> {
-    let model = compile(ctx, eom)?;
+    let model = compile_only(ctx, eom, &FnKind::ALL)?;
     write_crate(dir, &model, options)
 }
 
@@ -100,7 +100,7 @@ pub fn write_crate(
         no_std: options.no_std,
         ..EmitOptions::default()
     };
-    let lib = emit(&model.clone(), &emit_opts)?;
+    let lib = emit(model, &emit_opts)?;
     let version = env!("CARGO_PKG_VERSION");
     let name = &model.name;
     let mut cargo = format!(

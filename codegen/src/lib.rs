@@ -20,6 +20,7 @@ pub mod ir;
 pub mod mechanics;
 pub mod model;
 pub mod outputs;
+mod par;
 pub mod systems;
 pub mod write;
 

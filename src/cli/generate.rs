@@ -8,7 +8,7 @@ use super::output::shown;
 use super::source;
 use super::ui::Ui;
 use pydy_codegen::crate_writer::{MARKER, is_generated_crate};
-use pydy_codegen::{CodegenError, CrateOptions, compile, write_crate};
+use pydy_codegen::{CodegenError, CrateOptions, FnKind, compile_only, write_crate};
 use std::path::PathBuf;
 
 pub fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
@@ -46,7 +46,8 @@ pub fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         }
     }
     let (mut ctx, eom) = source::derive(&model, ui)?;
-    let compiled = compile(&mut ctx, &eom)
+    // Every function of the crate, without the op-count report's joint program.
+    let compiled = compile_only(&mut ctx, &eom, &FnKind::ALL)
         .map_err(|e| anyhow::anyhow!("cannot generate code for {}: {e}", model.name))?;
     ui.detail("compiled to IR");
     let options = CrateOptions {

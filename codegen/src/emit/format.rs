@@ -44,6 +44,11 @@ impl Formatter {
         self.text.push_str(&prettyplease::unparse(&file));
     }
 
+    /// Append text formatted elsewhere (by another formatter).
+    pub fn text(&mut self, text: &str) {
+        self.text.push_str(text);
+    }
+
     /// The text so far.
     pub fn finish(self) -> String {
         self.text

@@ -263,8 +263,18 @@ pub(super) fn emit(model: &CompiledModel, opts: &EmitOptions) -> Result<String, 
 
         #alias
     })?;
-    for f in &model.functions {
-        emit_function(model, f, opts, math, &mut fmt)?;
+    // Each function's text on its own (in parallel), the largest first; joined in order.
+    let fns = &model.functions;
+    let texts = crate::par::map_ranked(
+        fns.len(),
+        |i| std::cmp::Reverse(fns[i].program.insts.len()),
+        |i| {
+            let mut part = Formatter::default();
+            emit_function(model, &fns[i], opts, math, &mut part).map(|()| part.finish())
+        },
+    );
+    for t in texts {
+        fmt.text(&t?);
     }
     let solvers = solvers(model, math)?;
     let runtime = match &opts.runtime {

@@ -21,6 +21,16 @@ pub struct Overflow;
 fn gcd(mut a: i128, mut b: i128) -> i128 {
     a = a.abs();
     b = b.abs();
+    // Coefficients are nearly always small: Euclid in 64 bits, where division is one
+    // instruction (128-bit division is a library call).
+    if let (Ok(mut x), Ok(mut y)) = (u64::try_from(a), u64::try_from(b)) {
+        while y != 0 {
+            let t = x % y;
+            x = y;
+            y = t;
+        }
+        return i128::from(x);
+    }
     while b != 0 {
         let t = a % b;
         a = b;
@@ -46,6 +56,9 @@ impl Rational {
     pub fn new(num: i128, den: i128) -> Result<Rational, Overflow> {
         if den == 0 || num == i128::MIN || den == i128::MIN {
             return Err(Overflow);
+        }
+        if den == 1 {
+            return Ok(Rational { num, den });
         }
         let g = gcd(num, den).max(1);
         let (mut n, mut d) = (num / g, den / g);
@@ -116,6 +129,10 @@ impl Rational {
 
     /// `self * o`.
     pub fn checked_mul(self, o: Rational) -> Result<Rational, Overflow> {
+        if self.den == 1 && o.den == 1 {
+            let n = self.num.checked_mul(o.num).ok_or(Overflow)?;
+            return Rational::new(n, 1);
+        }
         let g1 = gcd(self.num, o.den).max(1);
         let g2 = gcd(o.num, self.den).max(1);
         let n = (self.num / g1).checked_mul(o.num / g2).ok_or(Overflow)?;

@@ -10,67 +10,17 @@
 //! needs none of them). The result, a [`CompiledModel`], is what the emitter
 //! writes and what the interpreter runs ([`CompiledModel::eval`]).
 
-use crate::contract::{Presence, Sizes};
 use crate::emit::ident::{check_identifier, check_model_name};
 use crate::error::CodegenError;
 use crate::expr::{Context, ExprId, Matrix, Node};
-use crate::ir::{
-    self, Args, Inst, Lowering, Observer, Output, PassStats, Program, Signature, Var,
-    interpret_into,
-};
+use crate::ir::{self, Inst, Lowering, Observer, Output, PassStats, Program, Signature, Var};
 use crate::mechanics::EquationsOfMotion;
 use crate::outputs::{Outputs, derive_outputs};
 
+mod model;
+
 pub use crate::contract::{Arg, FnKind, RhsSolve};
-
-/// One generated function: its optimized program (one output) and the pass statistics.
-#[derive(Clone, Debug)]
-pub struct Function {
-    /// Which function.
-    pub kind: FnKind,
-    /// The optimized program.
-    pub program: Program,
-    /// Operation counts after lowering and after each pass.
-    pub stats: Vec<PassStats>,
-}
-
-/// Reusable buffers of [`CompiledModel::eval_into`].
-#[derive(Clone, Debug, Default)]
-pub struct Scratch {
-    values: Vec<f64>,
-    matrix: Vec<f64>,
-}
-
-/// Everything the emitter needs, and an interpreter for it.
-#[derive(Clone, Debug)]
-pub struct CompiledModel {
-    /// Model name (a validated Rust identifier).
-    pub name: String,
-    /// Parameter names, in order.
-    pub parameters: Vec<String>,
-    /// Coordinate names.
-    pub coordinates: Vec<String>,
-    /// Speed names.
-    pub speeds: Vec<String>,
-    /// Input names.
-    pub inputs: Vec<String>,
-    /// Default parameter values (finite).
-    pub default_parameters: Vec<f64>,
-    /// Names of the drawn points (`VISUAL_POINTS`), empty without `point_positions`.
-    pub visual_points: Vec<String>,
-    /// Dependent coordinates and speeds (`NQD`, `NUD`), if the model is constrained.
-    pub constraints: Option<(usize, usize)>,
-    /// How `rhs` solves: by [`RhsSolve::Ldlt`] its program is in `functions`; by
-    /// [`RhsSolve::Lu`] it has none (it runs `mass_matrix_full`, `forcing_full` and
-    /// [`ir::lu::lu_solve`]).
-    pub rhs_solve: RhsSolve,
-    /// The functions with a program, in [`FnKind::ALL`] order (each present per
-    /// [`FnKind::presence`]; only the requested ones after [`compile_only`]).
-    pub functions: Vec<Function>,
-    /// `mass_matrix_full` and `forcing_full` lowered and optimized as one program (for the
-    /// op-count report: what they cost together).
-    pub joint_full: Function,
-}
+pub use model::{CompiledModel, Function, Scratch};
 
 fn atom_name(ctx: &Context, e: ExprId) -> String {
     match ctx.node(e) {
@@ -228,6 +178,103 @@ fn lower_rhs(
     Ok(ir::optimize_observed(l.finish(vec![out]), obs))
 }
 
+/// What every function's compilation reads: the derived outputs, the signature, the state
+/// and input variables, and `F_full` through the n-ary stage (if a function needs it).
+struct Env<'a> {
+    ctx: &'a Context,
+    sig: &'a Signature,
+    o: &'a Outputs,
+    x: Vec<Var>,
+    r: Vec<Var>,
+    staged_f: Option<Staged>,
+    rhs_solve: RhsSolve,
+}
+
+/// The rank of a function's expected compile time (0: the most expensive); the parallel
+/// compiler starts with the expensive ones.
+fn cost_rank(kind: FnKind) -> usize {
+    match kind {
+        FnKind::Rhs => 0,
+        FnKind::ForcingFullJacobianX => 1,
+        FnKind::MassMatrixFullTimesJacobianX => 2,
+        FnKind::MassMatrixFull => 3,
+        FnKind::MassMatrix => 4,
+        _ => 5,
+    }
+}
+
+/// The joint `M_full + F_full` program (for the op-count report).
+fn joint(env: &Env<'_>) -> Result<Staged, CodegenError> {
+    let o = env.o;
+    lower_one(
+        env.ctx,
+        env.sig,
+        &[
+            (&o.mass_matrix_full, "mass_matrix_full"),
+            (&o.forcing_full, "forcing_full"),
+        ],
+        &mut |_, _| {},
+    )
+}
+
+/// One function's optimized program (`None` if the model has no such function).
+fn function(
+    env: &Env<'_>,
+    kind: FnKind,
+    obs: Observer<'_>,
+) -> Result<Option<Staged>, CodegenError> {
+    let (ctx, sig, o) = (env.ctx, env.sig, env.o);
+    let staged_f = || env.staged_f.as_ref().expect("forcing_full staged");
+    let c = o.constraints.as_ref();
+    let one =
+        |m: &Matrix, obs: Observer<'_>| lower_one(ctx, sig, &[(m, kind.name())], obs).map(Some);
+    Ok(match kind {
+        FnKind::MassMatrix => one(&o.mass_matrix, obs)?,
+        FnKind::Forcing => one(&o.forcing, obs)?,
+        FnKind::MassMatrixFull => one(&o.mass_matrix_full, obs)?,
+        FnKind::ForcingFull => {
+            let (p, s) = staged_f().clone();
+            Some(ir::optimize_binary(p, s, obs))
+        }
+        FnKind::ForcingFullJacobianX => Some(jacobian(staged_f(), &env.x, kind.name(), obs)),
+        FnKind::ForcingFullJacobianR => Some(jacobian(staged_f(), &env.r, kind.name(), obs)),
+        FnKind::MassMatrixFullTimesJacobianX => {
+            let mv = lower_mass_times_v(ctx, sig, o, obs)?;
+            Some(jacobian(&mv, &env.x, kind.name(), obs))
+        }
+        FnKind::Rhs => match env.rhs_solve {
+            RhsSolve::Ldlt => Some(lower_rhs(ctx, sig, o, obs)?),
+            RhsSolve::Lu => None,
+        },
+        FnKind::TotalEnergy => match &o.total_energy {
+            Some(e) => one(e, obs)?,
+            None => None,
+        },
+        FnKind::PointPositions if o.point_names.is_empty() => None,
+        FnKind::PointPositions => one(&o.point_positions, obs)?,
+        FnKind::ConfigurationConstraints => match c {
+            Some(c) => one(&c.configuration, obs)?,
+            None => None,
+        },
+        FnKind::ConfigurationConstraintsJacobianQ => match c {
+            Some(c) => one(&c.configuration_jacobian_q, obs)?,
+            None => None,
+        },
+        FnKind::VelocityConstraints => match c {
+            Some(c) => one(&c.velocity, obs)?,
+            None => None,
+        },
+        FnKind::VelocityConstraintsJacobianQ => match c {
+            Some(c) => one(&c.velocity_jacobian_q, obs)?,
+            None => None,
+        },
+        FnKind::VelocityConstraintsJacobianU => match c {
+            Some(c) => one(&c.velocity_jacobian_u, obs)?,
+            None => None,
+        },
+    })
+}
+
 fn check_names(what: &'static str, names: &[String]) -> Result<(), CodegenError> {
     for n in names {
         check_identifier(what, n)?;
@@ -270,28 +317,46 @@ fn check_inputs(kind: FnKind, p: &Program, names: &InputNames<'_>) -> Result<(),
 }
 
 /// Compile `eom`: every function of the contract (see the module docs).
+/// With the joint `M_full + F_full` program of the op-count report
+/// ([`CompiledModel::joint_full`]).
 pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledModel, CodegenError> {
-    compile_only(ctx, eom, &FnKind::ALL)
+    compile_with(ctx, eom, &FnKind::ALL, None, true)
 }
 
-/// Compile only the functions in `kinds` (and the joint `M_full + F_full` report program);
-/// [`CompiledModel::function`] is `None` for the others.
+/// Compile only the functions in `kinds`; [`CompiledModel::function`] is `None` for the
+/// others. The joint report program is not compiled: [`CompiledModel::joint_full`] is an
+/// empty program without statistics (`compile_only(.., &FnKind::ALL)` is what writing a
+/// crate needs).
 pub fn compile_only(
     ctx: &mut Context,
     eom: &EquationsOfMotion,
     kinds: &[FnKind],
 ) -> Result<CompiledModel, CodegenError> {
-    compile_observed(ctx, eom, kinds, &mut |_, _, _| {})
+    compile_with(ctx, eom, kinds, None, false)
 }
 
-/// [`compile_only`], showing every intermediate program of every function to `observe`
-/// (the function, the stage and the program after it). The staged `forcing_full` that its
+/// [`compile_only`] with the joint report program (as [`compile`]), showing every
+/// intermediate program of every function to `observe` (the function, the stage and the
+/// program after it). The staged `forcing_full` that its
 /// Jacobians differentiate is shown once, as [`FnKind::ForcingFull`]'s.
 pub fn compile_observed(
     ctx: &mut Context,
     eom: &EquationsOfMotion,
     kinds: &[FnKind],
     observe: &mut dyn FnMut(FnKind, &'static str, &Program),
+) -> Result<CompiledModel, CodegenError> {
+    compile_with(ctx, eom, kinds, Some(observe), true)
+}
+
+/// Compile with an observer one function after the other, or without one on
+/// [`crate::par::threads`] threads (the programs are the same either way: each function is
+/// compiled on its own).
+fn compile_with(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    kinds: &[FnKind],
+    observe: Option<&mut dyn FnMut(FnKind, &'static str, &Program)>,
+    with_joint: bool,
 ) -> Result<CompiledModel, CodegenError> {
     check_model_name(&eom.name)?;
     let o = derive_outputs(ctx, eom)?;
@@ -337,11 +402,6 @@ pub fn compile_observed(
         r: &inputs,
         p: &parameters,
     };
-    let x: Vec<Var> = (0..o.q.len())
-        .map(Var::Q)
-        .chain((0..o.u.len()).map(Var::U))
-        .collect();
-    let r: Vec<Var> = (0..o.r.len()).map(Var::R).collect();
     let needs_f = [
         FnKind::ForcingFull,
         FnKind::ForcingFullJacobianX,
@@ -349,6 +409,9 @@ pub fn compile_observed(
     ]
     .iter()
     .any(|k| kinds.contains(k));
+    let mut noop = |_: FnKind, _: &'static str, _: &Program| {};
+    let parallel = observe.is_none();
+    let observe = observe.unwrap_or(&mut noop);
     let staged_f = match needs_f {
         true => Some(lower_nary(
             ctx,
@@ -359,60 +422,57 @@ pub fn compile_observed(
         )?),
         false => None,
     };
-    let staged_f = || staged_f.as_ref().expect("forcing_full staged");
+    let env = Env {
+        ctx,
+        sig: &sig,
+        o: &o,
+        x: (0..o.q.len())
+            .map(Var::Q)
+            .chain((0..o.u.len()).map(Var::U))
+            .collect(),
+        r: (0..o.r.len()).map(Var::R).collect(),
+        staged_f,
+        rhs_solve,
+    };
+    let wanted: Vec<FnKind> = FnKind::ALL
+        .into_iter()
+        .filter(|k| kinds.contains(k))
+        .collect();
+    // Job `wanted.len()` is the joint `M_full + F_full` program of the op-count report.
+    let job = |j: usize, obs: Observer<'_>| match wanted.get(j) {
+        Some(&kind) => function(&env, kind, obs),
+        None => joint(&env).map(Some),
+    };
+    let njobs = wanted.len() + usize::from(with_joint);
+    let mut lowered: Vec<Result<Option<Staged>, CodegenError>> = if parallel {
+        crate::par::map_ranked(
+            njobs,
+            |j| wanted.get(j).map_or(5, |&k| cost_rank(k)),
+            |j| job(j, &mut |_, _| {}),
+        )
+    } else {
+        (0..njobs)
+            .map(|j| match wanted.get(j) {
+                Some(&kind) => job(j, &mut |s, p| observe(kind, s, p)),
+                None => job(j, &mut |_, _| {}),
+            })
+            .collect()
+    };
+    let (program, stats) = match with_joint {
+        true => lowered
+            .pop()
+            .expect("the joint job")?
+            .expect("the joint program"),
+        false => (Program::default(), Vec::new()),
+    };
+    let joint_full = Function {
+        kind: FnKind::MassMatrixFull,
+        program,
+        stats,
+    };
     let mut functions = Vec::new();
-    for kind in FnKind::ALL.into_iter().filter(|k| kinds.contains(k)) {
-        let c = o.constraints.as_ref();
-        let obs = &mut |s: &'static str, p: &Program| observe(kind, s, p);
-        let one = |m: &Matrix, obs: Observer<'_>| {
-            lower_one(ctx, &sig, &[(m, kind.name())], obs).map(Some)
-        };
-        let lowered = match kind {
-            FnKind::MassMatrix => one(&o.mass_matrix, obs)?,
-            FnKind::Forcing => one(&o.forcing, obs)?,
-            FnKind::MassMatrixFull => one(&o.mass_matrix_full, obs)?,
-            FnKind::ForcingFull => {
-                let (p, s) = staged_f().clone();
-                Some(ir::optimize_binary(p, s, obs))
-            }
-            FnKind::ForcingFullJacobianX => Some(jacobian(staged_f(), &x, kind.name(), obs)),
-            FnKind::ForcingFullJacobianR => Some(jacobian(staged_f(), &r, kind.name(), obs)),
-            FnKind::MassMatrixFullTimesJacobianX => {
-                let mv = lower_mass_times_v(ctx, &sig, &o, obs)?;
-                Some(jacobian(&mv, &x, kind.name(), obs))
-            }
-            FnKind::Rhs => match rhs_solve {
-                RhsSolve::Ldlt => Some(lower_rhs(ctx, &sig, &o, obs)?),
-                RhsSolve::Lu => None,
-            },
-            FnKind::TotalEnergy => match &o.total_energy {
-                Some(e) => one(e, obs)?,
-                None => None,
-            },
-            FnKind::PointPositions if o.point_names.is_empty() => None,
-            FnKind::PointPositions => one(&o.point_positions, obs)?,
-            FnKind::ConfigurationConstraints => match c {
-                Some(c) => one(&c.configuration, obs)?,
-                None => None,
-            },
-            FnKind::ConfigurationConstraintsJacobianQ => match c {
-                Some(c) => one(&c.configuration_jacobian_q, obs)?,
-                None => None,
-            },
-            FnKind::VelocityConstraints => match c {
-                Some(c) => one(&c.velocity, obs)?,
-                None => None,
-            },
-            FnKind::VelocityConstraintsJacobianQ => match c {
-                Some(c) => one(&c.velocity_jacobian_q, obs)?,
-                None => None,
-            },
-            FnKind::VelocityConstraintsJacobianU => match c {
-                Some(c) => one(&c.velocity_jacobian_u, obs)?,
-                None => None,
-            },
-        };
-        let Some((program, stats)) = lowered else {
+    for (kind, lowered) in wanted.into_iter().zip(lowered) {
+        let Some((program, stats)) = lowered? else {
             continue;
         };
         check_inputs(kind, &program, &names)?;
@@ -422,20 +482,6 @@ pub fn compile_observed(
             stats,
         });
     }
-    let (program, stats) = lower_one(
-        ctx,
-        &sig,
-        &[
-            (&o.mass_matrix_full, "mass_matrix_full"),
-            (&o.forcing_full, "forcing_full"),
-        ],
-        &mut |_, _| {},
-    )?;
-    let joint_full = Function {
-        kind: FnKind::MassMatrixFull,
-        program,
-        stats,
-    };
     Ok(CompiledModel {
         name: o.name.clone(),
         parameters,
@@ -449,148 +495,4 @@ pub fn compile_observed(
         functions,
         joint_full,
     })
-}
-
-impl CompiledModel {
-    /// Number of coordinates.
-    pub fn nq(&self) -> usize {
-        self.coordinates.len()
-    }
-    /// Number of speeds.
-    pub fn nu(&self) -> usize {
-        self.speeds.len()
-    }
-    /// Number of inputs.
-    pub fn nr(&self) -> usize {
-        self.inputs.len()
-    }
-    /// Number of parameters.
-    pub fn np(&self) -> usize {
-        self.parameters.len()
-    }
-    /// Length of the state.
-    pub fn nx(&self) -> usize {
-        self.nq() + self.nu()
-    }
-
-    /// The model's sizes, for [`crate::contract::Shape`]s.
-    pub fn sizes(&self) -> Sizes {
-        let (nqd, nud) = self.constraints.unwrap_or((0, 0));
-        Sizes {
-            nq: self.nq(),
-            nu: self.nu(),
-            nr: self.nr(),
-            np: self.np(),
-            nvp: self.visual_points.len(),
-            nqd,
-            nud,
-        }
-    }
-
-    /// The program of a kind, if it has one (`rhs` by LU has none: see [`Self::has`]).
-    pub fn function(&self, kind: FnKind) -> Option<&Function> {
-        self.functions.iter().find(|f| f.kind == kind)
-    }
-
-    /// Is the function generated for this model (per [`FnKind::presence`])?
-    pub fn has(&self, kind: FnKind) -> bool {
-        match kind.presence() {
-            Presence::Always => true,
-            Presence::Energy => self.function(kind).is_some(),
-            Presence::Points => !self.visual_points.is_empty(),
-            Presence::Constraints => self.constraints.is_some(),
-        }
-    }
-
-    /// Run a function through the interpreter. `x` is `[q; u]`; `v` is only read by
-    /// `mass_matrix_full_times_jacobian_x`. Returns the output row-major (`None` if the
-    /// function is not generated for this model).
-    ///
-    /// # Panics
-    /// If a slice is shorter than the model needs.
-    pub fn eval(
-        &self,
-        kind: FnKind,
-        x: &[f64],
-        r: &[f64],
-        t: f64,
-        p: &[f64],
-        v: &[f64],
-    ) -> Option<Vec<f64>> {
-        if !self.has(kind) {
-            return None;
-        }
-        let mut out = vec![0.0; kind.shape().len(&self.sizes())];
-        self.eval_into(kind, x, (r, t, v), p, &mut Scratch::default(), &mut out);
-        Some(out)
-    }
-
-    /// [`Self::eval`] into `out` (row-major, [`FnKind::shape`]'s length) with `scratch` for
-    /// the program's values: no allocation once `scratch` has grown. `inputs` is
-    /// `(r, t, v)`. `rhs` by LU runs `mass_matrix_full` and `forcing_full` and solves with
-    /// [`ir::lu::lu_solve`], exactly as the generated `rhs` does.
-    ///
-    /// # Panics
-    /// If the function is not generated, `x` is shorter than `NX` or `out` has the wrong
-    /// length.
-    pub fn eval_into(
-        &self,
-        kind: FnKind,
-        x: &[f64],
-        inputs: (&[f64], f64, &[f64]),
-        p: &[f64],
-        scratch: &mut Scratch,
-        out: &mut [f64],
-    ) {
-        let (r, t, v) = inputs;
-        let nq = self.nq();
-        let args = Args {
-            q: &x[..nq],
-            u: &x[nq..],
-            r,
-            t,
-            p,
-            v,
-        };
-        if kind == FnKind::Rhs && self.rhs_solve == RhsSolve::Lu {
-            let nx = self.nx();
-            let (m, f) = (
-                self.function(FnKind::MassMatrixFull)
-                    .expect("mass_matrix_full"),
-                self.function(FnKind::ForcingFull).expect("forcing_full"),
-            );
-            let a = &mut scratch.matrix;
-            a.resize(nx * nx, 0.0);
-            interpret_into(&m.program, &args, &mut scratch.values, a);
-            interpret_into(&f.program, &args, &mut scratch.values, out);
-            ir::lu::lu_solve(nx, a, out);
-            return;
-        }
-        let f = self
-            .function(kind)
-            .unwrap_or_else(|| panic!("{} is not generated for this model", kind.name()));
-        interpret_into(&f.program, &args, &mut scratch.values, out);
-    }
-
-    /// A human-readable report: operation counts per function before and after each pass.
-    pub fn stats_report(&self) -> String {
-        use std::fmt::Write as _;
-        let mut s = String::new();
-        let _ = writeln!(s, "model {}", self.name);
-        let all = self
-            .functions
-            .iter()
-            .map(|f| (f.kind.name(), f))
-            .chain(Some((
-                "mass_matrix_full + forcing_full (joint)",
-                &self.joint_full,
-            )));
-        for (name, f) in all {
-            let _ = writeln!(s, "{name}:");
-            for st in &f.stats {
-                let _ = writeln!(s, "  {:<13} {}", st.pass, st.counts);
-            }
-        }
-        s
-    }
 }

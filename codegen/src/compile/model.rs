@@ -1,0 +1,199 @@
+//! The compiled model: every generated function's optimized program, and an interpreter
+//! that runs them exactly as the generated code computes.
+
+use crate::contract::{FnKind, Presence, RhsSolve, Sizes};
+use crate::ir::{self, Args, PassStats, Program, interpret_into};
+
+/// One generated function: its optimized program (one output) and the pass statistics.
+#[derive(Clone, Debug)]
+pub struct Function {
+    /// Which function.
+    pub kind: FnKind,
+    /// The optimized program.
+    pub program: Program,
+    /// Operation counts after lowering and after each pass.
+    pub stats: Vec<PassStats>,
+}
+
+/// Reusable buffers of [`CompiledModel::eval_into`].
+#[derive(Clone, Debug, Default)]
+pub struct Scratch {
+    values: Vec<f64>,
+    matrix: Vec<f64>,
+}
+
+/// Everything the emitter needs, and an interpreter for it.
+#[derive(Clone, Debug)]
+pub struct CompiledModel {
+    /// Model name (a validated Rust identifier).
+    pub name: String,
+    /// Parameter names, in order.
+    pub parameters: Vec<String>,
+    /// Coordinate names.
+    pub coordinates: Vec<String>,
+    /// Speed names.
+    pub speeds: Vec<String>,
+    /// Input names.
+    pub inputs: Vec<String>,
+    /// Default parameter values (finite).
+    pub default_parameters: Vec<f64>,
+    /// Names of the drawn points (`VISUAL_POINTS`), empty without `point_positions`.
+    pub visual_points: Vec<String>,
+    /// Dependent coordinates and speeds (`NQD`, `NUD`), if the model is constrained.
+    pub constraints: Option<(usize, usize)>,
+    /// How `rhs` solves: by [`RhsSolve::Ldlt`] its program is in `functions`; by
+    /// [`RhsSolve::Lu`] it has none (it runs `mass_matrix_full`, `forcing_full` and
+    /// [`ir::lu::lu_solve`]).
+    pub rhs_solve: RhsSolve,
+    /// The functions with a program, in [`FnKind::ALL`] order (each present per
+    /// [`FnKind::presence`]; only the requested ones after [`compile_only`]).
+    pub functions: Vec<Function>,
+    /// `mass_matrix_full` and `forcing_full` lowered and optimized as one program (for the
+    /// op-count report: what they cost together); empty, without statistics, after
+    /// [`compile_only`](crate::compile::compile_only).
+    pub joint_full: Function,
+}
+
+impl CompiledModel {
+    /// Number of coordinates.
+    pub fn nq(&self) -> usize {
+        self.coordinates.len()
+    }
+    /// Number of speeds.
+    pub fn nu(&self) -> usize {
+        self.speeds.len()
+    }
+    /// Number of inputs.
+    pub fn nr(&self) -> usize {
+        self.inputs.len()
+    }
+    /// Number of parameters.
+    pub fn np(&self) -> usize {
+        self.parameters.len()
+    }
+    /// Length of the state.
+    pub fn nx(&self) -> usize {
+        self.nq() + self.nu()
+    }
+
+    /// The model's sizes, for [`crate::contract::Shape`]s.
+    pub fn sizes(&self) -> Sizes {
+        let (nqd, nud) = self.constraints.unwrap_or((0, 0));
+        Sizes {
+            nq: self.nq(),
+            nu: self.nu(),
+            nr: self.nr(),
+            np: self.np(),
+            nvp: self.visual_points.len(),
+            nqd,
+            nud,
+        }
+    }
+
+    /// The program of a kind, if it has one (`rhs` by LU has none: see [`Self::has`]).
+    pub fn function(&self, kind: FnKind) -> Option<&Function> {
+        self.functions.iter().find(|f| f.kind == kind)
+    }
+
+    /// Is the function generated for this model (per [`FnKind::presence`])?
+    pub fn has(&self, kind: FnKind) -> bool {
+        match kind.presence() {
+            Presence::Always => true,
+            Presence::Energy => self.function(kind).is_some(),
+            Presence::Points => !self.visual_points.is_empty(),
+            Presence::Constraints => self.constraints.is_some(),
+        }
+    }
+
+    /// Run a function through the interpreter. `x` is `[q; u]`; `v` is only read by
+    /// `mass_matrix_full_times_jacobian_x`. Returns the output row-major (`None` if the
+    /// function is not generated for this model).
+    ///
+    /// # Panics
+    /// If a slice is shorter than the model needs.
+    pub fn eval(
+        &self,
+        kind: FnKind,
+        x: &[f64],
+        r: &[f64],
+        t: f64,
+        p: &[f64],
+        v: &[f64],
+    ) -> Option<Vec<f64>> {
+        if !self.has(kind) {
+            return None;
+        }
+        let mut out = vec![0.0; kind.shape().len(&self.sizes())];
+        self.eval_into(kind, x, (r, t, v), p, &mut Scratch::default(), &mut out);
+        Some(out)
+    }
+
+    /// [`Self::eval`] into `out` (row-major, [`FnKind::shape`]'s length) with `scratch` for
+    /// the program's values: no allocation once `scratch` has grown. `inputs` is
+    /// `(r, t, v)`. `rhs` by LU runs `mass_matrix_full` and `forcing_full` and solves with
+    /// [`ir::lu::lu_solve`], exactly as the generated `rhs` does.
+    ///
+    /// # Panics
+    /// If the function is not generated, `x` is shorter than `NX` or `out` has the wrong
+    /// length.
+    pub fn eval_into(
+        &self,
+        kind: FnKind,
+        x: &[f64],
+        inputs: (&[f64], f64, &[f64]),
+        p: &[f64],
+        scratch: &mut Scratch,
+        out: &mut [f64],
+    ) {
+        let (r, t, v) = inputs;
+        let nq = self.nq();
+        let args = Args {
+            q: &x[..nq],
+            u: &x[nq..],
+            r,
+            t,
+            p,
+            v,
+        };
+        if kind == FnKind::Rhs && self.rhs_solve == RhsSolve::Lu {
+            let nx = self.nx();
+            let (m, f) = (
+                self.function(FnKind::MassMatrixFull)
+                    .expect("mass_matrix_full"),
+                self.function(FnKind::ForcingFull).expect("forcing_full"),
+            );
+            let a = &mut scratch.matrix;
+            a.resize(nx * nx, 0.0);
+            interpret_into(&m.program, &args, &mut scratch.values, a);
+            interpret_into(&f.program, &args, &mut scratch.values, out);
+            ir::lu::lu_solve(nx, a, out);
+            return;
+        }
+        let f = self
+            .function(kind)
+            .unwrap_or_else(|| panic!("{} is not generated for this model", kind.name()));
+        interpret_into(&f.program, &args, &mut scratch.values, out);
+    }
+
+    /// A human-readable report: operation counts per function before and after each pass.
+    pub fn stats_report(&self) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::new();
+        let _ = writeln!(s, "model {}", self.name);
+        let all = self
+            .functions
+            .iter()
+            .map(|f| (f.kind.name(), f))
+            .chain(Some((
+                "mass_matrix_full + forcing_full (joint)",
+                &self.joint_full,
+            )));
+        for (name, f) in all.filter(|(_, f)| !f.stats.is_empty()) {
+            let _ = writeln!(s, "{name}:");
+            for st in &f.stats {
+                let _ = writeln!(s, "  {:<13} {}", st.pass, st.counts);
+            }
+        }
+        s
+    }
+}
