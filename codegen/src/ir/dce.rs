@@ -32,7 +32,7 @@ pub fn live(p: &Program) -> Vec<bool> {
 /// Remove dead instructions.
 pub fn run(p: &Program) -> Program {
     let live = live(p);
-    let mut b = Builder::new();
+    let mut b = Builder::with_capacity(p.insts.len());
     let mut map: Vec<Val> = vec![Val::MAX; p.insts.len()];
     for (i, inst) in p.insts.iter().enumerate() {
         if !live[i] {

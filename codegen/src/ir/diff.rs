@@ -350,7 +350,7 @@ impl Deps {
 pub fn jacobian(p: &Program, wrt: &[Var], name: &str) -> Program {
     // The primal program, copied. A program built through a `Builder` has no duplicate
     // instructions, so the copy keeps every value number; any other is renumbered first.
-    let mut b = Builder::new();
+    let mut b = Builder::with_capacity(p.insts.len());
     for (i, inst) in p.insts.iter().enumerate() {
         let v = match inst {
             Inst::SinCos(a) => b.sin_cos(*a).0,

@@ -313,6 +313,16 @@ impl Builder {
         Builder::default()
     }
 
+    /// An empty builder with room for `n` instructions (a pass rebuilding an `n`-instruction
+    /// program grows no table).
+    pub fn with_capacity(n: usize) -> Builder {
+        Builder {
+            insts: Vec::with_capacity(n),
+            heads: FxHashMap::with_capacity_and_hasher(n, Default::default()),
+            next: Vec::with_capacity(n),
+        }
+    }
+
     /// The instruction defining `v`.
     pub fn inst(&self, v: Val) -> &Inst {
         &self.insts[v as usize]
@@ -405,7 +415,7 @@ impl Builder {
 /// Rebuild `p` instruction by instruction: `rewrite(builder, inst_with_mapped_operands)`
 /// returns the new value of each old one. `SinCos`/`CosOf` pairs are copied as pairs.
 pub fn rebuild(p: &Program, mut rewrite: impl FnMut(&mut Builder, Inst) -> Val) -> Program {
-    let mut b = Builder::new();
+    let mut b = Builder::with_capacity(p.insts.len());
     let mut map: Vec<Val> = Vec::with_capacity(p.insts.len());
     for inst in &p.insts {
         let m = inst.map(|a| map[a as usize]);

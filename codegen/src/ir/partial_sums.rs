@@ -209,7 +209,7 @@ pub fn run(p: &Program) -> Program {
     let mut r = Rewriter {
         p,
         index,
-        b: Builder::new(),
+        b: Builder::with_capacity(p.insts.len()),
         map: vec![None; p.insts.len()],
     };
     for i in 0..p.insts.len() {

@@ -24,7 +24,7 @@ pub fn run(p: &Program) -> Program {
         }
     }
     let both: FxHashSet<Val> = sins.intersection(&coss).copied().collect();
-    let mut b = Builder::new();
+    let mut b = Builder::with_capacity(p.insts.len());
     let mut map: Vec<Val> = Vec::with_capacity(p.insts.len());
     for inst in &p.insts {
         let v = match inst {
