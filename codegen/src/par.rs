@@ -93,7 +93,7 @@ mod tests {
         let r = super::map(50, |i| i * i);
         assert_eq!(r, (0..50).map(|i| i * i).collect::<Vec<_>>());
         // Started in reverse order, returned in job order.
-        let r = super::map_ranked(50, |i| std::cmp::Reverse(i), |i| i + 1);
+        let r = super::map_ranked(50, std::cmp::Reverse, |i| i + 1);
         assert_eq!(r, (1..51).collect::<Vec<_>>());
     }
 }

@@ -348,6 +348,9 @@ pub fn compile_observed(
     compile_with(ctx, eom, kinds, Some(observe), true)
 }
 
+/// Sees every intermediate program of every function ([`compile_observed`]).
+type FnObserver<'a> = &'a mut dyn FnMut(FnKind, &'static str, &Program);
+
 /// Compile with an observer one function after the other, or without one on
 /// [`crate::par::threads`] threads (the programs are the same either way: each function is
 /// compiled on its own).
@@ -355,7 +358,7 @@ fn compile_with(
     ctx: &mut Context,
     eom: &EquationsOfMotion,
     kinds: &[FnKind],
-    observe: Option<&mut dyn FnMut(FnKind, &'static str, &Program)>,
+    observe: Option<FnObserver<'_>>,
     with_joint: bool,
 ) -> Result<CompiledModel, CodegenError> {
     check_model_name(&eom.name)?;
