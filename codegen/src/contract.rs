@@ -96,6 +96,27 @@ impl Dim {
         })
     }
 
+    /// Every dimension with a generated constant, in the order the constants are declared.
+    pub const NAMED: [Dim; 8] = [
+        Dim::Nq,
+        Dim::Nu,
+        Dim::Nr,
+        Dim::Np,
+        Dim::Nx,
+        Dim::Nvp,
+        Dim::Nqd,
+        Dim::Nud,
+    ];
+
+    /// When the constant exists (`NVP` with drawn points, `NQD`/`NUD` with constraints).
+    pub fn presence(self) -> Presence {
+        match self {
+            Dim::Nvp => Presence::Points,
+            Dim::Nqd | Dim::Nud => Presence::Constraints,
+            _ => Presence::Always,
+        }
+    }
+
     /// The dimension's value for a model.
     pub fn value(self, s: &Sizes) -> usize {
         match self {

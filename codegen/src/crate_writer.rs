@@ -73,18 +73,7 @@ pub fn write_crate(
             "--no-std cannot be combined with the runtime feature: pydy-runtime needs std".into(),
         ));
     }
-    if dir.exists() {
-        if !dir.is_dir() {
-            return Err(CodegenError::NotOurs(dir.to_path_buf()));
-        }
-        let empty = std::fs::read_dir(dir)
-            .map_err(|e| CodegenError::io(dir, e))?
-            .next()
-            .is_none();
-        if !empty && !is_generated_crate(dir) && !options.force {
-            return Err(CodegenError::NotOurs(dir.to_path_buf()));
-        }
-    }
+    check_output_dir(dir, options.force)?;
     let emit_opts = EmitOptions {
         target: Target::CrateRoot,
         runtime: if options.runtime.is_some() {
@@ -172,11 +161,43 @@ pub fn write_crate(
         functions.join(", "),
         model.rhs_solve.doc()
     );
-    let files: [(&str, &str); 3] = [
-        ("Cargo.toml", &cargo),
-        ("src/lib.rs", &lib),
-        ("README.md", &readme),
-    ];
+    write_files(
+        dir,
+        name,
+        &[
+            ("Cargo.toml", &cargo),
+            ("src/lib.rs", &lib),
+            ("README.md", &readme),
+        ],
+    )
+}
+
+/// Refuse `dir` if it is a file, or a non-empty directory without the marker (unless
+/// `force`): the one check of "not written by pydy-gen" for every crate writer.
+pub(crate) fn check_output_dir(dir: &Path, force: bool) -> Result<(), CodegenError> {
+    if dir.exists() {
+        if !dir.is_dir() {
+            return Err(CodegenError::NotOurs(dir.to_path_buf()));
+        }
+        let empty = std::fs::read_dir(dir)
+            .map_err(|e| CodegenError::io(dir, e))?
+            .next()
+            .is_none();
+        if !empty && !is_generated_crate(dir) && !force {
+            return Err(CodegenError::NotOurs(dir.to_path_buf()));
+        }
+    }
+    Ok(())
+}
+
+/// Write `files` (paths relative to `dir`, under `src/` at most one level down) if changed,
+/// then the marker with each file's hash, last; returns every path written.
+pub(crate) fn write_files(
+    dir: &Path,
+    name: &str,
+    files: &[(&str, &str)],
+) -> Result<Vec<PathBuf>, CodegenError> {
+    let version = env!("CARGO_PKG_VERSION");
     std::fs::create_dir_all(dir.join("src")).map_err(|e| CodegenError::io(dir, e))?;
     let mut marker = format!("pydy-codegen {version}\nmodel {name}\n");
     let mut paths = Vec::new();

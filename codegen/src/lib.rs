@@ -20,6 +20,7 @@ pub mod ir;
 pub mod mechanics;
 pub mod model;
 pub mod outputs;
+pub mod python;
 pub mod systems;
 pub mod write;
 
@@ -31,3 +32,4 @@ pub use error::CodegenError;
 /// Atomic writes (temporary sibling, fsync, rename), shared with pydy-runtime: the
 /// `pydy-fsutil` crate.
 pub use pydy_fsutil as fsutil;
+pub use python::{PythonOptions, write_python_crate};

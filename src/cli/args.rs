@@ -9,6 +9,7 @@ const TOP_EXAMPLES: &str = "\
 Examples:
   pydy-gen --links 5                     write the crate ./cart_pendulum_5
   pydy-gen models/cart_pendulum_5.toml -o gen/cp5
+  pydy-gen --links 2 --python -o cp2py   a Python module (pip install cp2py)
   pydy-gen eom --links 2 --format latex
   echo '{\"cases\": [{\"q\": [0, 1], \"u\": [0, 0], \"r\": [0]}]}' | pydy-gen eval --links 1
   pydy-gen simulate --links 5 --lqr --plot states.svg
@@ -119,6 +120,13 @@ pub struct GenerateArgs {
     /// Example: `pydy-gen --links 2 --no-std -o cp2`.
     #[arg(long = "no-std")]
     pub no_std: bool,
+    /// A Python extension crate instead (pyo3 + numpy, pyproject.toml for maturin): the
+    /// module NAME with every contract function over numpy float64 arrays, `rhs_batch` over
+    /// (k, NX) arrays without the GIL, and the model's names and sizes. Build it with
+    /// `pip install DIR` or `maturin develop --release`.
+    /// Example: `pydy-gen --links 2 --python -o cp2py`.
+    #[arg(long, conflicts_with = "no_std")]
+    pub python: bool,
 }
 
 #[derive(Subcommand, Debug, Clone)]

@@ -1,6 +1,7 @@
 //! The top-level form: `pydy-gen (--links N | MODEL.toml) [-o DIR] [--force]` writes a
 //! standalone crate (Cargo.toml, src/lib.rs, README.md and the marker `.pydy-gen`) with
-//! [`pydy_codegen::write_crate`].
+//! [`pydy_codegen::write_crate`]; with `--python`, a Python extension crate (also
+//! pyproject.toml and src/model.rs) with [`pydy_codegen::write_python_crate`].
 
 use super::args::{GenerateArgs, Global, Source};
 use super::error::input;
@@ -8,7 +9,9 @@ use super::output::shown;
 use super::source;
 use super::ui::Ui;
 use pydy_codegen::crate_writer::{MARKER, is_generated_crate};
-use pydy_codegen::{CodegenError, CrateOptions, compile, write_crate};
+use pydy_codegen::{
+    CodegenError, CrateOptions, PythonOptions, compile, write_crate, write_python_crate,
+};
 use std::path::PathBuf;
 
 pub fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
@@ -49,24 +52,41 @@ pub fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let compiled = compile(&mut ctx, &eom)
         .map_err(|e| anyhow::anyhow!("cannot generate code for {}: {e}", model.name))?;
     ui.detail("compiled to IR");
-    let options = CrateOptions {
-        force: a.force,
-        no_std: a.no_std,
-        ..CrateOptions::default()
+    let written = if a.python {
+        let options = PythonOptions { force: a.force };
+        write_python_crate(&dir, &compiled, &options)
+    } else {
+        let options = CrateOptions {
+            force: a.force,
+            no_std: a.no_std,
+            ..CrateOptions::default()
+        };
+        write_crate(&dir, &compiled, &options)
     };
-    let files = write_crate(&dir, &compiled, &options).map_err(|e| match e {
+    let files = written.map_err(|e| match e {
         CodegenError::NotOurs(p) => input(format!(
             "-o {}: exists and was not written by pydy-gen; pass --force to replace its files",
             shown(&p)
         )),
         other => anyhow::anyhow!("cannot write the crate to {}: {other}", shown(&dir)),
     })?;
-    ui.info(&format!(
-        "wrote the crate {} to {} ({} files); build it with: cargo build --manifest-path {}",
-        model.name,
-        shown(&dir),
-        files.len(),
-        shown(&dir.join("Cargo.toml"))
-    ));
+    if a.python {
+        ui.info(&format!(
+            "wrote the Python extension crate {} to {} ({} files); install the module with: \
+             pip install {} (or maturin develop --release there)",
+            model.name,
+            shown(&dir),
+            files.len(),
+            shown(&dir)
+        ));
+    } else {
+        ui.info(&format!(
+            "wrote the crate {} to {} ({} files); build it with: cargo build --manifest-path {}",
+            model.name,
+            shown(&dir),
+            files.len(),
+            shown(&dir.join("Cargo.toml"))
+        ));
+    }
     Ok(())
 }

@@ -87,6 +87,13 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 cmd.name()
             )));
         }
+        if g.python || g.no_std {
+            return Err(error::input(format!(
+                "--python and --no-std choose the kind of crate that pydy-gen writes without a \
+                 subcommand; they do not apply to pydy-gen {}",
+                cmd.name()
+            )));
+        }
     }
     match &cli.command {
         Some(Command::Eom(a)) => eom::run(a, &cli.global, &ui),
