@@ -21,6 +21,7 @@ pub mod mechanics;
 pub mod model;
 pub mod outputs;
 mod par;
+pub mod python;
 pub mod systems;
 pub mod write;
 
@@ -32,3 +33,4 @@ pub use error::CodegenError;
 /// Atomic writes (temporary sibling, fsync, rename), shared with pydy-runtime: the
 /// `pydy-fsutil` crate.
 pub use pydy_fsutil as fsutil;
+pub use python::{PythonOptions, write_python_crate};
