@@ -15,7 +15,13 @@ fn rows(v: &Value) -> Vec<Vec<f64>> {
     v.as_array()
         .unwrap()
         .iter()
-        .map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect())
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
         .collect()
 }
 
@@ -39,10 +45,18 @@ fn nonminimal_rolling_disc_is_sympys_exact_a() {
     let base = std::fs::read_to_string("models/rolling_disc_nonminimal.toml").unwrap();
     let op = "q = { q6 = \"-r\" }\nu = { u2 = \"1/sqrt(3)\" }";
     assert!(base.contains(op), "the shipped operating point changed");
-    for (q1, w) in [(0.0, 1.0 / 3f64.sqrt()), (0.7, 0.9)] {
-        let text = base.replace(op, &format!("q = {{ q6 = \"-r\", q1 = {q1} }}\nu = {{ u2 = {w} }}"));
+    for (q1, w) in [(0.0f64, 1.0 / 3f64.sqrt()), (0.7, 0.9)] {
+        let text = base.replace(
+            op,
+            &format!("q = {{ q6 = \"-r\", q1 = {q1} }}\nu = {{ u2 = {w} }}"),
+        );
         let d = run_on(&text, &["linearize", "m.toml"], "");
-        let names: Vec<&str> = d["states"].as_array().unwrap().iter().map(|s| s.as_str().unwrap()).collect();
+        let names: Vec<&str> = d["states"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s.as_str().unwrap())
+            .collect();
         assert_eq!(names, ["q1", "q2", "q3", "q4", "q5", "u1", "u2", "u3"]);
         let (s, c) = q1.sin_cos();
         let expected = [
@@ -58,7 +72,10 @@ fn nonminimal_rolling_disc_is_sympys_exact_a() {
         let a = rows(&d["A"]);
         for (i, (got, want)) in a.iter().zip(&expected).enumerate() {
             for (j, (g, e)) in got.iter().zip(want).enumerate() {
-                assert!((g - e).abs() < 1e-12, "q1 = {q1}, q3' = {w}: A[{i}][{j}] = {g}, SymPy {e}");
+                assert!(
+                    (g - e).abs() < 1e-12,
+                    "q1 = {q1}, q3' = {w}: A[{i}][{j}] = {g}, SymPy {e}"
+                );
             }
         }
     }
@@ -68,7 +85,9 @@ fn nonminimal_rolling_disc_is_sympys_exact_a() {
 fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
     let n = b.len();
     for k in 0..n {
-        let p = (k..n).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs())).unwrap();
+        let p = (k..n)
+            .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
+            .unwrap();
         a.swap(k, p);
         b.swap(k, p);
         for i in k + 1..n {
@@ -91,13 +110,25 @@ fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
 /// numeric M and f at a consistent state (q, u satisfy the loop and its derivative). With
 /// dependent speeds M and f are unique only up to row scaling (MODEL_FORMAT.md), so what
 /// must agree is the motion `u̇ = M⁻¹ f`. SymPy's values carry 13–16 significant digits
-/// and M's condition number is about 10³, so 1e-9 relative.
+/// and M's condition number is 470, so 1e-9 relative.
 #[test]
 fn four_bar_moves_as_sympys_numeric_m_and_f() {
     let m = vec![
-        vec![3.452709815256506e+01, 7.003948798374735e+00, -4.939690970641498e+00],
-        vec![-2.203792703880936e-14, 2.071702479957077e-01, 2.842917573033711e-01],
-        vec![-1.300000000000123e-01, -8.836934896046506e-03, 1.864891330060847e-01],
+        vec![
+            3.452709815256506e+01,
+            7.003948798374735e+00,
+            -4.939690970641498e+00,
+        ],
+        vec![
+            -2.203792703880936e-14,
+            2.071702479957077e-01,
+            2.842917573033711e-01,
+        ],
+        vec![
+            -1.300000000000123e-01,
+            -8.836934896046506e-03,
+            1.864891330060847e-01,
+        ],
     ];
     let f = vec![-0.031211821321648, -0.00066022608181, 0.001813559741243];
     let udot_sympy = solve(m, f);
@@ -106,14 +137,26 @@ fn four_bar_moves_as_sympys_numeric_m_and_f() {
         "q": [2.1, 0.6655470375077588, 2.527408138024188],
         "u": [0.2, -0.17963733938852067, 0.1309060540601612], "r": [], "t": 0}]}"#;
     let d = run_on(&text, &["eval", "m.toml"], case);
-    let r = &d["results"][0];
-    let xdot: Vec<f64> = r["xdot"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let r = &d["cases"][0];
+    let xdot: Vec<f64> = r["xdot"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
     let udot = &xdot[3..];
     let scale = udot_sympy.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     for (i, (g, e)) in udot.iter().zip(&udot_sympy).enumerate() {
-        assert!((g - e).abs() <= 1e-9 * scale, "u{}' = {g}, SymPy {e}", i + 1);
+        assert!(
+            (g - e).abs() <= 1e-9 * scale,
+            "u{}' = {g}, SymPy {e}",
+            i + 1
+        );
     }
     for v in r["velocity_residual"].as_array().unwrap() {
-        assert!(v.as_f64().unwrap().abs() < 1e-10, "the test's state is consistent: {v}");
+        assert!(
+            v.as_f64().unwrap().abs() < 1e-10,
+            "the test's state is consistent: {v}"
+        );
     }
 }

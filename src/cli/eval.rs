@@ -173,8 +173,9 @@ struct Output {
     cases: Vec<CaseResult>,
 }
 
-/// The functions [`evaluate_case`] runs: only these are compiled.
-const EVALUATED: [FnKind; 7] = [
+/// The functions [`evaluate_case`] runs: only these are compiled (the constraint
+/// residuals only for a constrained model, which is the only kind that has them).
+const EVALUATED: [FnKind; 9] = [
     FnKind::MassMatrix,
     FnKind::Forcing,
     FnKind::MassMatrixFull,
@@ -182,6 +183,8 @@ const EVALUATED: [FnKind; 7] = [
     FnKind::ForcingFullJacobianX,
     FnKind::ForcingFullJacobianR,
     FnKind::Rhs,
+    FnKind::ConfigurationConstraints,
+    FnKind::VelocityConstraints,
 ];
 
 /// The compiled model: one optimized IR program per generated function, run by the IR
