@@ -81,32 +81,6 @@ fn nonminimal_rolling_disc_is_sympys_exact_a() {
     }
 }
 
-/// Gaussian elimination with partial pivoting on a small dense system.
-fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
-    let n = b.len();
-    for k in 0..n {
-        let p = (k..n)
-            .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
-            .unwrap();
-        a.swap(k, p);
-        b.swap(k, p);
-        let pivot = a[k].clone();
-        for i in k + 1..n {
-            let f = a[i][k] / pivot[k];
-            for (aij, pj) in a[i][k..].iter_mut().zip(&pivot[k..]) {
-                *aij -= f * pj;
-            }
-            b[i] -= f * b[k];
-        }
-    }
-    let mut x = vec![0.0; n];
-    for k in (0..n).rev() {
-        let s: f64 = (k + 1..n).map(|j| a[k][j] * x[j]).sum();
-        x[k] = (b[k] - s) / a[k][k];
-    }
-    x
-}
-
 /// `test_jointsmethod.py::test_four_bar_linkage_with_manual_constraints` prints SymPy's
 /// numeric M and f at a consistent state (q, u satisfy the loop and its derivative). With
 /// dependent speeds M and f are unique only up to row scaling (MODEL_FORMAT.md), so what
@@ -114,25 +88,19 @@ fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
 /// and M's condition number is 470, so 1e-9 relative.
 #[test]
 fn four_bar_moves_as_sympys_numeric_m_and_f() {
-    let m = vec![
-        vec![
-            3.452709815256506e+01,
-            7.003948798374735e+00,
-            -4.939690970641498e+00,
-        ],
-        vec![
-            -2.203792703880936e-14,
-            2.071702479957077e-01,
-            2.842917573033711e-01,
-        ],
-        vec![
-            -1.300000000000123e-01,
-            -8.836934896046506e-03,
-            1.864891330060847e-01,
-        ],
-    ];
-    let f = vec![-0.031211821321648, -0.00066022608181, 0.001813559741243];
-    let udot_sympy = solve(m, f);
+    let m = nalgebra::Matrix3::new(
+        3.452709815256506e+01,
+        7.003948798374735e+00,
+        -4.939690970641498e+00,
+        -2.203792703880936e-14,
+        2.071702479957077e-01,
+        2.842917573033711e-01,
+        -1.300000000000123e-01,
+        -8.836934896046506e-03,
+        1.864891330060847e-01,
+    );
+    let f = nalgebra::Vector3::new(-0.031211821321648, -0.00066022608181, 0.001813559741243);
+    let udot_sympy = m.lu().solve(&f).expect("SymPy's M is regular");
     let text = std::fs::read_to_string("models/four_bar.toml").unwrap();
     let case = r#"{"cases": [{"params": {"l1": 0.13, "l2": 0.24, "l3": 0.21, "l4": 0.34, "rho": 997},
         "q": [2.1, 0.6655470375077588, 2.527408138024188],
@@ -146,8 +114,8 @@ fn four_bar_moves_as_sympys_numeric_m_and_f() {
         .map(|x| x.as_f64().unwrap())
         .collect();
     let udot = &xdot[3..];
-    let scale = udot_sympy.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    for (i, (g, e)) in udot.iter().zip(&udot_sympy).enumerate() {
+    let scale = udot_sympy.amax();
+    for (i, (g, e)) in udot.iter().zip(udot_sympy.iter()).enumerate() {
         assert!(
             (g - e).abs() <= 1e-9 * scale,
             "u{}' = {g}, SymPy {e}",

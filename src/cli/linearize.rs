@@ -15,16 +15,6 @@ use pydy_runtime::System;
 use pydy_runtime::constraints::ReducedLinearModel;
 use serde_json::{Value, json};
 
-/// `model` linearized at its operating point ([`pydy::analysis::linearize_at_op`]).
-pub fn linearize_at_op(model: &Model, sys: &dyn System) -> anyhow::Result<ReducedLinearModel> {
-    Ok(analysis::linearize_at_op(model, sys)?)
-}
-
-/// Eigenvalues of `a`, sorted by real then imaginary part.
-pub fn sorted_eigenvalues(a: &DMatrix<f64>) -> anyhow::Result<Vec<Complex<f64>>> {
-    Ok(analysis::sorted_eigenvalues(a)?)
-}
-
 fn rows(m: &DMatrix<f64>) -> Value {
     Value::Array(
         (0..m.nrows())
@@ -66,7 +56,7 @@ pub fn linearization_json(
         },
         "A": rows(&lin.a),
         "B": rows(&lin.b),
-        "eigenvalues": pairs(&sorted_eigenvalues(&lin.a)?),
+        "eigenvalues": pairs(&analysis::sorted_eigenvalues(&lin.a)?),
     }))
 }
 
@@ -91,7 +81,7 @@ pub fn run(a: &LinearizeArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         None => linearization_json(
             &model,
             sys.as_ref(),
-            &linearize_at_op(&model, sys.as_ref())?,
+            &analysis::linearize_at_op(&model, sys.as_ref())?,
         )?,
         Some(s) => sweep_json(&model, sys.as_ref(), s, a, ui)?,
     };

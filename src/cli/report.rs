@@ -191,9 +191,9 @@ pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         ),
         None => String::new(),
     };
-    let lin = super::linearize::linearize_at_op(&model, sys.as_ref())?;
+    let lin = pydy::analysis::linearize_at_op(&model, sys.as_ref())?;
     let states = super::linearize::state_names(sys.as_ref(), &lin);
-    let eig = super::linearize::sorted_eigenvalues(&lin.a)?;
+    let eig = pydy::analysis::sorted_eigenvalues(&lin.a)?;
     let x0 = &lin.full.x0;
     let op_text: Vec<String> = names
         .iter()

@@ -6,7 +6,7 @@ use super::*;
 use crate::expr::{Context, Evaluator, Rational};
 
 /// A pendulum with every section the error tests edit.
-const PEND: &str = r#"name = "pend"
+pub(super) const PEND: &str = r#"name = "pend"
 gravity = "-g*N.y"
 [parameters]
 m = 1.0
