@@ -492,6 +492,11 @@ fn check_viewer_in_chromium(chromium: &std::path::Path, page: &std::path::Path) 
   const canvas = document.getElementById("scene");
   const pixels = () => canvas.toDataURL();
   const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+  // Headless Chromium's virtual time runs timers but drives almost no animation frames (0 to
+  // 2 in 3 s, measured with Chromium 148), so the page's frame clock is replaced by a 60 Hz
+  // timer that passes performance.now(), as a browser's frame clock would. The viewer looks
+  // requestAnimationFrame up at each call, so its real play loop runs on this clock.
+  window.requestAnimationFrame = (cb) => setTimeout(() => cb(performance.now()), 1000 / 60);
   check(v && typeof v.play === "function", "pydyViewer exists");
   const before = pixels();
   v.seek(1.5);
@@ -508,8 +513,9 @@ fn check_viewer_in_chromium(chromium: &std::path::Path, page: &std::path::Path) 
   v.seek(0);
   v.play();
   await sleep(600);
-  // Headless virtual time runs few animation frames, so only require progress.
-  check(v.currentTime() > 0, "play advances time: " + v.currentTime());
+  // At speed 1, 600 ms of (virtual) time advance the scene by 0.6 s, less the first frame,
+  // which only starts the clock, and timer granularity.
+  check(v.currentTime() > 0.5 && v.currentTime() < 0.7, "play advances time by 0.6 s: " + v.currentTime());
   check(document.getElementById("play").textContent === "Pause", "button shows Pause while playing");
   v.pause();
   const paused = v.currentTime();
