@@ -423,7 +423,19 @@ pub enum RhsSolve {
     /// (row) pivoting ([`crate::ir::lu`]): any nonsingular `M_full`, e.g. a constrained
     /// model's, whose velocity-constraint rows make it unsymmetric.
     Lu,
+    /// `forcing_full` and `mass_matrix`, then `L D Lᵀ` of `M` by a loop
+    /// ([`crate::ir::ldlt_kernel`]): `M_full = diag(I, M)` with a symmetric positive definite
+    /// `M` of at least [`LDLT_KERNEL_MIN_SPEEDS`] speeds, where the written-out
+    /// factorization would be most of the generated code.
+    LdltKernel,
 }
+
+/// From this many speeds on, `rhs` of a model with `M_full = diag(I, M)` factors `M` by the
+/// loop of [`RhsSolve::LdltKernel`] instead of writing the factorization out
+/// ([`RhsSolve::Ldlt`]). Measured on the seed (README, "The rhs solve"): `rhs` by the
+/// written-out form is 2× faster at 11 speeds, 6 % faster at 31, and 25 % slower at 51,
+/// where the loop also halves the crate's build time.
+pub const LDLT_KERNEL_MIN_SPEEDS: usize = 31;
 
 impl RhsSolve {
     /// The sentence the `rhs` doc adds.
@@ -434,6 +446,9 @@ impl RhsSolve {
             }
             RhsSolve::Lu => {
                 "The solve is an LU factorization with partial pivoting (no allocation); a singular `M_full` (a zero pivot column) gives NaN in every entry instead of dividing by zero."
+            }
+            RhsSolve::LdltKernel => {
+                "`M_full = diag(I, M)`: the first `NQ` entries are those of `forcing_full`, the last `NU` solve `M u̇ = f` by a square-root-free Cholesky (`L D Lᵀ`) loop over `mass_matrix` (no allocation); a pivot that is not positive (an `M` that is not positive definite) gives NaN in every entry."
             }
         }
     }

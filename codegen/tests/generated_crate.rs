@@ -339,3 +339,84 @@ fn build_from_model_files() {
     assert!(err.to_string().contains("bad.toml"), "{err}");
     assert!(!out2.exists());
 }
+
+/// From [`LDLT_KERNEL_MIN_SPEEDS`](pydy_codegen::compile::LDLT_KERNEL_MIN_SPEEDS) speeds on
+/// (here the 30-link seed, 31 speeds), `rhs` factors the mass matrix by the numeric loop:
+/// the interpreted `rhs` solves `M u̇ = f` (residual relative 1e-12: `M` of the seed at this
+/// state has a condition number near 1e3, so rounding leaves ~1e-13), its first `NQ` entries
+/// are `forcing_full`'s, and the compiled crate (clippy-clean) gives the interpreter's
+/// numbers bit for bit.
+#[test]
+fn large_model_rhs_by_the_ldlt_loop_matches_the_interpreter() {
+    use pydy_codegen::compile::RhsSolve;
+    let n = 30;
+    let m = model(n, "cart_pendulum_30");
+    assert_eq!(m.rhs_solve, RhsSolve::LdltKernel);
+    assert!(
+        m.function(FnKind::Rhs).is_none(),
+        "no written-out rhs program"
+    );
+    let (nq, nu) = (m.nq(), m.nu());
+    let x: Vec<f64> = (0..nq + nu)
+        .map(|i| match i {
+            0 => 0.1,
+            i if i < nq => 1.5 + 0.03 * i as f64,
+            i => 0.2 - 0.01 * i as f64,
+        })
+        .collect();
+    let p = m.default_parameters.clone();
+    let ev = |k: FnKind| m.eval(k, &x, &R, 0.0, &p, &[]).unwrap();
+    let (xdot, mm, f, ff) = (
+        ev(FnKind::Rhs),
+        ev(FnKind::MassMatrix),
+        ev(FnKind::Forcing),
+        ev(FnKind::ForcingFull),
+    );
+    assert_eq!(&xdot[..nq], &ff[..nq]);
+    let scale = f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    for i in 0..nu {
+        let mu: f64 = (0..nu).map(|j| mm[i * nu + j] * xdot[nq + j]).sum();
+        assert!(
+            (mu - f[i]).abs() <= 1e-12 * scale,
+            "row {i}: {mu} vs {}",
+            f[i]
+        );
+    }
+
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path();
+    let target = root.join("target");
+    write_crate(&root.join("big"), &m, &CrateOptions::default()).unwrap();
+    let lib = std::fs::read_to_string(root.join("big/src/lib.rs")).unwrap();
+    assert!(lib.contains("fn ldlt_solve("), "the loop is in the crate");
+    let client = root.join("client");
+    std::fs::create_dir_all(client.join("src")).unwrap();
+    std::fs::write(
+        client.join("Cargo.toml"),
+        "[package]\nname = \"client\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
+         [dependencies]\ncart_pendulum_30 = { path = \"../big\" }\n\n[workspace]\n",
+    )
+    .unwrap();
+    std::fs::write(
+        client.join("src/main.rs"),
+        format!(
+            "fn main() {{\n    use cart_pendulum_30 as m;\n    let x: [f64; m::NX] = {x:?};\n    \
+             println!(\"{{:?}}\", m::rhs(0.0, &x, &{R:?}, &m::DEFAULT_PARAMETERS));\n}}\n"
+        ),
+    )
+    .unwrap();
+    cargo(&client, &target, &["build", "-q"], "-D warnings");
+    let out = Command::new(target.join("debug/client")).output().unwrap();
+    assert!(out.status.success());
+    assert_eq!(
+        String::from_utf8(out.stdout).unwrap().trim(),
+        format!("{xdot:?}"),
+        "compiled vs interpreted rhs"
+    );
+    cargo(
+        &root.join("big"),
+        &target,
+        &["clippy", "-q", "--", "-D", "warnings"],
+        "",
+    );
+}

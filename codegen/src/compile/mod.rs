@@ -19,7 +19,7 @@ use crate::outputs::{Outputs, derive_outputs};
 
 mod model;
 
-pub use crate::contract::{Arg, FnKind, RhsSolve};
+pub use crate::contract::{Arg, FnKind, LDLT_KERNEL_MIN_SPEEDS, RhsSolve};
 pub use model::{CompiledModel, Function, Scratch};
 
 fn atom_name(ctx: &Context, e: ExprId) -> String {
@@ -178,6 +178,29 @@ fn lower_rhs(
     Ok(ir::optimize_observed(l.finish(vec![out]), obs))
 }
 
+/// How `rhs` solves ([`RhsSolve`]): by LU unless `M_full` is symmetric; by the `L D Lᵀ`
+/// loop when `M_full = diag(I, M)` (the mass matrix's entries, node for node) and `M` has at
+/// least [`LDLT_KERNEL_MIN_SPEEDS`] speeds; written out otherwise.
+fn rhs_solve(ctx: &Context, o: &Outputs) -> RhsSolve {
+    if o.constraints.is_some() || !symmetric(&o.mass_matrix_full) {
+        return RhsSolve::Lu;
+    }
+    let (nq, nu) = (o.q.len(), o.u.len());
+    let m = &o.mass_matrix_full;
+    let diag_i_m = (0..nq + nu).all(|i| {
+        (0..nq + nu).all(|j| match (i < nq, j < nq) {
+            (true, true) => m.get(i, j) == if i == j { ctx.one() } else { ctx.zero() },
+            (false, false) => m.get(i, j) == o.mass_matrix.get(i - nq, j - nq),
+            _ => ctx.is_zero(m.get(i, j)),
+        })
+    });
+    if diag_i_m && nu >= LDLT_KERNEL_MIN_SPEEDS {
+        RhsSolve::LdltKernel
+    } else {
+        RhsSolve::Ldlt
+    }
+}
+
 /// What every function's compilation reads: the derived outputs, the signature, the state
 /// and input variables, and `F_full` through the n-ary stage (if a function needs it).
 struct Env<'a> {
@@ -244,7 +267,7 @@ fn function(
         }
         FnKind::Rhs => match env.rhs_solve {
             RhsSolve::Ldlt => Some(lower_rhs(ctx, sig, o, obs)?),
-            RhsSolve::Lu => None,
+            RhsSolve::Lu | RhsSolve::LdltKernel => None,
         },
         FnKind::TotalEnergy => match &o.total_energy {
             Some(e) => one(e, obs)?,
@@ -394,11 +417,15 @@ fn compile_with(
     }
     let sig = Signature::of(&o);
     let ctx = &*ctx;
-    let rhs_solve = if o.constraints.is_some() || !symmetric(&o.mass_matrix_full) {
-        RhsSolve::Lu
-    } else {
-        RhsSolve::Ldlt
+    let rhs_solve = rhs_solve(ctx, &o);
+    // `rhs` by a numeric solve runs the programs of the matrices it solves with.
+    let rhs_needs: &[FnKind] = match rhs_solve {
+        _ if !kinds.contains(&FnKind::Rhs) => &[],
+        RhsSolve::Ldlt => &[],
+        RhsSolve::Lu => &[FnKind::MassMatrixFull, FnKind::ForcingFull],
+        RhsSolve::LdltKernel => &[FnKind::MassMatrix, FnKind::ForcingFull],
     };
+    let kinds: Vec<FnKind> = kinds.iter().chain(rhs_needs).copied().collect();
     let names = InputNames {
         q: &coordinates,
         u: &speeds,

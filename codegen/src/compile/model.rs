@@ -43,7 +43,8 @@ pub struct CompiledModel {
     pub constraints: Option<(usize, usize)>,
     /// How `rhs` solves: by [`RhsSolve::Ldlt`] its program is in `functions`; by
     /// [`RhsSolve::Lu`] it has none (it runs `mass_matrix_full`, `forcing_full` and
-    /// [`ir::lu::lu_solve`]).
+    /// [`ir::lu::lu_solve`]), nor by [`RhsSolve::LdltKernel`] (`forcing_full`,
+    /// `mass_matrix` and [`ir::ldlt_kernel::ldlt_solve`]).
     pub rhs_solve: RhsSolve,
     /// The functions with a program, in [`FnKind::ALL`] order (each present per
     /// [`FnKind::presence`]; only the requested ones after [`compile_only`]).
@@ -131,7 +132,8 @@ impl CompiledModel {
     /// [`Self::eval`] into `out` (row-major, [`FnKind::shape`]'s length) with `scratch` for
     /// the program's values: no allocation once `scratch` has grown. `inputs` is
     /// `(r, t, v)`. `rhs` by LU runs `mass_matrix_full` and `forcing_full` and solves with
-    /// [`ir::lu::lu_solve`], exactly as the generated `rhs` does.
+    /// [`ir::lu::lu_solve`], by the `L D Lᵀ` loop `forcing_full` and `mass_matrix` and
+    /// [`ir::ldlt_kernel::ldlt_solve`], exactly as the generated `rhs` does.
     ///
     /// # Panics
     /// If the function is not generated, `x` is shorter than `NX` or `out` has the wrong
@@ -167,6 +169,19 @@ impl CompiledModel {
             interpret_into(&m.program, &args, &mut scratch.values, a);
             interpret_into(&f.program, &args, &mut scratch.values, out);
             ir::lu::lu_solve(nx, a, out);
+            return;
+        }
+        if kind == FnKind::Rhs && self.rhs_solve == RhsSolve::LdltKernel {
+            let (nq, nu) = (self.nq(), self.nu());
+            let (m, f) = (
+                self.function(FnKind::MassMatrix).expect("mass_matrix"),
+                self.function(FnKind::ForcingFull).expect("forcing_full"),
+            );
+            let a = &mut scratch.matrix;
+            a.resize(nu * nu, 0.0);
+            interpret_into(&m.program, &args, &mut scratch.values, a);
+            interpret_into(&f.program, &args, &mut scratch.values, out);
+            ir::ldlt_kernel::ldlt_solve(nu, a, &mut out[nq..]);
             return;
         }
         let f = self

@@ -43,39 +43,57 @@ fn str_array(names: &[String]) -> TokenStream {
     quote!([#(#lits),*])
 }
 
-/// `lu_solve` of [`crate::ir::lu`], as a private item.
-fn lu_kernel() -> Result<TokenStream, CodegenError> {
-    let file =
-        syn::parse_file(crate::ir::lu::SOURCE).map_err(|e| CodegenError::Syntax(e.to_string()))?;
+/// The function `name` of the source file `source` (one of the numeric solves of
+/// [`crate::ir`]), as a private item.
+fn kernel(source: &str, name: &str) -> Result<TokenStream, CodegenError> {
+    let file = syn::parse_file(source).map_err(|e| CodegenError::Syntax(e.to_string()))?;
     let mut f = file
         .items
         .into_iter()
         .find_map(|it| match it {
-            syn::Item::Fn(f) if f.sig.ident == "lu_solve" => Some(f),
+            syn::Item::Fn(f) if f.sig.ident == name => Some(f),
             _ => None,
         })
-        .ok_or_else(|| CodegenError::Syntax("ir/lu.rs has no fn lu_solve".into()))?;
+        .ok_or_else(|| CodegenError::Syntax(format!("the solver source has no fn {name}")))?;
     f.vis = syn::Visibility::Inherited;
     Ok(quote!(#f))
 }
 
-/// `rhs` by LU, `step_rk4` and the private helpers the functions need.
+/// `rhs` by a numeric solve, `step_rk4` and the private helpers the functions need.
 fn solvers(model: &CompiledModel, math: Math) -> Result<TokenStream, CodegenError> {
     let mut items = Vec::new();
-    if model.rhs_solve == RhsSolve::Lu {
-        let doc = doc_of(model, FnKind::Rhs);
-        let kernel = lu_kernel()?;
-        items.push(quote! {
-            #doc
-            pub fn rhs(t: f64, x: &[f64; NX], r: &[f64; NR], p: &[f64; NP]) -> [f64; NX] {
-                let mut a = mass_matrix_full(x, p);
-                let mut b = forcing_full(x, r, t, p);
-                lu_solve(NX, a.as_flattened_mut(), &mut b);
-                b
-            }
+    let doc = doc_of(model, FnKind::Rhs);
+    match model.rhs_solve {
+        RhsSolve::Ldlt => {}
+        RhsSolve::Lu => {
+            let kernel = kernel(crate::ir::lu::SOURCE, "lu_solve")?;
+            items.push(quote! {
+                #doc
+                pub fn rhs(t: f64, x: &[f64; NX], r: &[f64; NR], p: &[f64; NP]) -> [f64; NX] {
+                    let mut a = mass_matrix_full(x, p);
+                    let mut b = forcing_full(x, r, t, p);
+                    lu_solve(NX, a.as_flattened_mut(), &mut b);
+                    b
+                }
 
-            #kernel
-        });
+                #kernel
+            });
+        }
+        RhsSolve::LdltKernel => {
+            let kernel = kernel(crate::ir::ldlt_kernel::SOURCE, "ldlt_solve")?;
+            items.push(quote! {
+                #doc
+                pub fn rhs(t: f64, x: &[f64; NX], r: &[f64; NR], p: &[f64; NP]) -> [f64; NX] {
+                    let mut b = forcing_full(x, r, t, p);
+                    let q: [f64; NQ] = ::core::array::from_fn(|i| x[i]);
+                    let mut a = mass_matrix(&q, p);
+                    ldlt_solve(NU, a.as_flattened_mut(), &mut b[NQ..]);
+                    b
+                }
+
+                #kernel
+            });
+        }
     }
     let rk4_doc = doc_lines(
         "One classical Runge–Kutta (RK4) step of `ẋ = rhs(t, x, r, p)` from `t` to `t + dt`, with the input `r` held over the step; `x` is updated in place (no allocation):\n\n`x ← x + dt/6 · (k1 + 2 k2 + 2 k3 + k4)`, `k1 = rhs(t, x)`, `k2 = rhs(t + dt/2, x + dt/2 · k1)`, `k3 = rhs(t + dt/2, x + dt/2 · k2)`, `k4 = rhs(t + dt, x + dt · k3)`.",

@@ -37,6 +37,7 @@ pub mod factor;
 pub mod fold;
 pub mod interp;
 pub mod ldlt;
+pub mod ldlt_kernel;
 pub mod linearize;
 pub mod lower;
 pub mod lu;
