@@ -9,7 +9,7 @@
 
 use super::args::{Global, ReportArgs};
 use super::control;
-use super::error::input;
+use super::error::{self, input};
 use super::output::{self, shown};
 use super::simulate::{self, Run};
 use super::source;
@@ -271,7 +271,7 @@ M_full ẋ = F_full over x = [q; u]). The nonzero entries:</p>
     output::write_file(&index, page.as_bytes())?;
     ui.info(&format!("wrote the report {}", shown(&index)));
     if let Some(Err(e)) = closed {
-        ui.info(&format!("note: the closed loop failed: {e:#}"));
+        ui.info(&format!("note: {e:#}"));
     }
     Ok(())
 }
@@ -317,7 +317,20 @@ fn control_part(
             None,
         ));
     }
-    let design = control::design(model, sys, ui)?;
+    let design = match control::design(model, sys, ui) {
+        Ok(d) => d,
+        // A design that binary64 cannot compute (the seed from about 20 links with
+        // Q = ones) is a finding of the analysis, as a closed loop that fails is below; bad
+        // weights in the model file stay an input error.
+        Err(e) if error::exit_code(&e) == 1 => {
+            let section = format!(
+                "<h2>Control</h2><p class=\"bad\">{}</p>",
+                esc(&format!("{e:#}"))
+            );
+            return Ok((section, Some(Err(e))));
+        }
+        Err(e) => return Err(e),
+    };
     let spin = ui.spinner("simulating the LQR closed loop");
     let closed = simulate::run(model, sys, true, t_end, points, ui);
     spin.finish_and_clear();
@@ -382,5 +395,5 @@ of {dim}.</p>
         &dir.join("lqr.json"),
         serde_json::to_string_pretty(&lqr_json)?.as_bytes(),
     )?;
-    Ok((section, Some(closed.map(|_| ()))))
+    Ok((section, Some(closed.map(|_| ()).context("the LQR closed loop failed"))))
 }

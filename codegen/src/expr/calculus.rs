@@ -64,16 +64,14 @@ impl Context {
         if let Some(d) = self.memo_get(root, w) {
             return d;
         }
-        // Children first, iteratively, so deep DAGs cannot overflow the stack.
-        for e in self.topo_order(&[root]) {
-            if self.memo_get(e, w).is_some() {
-                continue;
-            }
-            let d = if self.trivially_constant(e, w) {
-                self.zero()
-            } else {
-                self.derive_node(e, w)
-            };
+        // Children first, iteratively, so deep DAGs cannot overflow the stack; the walk
+        // stops at what is constant or already differentiated (derive_node reads those), so
+        // many roots over shared subexpressions cost their new nodes only.
+        let todo = self.topo_order_where(&[root], |e| {
+            !self.trivially_constant(e, w) && self.memo_get(e, w).is_none()
+        });
+        for e in todo {
+            let d = self.derive_node(e, w);
             self.memo_put(e, w, d);
         }
         self.memo_get(root, w).expect("root differentiated")

@@ -878,6 +878,13 @@ impl Context {
     /// Every node reachable from `roots`, children before parents (a topological order),
     /// each once.
     pub fn topo_order(&self, roots: &[ExprId]) -> Vec<ExprId> {
+        self.topo_order_where(roots, |_| true)
+    }
+
+    /// [`Context::topo_order`] of the nodes `visit` accepts: a node it refuses is neither
+    /// listed nor looked into, so the walk costs only what it lists (and the refused nodes
+    /// at its border). Memoized passes refuse what they have already done.
+    pub fn topo_order_where(&self, roots: &[ExprId], visit: impl Fn(ExprId) -> bool) -> Vec<ExprId> {
         // A hash set, not a bitmap over the arena: this is called for many small
         // subexpressions of a large arena, and must cost what it visits.
         let mut seen: hash::FxHashSet<ExprId> = hash::FxHashSet::default();
@@ -888,7 +895,7 @@ impl Context {
                 order.push(e);
                 continue;
             }
-            if !seen.insert(e) {
+            if !seen.insert(e) || !visit(e) {
                 continue;
             }
             stack.push((e, true));
