@@ -125,6 +125,36 @@ fn report_on_the_rolling_disc_and_the_gimbal() {
     }
 }
 
+/// A model whose LQR gain does not exist (`(A, B)` not stabilizable): `lqr` fails with exit
+/// 1 and the reason, while `report` writes the whole page with the reason in its control
+/// section (a finding, not bad input), no `lqr.json`, and exit 0 with a note.
+#[test]
+fn report_states_an_lqr_design_that_fails() {
+    let dir = common::Scratch::new("gen-report-lqr");
+    let m = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/models/not_stabilizable.toml");
+    let m = m.to_str().unwrap();
+    let r = common::run(&["lqr", m], "");
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("no stabilizing solution"), "{}", r.stderr);
+    let out = dir.path().join("r");
+    let r = common::run(&["report", m, "-o", out.to_str().unwrap()], "");
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("note: LQR design for not_stabilizable failed"),
+        "{}",
+        r.stderr
+    );
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(
+        page.contains("<h2>Control</h2><p class=\"bad\">LQR design for not_stabilizable failed: no stabilizing solution"),
+        "{page}"
+    );
+    assert!(page.contains("Eigenvalues of A"));
+    assert!(out.join("open_loop.gif").is_file());
+    assert!(!out.join("lqr.json").exists());
+}
+
 fn flat(v: &Value) -> Vec<f64> {
     match v {
         Value::Array(a) => a.iter().flat_map(flat).collect(),

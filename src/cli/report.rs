@@ -395,5 +395,8 @@ of {dim}.</p>
         &dir.join("lqr.json"),
         serde_json::to_string_pretty(&lqr_json)?.as_bytes(),
     )?;
-    Ok((section, Some(closed.map(|_| ()).context("the LQR closed loop failed"))))
+    Ok((
+        section,
+        Some(closed.map(|_| ()).context("the LQR closed loop failed")),
+    ))
 }

@@ -884,7 +884,11 @@ impl Context {
     /// [`Context::topo_order`] of the nodes `visit` accepts: a node it refuses is neither
     /// listed nor looked into, so the walk costs only what it lists (and the refused nodes
     /// at its border). Memoized passes refuse what they have already done.
-    pub fn topo_order_where(&self, roots: &[ExprId], visit: impl Fn(ExprId) -> bool) -> Vec<ExprId> {
+    pub fn topo_order_where(
+        &self,
+        roots: &[ExprId],
+        visit: impl Fn(ExprId) -> bool,
+    ) -> Vec<ExprId> {
         // A hash set, not a bitmap over the arena: this is called for many small
         // subexpressions of a large arena, and must cost what it visits.
         let mut seen: hash::FxHashSet<ExprId> = hash::FxHashSet::default();
