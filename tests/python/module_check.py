@@ -12,7 +12,8 @@ Prints one JSON object: {"functions": FUNCTIONS, "constants": {...},
 compares bits. Everything
 checked here raises AssertionError (exit 1) with a message:
   * rhs_batch equals rhs row by row, bit for bit: t scalar or per row, r and p per row or
-    shared, X strided;
+    shared, inputs C-contiguous (read in place), strided, Fortran-order, sliced, read-only
+    or memoryviews (copied), small and large (GIL-free) batches;
   * wrong shapes and dtypes raise ValueError naming the argument and the expected shape;
   * the seed reference (SymPy, 30 digits rounded to binary64) at 1e-12 relative;
   * the seed's LQR closed loop through scipy.integrate.solve_ivp balances.
@@ -58,17 +59,44 @@ def check_batch(m, cases):
     got = m.rhs_batch(T, X, R, P)
     assert got.shape == (k, m.NX) and got.dtype == np.float64, got.shape
     assert same_bits(got, rows), "rhs_batch(T, X, R, P) differs from rhs row by row"
-    # Strided input (every other row of a bigger array, Fortran order) gives the same bits.
+    # Aligned C-contiguous float64 arrays are read in place, anything else is copied: every
+    # layout gives the same bits. Strided (every other row of a bigger array, Fortran order):
     big = np.asfortranarray(np.repeat(X, 2, axis=0))[::2]
     assert not big.flags.c_contiguous
     assert same_bits(m.rhs_batch(T, big, R, P), rows), "strided X"
-    # Shared r and p, scalar t: against rhs with the first row's r, p and t.
+    # Fortran-contiguous (the transpose of a C array): contiguous, but not row-major.
+    xt = X.T.copy().T
+    assert xt.flags.f_contiguous and not xt.flags.c_contiguous
+    assert same_bits(m.rhs_batch(T, xt, R, P), rows), "transposed (Fortran-order) X"
+    # Column slices of wider arrays, a strided t, read-only inputs, and memoryviews (buffers
+    # that are not numpy arrays).
+    wide = np.hstack([X, X])[:, :m.NX]
+    tw = np.repeat(T, 2)[::2]
+    assert not (wide.flags.c_contiguous or tw.flags.c_contiguous)
+    assert same_bits(m.rhs_batch(tw, wide, np.hstack([R, R])[:, :m.NR], np.hstack([P, P])[:, m.NP:]),
+                     rows), "sliced X, R, P, t"
+    ro = X.copy()
+    ro.flags.writeable = False
+    assert same_bits(m.rhs_batch(T, ro, R, P), rows), "read-only X"
+    assert same_bits(m.rhs_batch(T, memoryview(X), memoryview(R), P), rows), "memoryview X, R"
+    # Shared r and p, scalar t: against rhs with the first row's r, p and t; also shared
+    # vectors that are strided views.
     shared = np.array([m.rhs(T[0], X[i], R[0], P[0]) for i in range(k)])
     assert same_bits(m.rhs_batch(float(T[0]), X, R[0], P[0]), shared), "shared r, p"
-    # Many states: the GIL-free path.
+    assert same_bits(m.rhs_batch(T[0], X, np.repeat(R[0], 2)[::2], np.repeat(P[0], 2)[::2]),
+                     shared), "shared strided r, p"
+    # Many states (the GIL-free path): shared r, p and scalar t, then every argument per row,
+    # then r shared and p per row.
     many = np.tile(X, (50, 1))
     assert same_bits(m.rhs_batch(T[0], many, R[0], P[0]),
                      np.array([m.rhs(T[0], xi, R[0], P[0]) for xi in many])), "large batch"
+    Tm, Rm, Pm = np.tile(T, 50), np.tile(R, (50, 1)), np.tile(P, (50, 1))
+    each = np.array([m.rhs(Tm[i], many[i], Rm[i], Pm[i]) for i in range(len(many))])
+    assert same_bits(m.rhs_batch(Tm, many, Rm, Pm), each), "large batch, per-row t, r, p"
+    half = np.array([m.rhs(Tm[i], many[i], R[0], Pm[i]) for i in range(len(many))])
+    assert same_bits(m.rhs_batch(Tm, many, R[0], Pm), half), "large batch, shared r"
+    out = m.rhs_batch(0.0, many, R[0], P[0])
+    assert out.flags.c_contiguous and out.flags.writeable and out.flags.owndata, out.flags
     assert m.rhs_batch(0.0, np.zeros((0, m.NX)), R[0], P[0]).shape == (0, m.NX)
 
 
@@ -93,6 +121,9 @@ def check_errors(m, case):
     raises(lambda: m.rhs(0.0, x.astype(np.float32), r, p), "x:", "float64", "float32")
     raises(lambda: m.rhs(0.0, np.arange(nx), r, p), "x:", "float64", "int64")
     raises(lambda: m.rhs(0.0, list(x), r, p), "x:", "list")
+    # Big-endian float64 (numpy's ">f8", a buffer of format ">d"): not this machine's doubles.
+    raises(lambda: m.rhs(0.0, x.astype(">f8"), r, p), "x:", "float64", ">f8")
+    raises(lambda: m.rhs(0.0, memoryview(x.astype(">f8")), r, p), "x:", "memoryview")
     raises(lambda: m.rhs(0.0, x, r, p[1:]), "p:", "(%d,)" % np_)
     raises(lambda: m.rhs("now", x, r, p), "t:", "a float")
     raises(lambda: m.mass_matrix(np.zeros(m.NQ + 1), p), "q:", "(%d,)" % m.NQ)
@@ -102,6 +133,18 @@ def check_errors(m, case):
     raises(lambda: m.rhs_batch(0.0, X, np.zeros((2, nr)), p), "r:", "(3, %d)" % nr)
     raises(lambda: m.rhs_batch(np.zeros(2), X, r, p), "t:", "(3,)")
     raises(lambda: m.rhs_batch(0.0, X.astype(np.int32), r, p), "x:", "float64")
+    raises(lambda: m.rhs_batch(0.0, X.astype(">f8"), r, p), "x:", "float64", ">f8")
+    raises(lambda: m.rhs_batch(0.0, memoryview(X.astype(">f8")), r, p), "x:", "memoryview")
+    raises(lambda: m.rhs_batch(0.0, X, r, p.astype(np.float32)), "p:", "float64", "float32")
+    raises(lambda: m.rhs_batch(0.0, X, r.reshape(1, nr), p), "r:", "(3, %d)" % nr)
+    raises(lambda: m.rhs_batch(np.zeros((3, 1)), X, r, p), "t:", "(3,)")
+    raises(lambda: m.rhs_batch(0.0, list(X), r, p), "x:", "list")
+    raises(lambda: m.rhs_batch(0.0, X.reshape(3, nx, 1), r, p), "x:", "(k, %d)" % nx)
+    # A float64 array at an odd address: not read in place, not a valid buffer either.
+    raw = np.zeros(X.size * 8 + 1, dtype=np.uint8)
+    odd = np.ndarray(X.shape, dtype=np.float64, buffer=raw, offset=1)
+    assert not odd.flags.aligned
+    raises(lambda: m.rhs_batch(0.0, odd, r, p), "x:", "(k, %d)" % nx)
     d = m.DEFAULT_PARAMETERS
     assert d.dtype == np.float64 and d.shape == (np_,) and not d.flags.writeable
 

@@ -12,7 +12,10 @@
 //! `DEFAULT_PARAMETERS` array and `FUNCTIONS`, the contract functions' names) become module
 //! attributes, and `rhs_batch(t, x, r, p)` maps
 //! `rhs` over the rows of `(k, NX)`, `(k, NR)` and `(k, NP)` arrays without the GIL (for
-//! k ≥ [`DETACH_FROM`]).
+//! k ≥ [`DETACH_FROM`]): it reads aligned C-contiguous float64 numpy arrays in place (any
+//! other float64 array or buffer is copied once) and writes each row's `rhs` straight into
+//! the new `(k, NX)` result array, so a large batch costs `k` calls of `rhs` plus the result's
+//! memory.
 
 use crate::compile::CompiledModel;
 use crate::contract::{Arg, Dim, FnKind, Presence, Shape};
@@ -154,11 +157,22 @@ fn helpers() -> TokenStream {
         /// the buffer protocol) if its shape is `shape`.
         fn float64(name: &str, a: &Bound<'_, PyAny>, shape: &[usize]) -> PyResult<PyBuffer<f64>> {
             let want = || format!("a float64 array of shape {}", shape_text(shape));
-            let buf = PyBuffer::<f64>::get(a).map_err(|_| bad(name, &want(), a))?;
+            let buf = native_f64(a).ok_or_else(|| bad(name, &want(), a))?;
             if buf.shape() != shape {
                 return Err(bad(name, &want(), a));
             }
             Ok(buf)
+        }
+
+        /// The argument's float64 buffer if it has one in this machine's byte order (pyo3
+        /// also takes `>d` on little-endian machines, which would misread big-endian data).
+        fn native_f64(a: &Bound<'_, PyAny>) -> Option<PyBuffer<f64>> {
+            let buf = PyBuffer::<f64>::get(a).ok()?;
+            let foreign: &[u8] = if cfg!(target_endian = "little") { b">!" } else { b"<" };
+            match buf.format().to_bytes().first() {
+                Some(c) if foreign.contains(c) => None,
+                _ => Some(buf),
+            }
         }
 
         /// A vector argument of length `N`, copied into an array.
@@ -173,53 +187,91 @@ fn helpers() -> TokenStream {
             a.extract::<f64>().map_err(|_| bad(name, "a float", a))
         }
 
-        /// The rows of a batch argument: one `N`-vector per state, or one shared by all.
-        enum Rows<const N: usize> {
-            Shared([f64; N]),
-            Each(Vec<[f64; N]>),
+        /// A batch argument's float64 values, row-major.
+        enum Values<'py> {
+            /// An aligned C-contiguous numpy array, read in place.
+            View(PyReadonlyArrayDyn<'py, f64>),
+            /// Any other float64 array or buffer (any strides), copied.
+            Copy(Vec<f64>),
         }
 
-        impl<const N: usize> Rows<N> {
-            /// `(k, N)`, or `(N,)` shared by every row when `shared_ok`; `k` is the batch
-            /// size (`None`: this argument sets it).
-            fn read(name: &str, a: &Bound<'_, PyAny>, k: Option<usize>, shared_ok: bool) -> PyResult<Rows<N>> {
-                let rows = k.map_or_else(|| "k".to_string(), |k| k.to_string());
-                let want = if shared_ok {
-                    format!("a float64 array of shape ({rows}, {N}) or ({N},)")
-                } else {
-                    format!("a float64 array of shape ({rows}, {N})")
+        impl<'py> Values<'py> {
+            /// `a` if it is a float64 array or buffer whose shape `layout` accepts, with what
+            /// `layout` returns for that shape; else a ValueError saying `name: expected
+            /// {want()}`.
+            fn read<L>(
+                name: &str,
+                a: &Bound<'py, PyAny>,
+                layout: impl Fn(&[usize]) -> Option<L>,
+                want: impl Fn() -> String,
+            ) -> PyResult<(Values<'py>, L)> {
+                if let Ok(arr) = a.cast::<PyArrayDyn<f64>>() {
+                    let l = layout(arr.shape()).ok_or_else(|| bad(name, &want(), a))?;
+                    if arr.is_c_contiguous()
+                        && let Ok(view) = arr.try_readonly()
+                        && view.as_slice().is_ok()
+                    {
+                        return Ok((Values::View(view), l));
+                    }
+                }
+                let buf = native_f64(a).ok_or_else(|| bad(name, &want(), a))?;
+                let l = layout(buf.shape()).ok_or_else(|| bad(name, &want(), a))?;
+                let mut out = vec![0.0; buf.item_count()];
+                buf.copy_to_slice(a.py(), &mut out)?;
+                Ok((Values::Copy(out), l))
+            }
+
+            /// The values, row-major.
+            fn slice(&self) -> PyResult<&[f64]> {
+                match self {
+                    Values::View(v) => Ok(v.as_slice()?),
+                    Values::Copy(v) => Ok(v),
+                }
+            }
+        }
+
+        /// A batch argument's row step ([`Rows`]): 1 for the shape `(k, N)`, 0 for `(N,)`
+        /// (one vector shared by every row).
+        fn step<const N: usize>(shape: &[usize], k: usize) -> Option<usize> {
+            match *shape {
+                [n] if n == N => Some(0),
+                [m, n] if n == N && m == k => Some(1),
+                _ => None,
+            }
+        }
+
+        /// The rows of a batch argument: row i is `values[i * step * N..][..N]`, so `step` 1
+        /// reads a `(k, N)` array and `step` 0 one `N`-vector shared by every row.
+        struct Rows<'a, const N: usize> {
+            values: &'a [f64],
+            step: usize,
+        }
+
+        impl<'a, const N: usize> Rows<'a, N> {
+            /// Row `i` (`None` past the end).
+            fn row(&self, i: usize) -> Option<&'a [f64; N]> {
+                self.values.get(i * self.step * N..)?.first_chunk()
+            }
+        }
+
+        /// Row i of `out` (`(k, NX)` row-major) is `model::rhs` of row i of `ts`, `xs`, `rs`
+        /// and `ps`, for i < k; `false` if a row is missing (never: the shapes were checked).
+        fn fill(
+            out: &mut [f64],
+            k: usize,
+            ts: &Rows<'_, 1>,
+            xs: &Rows<'_, { model::NX }>,
+            rs: &Rows<'_, { model::NR }>,
+            ps: &Rows<'_, { model::NP }>,
+        ) -> bool {
+            for i in 0..k {
+                let o = out.get_mut(i * model::NX..).and_then(|o| o.first_chunk_mut());
+                let (Some(o), Some(t), Some(x), Some(r), Some(p)) = (o, ts.row(i), xs.row(i), rs.row(i), ps.row(i)) else {
+                    return false;
                 };
-                let buf = PyBuffer::<f64>::get(a).map_err(|_| bad(name, &want, a))?;
-                match *buf.shape() {
-                    [n] if shared_ok && n == N => {
-                        let mut out = [0.0; N];
-                        buf.copy_to_slice(a.py(), &mut out)?;
-                        Ok(Rows::Shared(out))
-                    }
-                    [m, n] if n == N && k.is_none_or(|k| k == m) => {
-                        let mut out = vec![[0.0; N]; m];
-                        buf.copy_to_slice(a.py(), out.as_flattened_mut())?;
-                        Ok(Rows::Each(out))
-                    }
-                    _ => Err(bad(name, &want, a)),
-                }
+                *o = model::rhs(t[0], x, r, p);
             }
-
-            /// The number of rows (`None` when shared).
-            fn len(&self) -> Option<usize> {
-                match self {
-                    Rows::Shared(_) => None,
-                    Rows::Each(v) => Some(v.len()),
-                }
-            }
-
-            /// The first `k` rows.
-            fn iter(&self, k: usize) -> Box<dyn Iterator<Item = &[f64; N]> + Send + '_> {
-                match self {
-                    Rows::Shared(a) => Box::new(std::iter::repeat_n(a, k)),
-                    Rows::Each(v) => Box::new(v.iter().take(k)),
-                }
-            }
+            true
         }
     }
 }
@@ -227,7 +279,7 @@ fn helpers() -> TokenStream {
 /// `rhs_batch(t, x, r, p)`.
 fn rhs_batch(model: &CompiledModel) -> TokenStream {
     let doc = Literal::string(&format!(
-        "`rhs` of `{}` over a batch of k states, without the GIL (from {DETACH_FROM} states on): row i of the result (shape (k, {nx})) is `rhs(t[i], x[i], r[i], p[i])`, bit for bit.\n\nArguments: `t` a float or a float64 array of shape (k,); `x` a float64 array of shape (k, {nx}); `r` of shape (k, {nr}) and `p` of shape (k, {np}), each also as one vector (shape ({nr},), ({np},)) shared by every row. Any strides. A wrong shape or dtype raises ValueError.",
+        "`rhs` of `{}` over a batch of k states, without the GIL (from {DETACH_FROM} states on): row i of the result (shape (k, {nx})) is `rhs(t[i], x[i], r[i], p[i])`, bit for bit.\n\nArguments: `t` a float or a float64 array of shape (k,); `x` a float64 array of shape (k, {nx}); `r` of shape (k, {nr}) and `p` of shape (k, {np}), each also as one vector (shape ({nr},), ({np},)) shared by every row. Any strides: C-contiguous arrays are read in place, others copied once. A wrong shape or dtype raises ValueError.",
         model.name,
         nx = model.nq() + model.nu(),
         nr = model.nr(),
@@ -238,32 +290,44 @@ fn rhs_batch(model: &CompiledModel) -> TokenStream {
         #[pyfunction]
         #[pyo3(signature = (t, x, r, p))]
         fn rhs_batch<'py>(py: Python<'py>, t: &Bound<'py, PyAny>, x: &Bound<'py, PyAny>, r: &Bound<'py, PyAny>, p: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-            let xs = Rows::<{ model::NX }>::read("x", x, None, false)?;
-            let k = xs.len().unwrap_or(0);
-            let rs = Rows::<{ model::NR }>::read("r", r, Some(k), true)?;
-            let ps = Rows::<{ model::NP }>::read("p", p, Some(k), true)?;
+            let nx = model::NX;
+            let (xv, k) = Values::read("x", x, |s| match *s { [m, n] if n == nx => Some(m), _ => None }, || format!("a float64 array of shape (k, {nx})"))?;
+            let shared = |n: usize| format!("a float64 array of shape ({k}, {n}) or ({n},)");
+            let (rv, r_step) = Values::read("r", r, |s| step::<{ model::NR }>(s, k), || shared(model::NR))?;
+            let (pv, p_step) = Values::read("p", p, |s| step::<{ model::NP }>(s, k), || shared(model::NP))?;
+            let want_t = || format!("a float or a float64 array of shape ({k},)");
             // A float first: trying the buffer protocol on it would build an exception.
-            let ts: Vec<f64> = match t.cast::<PyFloat>() {
-                Ok(t) => vec![t.value(); k],
-                Err(_) => match PyBuffer::<f64>::get(t) {
-                    Ok(buf) if buf.dimensions() > 0 => {
-                        let mut ts = vec![0.0; k];
-                        float64("t", t, &[k])?.copy_to_slice(py, &mut ts)?;
-                        ts
-                    }
-                    _ => vec![scalar("t", t).map_err(|_| bad("t", &format!("a float or a float64 array of shape ({k},)"), t))?; k],
+            let t_array = match t.cast::<PyFloat>() {
+                Ok(_) => false,
+                Err(_) => match t.cast::<PyUntypedArray>() {
+                    Ok(a) => a.ndim() > 0,
+                    Err(_) => native_f64(t).is_some_and(|b| b.dimensions() > 0),
                 },
             };
-            let run = || {
-                let mut out = Vec::with_capacity(k * model::NX);
-                for (((t, x), r), p) in ts.iter().zip(xs.iter(k)).zip(rs.iter(k)).zip(ps.iter(k)) {
-                    out.extend_from_slice(&model::rhs(*t, x, r, p));
-                }
-                out
+            let (t_one, tv);
+            let ts = if t_array {
+                tv = Values::read("t", t, |s| (s == [k]).then_some(()), want_t)?.0;
+                Rows { values: tv.slice()?, step: 1 }
+            } else {
+                t_one = [scalar("t", t).map_err(|_| bad("t", &want_t(), t))?];
+                Rows { values: &t_one, step: 0 }
             };
+            let xs = Rows { values: xv.slice()?, step: 1 };
+            let rs = Rows { values: rv.slice()?, step: r_step };
+            let ps = Rows { values: pv.slice()?, step: p_step };
+            let out = PyArray2::<f64>::zeros(py, [k, nx], false);
+            let mut view = out.try_readwrite()?;
+            let slice = view.as_slice_mut()?;
             // Releasing the GIL costs about a microsecond: worth it from a few dozen states.
-            let out = if k >= DETACH_FROM { py.detach(run) } else { run() };
-            PyArray1::from_vec(py, out).reshape([k, model::NX])
+            let filled = if k >= DETACH_FROM {
+                py.detach(|| fill(slice, k, &ts, &xs, &rs, &ps))
+            } else {
+                fill(slice, k, &ts, &xs, &rs, &ps)
+            };
+            if !filled {
+                return Err(PyRuntimeError::new_err("rhs_batch: an input row is missing"));
+            }
+            Ok(out)
         }
     }
 }
@@ -335,9 +399,9 @@ pub(super) fn lib_tokens(model: &CompiledModel) -> TokenStream {
 
         pub mod model;
 
-        use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+        use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods};
         use pyo3::buffer::PyBuffer;
-        use pyo3::exceptions::PyValueError;
+        use pyo3::exceptions::{PyRuntimeError, PyValueError};
         use pyo3::prelude::*;
         use pyo3::types::{PyFloat, PyTuple};
 
