@@ -9,8 +9,9 @@ Usage: py_module_bench.py [--ns 5,10] [--build-times FILE] [--quick]
 
 Prints one JSON object per measurement ("per_s": [wall, cpu]), then a table. Per-call times
 are medians of 5 batches (timeit) of one call, wall clock and process CPU time; rhs_batch is
-per state (the batch time / k); ratios are of the CPU medians. The inputs are
-the seed parameters and the state of py_bench.py's rhs task.
+per state (the batch time / k: a C-contiguous x for k = 1, 100, 10 000, read in place, and
+a Fortran-order x for k = 10 000, which rhs_batch copies); ratios are of the CPU medians.
+The inputs are the seed parameters and the state of py_bench.py's rhs task.
 """
 import argparse
 import importlib
@@ -67,6 +68,11 @@ def bench_n(n, rows, build_s):
         X = np.tile(x, (k, 1))
         per = [v / k for v in time_call(lambda: m.rhs_batch(0.0, X, r, pv))]
         emit(rows, task='ours rhs_batch k=%d' % k, n=n, per_s=per, detail='per state')
+    # The copy path: a Fortran-order x is not read in place but copied once.
+    X = np.asfortranarray(np.tile(x, (10000, 1)))
+    per = [v / 10000 for v in time_call(lambda: m.rhs_batch(0.0, X, r, pv))]
+    emit(rows, task='ours rhs_batch k=10000 F-order x', n=n, per_s=per,
+         detail='per state, x copied (not C-contiguous)')
     if build_s is not None:
         emit(rows, task='ours pydy-gen --python to import', n=n, per_s=[build_s, None],
              detail='pydy-gen + maturin build --release + pip install + import, pyo3/numpy compiled')
