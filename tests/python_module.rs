@@ -349,7 +349,8 @@ fn python_onto_a_foreign_directory_is_refused_and_no_std_conflicts() {
     assert!(s.path().join("ours/src/model.rs").is_file());
 }
 
-/// Two processes write byte-identical Python crates (every file, the marker included).
+/// Two processes write byte-identical Python crates (every file, the marker included), whose
+/// docs are `///` lines.
 #[test]
 fn python_crate_is_deterministic() {
     let s = Scratch::new("python-det");
@@ -372,4 +373,7 @@ fn python_crate_is_deterministic() {
     }
     let lib = std::fs::read_to_string(s.path().join("a/src/lib.rs")).unwrap();
     assert!(lib.contains("#[pymodule]") && lib.contains("fn cart_pendulum_3("));
+    // Docs are `///` lines, as in the rest of the generated code, not `/** */` blocks.
+    assert!(!lib.contains("/**"), "a block doc comment in the wrapper");
+    assert!(lib.contains("/// `rhs` of `cart_pendulum_3` over a batch"));
 }

@@ -15,6 +15,7 @@ checked here raises AssertionError (exit 1) with a message:
     shared, inputs C-contiguous (read in place), strided, Fortran-order, sliced, read-only
     or memoryviews (copied), small and large (GIL-free) batches;
   * wrong shapes and dtypes raise ValueError naming the argument and the expected shape;
+  * the docstrings are the contract's text, line for line;
   * the seed reference (SymPy, 30 digits rounded to binary64) at 1e-12 relative;
   * the seed's LQR closed loop through scipy.integrate.solve_ivp balances.
 """
@@ -197,6 +198,17 @@ def check_closed_loop(m, cl):
     return {"max_dev_last_second": dev, "final_vs_reference": diff, "nfev": int(sol.nfev)}
 
 
+def check_docs(m):
+    """Every function and the module have a docstring as written (no line starts with the
+    space of a Rust doc line), naming the arrays for contract functions."""
+    for name in list(m.FUNCTIONS) + ["rhs_batch"]:
+        doc = getattr(m, name).__doc__
+        assert doc, "%s has no docstring" % name
+        assert not any(line.startswith(" ") for line in doc.split("\n")), "%s: %r" % (name, doc)
+        assert "float64" in doc, "%s: %r" % (name, doc)
+    assert m.__doc__.startswith("Equations of motion of `%s`" % m.NAME), m.__doc__
+
+
 def main():
     spec = json.load(open(sys.argv[1]))
     m = __import__(spec["module"])
@@ -207,6 +219,7 @@ def main():
            "defaults": flat(m.DEFAULT_PARAMETERS),
            "cases": [{name: flat(call(m, name, c)) for name in m.FUNCTIONS} for c in spec["cases"]]}
     check_batch(m, spec["cases"])
+    check_docs(m)
     check_errors(m, spec["cases"][0])
     if spec.get("reference"):
         out["reference_worst"] = check_reference(m, spec["reference"])
