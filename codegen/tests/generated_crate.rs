@@ -37,6 +37,23 @@ fn cargo(dir: &Path, target: &Path, args: &[&str], rustflags: &str) {
     );
 }
 
+/// A binary crate `root/client` with the given `[dependencies]` lines and `src/main.rs`, in
+/// a workspace of its own; returns its directory.
+fn client(root: &Path, deps: &str, main: &str) -> std::path::PathBuf {
+    let dir = root.join("client");
+    std::fs::create_dir_all(dir.join("src")).unwrap();
+    std::fs::write(
+        dir.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"client\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
+             [dependencies]\n{deps}\n\n[workspace]\n"
+        ),
+    )
+    .unwrap();
+    std::fs::write(dir.join("src/main.rs"), main).unwrap();
+    dir
+}
+
 const X: [f64; 8] = [0.1, -0.7, 1.3, 0.4, 0.5, -1.1, 0.9, 0.2];
 const R: [f64; 1] = [0.3];
 const V: [f64; 8] = [0.2, 0.1, -0.3, 0.5, 0.7, -0.2, 0.4, 1.0];
@@ -91,15 +108,6 @@ fn written_crate_builds_from_a_client_and_matches_the_interpreter() {
     .unwrap();
     assert_eq!(std::fs::metadata(&lib).unwrap().modified().unwrap(), before);
 
-    let client = root.join("client");
-    std::fs::create_dir_all(client.join("src")).unwrap();
-    std::fs::write(
-        client.join("Cargo.toml"),
-        "[package]\nname = \"client\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
-         [dependencies]\ncart_pendulum_3 = { path = \"../cart_pendulum_3\" }\n\
-         cart_pendulum_3_chunked = { path = \"../chunked\" }\n\n[workspace]\n",
-    )
-    .unwrap();
     let main = format!(
         r#"
 const X: [f64; 8] = {X:?};
@@ -128,7 +136,12 @@ fn main() {{
 }}
 "#
     );
-    std::fs::write(client.join("src/main.rs"), main).unwrap();
+    let client = client(
+        root,
+        "cart_pendulum_3 = { path = \"../cart_pendulum_3\" }\n\
+         cart_pendulum_3_chunked = { path = \"../chunked\" }",
+        &main,
+    );
     cargo(&client, &target, &["build", "-q"], "-D warnings");
     let exe = target.join("debug/client");
     let out = Command::new(exe).output().unwrap();
@@ -389,22 +402,14 @@ fn large_model_rhs_by_the_ldlt_loop_matches_the_interpreter() {
     write_crate(&root.join("big"), &m, &CrateOptions::default()).unwrap();
     let lib = std::fs::read_to_string(root.join("big/src/lib.rs")).unwrap();
     assert!(lib.contains("fn ldlt_solve("), "the loop is in the crate");
-    let client = root.join("client");
-    std::fs::create_dir_all(client.join("src")).unwrap();
-    std::fs::write(
-        client.join("Cargo.toml"),
-        "[package]\nname = \"client\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
-         [dependencies]\ncart_pendulum_30 = { path = \"../big\" }\n\n[workspace]\n",
-    )
-    .unwrap();
-    std::fs::write(
-        client.join("src/main.rs"),
-        format!(
+    let client = client(
+        root,
+        "cart_pendulum_30 = { path = \"../big\" }",
+        &format!(
             "fn main() {{\n    use cart_pendulum_30 as m;\n    let x: [f64; m::NX] = {x:?};\n    \
              println!(\"{{:?}}\", m::rhs(0.0, &x, &{R:?}, &m::DEFAULT_PARAMETERS));\n}}\n"
         ),
-    )
-    .unwrap();
+    );
     cargo(&client, &target, &["build", "-q"], "-D warnings");
     let out = Command::new(target.join("debug/client")).output().unwrap();
     assert!(out.status.success());
