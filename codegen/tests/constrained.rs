@@ -12,6 +12,8 @@
 //! `M` is unsymmetric and its leading entry vanishes at the horizontal `y = 0`, so `rhs`
 //! must be the pivoted LU.
 
+mod support;
+
 use pydy_codegen::compile::RhsSolve;
 use pydy_codegen::expr::{Context, Matrix};
 use pydy_codegen::mechanics::{Constraints, EquationsOfMotion};
@@ -300,18 +302,6 @@ fn std_and_no_std_crates_build_and_match_the_interpreter() {
         &target,
         &["clippy", "-q", "--", "-D", "warnings"],
     );
-    let client = root.join("client");
-    std::fs::create_dir_all(client.join("src")).unwrap();
-    std::fs::write(
-        client.join("Cargo.toml"),
-        format!(
-            "[package]\nname = \"client\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
-             [dependencies]\nxy_std = {{ package = \"xy_pendulum\", path = \"../xy_std\", features = [\"runtime\"] }}\n\
-             xy_nostd = {{ path = \"../xy_nostd\" }}\npydy-runtime = {{ path = {:?} }}\n\n[workspace]\n",
-            runtime.to_string_lossy()
-        ),
-    )
-    .unwrap();
     let main = r#"
 use pydy_runtime::System;
 const X: [f64; 4] = [0.4, -0.9, 0.3, -0.5];
@@ -346,7 +336,15 @@ fn main() {
     println!("system {} {} {:?} {:?} {:?} {:?}", s.n_dependent_q(), s.n_dependent_u(), s.visual_points(), out, r, j);
 }
 "#;
-    std::fs::write(client.join("src/main.rs"), main).unwrap();
+    let client = support::client(
+        root,
+        &format!(
+            "xy_std = {{ package = \"xy_pendulum\", path = \"../xy_std\", features = [\"runtime\"] }}\n\
+             xy_nostd = {{ path = \"../xy_nostd\" }}\npydy-runtime = {{ path = {:?} }}",
+            runtime.to_string_lossy()
+        ),
+        main,
+    );
     cargo(&client, &target, &["build", "-q"]);
     let out = std::process::Command::new(target.join("debug/client"))
         .output()

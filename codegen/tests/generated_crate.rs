@@ -37,23 +37,6 @@ fn cargo(dir: &Path, target: &Path, args: &[&str], rustflags: &str) {
     );
 }
 
-/// A binary crate `root/client` with the given `[dependencies]` lines and `src/main.rs`, in
-/// a workspace of its own; returns its directory.
-fn client(root: &Path, deps: &str, main: &str) -> std::path::PathBuf {
-    let dir = root.join("client");
-    std::fs::create_dir_all(dir.join("src")).unwrap();
-    std::fs::write(
-        dir.join("Cargo.toml"),
-        format!(
-            "[package]\nname = \"client\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
-             [dependencies]\n{deps}\n\n[workspace]\n"
-        ),
-    )
-    .unwrap();
-    std::fs::write(dir.join("src/main.rs"), main).unwrap();
-    dir
-}
-
 const X: [f64; 8] = [0.1, -0.7, 1.3, 0.4, 0.5, -1.1, 0.9, 0.2];
 const R: [f64; 1] = [0.3];
 const V: [f64; 8] = [0.2, 0.1, -0.3, 0.5, 0.7, -0.2, 0.4, 1.0];
@@ -136,7 +119,7 @@ fn main() {{
 }}
 "#
     );
-    let client = client(
+    let client = support::client(
         root,
         "cart_pendulum_3 = { path = \"../cart_pendulum_3\" }\n\
          cart_pendulum_3_chunked = { path = \"../chunked\" }",
@@ -402,7 +385,7 @@ fn large_model_rhs_by_the_ldlt_loop_matches_the_interpreter() {
     write_crate(&root.join("big"), &m, &CrateOptions::default()).unwrap();
     let lib = std::fs::read_to_string(root.join("big/src/lib.rs")).unwrap();
     assert!(lib.contains("fn ldlt_solve("), "the loop is in the crate");
-    let client = client(
+    let client = support::client(
         root,
         "cart_pendulum_30 = { path = \"../big\" }",
         &format!(

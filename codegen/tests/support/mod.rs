@@ -1,6 +1,6 @@
 //! Test support: a hand-written n-link cart pendulum built directly with the expression API
 //! (point masses, the closed-form Kane equations), independent of the mechanics layer, and
-//! the reference data reader.
+//! the reference data reader, and a client crate for the tests that build generated code.
 #![allow(dead_code)]
 
 use pydy_codegen::expr::{Context, ExprId, Matrix};
@@ -229,4 +229,21 @@ pub fn skip_or_fail_under_ci(test: &str, why: &str) {
         panic!("{test}: {why}; under CI=true a missing tool fails the run instead of skipping");
     }
     eprintln!("SKIPPED {test}: {why} (this would fail under CI=true)");
+}
+
+/// A binary crate `root/client` with the given `[dependencies]` lines and `src/main.rs`, in
+/// a workspace of its own; returns its directory.
+pub fn client(root: &std::path::Path, deps: &str, main: &str) -> std::path::PathBuf {
+    let dir = root.join("client");
+    std::fs::create_dir_all(dir.join("src")).unwrap();
+    std::fs::write(
+        dir.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"client\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
+             [dependencies]\n{deps}\n\n[workspace]\n"
+        ),
+    )
+    .unwrap();
+    std::fs::write(dir.join("src/main.rs"), main).unwrap();
+    dir
 }
