@@ -154,19 +154,39 @@ pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let sys = runnable(&model, ui)?;
     let (t_end, points) = (model.simulation.t_end, model.simulation.points);
 
-    let spin = ui.spinner("simulating the open loop");
-    let open = simulate::run(&model, sys.as_ref(), false, t_end, points, ui);
-    spin.finish_and_clear();
+    // The open loop (with its pictures) and the control part (design, closed loop, its
+    // pictures) are independent and write different files, so the control part runs on a
+    // second thread, with a system of its own (an interpreted model's scratch is not shared)
+    // and without progress bars (the terminal line is the open loop's).
+    let (open, control) = std::thread::scope(|s| {
+        let control = s.spawn(|| {
+            let bg = ui.without_progress();
+            let sys = runnable(&model, &bg)?;
+            control_part(&model, sys.as_ref(), dir, t_end, points, &bg)
+        });
+        let open = (|| {
+            let spin = ui.spinner("simulating the open loop");
+            let open = simulate::run(&model, sys.as_ref(), false, t_end, points, ui);
+            spin.finish_and_clear();
+            let open = open?;
+            write_run(
+                dir,
+                "open_loop",
+                "open loop",
+                &model,
+                sys.as_ref(),
+                &open,
+                ui,
+            )?;
+            anyhow::Ok(open)
+        })();
+        let control = control
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (open, control)
+    });
     let open = open?;
-    write_run(
-        dir,
-        "open_loop",
-        "open loop",
-        &model,
-        sys.as_ref(),
-        &open,
-        ui,
-    )?;
+    let (control_section, closed) = control?;
 
     let names: Vec<String> = sys
         .coordinate_names()
@@ -206,7 +226,6 @@ pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
                 .map(|(n, v)| format!("{n} = {v:.6}")),
         )
         .collect();
-    let (control_section, closed) = control_part(&model, sys.as_ref(), dir, t_end, points, ui)?;
     let nqd = sys.n_dependent_q();
     let nud = sys.n_dependent_u();
     let intro = model.description().map(str::to_string).unwrap_or_else(|| {

@@ -5,10 +5,14 @@ use std::io::Write;
 use std::time::Instant;
 
 /// Where informational output goes.
+#[derive(Clone, Copy)]
 pub struct Ui {
     quiet: bool,
     verbose: bool,
     start: Instant,
+    /// Progress bars and spinners may be drawn (off for work on a second thread, which
+    /// must not fight the first for the terminal line).
+    bars: bool,
 }
 
 impl Ui {
@@ -17,6 +21,7 @@ impl Ui {
             quiet: g.quiet,
             verbose: g.verbose,
             start: Instant::now(),
+            bars: true,
         }
     }
 
@@ -35,11 +40,20 @@ impl Ui {
         }
     }
 
+    /// The same messages without progress bars or spinners: for work that runs beside
+    /// other work that shows its progress.
+    pub fn without_progress(&self) -> Ui {
+        Ui {
+            bars: false,
+            ..*self
+        }
+    }
+
     /// Whether progress indicators may be drawn: stderr is a terminal and not `--quiet`.
     /// Piped or redirected output never carries them.
     fn interactive(&self) -> bool {
         use std::io::IsTerminal as _;
-        !self.quiet && std::io::stderr().is_terminal()
+        self.bars && !self.quiet && std::io::stderr().is_terminal()
     }
 
     /// A spinner with `msg` while long work runs (hidden when not interactive); finish it
