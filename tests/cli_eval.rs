@@ -19,14 +19,6 @@ fn reference() -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("reference data")).unwrap()
 }
 
-fn flat(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Array(xs) => xs.iter().flat_map(flat).collect(),
-        Value::Number(x) => vec![x.as_f64().unwrap()],
-        other => panic!("not a number or array: {other}"),
-    }
-}
-
 fn shape(v: &Value) -> (usize, usize) {
     let rows = v.as_array().unwrap();
     match rows.first() {
@@ -86,7 +78,7 @@ fn eval_matches_sympy_on_every_reference_case() {
                 ("forcing_full_jacobian_x", "dF_full_dx", 1e-12),
                 ("forcing_full_jacobian_r", "dF_full_df", 1e-12),
             ] {
-                let e = rel_err(&flat(&g[ours]), &flat(&c[theirs]));
+                let e = rel_err(&common::flat(&g[ours]), &common::flat(&c[theirs]));
                 assert!(e <= tol, "n={n} case {idx} {ours}: relative error {e:e}");
             }
             assert_eq!(shape(&g["mass_matrix"]), (n + 1, n + 1));
@@ -97,8 +89,8 @@ fn eval_matches_sympy_on_every_reference_case() {
                 (nx, 1),
                 "NX rows by NR columns"
             );
-            let xd = flat(&g["xdot"]);
-            let xr = flat(&c["xdot"]);
+            let xd = common::flat(&g["xdot"]);
+            let xr = common::flat(&c["xdot"]);
             let scale = xr.iter().fold(1.0f64, |m, x| m.max(x.abs()));
             let e = xd
                 .iter()

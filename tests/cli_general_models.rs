@@ -29,10 +29,6 @@ fn models() -> Vec<PathBuf> {
     out
 }
 
-fn json(text: &str) -> Value {
-    serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
-}
-
 #[test]
 fn every_general_model_simulates_and_draws() {
     let models = models();
@@ -64,7 +60,7 @@ fn every_general_model_simulates_and_draws() {
         }
         let r = common::run(&args, "");
         assert_eq!(r.code, 0, "{}: {}", m.display(), r.stderr);
-        let out = json(&std::fs::read_to_string(&js).unwrap());
+        let out = common::json(&std::fs::read_to_string(&js).unwrap());
         let x = out["x"].as_array().unwrap();
         assert_eq!(x.len(), 101, "{}", m.display());
         assert!(
@@ -93,7 +89,7 @@ fn lqr_where_the_model_has_inputs() {
         let inputs = text.contains("[inputs]");
         if inputs && !constrained {
             assert_eq!(r.code, 0, "{}: {}", m.display(), r.stderr);
-            let d = json(&r.stdout);
+            let d = common::json(&r.stdout);
             let re = d["closed_loop_poles"]["re"].as_array().unwrap();
             assert!(
                 re.iter().all(|v| v.as_f64().unwrap() < 0.0),
@@ -155,19 +151,11 @@ fn report_states_an_lqr_design_that_fails() {
     assert!(!out.join("lqr.json").exists());
 }
 
-fn flat(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Array(a) => a.iter().flat_map(flat).collect(),
-        Value::Number(x) => vec![x.as_f64().unwrap()],
-        _ => panic!("unexpected {v}"),
-    }
-}
-
 #[test]
 fn eval_reproduces_the_public_examples() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for stem in ["rolling_disc", "cart_pendulum_2_general"] {
-        let reference = json(
+        let reference = common::json(
             &std::fs::read_to_string(root.join(format!("tests/data/models/{stem}.reference.json")))
                 .unwrap(),
         );
@@ -181,7 +169,7 @@ fn eval_reproduces_the_public_examples() {
         let m = root.join(format!("models/{stem}.toml"));
         let r = common::run(&["eval", m.to_str().unwrap()], &input);
         assert_eq!(r.code, 0, "{stem}: {}", r.stderr);
-        let out = json(&r.stdout);
+        let out = common::json(&r.stdout);
         for (ours, theirs) in out["cases"]
             .as_array()
             .unwrap()
@@ -189,7 +177,7 @@ fn eval_reproduces_the_public_examples() {
             .zip(reference["cases"].as_array().unwrap())
         {
             for key in ["mass_matrix_full", "forcing_full", "mass_matrix", "forcing"] {
-                let (a, b) = (flat(&ours[key]), flat(&theirs[key]));
+                let (a, b) = (common::flat(&ours[key]), common::flat(&theirs[key]));
                 let scale = b.iter().fold(1e-300f64, |m, x| m.max(x.abs()));
                 let err = a
                     .iter()

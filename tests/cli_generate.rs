@@ -171,8 +171,8 @@ fn main() {
     let interpreted: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     let case = &interpreted["cases"][0];
     for key in ["mass_matrix_full", "xdot", "forcing_full_jacobian_x"] {
-        let a: Vec<f64> = flat(&compiled[key]);
-        let b: Vec<f64> = flat(&case[key]);
+        let a: Vec<f64> = common::flat(&compiled[key]);
+        let b: Vec<f64> = common::flat(&case[key]);
         assert_eq!(a.len(), b.len(), "{key}");
         let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
         for (x, y) in a.iter().zip(&b) {
@@ -181,13 +181,6 @@ fn main() {
                 "{key}: compiled {x} vs interpreted {y}"
             );
         }
-    }
-}
-
-fn flat(v: &serde_json::Value) -> Vec<f64> {
-    match v {
-        serde_json::Value::Array(xs) => xs.iter().flat_map(flat).collect(),
-        x => vec![x.as_f64().unwrap()],
     }
 }
 

@@ -8,40 +8,9 @@ mod common;
 
 use common::fails_with;
 
-/// A valid general model (a pendulum with a torque input): each case edits one place.
-const PEND: &str = r#"name = "pend"
-gravity = "-g*N.y"
-[parameters]
-m = 1.0
-l = 2.0
-g = 9.81
-[inputs]
-T = 0.0
-[coordinates]
-independent = ["q"]
-[speeds]
-independent = ["u"]
-[kinematics]
-equations = ["q' - u"]
-[[frames]]
-name = "A"
-parent = "N"
-axis = "N.z"
-angle = "q"
-ang_vel = "u*N.z"
-[[points]]
-name = "P"
-origin = "O"
-pos = "l*A.x"
-v2pt = ["O", "A"]
-[[particles]]
-name = "bob"
-point = "P"
-mass = "m"
-[[loads]]
-frame = "A"
-torque = "T*N.z"
-"#;
+/// A valid general model (a pendulum with a torque input), shared with the model front
+/// end's unit tests: each case edits one place.
+const PEND: &str = include_str!("../codegen/src/model/testdata/pendulum_torque.toml");
 
 /// `m.toml:LINE:COL` of `pat` in the first line of `text` that contains `line_pat`.
 fn at(text: &str, line_pat: &str, pat: &str) -> String {

@@ -15,24 +15,12 @@ mod common;
 use serde_json::Value;
 use std::path::Path;
 
-fn json(text: &str) -> Value {
-    serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
-}
-
-fn flat(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Array(a) => a.iter().flat_map(flat).collect(),
-        Value::Number(x) => vec![x.as_f64().unwrap()],
-        _ => panic!("unexpected {v}"),
-    }
-}
-
 fn linearize(args: &[&str]) -> Value {
     let mut all = vec!["linearize"];
     all.extend_from_slice(args);
     let r = common::run(&all, "");
     assert_eq!(r.code, 0, "pydy-gen {all:?}: {}", r.stderr);
-    json(&r.stdout)
+    common::json(&r.stdout)
 }
 
 fn max_diff(a: &[f64], b: &[f64]) -> f64 {
@@ -56,7 +44,7 @@ fn every_shipped_model_linearizes_as_sympy() {
             Some((m, v)) if m == "whipple_bicycle" => (m.to_string(), Some(format!("v={v}"))),
             _ => (stem.to_string(), None),
         };
-        let reference = json(&std::fs::read_to_string(&path).unwrap());
+        let reference = common::json(&std::fs::read_to_string(&path).unwrap());
         let lin = &reference["linearization"];
         let file = root.join(format!("models/{model}.toml"));
         let file = file.to_str().unwrap();
@@ -66,11 +54,11 @@ fn every_shipped_model_linearizes_as_sympy() {
         }
         let ours = linearize(&args);
         assert_eq!(ours["states"], lin["states"], "{stem}: states");
-        let (a, a_ref) = (flat(&ours["A"]), flat(&lin["A"]));
+        let (a, a_ref) = (common::flat(&ours["A"]), common::flat(&lin["A"]));
         let scale = a_ref.iter().fold(1.0f64, |m, x| m.max(x.abs()));
         let da = max_diff(&a, &a_ref) / scale;
         assert!(da < 1e-9, "{stem}: A differs by {da:e} (relative)");
-        let db = max_diff(&flat(&ours["B"]), &flat(&lin["B"])) / scale;
+        let db = max_diff(&common::flat(&ours["B"]), &common::flat(&lin["B"])) / scale;
         assert!(db < 1e-9, "{stem}: B differs by {db:e} (relative)");
         // Eigenvalues: 1e-7 relative for the simple ones. Zero eigenvalues of these models
         // are repeated and defective (the rolling discs at their critical speeds: Jordan
@@ -124,7 +112,7 @@ fn spectrum_distance(ours: &Value, theirs: &Value) -> Vec<(f64, f64)> {
 type Z = (f64, f64);
 
 fn meijaard() -> Value {
-    json(include_str!("data/bicycle_meijaard.json"))
+    common::json(include_str!("data/bicycle_meijaard.json"))
 }
 
 /// The four lean/steer eigenvalues of the bicycle at speed `v` (m/s) from the table, as
@@ -132,10 +120,13 @@ fn meijaard() -> Value {
 fn table(v: usize) -> Vec<(f64, f64)> {
     let t = meijaard();
     let mut out: Vec<(f64, f64)> = if v == 0 {
-        flat(&t["v0"]).into_iter().map(|r| (r, 0.0)).collect()
+        common::flat(&t["v0"])
+            .into_iter()
+            .map(|r| (r, 0.0))
+            .collect()
     } else {
         let s = &t["by_speed"][v.to_string()];
-        let w = flat(&s["weave"]);
+        let w = common::flat(&s["weave"]);
         let mut e = vec![
             (s["capsize"].as_f64().unwrap(), 0.0),
             (s["castor"].as_f64().unwrap(), 0.0),

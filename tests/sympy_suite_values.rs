@@ -7,31 +7,13 @@ mod common;
 
 use serde_json::Value;
 
-fn json(text: &str) -> Value {
-    serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
-}
-
-fn rows(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|r| {
-            r.as_array()
-                .unwrap()
-                .iter()
-                .map(|x| x.as_f64().unwrap())
-                .collect()
-        })
-        .collect()
-}
-
 /// Run `pydy-gen args…` in a scratch directory holding `m.toml` = `text`; its stdout.
 fn run_on(text: &str, args: &[&str], stdin: &str) -> Value {
     let dir = common::Scratch::new("suite");
     std::fs::write(dir.path().join("m.toml"), text).unwrap();
     let r = common::run_in(dir.path(), args, stdin);
     assert_eq!(r.code, 0, "{args:?}: {}", r.stderr);
-    json(&r.stdout)
+    common::json(&r.stdout)
 }
 
 /// `test_linearize.py::test_linearize_rolling_disc_kane`: the non-minimal rolling disc
@@ -69,7 +51,7 @@ fn nonminimal_rolling_disc_is_sympys_exact_a() {
             [0.0; 8],
             [0.0, 0.0, 0.0, 0.0, 0.0, -2.0 * w, 0.0, 0.0],
         ];
-        let a = rows(&d["A"]);
+        let a = common::rows(&d["A"]);
         for (i, (got, want)) in a.iter().zip(&expected).enumerate() {
             for (j, (g, e)) in got.iter().zip(want).enumerate() {
                 assert!(

@@ -1,4 +1,5 @@
-//! Helpers shared by the CLI tests: run the built `pydy-gen`, scratch directories.
+//! Helpers shared by the CLI tests: run the built `pydy-gen`, scratch directories, read its
+//! JSON.
 #![allow(dead_code)]
 
 use std::io::Write;
@@ -195,4 +196,23 @@ pub fn fails_with(args: &[&str], stdin: &str, files: &[(&str, &[u8])], code: i32
     let r = run_in(dir.path(), args, stdin);
     check_failure(&r, code, needle, &format!("{args:?} <<< {stdin:?}"));
     assert_eq!(dir.listing(), before, "{args:?}: files were written");
+}
+
+/// `text` as JSON (a panic names the text).
+pub fn json(text: &str) -> serde_json::Value {
+    serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
+}
+
+/// Every number of a JSON number or (nested) array, in order.
+pub fn flat(v: &serde_json::Value) -> Vec<f64> {
+    match v {
+        serde_json::Value::Array(a) => a.iter().flat_map(flat).collect(),
+        serde_json::Value::Number(x) => vec![x.as_f64().unwrap()],
+        _ => panic!("not a number or an array of numbers: {v}"),
+    }
+}
+
+/// A JSON list of rows of numbers.
+pub fn rows(v: &serde_json::Value) -> Vec<Vec<f64>> {
+    v.as_array().unwrap().iter().map(flat).collect()
 }

@@ -5,44 +5,9 @@ use super::parse::{AstKind, BinOp, parse};
 use super::*;
 use crate::expr::{Context, Evaluator, Rational};
 
-/// A pendulum with every section the error tests edit.
-pub(super) const PEND: &str = r#"name = "pend"
-gravity = "-g*N.y"
-[parameters]
-m = 1.0
-l = 2.0
-g = 9.81
-[inputs]
-T = 0.0
-[coordinates]
-independent = ["q"]
-[speeds]
-independent = ["u"]
-[kinematics]
-equations = ["q' - u"]
-[[frames]]
-name = "A"
-parent = "N"
-axis = "N.z"
-angle = "q"
-ang_vel = "u*N.z"
-[[points]]
-name = "P"
-origin = "O"
-pos = "l*A.x"
-v2pt = ["O", "A"]
-[[particles]]
-name = "bob"
-point = "P"
-mass = "m"
-[[loads]]
-frame = "A"
-torque = "T*N.z"
-[operating_point]
-q = { q = "pi/2" }
-[visual]
-chains = [["O", "P"]]
-"#;
+/// A pendulum with a torque input and every section the error tests edit (also the base of
+/// `tests/cli_model_errors.rs`; their messages name its line numbers).
+pub(super) const PEND: &str = include_str!("testdata/pendulum_torque.toml");
 
 /// `PEND` with `from` replaced by `to` must fail with `kind` at the first occurrence of
 /// `at` (in the edited text, after `after` if given), and the message must contain `needle`.
