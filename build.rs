@@ -73,7 +73,7 @@ fn bundled_index(models: &[Model]) -> String {
     for m in models {
         let name = &m.name;
         fns.push_str(&format!(
-            "fn new_{name}() -> Box<dyn pydy_runtime::System> {{\n    \
+            "fn new_{name}() -> Box<dyn pydy_runtime::System + Send> {{\n    \
              Box::new(crate::models::{name}::Model::default())\n}}\n"
         ));
         entries.push_str(&format!(

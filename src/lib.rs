@@ -27,7 +27,7 @@ pub struct Bundled {
     /// Its [`Model::structure_key`](pydy_codegen::model::Model::structure_key).
     pub structure: &'static str,
     /// A new instance behind the runtime's [`System`](pydy_runtime::System) trait.
-    pub new: fn() -> Box<dyn pydy_runtime::System>,
+    pub new: fn() -> Box<dyn pydy_runtime::System + Send>,
 }
 
 mod bundled_index {
@@ -40,7 +40,7 @@ pub use bundled_index::BUNDLED;
 /// inputs and states are passed at run time, so it serves any model with the same
 /// [`Model::structure_key`](pydy_codegen::model::Model::structure_key): a shipped model
 /// file with other parameter values or another operating point, a shorthand cart pendulum.
-pub fn bundled(model: &pydy_codegen::model::Model) -> Option<Box<dyn pydy_runtime::System>> {
+pub fn bundled(model: &pydy_codegen::model::Model) -> Option<Box<dyn pydy_runtime::System + Send>> {
     let key = model.structure_key();
     BUNDLED
         .iter()
@@ -54,7 +54,7 @@ pub fn bundled(model: &pydy_codegen::model::Model) -> Option<Box<dyn pydy_runtim
 /// generated with.
 ///
 /// [`System`]: pydy_runtime::System
-pub fn bundled_cart_pendulum(links: usize) -> Option<Box<dyn pydy_runtime::System>> {
+pub fn bundled_cart_pendulum(links: usize) -> Option<Box<dyn pydy_runtime::System + Send>> {
     let name = format!("cart_pendulum_{links}");
     BUNDLED.iter().find(|b| b.name == name).map(|b| (b.new)())
 }

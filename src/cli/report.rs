@@ -13,7 +13,7 @@ use super::error::{self, input};
 use super::output::{self, shown};
 use super::simulate::{self, Run};
 use super::source;
-use super::system::runnable;
+use super::system::runnables;
 use super::ui::Ui;
 use anyhow::Context as _;
 use pydy_codegen::expr::{Context, Matrix, Style};
@@ -151,29 +151,29 @@ pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let spin = ui.spinner("deriving the equations of motion");
     let (ctx, eom) = source::derive(&model, ui)?;
     spin.finish_and_clear();
-    let sys = runnable(&model, ui)?;
+    let [sys, control_sys] = runnables::<2>(&model, ui)?;
     let (t_end, points) = (model.simulation.t_end, model.simulation.points);
 
     // The open loop (with its pictures) and the control part (design, closed loop, its
     // pictures) are independent and write different files, so the control part runs on a
-    // second thread, with a system of its own (an interpreted model's scratch is not shared)
-    // and without progress bars (the terminal line is the open loop's).
+    // second thread, with a system of its own and without progress bars (the terminal line
+    // is the open loop's).
     let (open, control) = std::thread::scope(|s| {
-        let control = s.spawn(|| {
+        let model = &model;
+        let control = s.spawn(move || {
             let bg = ui.without_progress();
-            let sys = runnable(&model, &bg)?;
-            control_part(&model, sys.as_ref(), dir, t_end, points, &bg)
+            control_part(model, control_sys.as_ref(), dir, t_end, points, &bg)
         });
         let open = (|| {
             let spin = ui.spinner("simulating the open loop");
-            let open = simulate::run(&model, sys.as_ref(), false, t_end, points, ui);
+            let open = simulate::run(model, sys.as_ref(), false, t_end, points, ui);
             spin.finish_and_clear();
             let open = open?;
             write_run(
                 dir,
                 "open_loop",
                 "open loop",
-                &model,
+                model,
                 sys.as_ref(),
                 &open,
                 ui,
