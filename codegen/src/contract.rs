@@ -438,6 +438,17 @@ pub enum RhsSolve {
 pub const LDLT_KERNEL_MIN_SPEEDS: usize = 31;
 
 impl RhsSolve {
+    /// The matrix a numeric solve factors (with `forcing_full` as the right-hand side, whose
+    /// last rows it solves for when the matrix is `mass_matrix`); `None` when the solve is
+    /// part of `rhs`'s own program.
+    pub fn matrix(self) -> Option<FnKind> {
+        match self {
+            RhsSolve::Ldlt => None,
+            RhsSolve::Lu => Some(FnKind::MassMatrixFull),
+            RhsSolve::LdltKernel => Some(FnKind::MassMatrix),
+        }
+    }
+
     /// The sentence the `rhs` doc adds.
     pub fn doc(self) -> &'static str {
         match self {

@@ -419,13 +419,15 @@ fn compile_with(
     let ctx = &*ctx;
     let rhs_solve = rhs_solve(ctx, &o);
     // `rhs` by a numeric solve runs the programs of the matrices it solves with.
-    let rhs_needs: &[FnKind] = match rhs_solve {
-        _ if !kinds.contains(&FnKind::Rhs) => &[],
-        RhsSolve::Ldlt => &[],
-        RhsSolve::Lu => &[FnKind::MassMatrixFull, FnKind::ForcingFull],
-        RhsSolve::LdltKernel => &[FnKind::MassMatrix, FnKind::ForcingFull],
-    };
-    let kinds: Vec<FnKind> = kinds.iter().chain(rhs_needs).copied().collect();
+    let rhs_needs = rhs_solve
+        .matrix()
+        .filter(|_| kinds.contains(&FnKind::Rhs))
+        .map(|m| [m, FnKind::ForcingFull]);
+    let kinds: Vec<FnKind> = kinds
+        .iter()
+        .copied()
+        .chain(rhs_needs.into_iter().flatten())
+        .collect();
     let names = InputNames {
         q: &coordinates,
         u: &speeds,

@@ -157,31 +157,28 @@ impl CompiledModel {
             p,
             v,
         };
-        if kind == FnKind::Rhs && self.rhs_solve == RhsSolve::Lu {
-            let nx = self.nx();
-            let (m, f) = (
-                self.function(FnKind::MassMatrixFull)
-                    .expect("mass_matrix_full"),
-                self.function(FnKind::ForcingFull).expect("forcing_full"),
-            );
+        // `rhs` by a numeric solve: the matrix and `forcing_full`, then the very loop the
+        // generated `rhs` runs, over the rows from `first` on.
+        if let Some(matrix) = self.rhs_solve.matrix().filter(|_| kind == FnKind::Rhs) {
+            let first = if matrix == FnKind::MassMatrix {
+                self.nq()
+            } else {
+                0
+            };
+            let n = self.nx() - first;
+            let m = self.function(matrix).expect("compiled with rhs");
+            let f = self
+                .function(FnKind::ForcingFull)
+                .expect("compiled with rhs");
             let a = &mut scratch.matrix;
-            a.resize(nx * nx, 0.0);
+            a.resize(n * n, 0.0);
             interpret_into(&m.program, &args, &mut scratch.values, a);
             interpret_into(&f.program, &args, &mut scratch.values, out);
-            ir::lu::lu_solve(nx, a, out);
-            return;
-        }
-        if kind == FnKind::Rhs && self.rhs_solve == RhsSolve::LdltKernel {
-            let (nq, nu) = (self.nq(), self.nu());
-            let (m, f) = (
-                self.function(FnKind::MassMatrix).expect("mass_matrix"),
-                self.function(FnKind::ForcingFull).expect("forcing_full"),
-            );
-            let a = &mut scratch.matrix;
-            a.resize(nu * nu, 0.0);
-            interpret_into(&m.program, &args, &mut scratch.values, a);
-            interpret_into(&f.program, &args, &mut scratch.values, out);
-            ir::ldlt_kernel::ldlt_solve(nu, a, &mut out[nq..]);
+            let solve = match self.rhs_solve {
+                RhsSolve::LdltKernel => ir::ldlt_kernel::ldlt_solve,
+                _ => ir::lu::lu_solve,
+            };
+            solve(n, a, &mut out[first..]);
             return;
         }
         let f = self
