@@ -160,6 +160,27 @@ pub(super) fn pat(name: Option<Ident>) -> Pat {
     }
 }
 
+/// The pattern `&[a, _, b, ..]` (a `None` is `_`; `rest` adds the trailing `..`).
+pub(super) fn pat_ref_slice(names: Vec<Option<Ident>>, rest: bool) -> Pat {
+    let mut elems: Punctuated<Pat, Token![,]> = names.into_iter().map(pat).collect();
+    if rest {
+        elems.push(Pat::Rest(syn::PatRest {
+            attrs: Vec::new(),
+            dot2_token: Default::default(),
+        }));
+    }
+    Pat::Reference(syn::PatReference {
+        attrs: Vec::new(),
+        and_token: Default::default(),
+        mutability: None,
+        pat: Box::new(Pat::Slice(syn::PatSlice {
+            attrs: Vec::new(),
+            bracket_token: Default::default(),
+            elems,
+        })),
+    })
+}
+
 /// The pattern `(a, b)`.
 pub(super) fn pat_pair(a: Pat, b: Pat) -> Pat {
     let mut elems = Punctuated::new();

@@ -2,8 +2,9 @@
 //!
 //! A function within [`super::EmitOptions::chunk_statements`] statements is one `pub fn`
 //! whose body is its lets followed by the output literal. A longer one becomes parts
-//! `name_part_K`, each writing its finished output entries into `out` and returning the
-//! temporaries still needed later in a `[f64; k]` array that the next part reads as `c`;
+//! `name_part_K`, each in a module of its own (its own codegen unit, see [`part_module`]),
+//! each writing its finished output entries into `out` and returning the temporaries still
+//! needed later in a `[f64; k]` array that the next part takes as `c`, under the same names;
 //! the public function zero-initializes `out` and calls the parts in order.
 
 use super::EmitOptions;
@@ -129,6 +130,7 @@ pub(super) fn emit_function(
         chunk: 0,
         carry_in: Vec::new(),
         used_args: Vec::new(),
+        reads: Vec::new(),
     };
     let fname = format_ident!("{}", f.kind.name());
     let sh = f.kind.shape();
@@ -164,6 +166,7 @@ pub(super) fn emit_function(
             }
         };
         body.push(ast::tail(value));
+        body.splice(0..0, w.input_lets());
         let ps = params(f.kind, &w.used_args);
         let head = quote! {
             #doc
@@ -217,7 +220,7 @@ fn parts(
         let ch = &pl.stmts[range.clone()];
         w.chunk = ci;
         w.carry_in = carry_prev.to_vec();
-        w.used_args.clear();
+        w.clear_reads();
         let mut body = Vec::with_capacity(ch.len() + 1);
         for s in ch {
             match *s {
@@ -237,6 +240,9 @@ fn parts(
             }
             body.push(ast::tail(ast::array(ret_vals)));
         }
+        let mut head_lets = w.input_lets();
+        head_lets.extend(w.carry_let());
+        body.splice(0..0, head_lets);
         let part = format_ident!("{}_part_{}", f.kind.name(), ci);
         let mut ps = params(f.kind, &w.used_args);
         let mut call_args: Vec<TokenStream> = f
@@ -279,9 +285,10 @@ fn parts(
         let head = quote! {
             #[doc = #part_doc]
             #allow
-            fn #part(#(#ps),*) #ret_ty
+            pub(super) fn #part(#(#ps),*) #ret_ty
         };
-        fmt.item(function(head, body)?);
+        fmt.item(part_module(&part, function(head, body)?)?);
+        fmt.tokens(quote!(use #part::#part;))?;
         if ci + 1 < nchunks {
             let next = format_ident!("c{}", ci + 1);
             calls.push(quote!(let #next = #part(#(#call_args),*);));
@@ -291,6 +298,22 @@ fn parts(
         carry_prev = carry_out;
     }
     Ok(calls)
+}
+
+/// A part in a module of its own, `mod name { use super::*; pub(super) fn name(…) }`.
+///
+/// rustc gives each module its own codegen unit (before merging them down to
+/// `codegen-units`): with every part in the crate root, a large model was one unit that
+/// LLVM optimized on one core, and that optimization was most of the crate's build.
+fn part_module(name: &proc_macro2::Ident, f: syn::Item) -> Result<syn::Item, CodegenError> {
+    let mut m: syn::ItemMod = syn::parse2(quote! {
+        mod #name {
+            use super::*;
+        }
+    })
+    .map_err(|e| CodegenError::Syntax(e.to_string()))?;
+    m.content.as_mut().expect("an inline module").1.push(f);
+    Ok(syn::Item::Mod(m))
 }
 
 /// Per chunk: the lets defined in it or before and used after it, in value order (empty

@@ -1,10 +1,14 @@
 //! Expression emission: one IR value as a Rust expression, parenthesized only where the
 //! precedence needs it.
 //!
-//! Inputs are read with constant indices from the function's arguments, mapped through the
-//! contract ([`FnKind::locate`]); numbers are `Literal::f64_suffixed` after a finiteness
-//! check; a `let` value is its name `wN`, or `c[k]` when it was carried into the current
-//! part of a chunked function. With [`Math::Libm`] the elementary functions are `libm`
+//! Inputs are named by argument and index (`q1`, `p7`), mapped through the contract
+//! ([`FnKind::locate`]); each function body begins by destructuring the array arguments it
+//! reads (`let &[q0, _, q2, ..] = q;`, [`ExprWriter::input_lets`]). An index expression per
+//! read is what rustc's type checker is slowest on: at 100 links, reading `p[k]` in place
+//! made type checking the larger part of the crate's build. Numbers are
+//! `Literal::f64_suffixed` after a finiteness check; a `let` value is its name `wN`, also in
+//! a later part of a chunked function, which takes the carried values under the same names
+//! (`let &[w3, w8] = c;`, [`ExprWriter::carry_let`]). With [`Math::Libm`] the elementary functions are `libm`
 //! calls (`libm::sin(a)`, `libm::sincos(a)`) and `powi` the module's own helper, for
 //! `#![no_std]` code; with [`Math::Std`] they are `f64` methods (`a.sin()`, `a.powi(k)`),
 //! which is what the interpreter computes bit for bit.
@@ -74,6 +78,8 @@ pub(super) struct ExprWriter<'a> {
     pub carry_in: Vec<Val>,
     /// The arguments read so far (the others are written `_name`).
     pub used_args: Vec<Arg>,
+    /// Per array argument read so far: which of its entries were read.
+    pub reads: Vec<(Arg, Vec<bool>)>,
 }
 
 impl ExprWriter<'_> {
@@ -87,11 +93,57 @@ impl ExprWriter<'_> {
         if !self.used_args.contains(&arg) {
             self.used_args.push(arg);
         }
-        let name = ast::path(&[&ast::ident(arg.name())]);
         if arg == Arg::T {
-            return Ok(name);
+            return Ok(ast::path(&[&ast::ident(arg.name())]));
         }
-        Ok(ast::index(name, idx))
+        let read = match self.reads.iter().position(|(a, _)| *a == arg) {
+            Some(i) => &mut self.reads[i].1,
+            None => {
+                self.reads.push((arg, Vec::new()));
+                &mut self.reads.last_mut().expect("just pushed").1
+            }
+        };
+        if read.len() <= idx {
+            read.resize(idx + 1, false);
+        }
+        read[idx] = true;
+        Ok(ast::path(&[&input_name(arg, idx)]))
+    }
+
+    /// Forget the inputs read so far (a new function or part begins).
+    pub fn clear_reads(&mut self) {
+        self.used_args.clear();
+        self.reads.clear();
+    }
+
+    /// The statements that name the inputs read so far, one per array argument in the
+    /// order of `kind.args()`: `let &[q0, _, q2, ..] = q;`.
+    pub fn input_lets(&self) -> Vec<Stmt> {
+        let mut out = Vec::new();
+        for &arg in self.kind.args() {
+            let Some((_, read)) = self.reads.iter().find(|(a, _)| *a == arg) else {
+                continue;
+            };
+            let names = read
+                .iter()
+                .enumerate()
+                .map(|(i, &r)| r.then(|| input_name(arg, i)))
+                .collect();
+            let source = ast::path(&[&ast::ident(arg.name())]);
+            out.push(ast::let_stmt(ast::pat_ref_slice(names, true), source));
+        }
+        out
+    }
+
+    /// In a later part of a chunked function: the statement that takes the carried values
+    /// under their own names, `let &[w3, w8] = c;` (`None` when nothing is carried in).
+    pub fn carry_let(&self) -> Option<Stmt> {
+        if self.carry_in.is_empty() {
+            return None;
+        }
+        let names = self.carry_in.iter().map(|&v| Some(Self::name(v))).collect();
+        let source = ast::path(&[&ast::ident("c")]);
+        Some(ast::let_stmt(ast::pat_ref_slice(names, false), source))
     }
 
     /// The name of a `let` value.
@@ -102,13 +154,11 @@ impl ExprWriter<'_> {
     /// The expression for value `v` and its precedence.
     pub fn expr(&mut self, v: Val) -> Result<(Expr, Prec), CodegenError> {
         if self.plan.is_let[v as usize] {
-            if self.plan.def_chunk[v as usize] < self.chunk {
-                let k = self
-                    .carry_in
-                    .binary_search(&v)
-                    .expect("value carried into the chunk");
-                return Ok((ast::index(ast::path(&[&ast::ident("c")]), k), Prec::Atom));
-            }
+            debug_assert!(
+                self.plan.def_chunk[v as usize] == self.chunk
+                    || self.carry_in.binary_search(&v).is_ok(),
+                "a value of an earlier part is carried into this one"
+            );
             return Ok((ast::path(&[&Self::name(v)]), Prec::Atom));
         }
         let inst = &self.p.insts[v as usize];
@@ -216,6 +266,11 @@ impl ExprWriter<'_> {
         let (e, _) = self.inline(inst)?;
         Ok(ast::let_stmt(ast::pat(Some(Self::name(v))), e))
     }
+}
+
+/// The name of entry `idx` of array argument `arg`: `q1`, `p7`.
+fn input_name(arg: Arg, idx: usize) -> Ident {
+    ast::ident(&format!("{}{idx}", arg.name()))
 }
 
 /// The path `libm::name`.
