@@ -333,6 +333,19 @@ impl FnKind {
         }
     }
 
+    /// The function whose whole output can be a block of this one's, and where the block
+    /// starts (row, column): `mass_matrix` at `(NQ, NQ)` of `mass_matrix_full`, `forcing`
+    /// from row `NQ` of `forcing_full`. Whether a model's block *is* that output, node for
+    /// node, the compiler decides ([`EMBED_MIN_SPEEDS`]); then the function calls the other
+    /// instead of repeating its program.
+    pub fn embeddable(self) -> Option<(FnKind, Dim, Option<Dim>)> {
+        match self {
+            FnKind::MassMatrixFull => Some((FnKind::MassMatrix, Dim::Nq, Some(Dim::Nq))),
+            FnKind::ForcingFull => Some((FnKind::Forcing, Dim::Nq, None)),
+            _ => None,
+        }
+    }
+
     /// Does the function take the full state `x` (rather than `q` and `u`)?
     pub fn takes_x(self) -> bool {
         self.args().contains(&Arg::X)
@@ -436,6 +449,13 @@ pub enum RhsSolve {
 /// written-out form is 2× faster at 11 speeds, 6 % faster at 31, and 25 % slower at 51,
 /// where the loop also halves the crate's build time.
 pub const LDLT_KERNEL_MIN_SPEEDS: usize = 31;
+
+/// From this many speeds on, `mass_matrix_full` and `forcing_full` call `mass_matrix` and
+/// `forcing` for the blocks that are those outputs node for node ([`FnKind::embeddable`]),
+/// instead of repeating their programs. At 100 links the repeats were a sixth of the
+/// crate's code and of its build time; below this size a model's crate builds in seconds
+/// either way, and a straight-line `M_full` saves the call and the copy.
+pub const EMBED_MIN_SPEEDS: usize = 31;
 
 impl RhsSolve {
     /// The matrix a numeric solve factors (with `forcing_full` as the right-hand side, whose

@@ -341,7 +341,10 @@ fn build_from_model_files() {
 /// the interpreted `rhs` solves `M u̇ = f` (residual relative 1e-12: `M` of the seed at this
 /// state has a condition number near 1e3, so rounding leaves ~1e-13), its first `NQ` entries
 /// are `forcing_full`'s, and the compiled crate (clippy-clean) gives the interpreter's
-/// numbers bit for bit.
+/// numbers bit for bit. From [`EMBED_MIN_SPEEDS`](pydy_codegen::compile::EMBED_MIN_SPEEDS)
+/// speeds on, `mass_matrix_full` and `forcing_full` call `mass_matrix` and `forcing` for
+/// their lower blocks: in both the interpreter and the crate they are still exactly the
+/// seed's `diag(I, M)` and `[u; f]` (its kinematics are `q̇ = u`), bit for bit alike.
 #[test]
 fn large_model_rhs_by_the_ldlt_loop_matches_the_interpreter() {
     use pydy_codegen::compile::RhsSolve;
@@ -369,6 +372,20 @@ fn large_model_rhs_by_the_ldlt_loop_matches_the_interpreter() {
         ev(FnKind::ForcingFull),
     );
     assert_eq!(&xdot[..nq], &ff[..nq]);
+    let mfull = ev(FnKind::MassMatrixFull);
+    let nx = nq + nu;
+    for i in 0..nx {
+        for j in 0..nx {
+            let want = match (i < nq, j < nq) {
+                (true, true) => f64::from(u8::from(i == j)),
+                (false, false) => mm[(i - nq) * nu + j - nq],
+                _ => 0.0,
+            };
+            assert_eq!(mfull[i * nx + j], want, "M_full[{i}][{j}]");
+        }
+    }
+    assert_eq!(&ff[..nq], &x[nq..], "the kinematic rows of F_full are u");
+    assert_eq!(&ff[nq..], &f[..], "the dynamic rows of F_full are forcing");
     let scale = f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     for i in 0..nu {
         let mu: f64 = (0..nu).map(|j| mm[i * nu + j] * xdot[nq + j]).sum();
@@ -385,21 +402,41 @@ fn large_model_rhs_by_the_ldlt_loop_matches_the_interpreter() {
     write_crate(&root.join("big"), &m, &CrateOptions::default()).unwrap();
     let lib = std::fs::read_to_string(root.join("big/src/lib.rs")).unwrap();
     assert!(lib.contains("fn ldlt_solve("), "the loop is in the crate");
+    assert!(
+        lib.contains("let block = mass_matrix(&q, p);"),
+        "M_full calls M"
+    );
+    assert!(
+        lib.contains("let block = forcing(&q, &u, r, t, p);"),
+        "F_full calls f"
+    );
     let client = support::client(
         root,
         "cart_pendulum_30 = { path = \"../big\" }",
         &format!(
             "fn main() {{\n    use cart_pendulum_30 as m;\n    let x: [f64; m::NX] = {x:?};\n    \
-             println!(\"{{:?}}\", m::rhs(0.0, &x, &{R:?}, &m::DEFAULT_PARAMETERS));\n}}\n"
+             let p = m::DEFAULT_PARAMETERS;\n    \
+             println!(\"{{:?}}\", m::rhs(0.0, &x, &{R:?}, &p));\n    \
+             println!(\"{{:?}}\", m::mass_matrix_full(&x, &p).as_flattened());\n    \
+             println!(\"{{:?}}\", m::forcing_full(&x, &{R:?}, 0.0, &p));\n}}\n"
         ),
     );
     cargo(&client, &target, &["build", "-q"], "-D warnings");
     let out = Command::new(target.join("debug/client")).output().unwrap();
     assert!(out.status.success());
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert_eq!(lines.len(), 3, "{stdout}");
+    assert_eq!(lines[0], format!("{xdot:?}"), "compiled vs interpreted rhs");
     assert_eq!(
-        String::from_utf8(out.stdout).unwrap().trim(),
-        format!("{xdot:?}"),
-        "compiled vs interpreted rhs"
+        lines[1],
+        format!("{mfull:?}"),
+        "compiled vs interpreted M_full"
+    );
+    assert_eq!(
+        lines[2],
+        format!("{ff:?}"),
+        "compiled vs interpreted F_full"
     );
     cargo(
         &root.join("big"),

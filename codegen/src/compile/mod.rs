@@ -19,7 +19,8 @@ use crate::outputs::{Outputs, derive_outputs};
 
 mod model;
 
-pub use crate::contract::{Arg, FnKind, LDLT_KERNEL_MIN_SPEEDS, RhsSolve};
+use crate::contract::Sizes;
+pub use crate::contract::{Arg, EMBED_MIN_SPEEDS, FnKind, LDLT_KERNEL_MIN_SPEEDS, RhsSolve};
 pub use model::{CompiledModel, Function, Scratch};
 
 fn atom_name(ctx: &Context, e: ExprId) -> String {
@@ -201,6 +202,74 @@ fn rhs_solve(ctx: &Context, o: &Outputs) -> RhsSolve {
     }
 }
 
+/// The sizes of the derived outputs.
+fn sizes(o: &Outputs) -> Sizes {
+    let (nqd, nud) = o.constraints.as_ref().map_or((0, 0), |c| (c.nqd, c.nud));
+    Sizes {
+        nq: o.q.len(),
+        nu: o.u.len(),
+        nr: o.r.len(),
+        np: o.p.len(),
+        nvp: o.point_names.len(),
+        nqd,
+        nud,
+    }
+}
+
+/// A contract matrix of the derived outputs (the four [`FnKind::embeddable`] speaks of).
+fn output_of(o: &Outputs, kind: FnKind) -> Option<&Matrix> {
+    match kind {
+        FnKind::MassMatrix => Some(&o.mass_matrix),
+        FnKind::Forcing => Some(&o.forcing),
+        FnKind::MassMatrixFull => Some(&o.mass_matrix_full),
+        FnKind::ForcingFull => Some(&o.forcing_full),
+        _ => None,
+    }
+}
+
+/// The functions that call another for a block of their output: those whose
+/// [`FnKind::embeddable`] block is the other's output node for node, from
+/// [`EMBED_MIN_SPEEDS`] speeds on.
+fn embedding(ctx: &Context, o: &Outputs) -> Vec<FnKind> {
+    if o.u.len() < EMBED_MIN_SPEEDS {
+        return Vec::new();
+    }
+    let sizes = sizes(o);
+    FnKind::ALL
+        .into_iter()
+        .filter(|&host| {
+            let Some((inner, r0, c0)) = host.embeddable() else {
+                return false;
+            };
+            let (Some(h), Some(b)) = (output_of(o, host), output_of(o, inner)) else {
+                return false;
+            };
+            let (r0, c0) = (r0.value(&sizes), c0.map_or(0, |c| c.value(&sizes)));
+            let fits = r0 + b.rows <= h.rows && c0 + b.cols <= h.cols;
+            fits && (0..b.rows).all(|i| (0..b.cols).all(|j| h.get(r0 + i, c0 + j) == b.get(i, j)))
+                // A block of zeros is no saving (and an unconstrained model's is not one).
+                && (0..b.data.len()).any(|k| !ctx.is_zero(b.data[k]))
+        })
+        .collect()
+}
+
+/// `host`'s matrix with its embedded block ([`FnKind::embeddable`]) set to zero: what its
+/// own program computes when it calls the other function for the block.
+fn without_block(ctx: &Context, o: &Outputs, host: FnKind) -> Matrix {
+    let h = output_of(o, host).expect("an embeddable function").clone();
+    let (inner, r0, c0) = host.embeddable().expect("an embeddable function");
+    let b = output_of(o, inner).expect("an embeddable function");
+    let sizes = sizes(o);
+    let (r0, c0) = (r0.value(&sizes), c0.map_or(0, |c| c.value(&sizes)));
+    let mut m = h;
+    for i in 0..b.rows {
+        for j in 0..b.cols {
+            m.data[(r0 + i) * m.cols + c0 + j] = ctx.zero();
+        }
+    }
+    m
+}
+
 /// What every function's compilation reads: the derived outputs, the signature, the state
 /// and input variables, and `F_full` through the n-ary stage (if a function needs it).
 struct Env<'a> {
@@ -211,6 +280,8 @@ struct Env<'a> {
     r: Vec<Var>,
     staged_f: Option<Staged>,
     rhs_solve: RhsSolve,
+    /// The functions that call another for a block ([`embedding`]).
+    embeds: Vec<FnKind>,
 }
 
 /// The rank of a function's expected compile time (0: the most expensive); the parallel
@@ -251,6 +322,9 @@ fn function(
     let c = o.constraints.as_ref();
     let one =
         |m: &Matrix, obs: Observer<'_>| lower_one(ctx, sig, &[(m, kind.name())], obs).map(Some);
+    if env.embeds.contains(&kind) {
+        return one(&without_block(ctx, o, kind), obs);
+    }
     Ok(match kind {
         FnKind::MassMatrix => one(&o.mass_matrix, obs)?,
         FnKind::Forcing => one(&o.forcing, obs)?,
@@ -423,11 +497,19 @@ fn compile_with(
         .matrix()
         .filter(|_| kinds.contains(&FnKind::Rhs))
         .map(|m| [m, FnKind::ForcingFull]);
-    let kinds: Vec<FnKind> = kinds
+    let mut kinds: Vec<FnKind> = kinds
         .iter()
         .copied()
         .chain(rhs_needs.into_iter().flatten())
         .collect();
+    // A function that calls another for a block runs that one's program too.
+    let embeds = embedding(ctx, &o);
+    let embedded: Vec<FnKind> = embeds
+        .iter()
+        .filter(|k| kinds.contains(k))
+        .filter_map(|k| k.embeddable().map(|(inner, ..)| inner))
+        .collect();
+    kinds.extend(embedded);
     let names = InputNames {
         q: &coordinates,
         u: &speeds,
@@ -465,6 +547,7 @@ fn compile_with(
         r: (0..o.r.len()).map(Var::R).collect(),
         staged_f,
         rhs_solve,
+        embeds,
     };
     let wanted: Vec<FnKind> = FnKind::ALL
         .into_iter()
@@ -499,6 +582,7 @@ fn compile_with(
     };
     let joint_full = Function {
         kind: FnKind::MassMatrixFull,
+        embeds: false,
         program,
         stats,
     };
@@ -510,6 +594,7 @@ fn compile_with(
         check_inputs(kind, &program, &names)?;
         functions.push(Function {
             kind,
+            embeds: env.embeds.contains(&kind),
             program,
             stats,
         });

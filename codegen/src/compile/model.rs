@@ -9,6 +9,10 @@ use crate::ir::{self, Args, PassStats, Program, interpret_into};
 pub struct Function {
     /// Which function.
     pub kind: FnKind,
+    /// Does it call another function for a block of its output ([`FnKind::embeddable`])?
+    /// Then its program computes zeros there, and [`CompiledModel::eval_into`] and the
+    /// generated code write the other's output into the block.
+    pub embeds: bool,
     /// The optimized program.
     pub program: Program,
     /// Operation counts after lowering and after each pass.
@@ -20,6 +24,7 @@ pub struct Function {
 pub struct Scratch {
     values: Vec<f64>,
     matrix: Vec<f64>,
+    block: Vec<f64>,
 }
 
 /// Everything the emitter needs, and an interpreter for it.
@@ -172,8 +177,8 @@ impl CompiledModel {
                 .expect("compiled with rhs");
             let a = &mut scratch.matrix;
             a.resize(n * n, 0.0);
-            interpret_into(&m.program, &args, &mut scratch.values, a);
-            interpret_into(&f.program, &args, &mut scratch.values, out);
+            self.run(m, &args, &mut scratch.values, &mut scratch.block, a);
+            self.run(f, &args, &mut scratch.values, &mut scratch.block, out);
             let solve = match self.rhs_solve {
                 RhsSolve::LdltKernel => ir::ldlt_kernel::ldlt_solve,
                 _ => ir::lu::lu_solve,
@@ -184,7 +189,40 @@ impl CompiledModel {
         let f = self
             .function(kind)
             .unwrap_or_else(|| panic!("{} is not generated for this model", kind.name()));
-        interpret_into(&f.program, &args, &mut scratch.values, out);
+        self.run(f, &args, &mut scratch.values, &mut scratch.block, out);
+    }
+
+    /// Run one function's program into `out`, and the function it calls for a block of its
+    /// output ([`Function::embeds`]) into that block, as the generated code does.
+    fn run(
+        &self,
+        f: &Function,
+        args: &Args<'_>,
+        values: &mut Vec<f64>,
+        block: &mut Vec<f64>,
+        out: &mut [f64],
+    ) {
+        interpret_into(&f.program, args, values, out);
+        if !f.embeds {
+            return;
+        }
+        let (inner, r0, c0) = f
+            .kind
+            .embeddable()
+            .expect("only an embeddable function embeds");
+        let g = self
+            .function(inner)
+            .expect("compiled with the function it embeds");
+        let (rows, cols) = (g.program.outputs[0].rows, g.program.outputs[0].cols);
+        block.resize(rows * cols, 0.0);
+        interpret_into(&g.program, args, values, block);
+        let sizes = self.sizes();
+        let (r0, c0) = (r0.value(&sizes), c0.map_or(0, |c| c.value(&sizes)));
+        let host_cols = f.program.outputs[0].cols;
+        for (i, row) in block.chunks_exact(cols.max(1)).enumerate().take(rows) {
+            let at = (r0 + i) * host_cols + c0;
+            out[at..at + cols].copy_from_slice(row);
+        }
     }
 
     /// A human-readable report: operation counts per function before and after each pass.

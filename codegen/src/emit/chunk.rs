@@ -5,7 +5,8 @@
 //! `name_part_K`, each in a module of its own (its own codegen unit, see [`part_module`]),
 //! each writing its finished output entries into `out` and returning the temporaries still
 //! needed later in a `[f64; k]` array that the next part takes as `c`, under the same names;
-//! the public function zero-initializes `out` and calls the parts in order.
+//! the public function zero-initializes `out` and calls the parts in order. A part writes a
+//! matrix through its row-major flattening, `o[i * cols + j]`.
 
 use super::EmitOptions;
 use super::ast;
@@ -16,7 +17,7 @@ use super::plan::{Plan, Stmt, plan};
 use crate::compile::{CompiledModel, Function};
 use crate::contract::{Arg, Dim, FnKind, Shape};
 use crate::error::CodegenError;
-use crate::ir::Val;
+use crate::ir::{Inst, Val};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
@@ -137,6 +138,39 @@ pub(super) fn emit_function(
     let ret = shape_type(sh);
     let doc = doc_of(model, f.kind);
     let allow = allow();
+    if !pl.chunked() && f.embeds {
+        // Zeros, the entries of its own program that are not zero, then the block.
+        let out = &p.outputs[0];
+        let mut body = Vec::with_capacity(pl.stmts.len() + out.data.len() + 4);
+        for s in &pl.stmts {
+            if let Stmt::Let(v) = *s {
+                body.push(w.let_stmt(v)?);
+            }
+        }
+        let zero = shape_zero(sh);
+        let mut writes = Vec::new();
+        for (k, &v) in out.data.iter().enumerate() {
+            if !matches!(p.insts[v as usize], Inst::Const(c) if c.0 == 0.0) {
+                writes.push(ast::assign(target(sh, k), w.expr(v)?.0));
+            }
+        }
+        body.splice(0..0, w.input_lets());
+        body.extend(statements(quote!(let mut out = #zero;))?);
+        if !writes.is_empty() && matches!(sh, Shape::Matrix(..)) {
+            body.push(flatten());
+        }
+        body.extend(writes);
+        body.extend(statements(embed(f).expect("an embedding function"))?);
+        body.push(ast::tail(ast::path(&[&ast::ident("out")])));
+        let ps = params(f.kind, f.kind.args());
+        let head = quote! {
+            #doc
+            #allow
+            pub fn #fname(#(#ps),*) -> #ret
+        };
+        fmt.item(function(head, body)?);
+        return Ok(());
+    }
     if !pl.chunked() {
         let out = &p.outputs[0];
         let mut body = Vec::with_capacity(pl.stmts.len() + 1);
@@ -180,15 +214,85 @@ pub(super) fn emit_function(
     // Constant outputs wait for no statement: they are written by the first part.
     let zero = shape_zero(sh);
     let ps = params(f.kind, f.kind.args());
+    let place = embed(f);
     fmt.tokens(quote! {
         #doc
         #allow
         pub fn #fname(#(#ps),*) -> #ret {
             let mut out = #zero;
             #(#calls)*
+            #place
             out
         }
     })
+}
+
+/// Where output entry `k` (row-major) is written. A matrix is written through its row-major
+/// flattening `o` ([`flatten`]): one index per entry, where `out[i][j]` is two, and rustc's
+/// type checker spends most of its time on indexing.
+fn target(sh: Shape, k: usize) -> syn::Expr {
+    match sh {
+        Shape::Scalar => ast::deref(ast::path(&[&ast::ident("out")])),
+        Shape::Vector(_) => ast::index(ast::path(&[&ast::ident("out")]), k),
+        Shape::Matrix(..) => ast::index(ast::path(&[&ast::ident("o")]), k),
+    }
+}
+
+/// `let o = out.as_flattened_mut();`, for [`target`].
+fn flatten() -> syn::Stmt {
+    syn::parse_quote!(let o = out.as_flattened_mut();)
+}
+
+/// For a function that calls another for a block of its output ([`Function::embeds`]):
+/// the statements that call it and copy its output into `out`.
+fn embed(f: &Function) -> Option<TokenStream> {
+    if !f.embeds {
+        return None;
+    }
+    let (inner, r0, c0) = f.kind.embeddable()?;
+    let host = f.kind.args();
+    let mut lets = Vec::new();
+    let mut args = Vec::new();
+    for &a in inner.args() {
+        let name = format_ident!("{}", a.name());
+        let from_x = !host.contains(&a) && host.contains(&Arg::X);
+        match a {
+            Arg::Q if from_x => {
+                lets.push(quote!(let q: [f64; NQ] = ::core::array::from_fn(|i| x[i]);));
+                args.push(quote!(&q));
+            }
+            Arg::U if from_x => {
+                lets.push(quote!(let u: [f64; NU] = ::core::array::from_fn(|i| x[NQ + i]);));
+                args.push(quote!(&u));
+            }
+            _ => args.push(quote!(#name)),
+        }
+    }
+    let call = format_ident!("{}", inner.name());
+    let r0 = dim_tokens(r0);
+    let copy = match c0 {
+        Some(c0) => {
+            let c0 = dim_tokens(c0);
+            quote! {
+                for (row, b) in out[#r0..].iter_mut().zip(&block) {
+                    row[#c0..].copy_from_slice(b);
+                }
+            }
+        }
+        None => quote!(out[#r0..].copy_from_slice(&block);),
+    };
+    Some(quote! {
+        #(#lets)*
+        let block = #call(#(#args),*);
+        #copy
+    })
+}
+
+/// Tokens as statements.
+fn statements(tokens: TokenStream) -> Result<Vec<syn::Stmt>, CodegenError> {
+    let block: syn::Block =
+        syn::parse2(quote!({ #tokens })).map_err(|e| CodegenError::Syntax(e.to_string()))?;
+    Ok(block.stmts)
 }
 
 /// Write the parts of a chunked function into `fmt`; returns the calls of them.
@@ -204,14 +308,7 @@ fn parts(
     let sh = f.kind.shape();
     let ret = shape_type(sh);
     let allow = allow();
-    let target = |k: usize| -> syn::Expr {
-        let o = ast::path(&[&ast::ident("out")]);
-        match sh {
-            Shape::Scalar => ast::deref(o),
-            Shape::Vector(_) => ast::index(o, k),
-            Shape::Matrix(..) => ast::index(ast::index(o, k / out.cols), k % out.cols),
-        }
-    };
+    let target = |k: usize| target(sh, k);
     let nchunks = pl.chunks.len();
     let carries = carries(pl);
     let mut calls = Vec::new();
@@ -240,8 +337,12 @@ fn parts(
             }
             body.push(ast::tail(ast::array(ret_vals)));
         }
+        let writes = ch.iter().any(|s| matches!(s, Stmt::Out(_)));
         let mut head_lets = w.input_lets();
         head_lets.extend(w.carry_let());
+        if writes && matches!(sh, Shape::Matrix(..)) {
+            head_lets.push(flatten());
+        }
         body.splice(0..0, head_lets);
         let part = format_ident!("{}_part_{}", f.kind.name(), ci);
         let mut ps = params(f.kind, &w.used_args);
@@ -264,7 +365,7 @@ fn parts(
             let prev = format_ident!("c{}", ci);
             call_args.push(quote!(&#prev));
         }
-        if ch.iter().any(|s| matches!(s, Stmt::Out(_))) {
+        if writes {
             ps.push(quote!(out: &mut #ret));
             call_args.push(quote!(&mut out));
         }
