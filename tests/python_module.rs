@@ -64,9 +64,19 @@ fn venv(dir: &Path) -> Result<PathBuf, String> {
         "install",
         "--quiet",
         "--disable-pip-version-check",
-        "maturin",
         "numpy",
         "scipy",
+    ]))?;
+    // maturin into the environment's own `bin/` even when the system site has one (which
+    // pip would otherwise count as installed, leaving no `bin/maturin` here).
+    sh(Command::new(&py).args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+        "--ignore-installed",
+        "maturin",
     ]))?;
     Ok(py)
 }

@@ -346,6 +346,13 @@ impl FnKind {
         }
     }
 
+    /// [`Self::embeddable`] for a model's sizes: the function, and the row and column where
+    /// its block starts.
+    pub fn embeddable_at(self, s: &Sizes) -> Option<(FnKind, usize, usize)> {
+        self.embeddable()
+            .map(|(k, r, c)| (k, r.value(s), c.map_or(0, |c| c.value(s))))
+    }
+
     /// Does the function take the full state `x` (rather than `q` and `u`)?
     pub fn takes_x(self) -> bool {
         self.args().contains(&Arg::X)

@@ -238,13 +238,12 @@ fn embedding(ctx: &Context, o: &Outputs) -> Vec<FnKind> {
     FnKind::ALL
         .into_iter()
         .filter(|&host| {
-            let Some((inner, r0, c0)) = host.embeddable() else {
+            let Some((inner, r0, c0)) = host.embeddable_at(&sizes) else {
                 return false;
             };
             let (Some(h), Some(b)) = (output_of(o, host), output_of(o, inner)) else {
                 return false;
             };
-            let (r0, c0) = (r0.value(&sizes), c0.map_or(0, |c| c.value(&sizes)));
             let fits = r0 + b.rows <= h.rows && c0 + b.cols <= h.cols;
             fits && (0..b.rows).all(|i| (0..b.cols).all(|j| h.get(r0 + i, c0 + j) == b.get(i, j)))
                 // A block of zeros is no saving (and an unconstrained model's is not one).
@@ -257,10 +256,10 @@ fn embedding(ctx: &Context, o: &Outputs) -> Vec<FnKind> {
 /// own program computes when it calls the other function for the block.
 fn without_block(ctx: &Context, o: &Outputs, host: FnKind) -> Matrix {
     let h = output_of(o, host).expect("an embeddable function").clone();
-    let (inner, r0, c0) = host.embeddable().expect("an embeddable function");
+    let (inner, r0, c0) = host
+        .embeddable_at(&sizes(o))
+        .expect("an embeddable function");
     let b = output_of(o, inner).expect("an embeddable function");
-    let sizes = sizes(o);
-    let (r0, c0) = (r0.value(&sizes), c0.map_or(0, |c| c.value(&sizes)));
     let mut m = h;
     for i in 0..b.rows {
         for j in 0..b.cols {

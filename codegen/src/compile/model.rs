@@ -208,7 +208,7 @@ impl CompiledModel {
         }
         let (inner, r0, c0) = f
             .kind
-            .embeddable()
+            .embeddable_at(&self.sizes())
             .expect("only an embeddable function embeds");
         let g = self
             .function(inner)
@@ -216,8 +216,6 @@ impl CompiledModel {
         let (rows, cols) = (g.program.outputs[0].rows, g.program.outputs[0].cols);
         block.resize(rows * cols, 0.0);
         interpret_into(&g.program, args, values, block);
-        let sizes = self.sizes();
-        let (r0, c0) = (r0.value(&sizes), c0.map_or(0, |c| c.value(&sizes)));
         let host_cols = f.program.outputs[0].cols;
         for (i, row) in block.chunks_exact(cols.max(1)).enumerate().take(rows) {
             let at = (r0 + i) * host_cols + c0;

@@ -61,17 +61,15 @@ pub type Model = CartPendulum2;
     clippy::similar_names
 )]
 pub fn mass_matrix(q: &[f64; NQ], p: &[f64; NP]) -> [[f64; NU]; NU] {
-    let w3 = p[3] + p[5];
-    let (w7, w8) = libm::sincos(q[1]);
-    let w11 = -(w3 * (p[2] * w7));
-    let (w14, w15) = libm::sincos(q[2]);
-    let w18 = -(w14 * (p[5] * p[4]));
-    let w26 = p[5] * (p[2] * (p[4] * (w7 * w14 + w8 * w15)));
-    [
-        [p[1] + w3, w11, w18],
-        [w11, w3 * (p[2] * p[2]), w26],
-        [w18, w26, p[5] * (p[4] * p[4])],
-    ]
+    let &[_, q1, q2, ..] = q;
+    let &[_, p1, p2, p3, p4, p5, ..] = p;
+    let w3 = p3 + p5;
+    let (w7, w8) = libm::sincos(q1);
+    let w11 = -(w3 * (p2 * w7));
+    let (w14, w15) = libm::sincos(q2);
+    let w18 = -(w14 * (p5 * p4));
+    let w26 = p5 * (p2 * (p4 * (w7 * w14 + w8 * w15)));
+    [[p1 + w3, w11, w18], [w11, w3 * (p2 * p2), w26], [w18, w26, p5 * (p4 * p4)]]
 }
 /// The forcing vector `f(q, u, r, t)` of `cart_pendulum_2` (length `NU`), from `M u̇ = f`.
 ///
@@ -91,17 +89,21 @@ pub fn forcing(
     _t: f64,
     p: &[f64; NP],
 ) -> [f64; NU] {
-    let (w5, w6) = libm::sincos(q[1]);
-    let w8 = p[2] * (u[1] * u[1]);
+    let &[_, q1, q2, ..] = q;
+    let &[_, u1, u2, ..] = u;
+    let &[r0, ..] = r;
+    let &[p0, _, p2, p3, p4, p5, ..] = p;
+    let (w5, w6) = libm::sincos(q1);
+    let w8 = p2 * (u1 * u1);
     let w9 = w6 * w8;
-    let (w15, w16) = libm::sincos(q[2]);
-    let w18 = p[4] * (u[2] * u[2]);
-    let w21 = p[5] * (w9 + w16 * w18);
+    let (w15, w16) = libm::sincos(q2);
+    let w18 = p4 * (u2 * u2);
+    let w21 = p5 * (w9 + w16 * w18);
     let w28 = w5 * w8 + w15 * w18;
     [
-        w21 + (r[0] + p[3] * w9),
-        p[2] * (w6 * (p[5] * w28 - p[0] * (p[3] + p[5])) - w5 * w21),
-        p[4] * (p[5] * (w16 * (w28 - p[0])) - w15 * w21),
+        w21 + (r0 + p3 * w9),
+        p2 * (w6 * (p5 * w28 - p0 * (p3 + p5)) - w5 * w21),
+        p4 * (p5 * (w16 * (w28 - p0)) - w15 * w21),
     ]
 }
 /// The full mass matrix `M_full(x)` of `cart_pendulum_2` (`NX × NX`, row-major) over the state `x = [q; u]`, from `M_full ẋ = F_full`.
@@ -116,19 +118,21 @@ pub fn forcing(
     clippy::similar_names
 )]
 pub fn mass_matrix_full(x: &[f64; NX], p: &[f64; NP]) -> [[f64; NX]; NX] {
-    let w5 = p[3] + p[5];
-    let (w9, w10) = libm::sincos(x[1]);
-    let w13 = -(w5 * (p[2] * w9));
-    let (w16, w17) = libm::sincos(x[2]);
-    let w20 = -(w16 * (p[5] * p[4]));
-    let w28 = p[5] * (p[2] * (p[4] * (w9 * w16 + w10 * w17)));
+    let &[_, x1, x2, ..] = x;
+    let &[_, p1, p2, p3, p4, p5, ..] = p;
+    let w5 = p3 + p5;
+    let (w9, w10) = libm::sincos(x1);
+    let w13 = -(w5 * (p2 * w9));
+    let (w16, w17) = libm::sincos(x2);
+    let w20 = -(w16 * (p5 * p4));
+    let w28 = p5 * (p2 * (p4 * (w9 * w16 + w10 * w17)));
     [
         [1f64, 0f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 1f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 0f64, 1f64, 0f64, 0f64, 0f64],
-        [0f64, 0f64, 0f64, p[1] + w5, w13, w20],
-        [0f64, 0f64, 0f64, w13, w5 * (p[2] * p[2]), w28],
-        [0f64, 0f64, 0f64, w20, w28, p[5] * (p[4] * p[4])],
+        [0f64, 0f64, 0f64, p1 + w5, w13, w20],
+        [0f64, 0f64, 0f64, w13, w5 * (p2 * p2), w28],
+        [0f64, 0f64, 0f64, w20, w28, p5 * (p4 * p4)],
     ]
 }
 /// The full forcing vector `F_full(x, r, t)` of `cart_pendulum_2` (length `NX`), from `M_full ẋ = F_full`.
@@ -143,20 +147,23 @@ pub fn mass_matrix_full(x: &[f64; NX], p: &[f64; NP]) -> [[f64; NX]; NX] {
     clippy::similar_names
 )]
 pub fn forcing_full(x: &[f64; NX], r: &[f64; NR], _t: f64, p: &[f64; NP]) -> [f64; NX] {
-    let (w7, w8) = libm::sincos(x[1]);
-    let w10 = p[2] * (x[4] * x[4]);
+    let &[_, x1, x2, x3, x4, x5, ..] = x;
+    let &[r0, ..] = r;
+    let &[p0, _, p2, p3, p4, p5, ..] = p;
+    let (w7, w8) = libm::sincos(x1);
+    let w10 = p2 * (x4 * x4);
     let w11 = w8 * w10;
-    let (w16, w17) = libm::sincos(x[2]);
-    let w19 = p[4] * (x[5] * x[5]);
-    let w22 = p[5] * (w11 + w17 * w19);
+    let (w16, w17) = libm::sincos(x2);
+    let w19 = p4 * (x5 * x5);
+    let w22 = p5 * (w11 + w17 * w19);
     let w29 = w7 * w10 + w16 * w19;
     [
-        x[3],
-        x[4],
-        x[5],
-        w22 + (r[0] + p[3] * w11),
-        p[2] * (w8 * (p[5] * w29 - p[0] * (p[3] + p[5])) - w7 * w22),
-        p[4] * (p[5] * (w17 * (w29 - p[0])) - w16 * w22),
+        x3,
+        x4,
+        x5,
+        w22 + (r0 + p3 * w11),
+        p2 * (w8 * (p5 * w29 - p0 * (p3 + p5)) - w7 * w22),
+        p4 * (p5 * (w17 * (w29 - p0)) - w16 * w22),
     ]
 }
 /// The Jacobian `∂F_full/∂x` of `cart_pendulum_2` (`NX × NX`, row-major: `out[i][j] = ∂F_full[i]/∂x[j]`), by symbolic differentiation.
@@ -176,47 +183,49 @@ pub fn forcing_full_jacobian_x(
     _t: f64,
     p: &[f64; NP],
 ) -> [[f64; NX]; NX] {
-    let (w5, w6) = libm::sincos(x[1]);
-    let w8 = p[2] * (x[4] * x[4]);
+    let &[_, x1, x2, _, x4, x5, ..] = x;
+    let &[p0, _, p2, p3, p4, p5, ..] = p;
+    let (w5, w6) = libm::sincos(x1);
+    let w8 = p2 * (x4 * x4);
     let w9 = w6 * w8;
-    let (w14, w15) = libm::sincos(x[2]);
-    let w17 = p[4] * (x[5] * x[5]);
+    let (w14, w15) = libm::sincos(x2);
+    let w17 = p4 * (x5 * x5);
     let w18 = w15 * w17;
-    let w21 = p[5] * (w9 + w18);
+    let w21 = p5 * (w9 + w18);
     let w24 = w5 * w8;
     let w25 = w14 * w17;
     let w26 = w24 + w25;
-    let w32 = p[5] * w24;
-    let w49 = p[5] * w25;
-    let w65 = x[4] * p[2];
+    let w32 = p5 * w24;
+    let w49 = p5 * w25;
+    let w65 = x4 * p2;
     let w66 = w6 * w65;
-    let w71 = 2f64 * (p[5] * w66);
+    let w71 = 2f64 * (p5 * w66);
     let w73 = w5 * w65;
-    let w87 = x[5] * p[4];
-    let w90 = 2f64 * (p[5] * (w15 * w87));
+    let w87 = x5 * p4;
+    let w90 = 2f64 * (p5 * (w15 * w87));
     let w91 = w14 * w87;
     [
         [0f64, 0f64, 0f64, 1f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 1f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 0f64, 1f64],
-        [0f64, -(p[3] * w24 + w32), -w49, 0f64, p[3] * (w66 * 2f64) + w71, w90],
+        [0f64, -(p3 * w24 + w32), -w49, 0f64, p3 * (w66 * 2f64) + w71, w90],
         [
             0f64,
-            p[2]
-                * (w6 * (w9 * p[5]) - w5 * (p[5] * w26 - p[0] * (p[3] + p[5]))
+            p2
+                * (w6 * (w9 * p5) - w5 * (p5 * w26 - p0 * (p3 + p5))
                     + (w5 * w32 - w6 * w21)),
-            p[2] * (w6 * (p[5] * w18) + w5 * w49),
+            p2 * (w6 * (p5 * w18) + w5 * w49),
             0f64,
-            -(p[2] * (w5 * w71 - 2f64 * (w6 * (p[5] * w73)))),
-            -(p[2] * (w5 * w90 - 2f64 * (w6 * (p[5] * w91)))),
+            -(p2 * (w5 * w71 - 2f64 * (w6 * (p5 * w73)))),
+            -(p2 * (w5 * w90 - 2f64 * (w6 * (p5 * w91)))),
         ],
         [
             0f64,
-            p[4] * (p[5] * (w9 * w15) + w14 * w32),
-            p[4] * (p[5] * (w15 * w18 - w14 * (w26 - p[0])) + (w14 * w49 - w15 * w21)),
+            p4 * (p5 * (w9 * w15) + w14 * w32),
+            p4 * (p5 * (w15 * w18 - w14 * (w26 - p0)) + (w14 * w49 - w15 * w21)),
             0f64,
-            p[4] * (p[5] * (2f64 * (w15 * w73)) - w14 * w71),
-            p[4] * (p[5] * (2f64 * (w15 * w91)) - w14 * w90),
+            p4 * (p5 * (2f64 * (w15 * w73)) - w14 * w71),
+            p4 * (p5 * (2f64 * (w15 * w91)) - w14 * w90),
         ],
     ]
 }
@@ -255,26 +264,22 @@ pub fn mass_matrix_full_times_jacobian_x(
     v: &[f64; NX],
     p: &[f64; NP],
 ) -> [[f64; NX]; NX] {
-    let w2 = p[3] + p[5];
-    let (w7, w8) = libm::sincos(x[1]);
-    let (w12, w13) = libm::sincos(x[2]);
-    let w24 = p[5] * (p[2] * (p[4] * (w8 * w12 - w7 * w13)));
-    let w25 = v[5] * w24;
-    let w30 = v[4] * w24;
+    let &[_, x1, x2, ..] = x;
+    let &[_, _, _, v3, v4, v5, ..] = v;
+    let &[_, _, p2, p3, p4, p5, ..] = p;
+    let w2 = p3 + p5;
+    let (w7, w8) = libm::sincos(x1);
+    let (w12, w13) = libm::sincos(x2);
+    let w24 = p5 * (p2 * (p4 * (w8 * w12 - w7 * w13)));
+    let w25 = v5 * w24;
+    let w30 = v4 * w24;
     [
         [0f64, 0f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 0f64, 0f64],
-        [
-            0f64,
-            -(w8 * (v[4] * (w2 * p[2]))),
-            -(w13 * (v[5] * (p[5] * p[4]))),
-            0f64,
-            0f64,
-            0f64,
-        ],
-        [0f64, w25 - w8 * (p[2] * (w2 * v[3])), -w25, 0f64, 0f64, 0f64],
-        [0f64, w30, -(w30 + w13 * (p[4] * (p[5] * v[3]))), 0f64, 0f64, 0f64],
+        [0f64, -(w8 * (v4 * (w2 * p2))), -(w13 * (v5 * (p5 * p4))), 0f64, 0f64, 0f64],
+        [0f64, w25 - w8 * (p2 * (w2 * v3)), -w25, 0f64, 0f64, 0f64],
+        [0f64, w30, -(w30 + w13 * (p4 * (p5 * v3))), 0f64, 0f64, 0f64],
     ]
 }
 /// The state derivative `ẋ` of `cart_pendulum_2` (length `NX`): solves `M_full(x) ẋ = F_full(x, r, t)`.
@@ -291,28 +296,31 @@ pub fn mass_matrix_full_times_jacobian_x(
     clippy::similar_names
 )]
 pub fn rhs(_t: f64, x: &[f64; NX], r: &[f64; NR], p: &[f64; NP]) -> [f64; NX] {
-    let (w7, w8) = libm::sincos(x[1]);
-    let w10 = p[2] * (x[4] * x[4]);
+    let &[_, x1, x2, x3, x4, x5, ..] = x;
+    let &[r0, ..] = r;
+    let &[p0, p1, p2, p3, p4, p5, ..] = p;
+    let (w7, w8) = libm::sincos(x1);
+    let w10 = p2 * (x4 * x4);
     let w11 = w8 * w10;
-    let (w17, w18) = libm::sincos(x[2]);
-    let w20 = p[4] * (x[5] * x[5]);
-    let w23 = p[5] * (w11 + w18 * w20);
-    let w25 = w23 + (r[0] + p[3] * w11);
-    let w27 = p[3] + p[5];
+    let (w17, w18) = libm::sincos(x2);
+    let w20 = p4 * (x5 * x5);
+    let w23 = p5 * (w11 + w18 * w20);
+    let w25 = w23 + (r0 + p3 * w11);
+    let w27 = p3 + p5;
     let w30 = w7 * w10 + w17 * w20;
-    let w47 = w27 * (p[2] * w7);
-    let w51 = w17 * (p[5] * p[4]);
-    let w60 = 1f64 / (w27 + p[1]);
+    let w47 = w27 * (p2 * w7);
+    let w51 = w17 * (p5 * p4);
+    let w60 = 1f64 / (w27 + p1);
     let w61 = w47 * w60;
     let w62 = w51 * w60;
-    let w65 = 1f64 / (w27 * (p[2] * p[2]) - w47 * w61);
-    let w67 = p[2] * (p[5] * (p[4] * (w7 * w17 + w8 * w18))) - w51 * w61;
+    let w65 = 1f64 / (w27 * (p2 * p2) - w47 * w61);
+    let w67 = p2 * (p5 * (p4 * (w7 * w17 + w8 * w18))) - w51 * w61;
     let w68 = w65 * w67;
-    let w75 = p[2] * (w8 * (p[5] * w30 - p[0] * w27) - w7 * w23) + w25 * w61;
-    let w80 = 1f64 / (p[5] * (p[4] * p[4]) - w51 * w62 - w67 * w68)
-        * (p[4] * (p[5] * (w18 * (w30 - p[0])) - w17 * w23) + w25 * w62 - w68 * w75);
+    let w75 = p2 * (w8 * (p5 * w30 - p0 * w27) - w7 * w23) + w25 * w61;
+    let w80 = 1f64 / (p5 * (p4 * p4) - w51 * w62 - w67 * w68)
+        * (p4 * (p5 * (w18 * (w30 - p0)) - w17 * w23) + w25 * w62 - w68 * w75);
     let w83 = w65 * w75 - w68 * w80;
-    [x[3], x[4], x[5], w25 * w60 + w61 * w83 + w62 * w80, w83, w80]
+    [x3, x4, x5, w25 * w60 + w61 * w83 + w62 * w80, w83, w80]
 }
 /// The total mechanical energy `T + V` of `cart_pendulum_2` at `x = [q; u]`.
 ///
@@ -326,18 +334,18 @@ pub fn rhs(_t: f64, x: &[f64; NX], r: &[f64; NR], p: &[f64; NP]) -> [f64; NX] {
     clippy::similar_names
 )]
 pub fn total_energy(x: &[f64; NX], p: &[f64; NP]) -> f64 {
-    let (w4, w5) = libm::sincos(x[1]);
-    let (w11, w12) = libm::sincos(x[2]);
-    let w22 = p[2] * x[4];
-    let w24 = x[3] - w4 * w22;
-    let w33 = p[4] * x[5];
+    let &[_, x1, x2, x3, x4, x5, ..] = x;
+    let &[p0, p1, p2, p3, p4, p5, ..] = p;
+    let (w4, w5) = libm::sincos(x1);
+    let (w11, w12) = libm::sincos(x2);
+    let w22 = p2 * x4;
+    let w24 = x3 - w4 * w22;
+    let w33 = p4 * x5;
     let w35 = w24 - w11 * w33;
     let w39 = w5 * w22 + w12 * w33;
-    p[3]
-        * (w4 * (p[0] * p[2])
-            + (w24 * w24 + w5 * w5 * (p[2] * p[2] * (x[4] * x[4]))) * 0.5f64)
-        + (p[5] * (p[0] * (p[2] * w4 + p[4] * w11) + (w35 * w35 + w39 * w39) * 0.5f64)
-            + p[1] * (x[3] * x[3]) * 0.5f64)
+    p3 * (w4 * (p0 * p2) + (w24 * w24 + w5 * w5 * (p2 * p2 * (x4 * x4))) * 0.5f64)
+        + (p5 * (p0 * (p2 * w4 + p4 * w11) + (w35 * w35 + w39 * w39) * 0.5f64)
+            + p1 * (x3 * x3) * 0.5f64)
 }
 /// The positions of the drawn points of `cart_pendulum_2` (`NVP × 3`: row k is point [`VISUAL_POINTS`]`[k]`, its x, y, z in the inertial frame).
 ///
@@ -351,11 +359,13 @@ pub fn total_energy(x: &[f64; NX], p: &[f64; NP]) -> f64 {
     clippy::similar_names
 )]
 pub fn point_positions(q: &[f64; NQ], p: &[f64; NP]) -> [[f64; 3]; NVP] {
-    let (w4, w5) = libm::sincos(q[1]);
-    let w7 = q[0] + p[2] * w5;
-    let w8 = p[2] * w4;
-    let (w11, w12) = libm::sincos(q[2]);
-    [[q[0], 0f64, 0f64], [w7, w8, 0f64], [w7 + p[4] * w12, w8 + p[4] * w11, 0f64]]
+    let &[q0, q1, q2, ..] = q;
+    let &[_, _, p2, _, p4, ..] = p;
+    let (w4, w5) = libm::sincos(q1);
+    let w7 = q0 + p2 * w5;
+    let w8 = p2 * w4;
+    let (w11, w12) = libm::sincos(q2);
+    [[q0, 0f64, 0f64], [w7, w8, 0f64], [w7 + p4 * w12, w8 + p4 * w11, 0f64]]
 }
 /// One classical Runge–Kutta (RK4) step of `ẋ = rhs(t, x, r, p)` from `t` to `t + dt`, with the input `r` held over the step; `x` is updated in place (no allocation):
 ///
