@@ -18,7 +18,7 @@ trap 'rm -rf "$tmp"' EXIT
 echo "| n | build wall | build CPU | peak RSS | lib.rs |"
 echo "|---|---|---|---|---|"
 for n in "${ns[@]}"; do
-  "$PYDY_GEN" --links "$n" --max-links "$((n > 100 ? n : 100))" -o "$tmp/crate_$n" >/dev/null
+  "$PYDY_GEN" -q --links "$n" --max-links "$((n > 100 ? n : 100))" -o "$tmp/crate_$n" >/dev/null
   out=$( { /usr/bin/time -v cargo build --release -q --manifest-path "$tmp/crate_$n/Cargo.toml" \
            --target-dir "$tmp/target_$n"; } 2>&1 )
   wall=$(echo "$out" | awk -F': ' '/Elapsed \(wall clock\)/ {n = split($2, t, ":"); s = 0; for (i = 1; i <= n; i++) s = s * 60 + t[i]; printf "%.1f s", s}')

@@ -58,26 +58,20 @@ fn venv(dir: &Path) -> Result<PathBuf, String> {
         .args(["-m", "venv", "--system-site-packages"])
         .arg(dir))?;
     let py = dir.join("bin/python");
-    sh(Command::new(&py).args([
-        "-m",
-        "pip",
-        "install",
-        "--quiet",
-        "--disable-pip-version-check",
-        "numpy",
-        "scipy",
-    ]))?;
+    let pip = |packages: &[&str]| {
+        let head = [
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+        ];
+        sh(Command::new(&py).args(head).args(packages))
+    };
+    pip(&["numpy", "scipy"])?;
     // maturin into the environment's own `bin/` even when the system site has one (which
     // pip would otherwise count as installed, leaving no `bin/maturin` here).
-    sh(Command::new(&py).args([
-        "-m",
-        "pip",
-        "install",
-        "--quiet",
-        "--disable-pip-version-check",
-        "--ignore-installed",
-        "maturin",
-    ]))?;
+    pip(&["--ignore-installed", "maturin"])?;
     Ok(py)
 }
 

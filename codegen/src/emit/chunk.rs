@@ -138,70 +138,21 @@ pub(super) fn emit_function(
     let ret = shape_type(sh);
     let doc = doc_of(model, f.kind);
     let allow = allow();
-    if !pl.chunked() && f.embeds {
-        // Zeros, the entries of its own program that are not zero, then the block.
-        let out = &p.outputs[0];
-        let mut body = Vec::with_capacity(pl.stmts.len() + out.data.len() + 4);
-        for s in &pl.stmts {
-            if let Stmt::Let(v) = *s {
-                body.push(w.let_stmt(v)?);
-            }
-        }
-        let zero = shape_zero(sh);
-        let mut writes = Vec::new();
-        for (k, &v) in out.data.iter().enumerate() {
-            if !matches!(p.insts[v as usize], Inst::Const(c) if c.0 == 0.0) {
-                writes.push(ast::assign(target(sh, k), w.expr(v)?.0));
-            }
-        }
-        body.splice(0..0, w.input_lets());
-        body.extend(statements(quote!(let mut out = #zero;))?);
-        if !writes.is_empty() && matches!(sh, Shape::Matrix(..)) {
-            body.push(flatten());
-        }
-        body.extend(writes);
-        body.extend(statements(embed(f).expect("an embedding function"))?);
-        body.push(ast::tail(ast::path(&[&ast::ident("out")])));
-        let ps = params(f.kind, f.kind.args());
-        let head = quote! {
-            #doc
-            #allow
-            pub fn #fname(#(#ps),*) -> #ret
-        };
-        fmt.item(function(head, body)?);
-        return Ok(());
-    }
     if !pl.chunked() {
-        let out = &p.outputs[0];
         let mut body = Vec::with_capacity(pl.stmts.len() + 1);
         for s in &pl.stmts {
             if let Stmt::Let(v) = *s {
                 body.push(w.let_stmt(v)?);
             }
         }
-        let mut entries = Vec::with_capacity(out.data.len());
-        for &v in &out.data {
-            entries.push(w.expr(v)?.0);
-        }
-        let value = match sh {
-            Shape::Scalar => entries.pop().expect("one entry"),
-            Shape::Vector(_) => ast::array(entries),
-            Shape::Matrix(..) => {
-                if out.cols == 0 {
-                    ast::array((0..out.rows).map(|_| ast::array(Vec::new())).collect())
-                } else {
-                    let mut rows = Vec::with_capacity(out.rows);
-                    let mut it = entries.into_iter();
-                    for _ in 0..out.rows {
-                        rows.push(ast::array(it.by_ref().take(out.cols).collect()));
-                    }
-                    ast::array(rows)
-                }
-            }
+        let ps = if f.embeds {
+            body.extend(entries_then_block(f, &mut w)?);
+            params(f.kind, f.kind.args())
+        } else {
+            body.push(ast::tail(literal(f, &mut w)?));
+            params(f.kind, &w.used_args)
         };
-        body.push(ast::tail(value));
         body.splice(0..0, w.input_lets());
-        let ps = params(f.kind, &w.used_args);
         let head = quote! {
             #doc
             #allow
@@ -241,6 +192,55 @@ fn target(sh: Shape, k: usize) -> syn::Expr {
 /// `let o = out.as_flattened_mut();`, for [`target`].
 fn flatten() -> syn::Stmt {
     syn::parse_quote!(let o = out.as_flattened_mut();)
+}
+
+/// The whole output of an unchunked function as one literal.
+fn literal(f: &Function, w: &mut ExprWriter<'_>) -> Result<syn::Expr, CodegenError> {
+    let out = &f.program.outputs[0];
+    let mut entries = Vec::with_capacity(out.data.len());
+    for &v in &out.data {
+        entries.push(w.expr(v)?.0);
+    }
+    Ok(match f.kind.shape() {
+        Shape::Scalar => entries.pop().expect("one entry"),
+        Shape::Vector(_) => ast::array(entries),
+        Shape::Matrix(..) => {
+            if out.cols == 0 {
+                ast::array((0..out.rows).map(|_| ast::array(Vec::new())).collect())
+            } else {
+                let mut rows = Vec::with_capacity(out.rows);
+                let mut it = entries.into_iter();
+                for _ in 0..out.rows {
+                    rows.push(ast::array(it.by_ref().take(out.cols).collect()));
+                }
+                ast::array(rows)
+            }
+        }
+    })
+}
+
+/// The end of an unchunked function that calls another for a block ([`embed`]): zeros,
+/// the entries of its own program that are not zero, the block, and `out`.
+fn entries_then_block(
+    f: &Function,
+    w: &mut ExprWriter<'_>,
+) -> Result<Vec<syn::Stmt>, CodegenError> {
+    let (p, sh) = (&f.program, f.kind.shape());
+    let zero = shape_zero(sh);
+    let mut writes = Vec::new();
+    for (k, &v) in p.outputs[0].data.iter().enumerate() {
+        if !matches!(p.insts[v as usize], Inst::Const(c) if c.0 == 0.0) {
+            writes.push(ast::assign(target(sh, k), w.expr(v)?.0));
+        }
+    }
+    let mut body = statements(quote!(let mut out = #zero;))?;
+    if !writes.is_empty() && matches!(sh, Shape::Matrix(..)) {
+        body.push(flatten());
+    }
+    body.extend(writes);
+    body.extend(statements(embed(f).expect("an embedding function"))?);
+    body.push(ast::tail(ast::path(&[&ast::ident("out")])));
+    Ok(body)
 }
 
 /// For a function that calls another for a block of its output ([`Function::embeds`]):
