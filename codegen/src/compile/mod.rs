@@ -246,8 +246,8 @@ fn embedding(ctx: &Context, o: &Outputs) -> Vec<FnKind> {
             };
             let fits = r0 + b.rows <= h.rows && c0 + b.cols <= h.cols;
             fits && (0..b.rows).all(|i| (0..b.cols).all(|j| h.get(r0 + i, c0 + j) == b.get(i, j)))
-                // A block of zeros is no saving (and an unconstrained model's is not one).
-                && (0..b.data.len()).any(|k| !ctx.is_zero(b.data[k]))
+                // Calling for a block of zeros would save nothing.
+                && b.data.iter().any(|&e| !ctx.is_zero(e))
         })
         .collect()
 }
@@ -255,12 +255,11 @@ fn embedding(ctx: &Context, o: &Outputs) -> Vec<FnKind> {
 /// `host`'s matrix with its embedded block ([`FnKind::embeddable`]) set to zero: what its
 /// own program computes when it calls the other function for the block.
 fn without_block(ctx: &Context, o: &Outputs, host: FnKind) -> Matrix {
-    let h = output_of(o, host).expect("an embeddable function").clone();
+    let mut m = output_of(o, host).expect("an embeddable function").clone();
     let (inner, r0, c0) = host
         .embeddable_at(&sizes(o))
         .expect("an embeddable function");
     let b = output_of(o, inner).expect("an embeddable function");
-    let mut m = h;
     for i in 0..b.rows {
         for j in 0..b.cols {
             m.data[(r0 + i) * m.cols + c0 + j] = ctx.zero();

@@ -11,7 +11,7 @@
 use super::EmitOptions;
 use super::ast;
 use super::expr::{ExprWriter, Math, lit_usize};
-use super::format::{Formatter, function};
+use super::format::{Formatter, function, syntax};
 use super::module::doc_lines;
 use super::plan::{Plan, Stmt, plan};
 use crate::compile::{CompiledModel, Function};
@@ -290,8 +290,7 @@ fn embed(f: &Function) -> Option<TokenStream> {
 
 /// Tokens as statements.
 fn statements(tokens: TokenStream) -> Result<Vec<syn::Stmt>, CodegenError> {
-    let block: syn::Block =
-        syn::parse2(quote!({ #tokens })).map_err(|e| CodegenError::Syntax(e.to_string()))?;
+    let block: syn::Block = syn::parse2(quote!({ #tokens })).map_err(syntax)?;
     Ok(block.stmts)
 }
 
@@ -412,7 +411,7 @@ fn part_module(name: &proc_macro2::Ident, f: syn::Item) -> Result<syn::Item, Cod
             use super::*;
         }
     })
-    .map_err(|e| CodegenError::Syntax(e.to_string()))?;
+    .map_err(syntax)?;
     m.content.as_mut().expect("an inline module").1.push(f);
     Ok(syn::Item::Mod(m))
 }

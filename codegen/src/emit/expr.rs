@@ -8,7 +8,9 @@
 //! made type checking the larger part of the crate's build. Numbers are
 //! `Literal::f64_suffixed` after a finiteness check; a `let` value is its name `wN`, also in
 //! a later part of a chunked function, which takes the carried values under the same names
-//! (`let &[w3, w8] = c;`, [`ExprWriter::carry_let`]). With [`Math::Libm`] the elementary functions are `libm`
+//! (`let &[w3, w8] = c;`, [`ExprWriter::carry_let`]).
+//!
+//! With [`Math::Libm`] the elementary functions are `libm`
 //! calls (`libm::sin(a)`, `libm::sincos(a)`) and `powi` the module's own helper, for
 //! `#![no_std]` code; with [`Math::Std`] they are `f64` methods (`a.sin()`, `a.powi(k)`),
 //! which is what the interpreter computes bit for bit.

@@ -16,7 +16,8 @@ pub(super) struct Formatter {
     text: String,
 }
 
-fn syntax(e: syn::Error) -> CodegenError {
+/// A `syn` error as the emitter's error.
+pub(super) fn syntax(e: syn::Error) -> CodegenError {
     CodegenError::Syntax(e.to_string())
 }
 

@@ -10,7 +10,7 @@
 
 use super::chunk::{doc_of, emit_function};
 use super::expr::{Math, lit_f64, lit_usize};
-use super::format::Formatter;
+use super::format::{Formatter, syntax};
 use super::runtime::runtime_impl;
 use super::{EmitOptions, RuntimeImpl, Target, ident};
 use crate::compile::{CompiledModel, RhsSolve};
@@ -46,7 +46,7 @@ fn str_array(names: &[String]) -> TokenStream {
 /// The function `name` of the source file `source` (one of the numeric solves of
 /// [`crate::ir`]), as a private item.
 fn kernel(source: &str, name: &str) -> Result<TokenStream, CodegenError> {
-    let file = syn::parse_file(source).map_err(|e| CodegenError::Syntax(e.to_string()))?;
+    let file = syn::parse_file(source).map_err(syntax)?;
     let mut f = file
         .items
         .into_iter()
