@@ -22,8 +22,8 @@ import mpmath as mp
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCRIPT = os.environ.get('MODEL_SYMPY', '/work/shared/reference/tools/model_sympy.py')
-SHARED = os.path.dirname(os.path.dirname(SCRIPT))
+SCRIPT = os.environ.get('MODEL_SYMPY', os.path.join(ROOT, 'tools', 'model_sympy.py'))
+SHARED = os.path.join(ROOT, 'tests', 'data', 'shared_examples')  # copies of the design's example references
 sys.path.insert(0, os.path.dirname(SCRIPT))
 
 FAILED = []
@@ -101,14 +101,14 @@ def rolling_disc():
         err = max(err, maxabs(cs['xdot'][3:], exp))
     check('rolling_disc', "u' = test_rolling_disc's closed form at the ref. states", err, 1e-13)
     check('rolling_disc', 'all eigenvalues 0 at u2 = 1/sqrt(3), r = g = m = 1', eig_abs_max(d['linearization']), 1e-12)
-    sh = json.load(open(os.path.join(SHARED, 'models/rolling_disc.reference.json')))
+    sh = json.load(open(os.path.join(SHARED, 'rolling_disc.reference.json')))
     same = all(sh[k] == d[k] for k in sh if k != 'generator')
     check('rolling_disc', 'identical to the shared example reference', 0.0 if same else 1.0, 0.0)
 
 
 def cart_pendulum_2_general():
     d = ref('cart_pendulum_2_general')
-    sh = json.load(open(os.path.join(SHARED, 'models/cart_pendulum_2.reference.json')))
+    sh = json.load(open(os.path.join(SHARED, 'cart_pendulum_2.reference.json')))
     same = all(sh[k] == d[k] for k in sh if k not in ('generator', 'model'))
     check('cart_pendulum_2_general', 'identical to the shared example reference', 0.0 if same else 1.0, 0.0)
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerate the SymPy reference values of the general model files (models/*.toml that are
 # not first-version `[system]` files) into tests/data/models/NAME.reference.json, with the
-# shared executable meaning of the format (model_sympy.py, SymPy 1.14). Not needed at test
+# executable meaning of the format (tools/model_sympy.py, SymPy 1.14). Not needed at test
 # time; the JSON files are committed.
 #   tools/make_model_refs.sh              # every general model
 #   tools/make_model_refs.sh four_bar     # only these (names without .toml)
@@ -10,7 +10,7 @@
 # --cases 0) at those speeds, as committed (about 4 minutes each).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-script=${MODEL_SYMPY:-/work/shared/reference/tools/model_sympy.py}
+script=${MODEL_SYMPY:-tools/model_sympy.py}
 mkdir -p tests/data/models
 if [ $# -gt 0 ]; then
   files=(); for n in "$@"; do files+=("models/$n.toml"); done

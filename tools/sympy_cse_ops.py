@@ -24,7 +24,7 @@ import sympy as sm
 
 
 def load_meaning():
-    path = os.environ.get('MODEL_SYMPY', '/work/shared/reference/tools/model_sympy.py')
+    path = os.environ.get('MODEL_SYMPY', os.path.join(os.path.dirname(os.path.abspath(__file__)), 'model_sympy.py'))
     spec = importlib.util.spec_from_file_location('model_sympy', path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
