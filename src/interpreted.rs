@@ -225,6 +225,15 @@ impl System for InterpretedModel {
     fn visual_points(&self) -> Vec<String> {
         self.model.visual_points.clone()
     }
+    fn output_names(&self) -> Vec<String> {
+        self.model.output_names.clone()
+    }
+    fn outputs_at(&self, x: &[f64], v: &[f64], r: &[f64], t: f64, p: &[f64], out: &mut [f64]) {
+        self.run(FnKind::OutputsAt, x, (r, t, v), p, out);
+    }
+    fn outputs(&self, x: &[f64], r: &[f64], t: f64, p: &[f64], out: &mut [f64]) {
+        self.run(FnKind::Outputs, x, (r, t, &[]), p, out);
+    }
     fn point_positions(&self, q: &[f64], p: &[f64], out: &mut [f64]) {
         if self.model.has(FnKind::PointPositions) {
             self.run_qu(FnKind::PointPositions, q, None, (&[], 0.0), p, out);

@@ -76,6 +76,8 @@ pub enum Dim {
     Nqd,
     /// `NUD`, dependent speeds (velocity constraints).
     Nud,
+    /// `NO`, outputs (`[outputs]`, `[constraint_forces]`, the energies).
+    No,
     /// 3, the components of a position.
     Three,
 }
@@ -92,12 +94,13 @@ impl Dim {
             Dim::Nvp => "NVP",
             Dim::Nqd => "NQD",
             Dim::Nud => "NUD",
+            Dim::No => "NO",
             Dim::Three => return None,
         })
     }
 
     /// Every dimension with a generated constant, in the order the constants are declared.
-    pub const NAMED: [Dim; 8] = [
+    pub const NAMED: [Dim; 9] = [
         Dim::Nq,
         Dim::Nu,
         Dim::Nr,
@@ -106,6 +109,7 @@ impl Dim {
         Dim::Nvp,
         Dim::Nqd,
         Dim::Nud,
+        Dim::No,
     ];
 
     /// When the constant exists (`NVP` with drawn points, `NQD`/`NUD` with constraints).
@@ -128,6 +132,7 @@ impl Dim {
             Dim::Nvp => s.nvp,
             Dim::Nqd => s.nqd,
             Dim::Nud => s.nud,
+            Dim::No => s.no,
             Dim::Three => 3,
         }
     }
@@ -150,6 +155,8 @@ pub struct Sizes {
     pub nqd: usize,
     /// Dependent speeds.
     pub nud: usize,
+    /// Outputs.
+    pub no: usize,
 }
 
 /// The shape of a function's output.
@@ -231,6 +238,11 @@ pub enum FnKind {
     VelocityConstraintsJacobianQ,
     /// `velocity_constraints_jacobian_u(q, u, r, t, p) -> [[f64; NU]; NUD]`
     VelocityConstraintsJacobianU,
+    /// `outputs_at(x, v, r, t, p) -> [f64; NO]`: the outputs with `ẋ = v` given.
+    OutputsAt,
+    /// `outputs(x, r, t, p) -> [f64; NO]`: [`FnKind::OutputsAt`] at `v = rhs(t, x, r, p)`
+    /// (no program of its own: [`FnKind::rates_from`]).
+    Outputs,
 }
 
 const QP: &[Arg] = &[Arg::Q, Arg::P];
@@ -239,7 +251,7 @@ const XRTP: &[Arg] = &[Arg::X, Arg::R, Arg::T, Arg::P];
 
 impl FnKind {
     /// Every kind, in emission order.
-    pub const ALL: [FnKind; 15] = [
+    pub const ALL: [FnKind; 17] = [
         FnKind::MassMatrix,
         FnKind::Forcing,
         FnKind::MassMatrixFull,
@@ -255,6 +267,8 @@ impl FnKind {
         FnKind::VelocityConstraints,
         FnKind::VelocityConstraintsJacobianQ,
         FnKind::VelocityConstraintsJacobianU,
+        FnKind::OutputsAt,
+        FnKind::Outputs,
     ];
 
     /// The generated function's name.
@@ -275,6 +289,8 @@ impl FnKind {
             FnKind::VelocityConstraints => "velocity_constraints",
             FnKind::VelocityConstraintsJacobianQ => "velocity_constraints_jacobian_q",
             FnKind::VelocityConstraintsJacobianU => "velocity_constraints_jacobian_u",
+            FnKind::OutputsAt => "outputs_at",
+            FnKind::Outputs => "outputs",
         }
     }
 
@@ -290,9 +306,11 @@ impl FnKind {
             | FnKind::VelocityConstraintsJacobianQ
             | FnKind::VelocityConstraintsJacobianU => QURTP,
             FnKind::MassMatrixFull | FnKind::TotalEnergy => &[Arg::X, Arg::P],
-            FnKind::ForcingFull | FnKind::ForcingFullJacobianX | FnKind::ForcingFullJacobianR => {
-                XRTP
-            }
+            FnKind::ForcingFull
+            | FnKind::ForcingFullJacobianX
+            | FnKind::ForcingFullJacobianR
+            | FnKind::Outputs => XRTP,
+            FnKind::OutputsAt => &[Arg::X, Arg::V, Arg::R, Arg::T, Arg::P],
             FnKind::MassMatrixFullTimesJacobianX => &[Arg::X, Arg::V, Arg::P],
             FnKind::Rhs => &[Arg::T, Arg::X, Arg::R, Arg::P],
         }
@@ -316,6 +334,7 @@ impl FnKind {
             FnKind::VelocityConstraints => Shape::Vector(Nud),
             FnKind::VelocityConstraintsJacobianQ => Shape::Matrix(Nud, Nq),
             FnKind::VelocityConstraintsJacobianU => Shape::Matrix(Nud, Nu),
+            FnKind::OutputsAt | FnKind::Outputs => Shape::Vector(No),
         }
     }
 
@@ -330,6 +349,17 @@ impl FnKind {
             | FnKind::VelocityConstraintsJacobianQ
             | FnKind::VelocityConstraintsJacobianU => Presence::Constraints,
             _ => Presence::Always,
+        }
+    }
+
+    /// For a function without a program of its own that evaluates another at the state's
+    /// rate: that function (`outputs` is `outputs_at(x, rhs(t, x, r, p), r, t, p)`). The
+    /// interpreter ([`crate::compile::CompiledModel::eval_into`]) and the emitter both
+    /// compute `rhs` and then run the other function.
+    pub fn rates_from(self) -> Option<FnKind> {
+        match self {
+            FnKind::Outputs => Some(FnKind::OutputsAt),
+            _ => None,
         }
     }
 
@@ -427,6 +457,12 @@ impl FnKind {
             ),
             FnKind::VelocityConstraintsJacobianU => format!(
                 "The Jacobian `∂f_v/∂u` of `{name}` (`NUD × NU`, row-major: `out[i][j] = ∂f_v[i]/∂u[j]`), by symbolic differentiation.\n\n{qurtp}"
+            ),
+            FnKind::OutputsAt => format!(
+                "The outputs of `{name}` (length `NO`, order of [`OUTPUTS`]: the model's `[outputs]`, its `[constraint_forces]`, then `kinetic_energy` and `potential_energy` when the energy is known) at the state `x` whose rate is `v`: accelerations `u'` are read from `v`, so `v` must be `ẋ` (as [`outputs`] passes) for them to be the model's.\n\nArguments: `x` (`[q; u]`), `v` (`ẋ`, length `NX`), `r` ([`INPUTS`]), time `t`, `p` ([`PARAMETERS`])."
+            ),
+            FnKind::Outputs => format!(
+                "The outputs of `{name}` (length `NO`, order of [`OUTPUTS`]) along the motion: [`outputs_at`] at `v = rhs(t, x, r, p)`, so that accelerations and constraint forces are those of the solved dynamics.\n\n{xrtp}"
             ),
         }
     }

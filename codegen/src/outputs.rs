@@ -9,6 +9,8 @@
 //!   exact at any operating point, not only at equilibria,
 //! * `total_energy = T + V` when the mechanics layer provides the energies,
 //! * for models with drawn points, their positions (`nvp × 3`),
+//! * the outputs (`no`): the model's named expressions, with the accelerations `u̇` read from
+//!   `v = ẋ`, and the kinetic and potential energy when known,
 //! * for constrained models, `f_c(q)` (`nqd`), `∂f_c/∂q` (`nqd × nq`), `f_v(q, u, t)`
 //!   (`nud`), `∂f_v/∂q` (`nud × nq`) and `∂f_v/∂u` (`nud × nu`).
 //!
@@ -63,6 +65,11 @@ pub struct Outputs {
     pub point_positions: Matrix,
     /// The constraint outputs, if the model has constraints.
     pub constraints: Option<ConstraintOutputs>,
+    /// The names of `outputs_at`'s entries (`OUTPUTS`).
+    pub output_names: Vec<String>,
+    /// `outputs_at(x, v, r, t, p)`, `no × 1`: the model's outputs with every acceleration
+    /// `u̇ᵢ` replaced by `v[nq + i]`, then `T` and `V` when the energy is known.
+    pub outputs: Matrix,
 }
 
 /// The constraint outputs of a constrained model (the last `nqd` coordinates and `nud`
@@ -221,6 +228,7 @@ pub fn derive_outputs(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<Outp
         Matrix::column(vec![e])
     });
     let constraints = constraint_outputs(ctx, eom)?;
+    let (output_names, outputs) = model_outputs(ctx, eom, &v)?;
     let point_positions = Matrix {
         rows: eom.points.len(),
         cols: 3,
@@ -246,5 +254,47 @@ pub fn derive_outputs(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<Outp
         point_names: eom.points.iter().map(|(n, _)| n.clone()).collect(),
         point_positions,
         constraints,
+        output_names,
+        outputs,
     })
+}
+
+/// The energies' output names: appended to the model's outputs when the energy is known.
+pub const ENERGY_OUTPUTS: [&str; 2] = ["kinetic_energy", "potential_energy"];
+
+/// The outputs of `outputs_at`: the model's, with `u̇ᵢ → v[nq + i]` (`v` the symbols of
+/// `ẋ`), then [`ENERGY_OUTPUTS`] when the energy is known. A coordinate rate left in an
+/// output, a repeated name or one of the energies' names is an error.
+fn model_outputs(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    v: &[ExprId],
+) -> Result<(Vec<String>, Matrix), CodegenError> {
+    let nq = eom.q.len();
+    let mut rates = crate::expr::hash::FxHashMap::default();
+    for (i, &u) in eom.u.iter().enumerate() {
+        rates.insert(ctx.diff_t(u), v[nq + i]);
+    }
+    let qdot: crate::expr::hash::FxHashSet<ExprId> = eom.q.iter().map(|&q| ctx.diff_t(q)).collect();
+    let mut names = Vec::with_capacity(eom.outputs.len() + 2);
+    let mut data = Vec::with_capacity(eom.outputs.len() + 2);
+    for (name, e) in &eom.outputs {
+        if names.contains(name) || (eom.energy.is_some() && ENERGY_OUTPUTS.contains(&name.as_str())) {
+            return Err(CodegenError::Invalid(format!("the output name `{name}` is used twice")));
+        }
+        let e = ctx.subs(*e, &rates);
+        if crate::mechanics::linsolve::contains_any(ctx, e, &qdot) {
+            return Err(CodegenError::Invalid(format!(
+                "the output `{name}` depends on a coordinate rate; substitute q̇(q, u) first"
+            )));
+        }
+        names.push(name.clone());
+        data.push(e);
+    }
+    if let Some((t, pot)) = eom.energy {
+        names.extend(ENERGY_OUTPUTS.map(String::from));
+        data.extend([t, pot]);
+    }
+    ctx.check()?;
+    Ok((names, Matrix::column(data)))
 }

@@ -10,6 +10,7 @@ pub mod control;
 pub mod fault;
 pub mod linearize;
 pub mod ode;
+pub mod reduced_lqr;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;

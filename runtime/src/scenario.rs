@@ -106,8 +106,14 @@ pub fn open_loop<S: System + ?Sized>(
 /// An LQR design about an equilibrium.
 #[derive(Debug, Clone)]
 pub struct LqrDesign {
-    /// `A`, `B` and the operating point.
+    /// `A`, `B` and the operating point, over the design states (all of `x` for
+    /// [`design_lqr`]; a subset of the independent states for
+    /// [`crate::reduced_lqr::design_lqr_reduced`]).
     pub linear: LinearModel,
+    /// The design states: indices into `x`, in the order of `linear`'s rows.
+    pub states: Vec<usize>,
+    /// The full equilibrium state `x_eq` (consistent with the constraints).
+    pub x_eq: Vec<f64>,
     /// The controllability analysis of `(A, B)`.
     pub controllability: Controllability,
     /// Gain, Riccati solution, closed-loop poles and residual.
@@ -115,23 +121,28 @@ pub struct LqrDesign {
 }
 
 impl LqrDesign {
-    /// The feedback `r = r_eq + K (x_eq − x)` for simulation.
+    /// The feedback `r = r_eq + K (x_eq − x)` for simulation, `K` over the whole state
+    /// ([`LqrDesign::gain_rows`]).
     pub fn feedback(&self) -> LinearFeedback {
-        let (nr, nx) = self.lqr.k.shape();
-        let k: Vec<f64> = (0..nr)
-            .flat_map(|i| (0..nx).map(move |j| (i, j)))
-            .map(|(i, j)| self.lqr.k[(i, j)])
-            .collect();
-        let mut fb = LinearFeedback::new(k, self.linear.x0.iter().copied().collect());
+        let k: Vec<f64> = self.gain_rows().concat();
+        let mut fb = LinearFeedback::new(k, self.x_eq.clone());
         fb.r_ref = self.linear.r0.iter().copied().collect();
         fb
     }
 
-    /// `K` as rows (`nr × nx`).
+    /// `K` as rows over the whole state `x` (`nr × nx`): the designed gain's columns at
+    /// the design states, zero elsewhere (states the law does not feed back, such as
+    /// dependent ones, which follow from the constraints).
     pub fn gain_rows(&self) -> Vec<Vec<f64>> {
         let k = &self.lqr.k;
         (0..k.nrows())
-            .map(|i| (0..k.ncols()).map(|j| k[(i, j)]).collect())
+            .map(|i| {
+                let mut row = vec![0.0; self.x_eq.len()];
+                for (j, &s) in self.states.iter().enumerate() {
+                    row[s] = k[(i, j)];
+                }
+                row
+            })
             .collect()
     }
 }
@@ -151,6 +162,8 @@ pub fn design_lqr<S: System + ?Sized>(
     let qm = q.matrix(sys.nx())?;
     let lqr = lqr(&linear.a, &linear.b, &qm, r)?;
     Ok(LqrDesign {
+        states: (0..sys.nx()).collect(),
+        x_eq: x_eq.to_vec(),
         linear,
         controllability,
         lqr,

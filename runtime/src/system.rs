@@ -114,4 +114,15 @@ pub trait System {
     /// Positions of the drawn points in the inertial frame, `visual_points().len() × 3`
     /// row-major (x, y, z per point).
     fn point_positions(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
+    /// Names of the model's outputs (`[outputs]`, `[constraint_forces]`, the energies);
+    /// empty by default.
+    fn output_names(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// The outputs at `x` whose rate is `v` (`output_names().len()` values): accelerations
+    /// and constraint forces read `u̇` from `v`.
+    fn outputs_at(&self, _x: &[f64], _v: &[f64], _r: &[f64], _t: f64, _p: &[f64], _out: &mut [f64]) {
+    }
+    /// The outputs along the motion: [`System::outputs_at`] at `v = rhs(t, x, r, p)`.
+    fn outputs(&self, _x: &[f64], _r: &[f64], _t: f64, _p: &[f64], _out: &mut [f64]) {}
 }

@@ -2,8 +2,8 @@
 //!
 //! `DIR/index.html` shows the model, the equations of motion (readable text), the open-loop
 //! fall (plot, GIF and interactive viewer), the linearization `A`, `B` about the model's
-//! operating point, and, for models with inputs and no constraints, the controllability
-//! check, the LQR gain and closed-loop poles and the closed loop (plot, GIF, viewer). Everything is local to `DIR`: no network access
+//! operating point, and, for models with inputs (constrained ones designed in their independent
+//! states), the controllability check, the LQR gain and closed-loop poles and the closed loop (plot, GIF, viewer). Everything is local to `DIR`: no network access
 //! is needed to view it. Each file is written atomically; `DIR` gets the marker
 //! `.pydy-gen-report` so that a later run may replace it without `--force`.
 
@@ -312,8 +312,44 @@ fn complex_text(v: &[nalgebra::Complex<f64>]) -> Vec<String> {
         .collect()
 }
 
-/// Controllability, LQR and the closed loop, for models with inputs and no constraints;
-/// else a note. Also writes `lqr.json` and the closed loop's pictures.
+/// What a design in the independent states adds: the design states, the coupling to the
+/// states left out, and the poles of every independent state under the law.
+fn reduced_text(
+    model: &Model,
+    sys: &dyn pydy_runtime::System,
+    d: &pydy_runtime::scenario::LqrDesign,
+    rd: Option<&pydy_runtime::reduced_lqr::ReducedDesign>,
+) -> String {
+    let Some(rd) = rd else {
+        return String::new();
+    };
+    let names: Vec<String> = sys
+        .coordinate_names()
+        .into_iter()
+        .chain(sys.speed_names())
+        .collect();
+    let pick = |s: &[usize]| s.iter().map(|&i| names[i].clone()).collect::<Vec<_>>();
+    format!(
+        "<p>Designed in the independent states{constrained}: the design states are {d} \
+         (A and B above the reduced linearization's rows and columns of these; every other \
+         state has zero gain). Their dynamics depend on the states left out by {c:.1e} \
+         (relative). Poles of all independent states ({all}) under the law: {poles}. The \
+         closed loop below runs the full nonlinear model, its constraints kept by \
+         projection.</p>\n",
+        constrained = if model.n_dependent_q() + model.n_dependent_u() > 0 {
+            " of the constrained model"
+        } else {
+            ""
+        },
+        d = esc(&pick(&d.states).join(", ")),
+        c = rd.coupling,
+        all = esc(&pick(&rd.reduced.states).join(", ")),
+        poles = esc(&complex_text(&rd.closed_loop_eigs).join(", ")),
+    )
+}
+
+/// Controllability, LQR and the closed loop, for models with inputs (designed in the
+/// independent states of a constrained model); else a note. Also writes `lqr.json` and the closed loop's pictures.
 fn control_part(
     model: &Model,
     sys: &dyn pydy_runtime::System,
@@ -328,15 +364,7 @@ fn control_part(
             None,
         ));
     }
-    if sys.n_dependent_q() + sys.n_dependent_u() > 0 {
-        return Ok((
-            "<h2>Control</h2><p>LQR design is for unconstrained models; the linearization \
-             above is in the independent states.</p>"
-                .into(),
-            None,
-        ));
-    }
-    let design = match control::design(model, sys, ui) {
+    let (design, reduced) = match control::design_reduced(model, sys, ui) {
         Ok(d) => d,
         // A design that binary64 cannot compute (the seed from about 20 links with
         // Q = ones) is a finding of the analysis, as a closed loop that fails is below; bad
@@ -391,7 +419,8 @@ of {dim}.</p>
 <p>Q = {qdesc}, R = {rdesc}. Gain K (r = r<sub>eq</sub> + K (x<sub>eq</sub> − x)): {k}.</p>
 <p>Closed-loop poles: {poles}.</p>
 <p>Relative residual of the Riccati equation: {res:.2e}.</p>
-{closed_section}"#,
+{constrained}{closed_section}"#,
+        constrained = reduced_text(model, sys, &design, reduced.as_ref()),
         rank = c.rank,
         dim = c.n,
         ctrb = if c.controllable {
@@ -409,7 +438,7 @@ of {dim}.</p>
         poles = esc(&complex_text(&design.lqr.closed_loop_eigs).join(", ")),
         res = design.lqr.residual,
     );
-    let lqr_json = control::design_json(model, sys, &design);
+    let lqr_json = control::design_json(model, sys, &design, reduced.as_ref());
     output::write_file(
         &dir.join("lqr.json"),
         serde_json::to_string_pretty(&lqr_json)?.as_bytes(),

@@ -213,6 +213,7 @@ fn sizes(o: &Outputs) -> Sizes {
         nvp: o.point_names.len(),
         nqd,
         nud,
+        no: o.output_names.len(),
     }
 }
 
@@ -367,6 +368,9 @@ fn function(
             Some(c) => one(&c.velocity_jacobian_u, obs)?,
             None => None,
         },
+        FnKind::OutputsAt => one(&o.outputs, obs)?,
+        // `outputs_at` at the rate `rhs` gives ([`FnKind::rates_from`]).
+        FnKind::Outputs => None,
     })
 }
 
@@ -490,6 +494,14 @@ fn compile_with(
     let sig = Signature::of(&o);
     let ctx = &*ctx;
     let rhs_solve = rhs_solve(ctx, &o);
+    // A function evaluated at the rate `rhs` gives runs `rhs` and the other's program.
+    let rates: Vec<FnKind> = kinds
+        .iter()
+        .filter_map(|k| k.rates_from())
+        .flat_map(|k| [k, FnKind::Rhs])
+        .collect();
+    let kinds: Vec<FnKind> = kinds.iter().copied().chain(rates).collect();
+    let kinds = &kinds[..];
     // `rhs` by a numeric solve runs the programs of the matrices it solves with.
     let rhs_needs = rhs_solve
         .matrix()
@@ -605,6 +617,7 @@ fn compile_with(
         inputs,
         default_parameters: o.default_params.clone(),
         visual_points: o.point_names.clone(),
+        output_names: o.output_names.clone(),
         constraints: o.constraints.as_ref().map(|c| (c.nqd, c.nud)),
         rhs_solve,
         functions,

@@ -25,6 +25,7 @@ pub struct Scratch {
     values: Vec<f64>,
     matrix: Vec<f64>,
     block: Vec<f64>,
+    rates: Vec<f64>,
 }
 
 /// Everything the emitter needs, and an interpreter for it.
@@ -44,6 +45,8 @@ pub struct CompiledModel {
     pub default_parameters: Vec<f64>,
     /// Names of the drawn points (`VISUAL_POINTS`), empty without `point_positions`.
     pub visual_points: Vec<String>,
+    /// Names of the outputs (`OUTPUTS`), in the order of `outputs`.
+    pub output_names: Vec<String>,
     /// Dependent coordinates and speeds (`NQD`, `NUD`), if the model is constrained.
     pub constraints: Option<(usize, usize)>,
     /// How `rhs` solves: by [`RhsSolve::Ldlt`] its program is in `functions`; by
@@ -93,6 +96,7 @@ impl CompiledModel {
             nvp: self.visual_points.len(),
             nqd,
             nud,
+            no: self.output_names.len(),
         }
     }
 
@@ -112,7 +116,7 @@ impl CompiledModel {
     }
 
     /// Run a function through the interpreter. `x` is `[q; u]`; `v` is only read by
-    /// `mass_matrix_full_times_jacobian_x`. Returns the output row-major (`None` if the
+    /// `mass_matrix_full_times_jacobian_x` and `outputs_at`. Returns the output row-major (`None` if the
     /// function is not generated for this model).
     ///
     /// # Panics
@@ -153,6 +157,15 @@ impl CompiledModel {
         out: &mut [f64],
     ) {
         let (r, t, v) = inputs;
+        // Evaluated at the rate `rhs` gives: `rhs` first, then the other function.
+        if let Some(inner) = kind.rates_from() {
+            let mut rates = std::mem::take(&mut scratch.rates);
+            rates.resize(self.nx(), 0.0);
+            self.eval_into(FnKind::Rhs, x, (r, t, &[]), p, scratch, &mut rates);
+            self.eval_into(inner, x, (r, t, &rates), p, scratch, out);
+            scratch.rates = rates;
+            return;
+        }
         let nq = self.nq();
         let args = Args {
             q: &x[..nq],

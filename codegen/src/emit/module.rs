@@ -2,7 +2,7 @@
 //! runtime impl, parsed and formatted with a header.
 //!
 //! Besides the contract functions the module has `step_rk4` (one allocation-free classical
-//! Runge–Kutta step); `rhs` by LU ([`RhsSolve::Lu`]) calls `mass_matrix_full`,
+//! Runge–Kutta step) and `outputs` (`outputs_at` at the rate `rhs` gives); `rhs` by LU ([`RhsSolve::Lu`]) calls `mass_matrix_full`,
 //! `forcing_full` and a private `lu_solve`, the very item of [`crate::ir::lu`] (taken from
 //! its source, so the interpreter runs the same code). With [`EmitOptions::no_std`] a crate
 //! root is `#![no_std]`, math is `libm`, and a private `powi` (binary powering) replaces
@@ -94,6 +94,16 @@ fn solvers(model: &CompiledModel, math: Math) -> Result<TokenStream, CodegenErro
                 #kernel
             });
         }
+    }
+    if let Some(inner) = FnKind::Outputs.rates_from() {
+        let doc = doc_of(model, FnKind::Outputs);
+        let at = format_ident!("{}", inner.name());
+        items.push(quote! {
+            #doc
+            pub fn outputs(x: &[f64; NX], r: &[f64; NR], t: f64, p: &[f64; NP]) -> [f64; NO] {
+                #at(x, &rhs(t, x, r, p), r, t, p)
+            }
+        });
     }
     let rk4_doc = doc_lines(
         "One classical Runge–Kutta (RK4) step of `ẋ = rhs(t, x, r, p)` from `t` to `t + dt`, with the input `r` held over the step; `x` is updated in place (no allocation):\n\n`x ← x + dt/6 · (k1 + 2 k2 + 2 k3 + k4)`, `k1 = rhs(t, x)`, `k2 = rhs(t + dt/2, x + dt/2 · k1)`, `k3 = rhs(t + dt/2, x + dt/2 · k2)`, `k4 = rhs(t + dt, x + dt · k3)`.",
@@ -208,6 +218,8 @@ pub(super) fn emit(model: &CompiledModel, opts: &EmitOptions) -> Result<String, 
     let coords = str_array(&model.coordinates);
     let speeds = str_array(&model.speeds);
     let inputs = str_array(&model.inputs);
+    let no = lit_usize(model.output_names.len());
+    let outputs = str_array(&model.output_names);
     let defaults = model
         .default_parameters
         .iter()
@@ -262,6 +274,8 @@ pub(super) fn emit(model: &CompiledModel, opts: &EmitOptions) -> Result<String, 
         pub const NP: usize = #np;
         /// Length of the state `x = [q; u]`.
         pub const NX: usize = NQ + NU;
+        /// Number of outputs (`[outputs]`, `[constraint_forces]`, the energies).
+        pub const NO: usize = #no;
         #optional
         /// Parameter names, in the order of `p`.
         pub const PARAMETERS: [&str; NP] = #params;
@@ -271,6 +285,8 @@ pub(super) fn emit(model: &CompiledModel, opts: &EmitOptions) -> Result<String, 
         pub const SPEEDS: [&str; NU] = #speeds;
         /// Input names, in the order of `r`.
         pub const INPUTS: [&str; NR] = #inputs;
+        /// Output names, in the order of [`outputs`].
+        pub const OUTPUTS: [&str; NO] = #outputs;
         /// Default parameter values, in the order of [`PARAMETERS`].
         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
         pub const DEFAULT_PARAMETERS: [f64; NP] = [#(#defaults),*];

@@ -72,6 +72,9 @@ pub(super) fn runtime_impl(model: &CompiledModel, ty: &Ident, cfg: &TokenStream)
     } else {
         quote!()
     };
+    let outputs = quote! {
+        fn output_names(&self) -> Vec<String> { OUTPUTS.iter().map(|s| (*s).to_string()).collect() }
+    };
     let dependent = if model.constraints.is_some() {
         quote! {
             fn n_dependent_q(&self) -> usize { NQD }
@@ -110,6 +113,7 @@ pub(super) fn runtime_impl(model: &CompiledModel, ty: &Ident, cfg: &TokenStream)
             fn default_parameters(&self) -> Vec<f64> { DEFAULT_PARAMETERS.to_vec() }
             #dependent
             #points
+            #outputs
             #(#methods)*
             #energy
         }

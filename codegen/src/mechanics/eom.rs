@@ -43,6 +43,11 @@ pub struct EquationsOfMotion {
     /// name with the components, in the inertial frame, of its position from the model's
     /// origin (or from the common root point of the drawn points), functions of `q` and `p`.
     pub points: Vec<(String, [ExprId; 3])>,
+    /// Named scalar outputs (`outputs(x, r, t, p)`): functions of `q`, `u`, `r`, `t`, `p`
+    /// and the accelerations `u̇` (the speeds' first derivatives, which the generated code
+    /// takes from the solved dynamics); no coordinate rates (substitute `q̇(q, u)`). The
+    /// energies are appended by code generation when [`EquationsOfMotion::energy`] is known.
+    pub outputs: Vec<(String, ExprId)>,
 }
 
 /// The constraints of a model with dependent coordinates and speeds (MODEL_FORMAT.md): the

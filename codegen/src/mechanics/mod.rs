@@ -32,7 +32,10 @@ pub use body::{Body, Inertia, Load, Particle, RigidBody};
 pub use eom::{Constraints, EquationsOfMotion};
 pub use error::MechanicsError;
 pub use ids::{FrameId, PointId};
-pub use kane::{KaneEquations, KanesMethod, central_inertia, collect_linear, kinetic_energy};
+pub use kane::{
+    KaneEquations, KanesMethod, central_inertia, collect_linear, constraint_forces,
+    kinetic_energy,
+};
 pub use orient::rotation_sequence;
 pub use vector::Vector;
 pub use world::World;

@@ -207,7 +207,10 @@ impl Model {
         }
         doc.controller = Some(Spanned::new(
             0..0,
-            sections::raw_controller(&self.controller),
+            sections::raw_controller(
+                &self.controller,
+                &[self.coordinate_names(), self.speed_names()].concat(),
+            ),
         ));
         let mut sim = doc.simulation.map(|s| s.into_inner()).unwrap_or_default();
         sim.t_end = Some(Spanned::new(0..0, self.simulation.t_end));
@@ -346,9 +349,23 @@ impl Model {
         })
     }
 
-    /// The LQR state weight as an NX × NX matrix (rows).
+    /// The LQR design states as indices into `x = [q; u]`: `[controller] states`, or every
+    /// independent state (`[q_ind; u_ind]`; all of `x` without constraints).
+    pub fn design_states(&self) -> Vec<usize> {
+        match &self.controller.states {
+            Some(s) => s.clone(),
+            None => {
+                let (nq, nu) = (self.nq(), self.nu());
+                (0..nq - self.n_dependent_q())
+                    .chain(nq..nq + nu - self.n_dependent_u())
+                    .collect()
+            }
+        }
+    }
+
+    /// The LQR state weight as a matrix (rows) over [`Model::design_states`].
     pub fn q_weight(&self) -> Vec<Vec<f64>> {
-        let nx = self.nx();
+        let nx = self.design_states().len();
         match &self.controller.q {
             QWeight::Ones => vec![vec![1.0; nx]; nx],
             QWeight::Identity => (0..nx)
@@ -376,6 +393,7 @@ impl Controller {
         Controller {
             q: QWeight::Ones,
             r: RWeight::Scalar(1.0),
+            states: None,
         }
     }
 }
@@ -425,7 +443,28 @@ fn validate_doc(
     let mut b = build(&mut ctx, *src, doc)?;
     super::check::check(&mut ctx, src, doc, &b, values)?;
     let nx = b.q.len() + b.u.len();
-    let controller = sections::controller(src, doc.controller.as_ref(), nx, b.inputs.len())?;
+    let state_names: Vec<(String, bool)> = {
+        let (c, s) = (doc.coordinates.get_ref(), doc.speeds.get_ref());
+        let ind = |l: &Vec<Spanned<String>>, yes: bool| {
+            l.iter()
+                .map(move |n| (n.get_ref().clone(), yes))
+                .collect::<Vec<_>>()
+        };
+        [
+            ind(&c.independent, true),
+            ind(&c.dependent, false),
+            ind(&s.independent, true),
+            ind(&s.dependent, false),
+        ]
+        .concat()
+    };
+    debug_assert_eq!(state_names.len(), nx);
+    let controller = sections::controller(
+        src,
+        doc.controller.as_ref(),
+        &state_names,
+        b.inputs.len(),
+    )?;
     let sim = doc.simulation.as_ref().map(|s| s.get_ref());
     let (t_end, points) = sections::simulation_times(
         src,

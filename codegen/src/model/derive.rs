@@ -10,7 +10,8 @@
 use super::lower::Built;
 use crate::expr::{Context, ExprId};
 use crate::mechanics::{
-    Body, EquationsOfMotion, FrameId, KanesMethod, MechanicsError, PointId, World, kinetic_energy,
+    EquationsOfMotion, FrameId, KanesMethod, MechanicsError, PointId, World, constraint_forces,
+    kinetic_energy,
 };
 
 /// Positions of `drawn` in `frame` from the origin or a common root (see the module docs);
@@ -40,19 +41,7 @@ pub(crate) fn drawn_positions(
 
 /// `V = −Σ m g⃗·r`, if known.
 fn potential(ctx: &mut Context, b: &mut Built) -> Option<ExprId> {
-    let g = b.gravity.clone()?;
-    let mut terms = Vec::new();
-    for body in &b.bodies {
-        let (p, m) = match body {
-            Body::Particle(p) => (p.point, p.mass),
-            Body::Rigid(r) => (r.masscenter, r.mass),
-        };
-        let r = b.world.pos_from(ctx, p, b.origin).ok()?;
-        let h = b.world.dot(ctx, &g, &r).ok()?;
-        let mh = ctx.mul(m, h);
-        terms.push(ctx.neg(mh));
-    }
-    Some(ctx.sum(terms))
+    super::lower::potential_energy(ctx, &mut b.world, b.gravity.as_ref(), &b.bodies, b.origin)
 }
 
 /// What the model adds to the mechanics: its name, defaults and drawn points.
@@ -90,6 +79,7 @@ pub(crate) fn derive(
         }
         None => None,
     };
+    let outputs = outputs_of(ctx, &mut b, &eq.kindiff)?;
     let mut candidates = vec![b.origin];
     candidates.extend(b.point_names.iter().map(|p| p.1));
     let ids: Vec<PointId> = extras.drawn.iter().map(|d| d.1).collect();
@@ -117,5 +107,37 @@ pub(crate) fn derive(
         energy,
         constraints: eq.constraints,
         points,
+        outputs,
     })
+}
+
+/// The model's outputs: `[outputs]` with `q̇ → q̇(q, u)`, then each `[constraint_forces]`
+/// entry's components `name[k]` ([`constraint_forces`]).
+fn outputs_of(
+    ctx: &mut Context,
+    b: &mut Built,
+    kindiff: &[(ExprId, ExprId)],
+) -> Result<Vec<(String, ExprId)>, MechanicsError> {
+    let kd = kindiff.iter().copied().collect();
+    let mut out: Vec<(String, ExprId)> = b
+        .outputs
+        .iter()
+        .map(|(n, e)| (n.clone(), ctx.subs(*e, &kd)))
+        .collect();
+    if let Some(aux) = &mut b.aux {
+        for f in &aux.forces {
+            let r = constraint_forces(
+                ctx,
+                &mut b.world,
+                &mut aux.world,
+                b.inertial,
+                &b.bodies,
+                &b.loads,
+                &f.speeds,
+                kindiff,
+            )?;
+            out.extend(r.into_iter().enumerate().map(|(k, e)| (format!("{}[{k}]", f.name), e)));
+        }
+    }
+    Ok(out)
 }

@@ -168,13 +168,16 @@ pub enum RWeight {
     Matrix(Vec<Vec<f64>>),
 }
 
-/// `[controller]`: LQR weights.
+/// `[controller]`: LQR weights, and the states the design is in.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Controller {
-    /// `q`.
+    /// `q`, over the design states.
     pub q: QWeight,
     /// `r`.
     pub r: RWeight,
+    /// `states`: the design states as indices into `x = [q; u]`, all independent; `None`
+    /// designs in every independent state (all of `x` for an unconstrained model).
+    pub states: Option<Vec<usize>>,
 }
 
 /// `[simulation]`'s times: defaults for `pydy-gen simulate` (flags override them).

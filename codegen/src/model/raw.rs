@@ -44,6 +44,9 @@ pub(crate) struct RawController {
     pub q: Option<Spanned<RawQ>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub r: Option<Spanned<RawR>>,
+    /// The states the gain feeds back (names of independent coordinates and speeds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub states: Option<Spanned<Vec<Spanned<String>>>>,
 }
 
 #[derive(Deserialize, Debug)]

@@ -163,6 +163,12 @@ pub(crate) struct Doc {
     pub loads: Vec<Spanned<LoadDecl>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub constraints: Option<Spanned<ConstraintsDecl>>,
+    /// `[outputs]`: `name = "expression"` (scalar or vector), in file order.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outputs: Option<Spanned<Ordered<String>>>,
+    /// `[constraint_forces]`: `name = { point, directions }`, in file order.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub constraint_forces: Option<Spanned<Ordered<ConstraintForceDecl>>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub operating_point: Option<Spanned<OpPointDecl>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -291,6 +297,15 @@ pub(crate) struct ConstraintsDecl {
     pub configuration: Vec<Expr>,
     #[serde(default, skip_serializing_if = "is_empty")]
     pub velocity: Vec<Expr>,
+}
+
+/// One `[constraint_forces]` entry: the force on the bodies whose velocities derive from
+/// `point`'s, measured along each of `directions` (by auxiliary speeds).
+#[derive(Deserialize, Serialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ConstraintForceDecl {
+    pub point: Spanned<String>,
+    pub directions: Spanned<Vec<Expr>>,
 }
 
 /// `[operating_point]`.

@@ -17,21 +17,69 @@ fn positive_finite(x: f64) -> bool {
     x.is_finite() && x > 0.0
 }
 
-/// `[controller]` for a state of `nx` and `nr` inputs.
+/// `[controller]` for a state `x = [q; u]` whose entries are `states` (name, independent?)
+/// and `nr` inputs. `states` (the design states) must name distinct independent entries;
+/// `q` is square over the design states (every independent state by default).
 pub(crate) fn controller(
     src: &Src<'_>,
     raw: Option<&Spanned<RawController>>,
-    nx: usize,
+    states: &[(String, bool)],
     nr: usize,
 ) -> Result<Controller, ModelError> {
     let mut c = Controller {
         q: QWeight::Ones,
         r: RWeight::Scalar(1.0),
+        states: None,
     };
     let Some(raw) = raw else {
         return Ok(c);
     };
     let raw = raw.get_ref();
+    let mut nx = states.iter().filter(|s| s.1).count();
+    if let Some(list) = &raw.states {
+        let mut idx = Vec::with_capacity(list.get_ref().len());
+        for n in list.get_ref() {
+            let at = &n.span();
+            let Some(i) = states.iter().position(|s| s.0 == *n.get_ref()) else {
+                return Err(src.at(
+                    at,
+                    ModelErrorKind::Name,
+                    format!(
+                        "controller.states: {} is not a coordinate or speed of this model",
+                        quote(n.get_ref())
+                    ),
+                ));
+            };
+            if !states[i].1 {
+                return Err(src.at(
+                    at,
+                    ModelErrorKind::Value,
+                    format!(
+                        "controller.states: {} is dependent; the design is in independent \
+                         states (the dependent ones follow from the constraints)",
+                        quote(n.get_ref())
+                    ),
+                ));
+            }
+            if idx.contains(&i) {
+                return Err(src.at(
+                    at,
+                    ModelErrorKind::Value,
+                    format!("controller.states: {} is named twice", quote(n.get_ref())),
+                ));
+            }
+            idx.push(i);
+        }
+        if idx.is_empty() {
+            return Err(src.at(
+                &list.span(),
+                ModelErrorKind::Value,
+                "controller.states is empty; name the states to feed back, or leave it out",
+            ));
+        }
+        nx = idx.len();
+        c.states = Some(idx);
+    }
     if let Some(q) = &raw.q {
         let span = q.span();
         c.q = match q.get_ref() {
@@ -68,8 +116,8 @@ pub(crate) fn controller(
     Ok(c)
 }
 
-/// The typed controller back as the file's section.
-pub(crate) fn raw_controller(c: &Controller) -> RawController {
+/// The typed controller back as the file's section (`names`: the entries of `x`).
+pub(crate) fn raw_controller(c: &Controller, names: &[String]) -> RawController {
     let mat = |m: &[Vec<f64>]| -> RawMatrix {
         m.iter()
             .map(|r| Spanned::new(0..0, r.iter().map(|x| Spanned::new(0..0, *x)).collect()))
@@ -91,6 +139,14 @@ pub(crate) fn raw_controller(c: &Controller) -> RawController {
                 RWeight::Matrix(m) => RawR::Matrix(mat(m)),
             },
         )),
+        states: c.states.as_ref().map(|s| {
+            Spanned::new(
+                0..0,
+                s.iter()
+                    .map(|&i| Spanned::new(0..0, names[i].clone()))
+                    .collect(),
+            )
+        }),
     }
 }
 

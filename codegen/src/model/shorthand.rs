@@ -81,8 +81,9 @@ pub(crate) fn read(src: &Src<'_>, raw: RawModel, limits: &Limits) -> Result<Shor
             spec.l = per_body(src, "l", l, n, "l0..l(n-1)")?;
         }
     }
-    let nx = 2 * (n + 1);
-    let controller = super::sections::controller(src, raw.controller.as_ref(), nx, 1)?;
+    let (qn, un) = crate::systems::cart_pendulum_state_names(n);
+    let names: Vec<(String, bool)> = qn.into_iter().chain(un).map(|s| (s, true)).collect();
+    let controller = super::sections::controller(src, raw.controller.as_ref(), &names, 1)?;
     if let Some(s) = raw.simulation {
         let s = s.into_inner();
         let (t_end, points) =

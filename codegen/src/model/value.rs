@@ -4,7 +4,8 @@
 //! Types are checked as the tree is walked: `+ −` need two scalars or two vectors, `*` at
 //! most one vector, `/` and `**` a scalar on the right, functions scalars (see [`call`]).
 //! `a ** b`: an integer constant `b` is `pow`, `1/2` is `sqrt`, `−1/2` is `1/sqrt`, anything
-//! else `exp(b log a)`. `q'` is `d/dt q` (a coordinate only).
+//! else `exp(b log a)`. `q'` is `d/dt q` (a coordinate only); in `[outputs]` a speed's `u'`
+//! is its acceleration (from the solved dynamics).
 
 use super::error::{ModelError, ModelErrorKind, quote};
 use super::parse::{Ast, AstKind, BinOp};
@@ -58,6 +59,8 @@ pub(crate) enum Allow {
     Configuration,
     /// Parameters and numbers only (operating point, simulation, masses).
     Constants,
+    /// Everything, and the accelerations `u'` (`[outputs]`).
+    Outputs,
 }
 
 /// The names functions may not be declared as (and `pi`, `t`).
@@ -197,6 +200,15 @@ impl Scope<'_> {
                     }
                     self.state(at, sp, false)?;
                     Val::S(ctx.diff_t(self.q[i]))
+                }
+                Sym::Speed(i) if self.allow == Allow::Outputs => Val::S(ctx.diff_t(self.u[i])),
+                Sym::Speed(_) => {
+                    return Err(at.err(
+                        sp,
+                        ModelErrorKind::Type,
+                        "is an acceleration, available in [outputs] only (elsewhere only \
+                         coordinates have a time derivative, q')",
+                    ));
                 }
                 other => {
                     return Err(at.err(

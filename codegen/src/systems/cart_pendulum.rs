@@ -99,6 +99,15 @@ fn table(items: impl IntoIterator<Item = (String, String)>) -> String {
     format!("{{ {} }}", body.join(", "))
 }
 
+/// The names of the seed's coordinates and speeds at `n` links (`q0` the cart, `q1..qn`
+/// the links; `u0..un` their rates).
+pub fn state_names(n: usize) -> (Vec<String>, Vec<String>) {
+    (
+        (0..=n).map(|i| format!("q{i}")).collect(),
+        (0..=n).map(|i| format!("u{i}")).collect(),
+    )
+}
+
 /// The general model file (MODEL_FORMAT.md) of the cart pendulum `spec`: frames `Bi`
 /// (angle `q(i+1)` about `I.z`, angular velocity `u(i+1) I.z`), points `P0` (at `q0 I.x`,
 /// velocity `u0 I.x`) and `P(i+1) = Pi + li Bi.x` (two-point theorem in `Bi`), particles
@@ -130,8 +139,7 @@ pub fn document(spec: &CartPendulumSpec) -> String {
         w(&mut s, format!("m{} = {}", i + 1, num(spec.m[i + 1])));
     }
     w(&mut s, "\n[inputs]\nf = 0.0\n".into());
-    let q: Vec<String> = (0..=n).map(|i| format!("q{i}")).collect();
-    let u: Vec<String> = (0..=n).map(|i| format!("u{i}")).collect();
+    let (q, u) = state_names(n);
     w(
         &mut s,
         format!("[coordinates]\nindependent = {}\n", quoted(q.clone())),

@@ -25,12 +25,14 @@
 //! the masses ([`collect`]), so the chain's repeated partial velocities give one term per
 //! pair of links with a suffix sum of masses, instead of one term per particle.
 
+mod auxiliary;
 mod bodies;
 mod collect;
 mod constraints;
 mod energy;
 mod kinematics;
 
+pub use auxiliary::constraint_forces;
 pub use bodies::central_inertia;
 pub use collect::collect_linear;
 pub use energy::kinetic_energy;

@@ -15,7 +15,12 @@ use std::collections::HashMap;
 use std::ops::Range;
 use toml::Spanned;
 
+mod auxiliary;
 mod geometry;
+mod outputs;
+
+pub(crate) use auxiliary::AuxWorld;
+pub(crate) use outputs::potential_energy;
 
 /// The declared names: what each denotes and where it is declared.
 pub(crate) type Names = HashMap<String, (Sym, Range<usize>)>;
@@ -40,6 +45,11 @@ pub(crate) struct Built {
     pub velocity: Vec<ExprId>,
     /// Every declared point, by declaration order (0 = origin), with its name.
     pub point_names: Vec<(String, PointId)>,
+    /// `[constraint_forces]`: the system built again with the auxiliary speeds.
+    pub aux: Option<AuxWorld>,
+    /// `[outputs]` as scalars (a vector's inertial components `name.x`, `.y`, `.z`), which
+    /// may contain `q̇` and `u̇`.
+    pub outputs: Vec<(String, ExprId)>,
 }
 
 /// The tables an expression is evaluated against, filled as the model is read.
@@ -303,8 +313,28 @@ pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError>
     Ok(names)
 }
 
-/// Build the whole system of `doc` in `ctx`.
+/// Build the whole system of `doc` in `ctx`, and with `[constraint_forces]` the same system
+/// again with their auxiliary speeds ([`auxiliary`]).
 pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built, ModelError> {
+    let mut b = build_pass(ctx, src, doc, None)?;
+    b.aux = auxiliary::build_aux(ctx, src, doc)?;
+    Ok(b)
+}
+
+/// Auxiliary speeds to add to point velocities: per point index (0 = origin, `i + 1` =
+/// `points[i]`), the speeds and the direction expressions, and where the directions' vectors
+/// go.
+pub(crate) type AuxPlan<'d> = Vec<(usize, Vec<(ExprId, &'d Expr)>)>;
+
+/// One lowering of `doc`; with `aux`, each named point's velocity gets `Σ uaₖ dₖ` right after
+/// it is set (so every velocity derived from it has them), and the directions' vectors are
+/// returned in plan order.
+fn build_pass(
+    ctx: &mut Context,
+    src: Src<'_>,
+    doc: &Doc,
+    aux: Option<(&AuxPlan<'_>, &mut Vec<Vector>)>,
+) -> Result<Built, ModelError> {
     let names = declare_all(&src, doc)?;
     let sym_err = |e: crate::expr::ExprError| {
         src.at(
@@ -363,8 +393,16 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
     for (i, f) in doc.frames.iter().enumerate() {
         l.frame(i, f)?;
     }
+    let plain = aux.is_none();
+    let (plan, dirs) = match aux {
+        Some((plan, dirs)) => (&plan[..], Some(dirs)),
+        None => (&[][..], None),
+    };
+    let mut dirs = dirs;
+    l.add_aux(plan, 0, &mut dirs)?;
     for (i, p) in doc.points.iter().enumerate() {
         l.point(i, p)?;
+        l.add_aux(plan, i + 1, &mut dirs)?;
     }
     let mut bodies = Vec::new();
     for (i, p) in doc.particles.iter().enumerate() {
@@ -475,6 +513,10 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
             velocity.push(l.scalar(e, &format!("constraints.velocity[{i}]"), Allow::All)?);
         }
     }
+    let outputs = match plain {
+        true => l.outputs(doc, &bodies, gravity.as_ref(), origin)?,
+        false => Vec::new(),
+    };
     let mut point_names = vec![(origin_name.get_ref().clone(), origin)];
     for (p, id) in doc.points.iter().zip(&l.tab.points[1..]) {
         point_names.push((p.get_ref().name.get_ref().clone(), *id));
@@ -503,5 +545,7 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
         configuration,
         velocity,
         point_names,
+        aux: None,
+        outputs,
     })
 }
