@@ -13,6 +13,7 @@ mod expand;
 mod generate;
 pub mod linearize;
 mod output;
+mod outputs;
 mod report;
 mod simulate;
 mod source;

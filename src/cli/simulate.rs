@@ -4,6 +4,7 @@
 use super::args::{Global, SimulateArgs};
 use super::control;
 use super::output::{self, shown};
+use super::outputs::Track;
 use super::source;
 use super::system::runnable;
 use super::ui::Ui;
@@ -31,6 +32,8 @@ pub struct Run {
     pub design: Option<LqrDesign>,
     pub energy_drift: Option<f64>,
     pub method: &'static str,
+    /// The model's outputs at the output times.
+    pub outputs: Track,
 }
 
 /// Simulate `model` from its initial state (open or closed loop) over `[0, t_end]`.
@@ -65,12 +68,14 @@ pub fn run(
             .tolerances(rtol, atol);
         let (trajectory, stats) = scenario::closed_loop(sys, &p, &d, &x0, &sim)
             .with_context(|| format!("closed-loop simulation of {}", model.name))?;
+        let outputs = Track::of_run(sys, &p, &trajectory, Some(&d));
         Ok(Run {
             trajectory,
             stats,
             design: Some(d),
             energy_drift: None,
             method: "radau5",
+            outputs,
         })
     } else {
         let (rtol, atol) = OPEN_LOOP_TOL;
@@ -79,12 +84,14 @@ pub fn run(
             .tolerances(rtol, atol);
         let ol = scenario::open_loop(sys, &p, &x0, &sim)
             .with_context(|| format!("open-loop simulation of {}", model.name))?;
+        let outputs = Track::of_run(sys, &p, &ol.trajectory, None);
         Ok(Run {
             trajectory: ol.trajectory,
             stats: ol.stats,
             design: None,
             energy_drift: ol.energy_drift,
             method: "dopri5",
+            outputs,
         })
     }
 }
@@ -118,6 +125,9 @@ pub fn run_json(run: &Run) -> serde_json::Value {
     }
     if let Some(e) = run.energy_drift {
         v["energy_relative_drift"] = json!(e);
+    }
+    if !run.outputs.names.is_empty() {
+        v["outputs"] = json!({"names": run.outputs.names, "values": run.outputs.values});
     }
     v
 }
@@ -157,6 +167,13 @@ pub fn scene_of<'a>(model: &Model, sys: &'a dyn System) -> anyhow::Result<impl S
             }
         },
     })
+}
+
+/// Where `--plot FILE.ext` puts the outputs' plot: `FILE_outputs.ext`.
+pub fn outputs_plot_path(p: &std::path::Path) -> Option<PathBuf> {
+    let stem = p.file_stem()?.to_string_lossy();
+    let ext = p.extension()?.to_string_lossy();
+    Some(p.with_file_name(format!("{stem}_outputs.{ext}")))
 }
 
 pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
@@ -199,7 +216,7 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     }
     if let Some(p) = &a.csv {
         let mut buf = Vec::new();
-        traj.to_csv(&mut buf)?;
+        run.outputs.appended_to(traj).to_csv(&mut buf)?;
         output::write_file(p, &buf)?;
         ui.info(&format!("wrote {}", shown(p)));
     }
@@ -218,6 +235,23 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         };
         plot::write_state_plot(p, traj, &opts).with_context(|| format!("--plot {}", shown(p)))?;
         ui.info(&format!("wrote {}", shown(p)));
+        if let Some(q) = outputs_plot_path(p) {
+            let track = Trajectory {
+                names: run.outputs.names.clone(),
+                nq: run.outputs.names.len(),
+                t: traj.t.clone(),
+                x: run.outputs.values.clone(),
+            };
+            if !track.names.is_empty() {
+                let opts = plot::PlotOptions {
+                    title: format!("{}: outputs", opts.title),
+                    ..Default::default()
+                };
+                pydy_runtime::viz::series_plot::write_series_plot(&q, &track, &opts, ("Outputs", "value"))
+                    .with_context(|| format!("--plot {}", shown(&q)))?;
+                ui.info(&format!("wrote {}", shown(&q)));
+            }
+        }
     }
     if let (Some(p), Some(scene)) = (&a.animate, &scene) {
         let frames = ui.progress_gif(p, traj, scene)?;

@@ -74,6 +74,8 @@ mod raster;
 #[cfg(feature = "viz")]
 mod render;
 #[cfg(feature = "viz")]
+pub mod series_plot;
+#[cfg(feature = "viz")]
 pub mod sweep_plot;
 
 pub use error::{VizError, write_atomically};

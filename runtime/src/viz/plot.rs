@@ -186,7 +186,7 @@ fn draw_state_plot<DB: DrawingBackend>(
 }
 
 /// One panel: the components `columns` of the state against time, legend to the right.
-fn draw_panel<DB: DrawingBackend>(
+pub(crate) fn draw_panel<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     area: &DrawingArea<DB, Shift>,
     traj: &Trajectory,
