@@ -2,8 +2,11 @@
 //!
 //! * `simulate` (2 s, JSON) runs and every state is finite; models with a `[visual]`
 //!   section also animate (a GIF with the expected frame count) and write the viewer;
-//! * `lqr` designs a gain for every unconstrained model with inputs, with a closed-loop
-//!   spectrum in the open left half-plane, and refuses the others with exit code 2;
+//! * `lqr` designs a gain for every model with inputs (constrained ones in their independent
+//!   states), with a closed-loop spectrum in the open left half-plane, or, where the
+//!   independent states have uncontrollable marginal modes (the Whipple bicycle's yaw and
+//!   wheel speed with every independent state designed in), says it cannot in one line with
+//!   exit code 1; models without inputs are refused with exit code 2;
 //! * `report` writes a page for the rolling disc (no inputs) and for the 3D gimbal (Z-X-Y
 //!   body with products of inertia, three torque inputs);
 //! * `eval` reproduces the SymPy reference of the public examples (the rolling disc, the
@@ -83,11 +86,13 @@ fn lqr_where_the_model_has_inputs() {
     for m in models() {
         let text = std::fs::read_to_string(&m).unwrap();
         let r = common::run(&["lqr", m.to_str().unwrap()], "");
-        let constrained = text
-            .lines()
-            .any(|l| l.trim_start().starts_with("dependent"));
         let inputs = text.contains("[inputs]");
-        if inputs && !constrained {
+        // No stabilizing gain over all six independent states: yaw and wheel speed are
+        // uncontrollable zero eigenvalues (whipple_bicycle_balance designs in four).
+        if m.ends_with("whipple_bicycle.toml") {
+            assert_eq!(r.code, 1, "{}: {} {}", m.display(), r.stdout, r.stderr);
+            assert!(r.stderr.lines().count() == 1, "{}", r.stderr);
+        } else if inputs {
             assert_eq!(r.code, 0, "{}: {}", m.display(), r.stderr);
             let d = common::json(&r.stdout);
             let re = d["closed_loop_poles"]["re"].as_array().unwrap();

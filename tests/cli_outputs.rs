@@ -72,7 +72,10 @@ fn simulate_reports_outputs() {
     }
     let csv = std::fs::read_to_string(p("run.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    assert!(header.ends_with(",contact[2],kinetic_energy,potential_energy"), "{header}");
+    assert!(
+        header.ends_with(",contact[2],kinetic_energy,potential_energy"),
+        "{header}"
+    );
     let svg = std::fs::read_to_string(p("states_outputs.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("contact[2]"));
 }
@@ -92,19 +95,32 @@ fn bicycle_is_balanced_by_steer_torque() {
     let re = common::flat(&design["closed_loop_poles"]["re"]);
     assert!(re.iter().all(|&x| x < -0.5), "design poles {re:?}");
     let open = common::flat(&design["open_loop_eigenvalues"]["re"]);
-    assert!(open.iter().any(|&x| x > 0.0), "2 m/s is below the weave speed: {open:?}");
+    assert!(
+        open.iter().any(|&x| x > 0.0),
+        "2 m/s is below the weave speed: {open:?}"
+    );
     let k = common::rows(&design["K"]);
     assert_eq!(k.len(), 1);
     assert_eq!(k[0].len(), 10, "K over the whole state");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run.json").to_string_lossy().into_owned();
-    run_ok(&["simulate", model, "--lqr", "--t-end", "6", "--points", "601", "--json", &out]);
+    run_ok(&[
+        "simulate", model, "--lqr", "--t-end", "6", "--points", "601", "--json", &out,
+    ]);
     let v = json(&std::fs::read_to_string(&out).unwrap());
-    let names: Vec<&str> = v["names"].as_array().unwrap().iter().map(|n| n.as_str().unwrap()).collect();
+    let names: Vec<&str> = v["names"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n.as_str().unwrap())
+        .collect();
     let roll = names.iter().position(|&n| n == "q2").unwrap();
     let t = common::flat(&v["t"]);
     let x = common::rows(&v["x"]);
-    assert!((x[0][roll] - 0.05).abs() < 1e-12, "starts at 0.05 rad of roll");
+    assert!(
+        (x[0][roll] - 0.05).abs() < 1e-12,
+        "starts at 0.05 rad of roll"
+    );
     let late = t.iter().zip(&x).filter(|(t, _)| **t >= 5.0);
     let worst = late.map(|(_, x)| x[roll].abs()).fold(0.0, f64::max);
     assert!(worst < 1e-3, "roll after 5 s: {worst:.3e} rad");
@@ -114,7 +130,10 @@ fn bicycle_is_balanced_by_steer_torque() {
     let rs = dir.path().join("gain.rs");
     run_ok(&["lqr", model, "--rust", &rs.to_string_lossy()]);
     let code = std::fs::read_to_string(&rs).unwrap();
-    assert!(code.contains("whipple_bicycle_balance") || code.contains("K"), "{code}");
+    assert!(
+        code.contains("whipple_bicycle_balance") || code.contains("K"),
+        "{code}"
+    );
 }
 
 const PEND: &str = include_str!("../models/pendulum.toml");
@@ -149,11 +168,21 @@ fn bad_outputs_and_constraint_forces() {
         "give at least one direction",
     );
     bad(PEND, "[outputs]\nbad = \"w + 1\"", "is not a declared name");
-    bad(PEND, "[outputs]\nkinetic_energy = \"u\"", "is already an output");
+    bad(
+        PEND,
+        "[outputs]\nkinetic_energy = \"u\"",
+        "is already an output",
+    );
     let pin = PIN.replace("[outputs]\nacceleration = \"u'\"\n", "");
     bad(&pin, "[outputs]\npin = \"u\"", "is already an output");
     // Accelerations are for outputs only.
     let kin = PEND.replace("equations = [\"q' - u\"]", "equations = [\"q' - u'\"]");
     let files: &[(&str, &[u8])] = &[("m.toml", kin.as_bytes())];
-    fails_with(&["eom", "m.toml"], "", files, 2, "is an acceleration, available in [outputs] only");
+    fails_with(
+        &["eom", "m.toml"],
+        "",
+        files,
+        2,
+        "is an acceleration, available in [outputs] only",
+    );
 }

@@ -91,16 +91,21 @@ fn simulate_lqr_writes_every_output() {
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     assert!(dev < 1e-2, "final state not balanced: deviation {dev:e}");
 
-    // CSV: a header and 1000 rows of 13 finite numbers (t and the state).
+    // CSV: a header and 1000 rows of 15 finite numbers (t, the state, and the outputs: the
+    // kinetic and potential energy).
     let csv = std::fs::read_to_string(p("run.csv")).unwrap();
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
     assert!(header.starts_with("t,q0,"), "{header}");
+    assert!(
+        header.ends_with(",u5,kinetic_energy,potential_energy"),
+        "{header}"
+    );
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 1000);
     for r in &rows {
         let vals: Vec<f64> = r.split(',').map(|s| s.parse().unwrap()).collect();
-        assert_eq!(vals.len(), 13);
+        assert_eq!(vals.len(), 15);
         assert!(vals.iter().all(|z| z.is_finite()));
     }
 

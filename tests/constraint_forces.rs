@@ -56,7 +56,11 @@ fn check_forces(sys: &InterpretedModel, p: &[f64], refs: &Value) {
     let all = sys.output_names();
     let idx: Vec<usize> = names
         .iter()
-        .map(|n| all.iter().position(|a| a == n).unwrap_or_else(|| panic!("no output {n}")))
+        .map(|n| {
+            all.iter()
+                .position(|a| a == n)
+                .unwrap_or_else(|| panic!("no output {n}"))
+        })
         .collect();
     let cases = refs["cases"].as_array().unwrap();
     assert!(cases.len() >= 5);
@@ -73,13 +77,25 @@ fn check_forces(sys: &InterpretedModel, p: &[f64], refs: &Value) {
         sys.outputs_at(&x, &v, &r, t, p, &mut out);
         for (k, &i) in idx.iter().enumerate() {
             let e = (out[i] - want[k]).abs() / scale;
-            assert!(e < 1e-12, "{} at t = {t}: {} vs {} ({e:.2e})", names[k], out[i], want[k]);
+            assert!(
+                e < 1e-12,
+                "{} at t = {t}: {} vs {} ({e:.2e})",
+                names[k],
+                out[i],
+                want[k]
+            );
         }
         // Through our own rhs.
         sys.outputs(&x, &r, t, p, &mut out);
         for (k, &i) in idx.iter().enumerate() {
             let e = (out[i] - want[k]).abs() / scale;
-            assert!(e < 1e-11, "{} via rhs: {} vs {} ({e:.2e})", names[k], out[i], want[k]);
+            assert!(
+                e < 1e-11,
+                "{} via rhs: {} vs {} ({e:.2e})",
+                names[k],
+                out[i],
+                want[k]
+            );
         }
     }
 }
@@ -89,7 +105,11 @@ fn check_forces(sys: &InterpretedModel, p: &[f64], refs: &Value) {
 #[test]
 fn pendulum_pin_reaction_equals_sympy() {
     let (model, sys) = system("tests/data/aux/pendulum_pin.toml");
-    check_forces(&sys, &model.parameters(), &reference("tests/data/aux/pendulum_pin.aux.json"));
+    check_forces(
+        &sys,
+        &model.parameters(),
+        &reference("tests/data/aux/pendulum_pin.aux.json"),
+    );
 }
 
 /// The rolling disc's contact force (heading, sideways, normal) equals SymPy's
@@ -110,7 +130,11 @@ fn rolling_disc_contact_force_equals_sympy() {
         let compiled = m::outputs(&x, &[], t, &pa);
         let mut interp = vec![0.0; m::NO];
         sys.outputs(&x, &[], t, &p, &mut interp);
-        assert_eq!(compiled.to_vec(), interp, "compiled and interpreted outputs differ");
+        assert_eq!(
+            compiled.to_vec(),
+            interp,
+            "compiled and interpreted outputs differ"
+        );
     }
 }
 
@@ -172,6 +196,9 @@ fn energies_are_outputs_and_conserved() {
         let total = sys.total_energy(x, &p).unwrap();
         assert!((e - total).abs() < 1e-13 * total.abs().max(1.0));
         let e0 = *e0.get_or_insert(e);
-        assert!((e - e0).abs() < 1e-8 * e0.abs(), "energy drift at t = {t}: {e} vs {e0}");
+        assert!(
+            (e - e0).abs() < 1e-8 * e0.abs(),
+            "energy drift at t = {t}: {e} vs {e0}"
+        );
     }
 }

@@ -279,8 +279,11 @@ fn model_outputs(
     let mut names = Vec::with_capacity(eom.outputs.len() + 2);
     let mut data = Vec::with_capacity(eom.outputs.len() + 2);
     for (name, e) in &eom.outputs {
-        if names.contains(name) || (eom.energy.is_some() && ENERGY_OUTPUTS.contains(&name.as_str())) {
-            return Err(CodegenError::Invalid(format!("the output name `{name}` is used twice")));
+        if names.contains(name) || (eom.energy.is_some() && ENERGY_OUTPUTS.contains(&name.as_str()))
+        {
+            return Err(CodegenError::Invalid(format!(
+                "the output name `{name}` is used twice"
+            )));
         }
         let e = ctx.subs(*e, &rates);
         if crate::mechanics::linsolve::contains_any(ctx, e, &qdot) {

@@ -121,7 +121,15 @@ pub trait System {
     }
     /// The outputs at `x` whose rate is `v` (`output_names().len()` values): accelerations
     /// and constraint forces read `u̇` from `v`.
-    fn outputs_at(&self, _x: &[f64], _v: &[f64], _r: &[f64], _t: f64, _p: &[f64], _out: &mut [f64]) {
+    fn outputs_at(
+        &self,
+        _x: &[f64],
+        _v: &[f64],
+        _r: &[f64],
+        _t: f64,
+        _p: &[f64],
+        _out: &mut [f64],
+    ) {
     }
     /// The outputs along the motion: [`System::outputs_at`] at `v = rhs(t, x, r, p)`.
     fn outputs(&self, _x: &[f64], _r: &[f64], _t: f64, _p: &[f64], _out: &mut [f64]) {}

@@ -144,10 +144,20 @@ pub fn design_json(
         "riccati_relative_residual": d.lqr.residual,
     });
     if let Some(rd) = rd {
-        v["design_state_names"] = json!(d.states.iter().map(|&i| names[i].clone()).collect::<Vec<_>>());
+        v["design_state_names"] = json!(
+            d.states
+                .iter()
+                .map(|&i| names[i].clone())
+                .collect::<Vec<_>>()
+        );
         v["K_design"] = rows(&d.lqr.k);
-        v["independent_state_names"] =
-            json!(rd.reduced.states.iter().map(|&i| names[i].clone()).collect::<Vec<_>>());
+        v["independent_state_names"] = json!(
+            rd.reduced
+                .states
+                .iter()
+                .map(|&i| names[i].clone())
+                .collect::<Vec<_>>()
+        );
         v["closed_loop_poles_independent"] = complex_list(&rd.closed_loop_eigs);
         v["coupling_to_states_left_out"] = json!(rd.coupling);
     }

@@ -247,8 +247,13 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
                     title: format!("{}: outputs", opts.title),
                     ..Default::default()
                 };
-                pydy_runtime::viz::series_plot::write_series_plot(&q, &track, &opts, ("Outputs", "value"))
-                    .with_context(|| format!("--plot {}", shown(&q)))?;
+                pydy_runtime::viz::series_plot::write_series_plot(
+                    &q,
+                    &track,
+                    &opts,
+                    ("Outputs", "value"),
+                )
+                .with_context(|| format!("--plot {}", shown(&q)))?;
                 ui.info(&format!("wrote {}", shown(&q)));
             }
         }

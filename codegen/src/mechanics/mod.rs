@@ -33,8 +33,7 @@ pub use eom::{Constraints, EquationsOfMotion};
 pub use error::MechanicsError;
 pub use ids::{FrameId, PointId};
 pub use kane::{
-    KaneEquations, KanesMethod, central_inertia, collect_linear, constraint_forces,
-    kinetic_energy,
+    KaneEquations, KanesMethod, central_inertia, collect_linear, constraint_forces, kinetic_energy,
 };
 pub use orient::rotation_sequence;
 pub use vector::Vector;

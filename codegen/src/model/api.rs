@@ -459,12 +459,8 @@ fn validate_doc(
         .concat()
     };
     debug_assert_eq!(state_names.len(), nx);
-    let controller = sections::controller(
-        src,
-        doc.controller.as_ref(),
-        &state_names,
-        b.inputs.len(),
-    )?;
+    let controller =
+        sections::controller(src, doc.controller.as_ref(), &state_names, b.inputs.len())?;
     let sim = doc.simulation.as_ref().map(|s| s.get_ref());
     let (t_end, points) = sections::simulation_times(
         src,

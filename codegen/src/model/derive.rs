@@ -136,7 +136,11 @@ fn outputs_of(
                 &f.speeds,
                 kindiff,
             )?;
-            out.extend(r.into_iter().enumerate().map(|(k, e)| (format!("{}[{k}]", f.name), e)));
+            out.extend(
+                r.into_iter()
+                    .enumerate()
+                    .map(|(k, e)| (format!("{}[{k}]", f.name), e)),
+            );
         }
     }
     Ok(out)

@@ -26,8 +26,8 @@ pub fn write_series_plot(
         Some("svg") => {
             let mut svg = String::new();
             {
-                let root =
-                    SVGBackend::with_string(&mut svg, (opts.width, opts.height)).into_drawing_area();
+                let root = SVGBackend::with_string(&mut svg, (opts.width, opts.height))
+                    .into_drawing_area();
                 draw(&root, series, opts, labels, 1).map_err(|e| e.at(path))?;
                 root.present().map_err(VizError::draw)?;
             }
@@ -65,7 +65,10 @@ fn draw<DB: DrawingBackend>(
         root.clone()
     } else {
         root.margin(10 * k, 0, 0, 0)
-            .titled(&opts.title, ("sans-serif", 22 * k).into_font().color(&BLACK))
+            .titled(
+                &opts.title,
+                ("sans-serif", 22 * k).into_font().color(&BLACK),
+            )
             .map_err(VizError::draw)?
     };
     let (t0, t1) = (series.t[0], series.t[series.t.len() - 1]);

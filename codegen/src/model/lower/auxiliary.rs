@@ -118,14 +118,21 @@ pub(crate) fn build_aux(
                 return Err(src.at(
                     &e.point.span(),
                     ModelErrorKind::Type,
-                    format!("{what} point {} is {}, not a point", quote(e.point.get_ref()), s.what()),
+                    format!(
+                        "{what} point {} is {}, not a point",
+                        quote(e.point.get_ref()),
+                        s.what()
+                    ),
                 ));
             }
             None => {
                 return Err(src.at(
                     &e.point.span(),
                     ModelErrorKind::Name,
-                    format!("{what} point {} is not a declared point", quote(e.point.get_ref())),
+                    format!(
+                        "{what} point {} is not a declared point",
+                        quote(e.point.get_ref())
+                    ),
                 ));
             }
         };

@@ -11,12 +11,12 @@ use super::super::error::{ModelError, ModelErrorKind, quote};
 use super::super::schema::Doc;
 use super::super::value::{Allow, Sym};
 use super::{Lowering, eval_str};
-use crate::expr::ExprId;
 use crate::expr::Context;
+use crate::expr::ExprId;
 use crate::mechanics::{Body, PointId, Vector, World, kinetic_energy};
 
-/// The names the energies go by in `[outputs]`, and the energies' own outputs.
-pub(crate) const ENERGY_NAMES: [&str; 2] = ["kinetic_energy", "potential_energy"];
+/// The names the energies go by in `[outputs]`: those of their own outputs.
+use crate::outputs::ENERGY_OUTPUTS as ENERGY_NAMES;
 
 impl Lowering<'_, '_> {
     /// `[outputs]` as named scalars (module docs).
@@ -43,10 +43,9 @@ impl Lowering<'_, '_> {
                 params.push(value);
             }
         }
-        let cf: Vec<&String> = doc
-            .constraint_forces
-            .as_ref()
-            .map_or(Vec::new(), |c| c.get_ref().0.iter().map(|(k, _)| k.get_ref()).collect());
+        let cf: Vec<&String> = doc.constraint_forces.as_ref().map_or(Vec::new(), |c| {
+            c.get_ref().0.iter().map(|(k, _)| k.get_ref()).collect()
+        });
         let mut out = Vec::new();
         for (name, e) in &table.get_ref().0 {
             let what = format!("outputs.{}", name.get_ref());
@@ -112,4 +111,3 @@ pub(crate) fn potential_energy(
     }
     Some(ctx.sum(terms))
 }
-
