@@ -87,6 +87,19 @@ fn simulate_reports_outputs() {
 #[test]
 fn bicycle_is_balanced_by_steer_torque() {
     let model = "models/whipple_bicycle_balance.toml";
+    // The reduced linearization the design starts from is SymPy's (model_sympy.py, 40-digit
+    // central differences): 1e-9 relative, as tests/models_linearize.rs.
+    let lin = json(&run_ok(&["linearize", model]));
+    let sympy = json(
+        &std::fs::read_to_string("tests/data/aux/whipple_bicycle_balance.sympy.json").unwrap(),
+    );
+    let refl = &sympy["linearization"];
+    assert_eq!(lin["states"], refl["states"]);
+    let (a, a_ref) = (common::flat(&lin["A"]), common::flat(&refl["A"]));
+    let scale = a_ref.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    for (x, y) in a.iter().zip(&a_ref).chain(common::flat(&lin["B"]).iter().zip(&common::flat(&refl["B"]))) {
+        assert!((x - y).abs() < 1e-9 * scale, "A or B: {x} vs {y}");
+    }
     let design = json(&run_ok(&["lqr", model]));
     assert_eq!(
         design["design_state_names"],
