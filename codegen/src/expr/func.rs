@@ -40,6 +40,9 @@ pub enum Func2 {
 }
 
 impl Func2 {
+    /// Every function of two arguments (the IR text form reads them by name).
+    pub const ALL: [Func2; 1] = [Func2::Atan2];
+
     /// The SymPy / Rust name.
     pub fn name(self) -> &'static str {
         match self {
@@ -56,6 +59,22 @@ impl Func2 {
 }
 
 impl Func {
+    /// Every elementary function of one argument (the IR text form reads them by name).
+    pub const ALL: [Func; 12] = [
+        Func::Sin,
+        Func::Cos,
+        Func::Tan,
+        Func::Exp,
+        Func::Log,
+        Func::Sqrt,
+        Func::Asin,
+        Func::Acos,
+        Func::Atan,
+        Func::Sinh,
+        Func::Cosh,
+        Func::Tanh,
+    ];
+
     /// The SymPy / Rust name (`sin`, `cos`, …; `log` is the natural logarithm).
     pub fn name(self) -> &'static str {
         match self {

@@ -43,13 +43,18 @@ pub mod lower;
 pub mod lu;
 pub mod negation;
 pub mod partial_sums;
+#[cfg(test)]
+mod pass_tests;
 pub mod powers;
 pub mod sin_cos;
 mod stats;
+pub mod text;
+pub mod verify;
 
 pub use interp::{Args, interpret, interpret_into};
 pub use lower::{Lowering, Signature};
 pub use stats::{OpCounts, PassStats};
+pub use verify::{Stage, VerifyError};
 
 use crate::expr::hash::FxHashMap;
 use crate::expr::{Func, Func2};
@@ -245,47 +250,9 @@ impl Program {
         OpCounts::of(self)
     }
 
-    /// Check the SSA invariants: operands defined before use, `CosOf` right after its
-    /// `SinCos`, finite constants, outputs in range and of the right size.
-    pub fn validate(&self) -> Result<(), String> {
-        for (i, inst) in self.insts.iter().enumerate() {
-            let mut late = None;
-            inst.for_each_operand(|a| {
-                if a as usize >= i {
-                    late = Some(a);
-                }
-            });
-            if let Some(a) = late {
-                return Err(format!(
-                    "instruction {i} uses value {a} before it is defined"
-                ));
-            }
-            let bad = match inst {
-                Inst::CosOf(s) => (*s as usize + 1 != i
-                    || !matches!(self.insts[*s as usize], Inst::SinCos(_)))
-                .then(|| format!("CosOf at {i} does not follow its SinCos")),
-                Inst::SinCos(_) => {
-                    (!matches!(self.insts.get(i + 1), Some(Inst::CosOf(s)) if *s as usize == i))
-                        .then(|| format!("SinCos at {i} is not followed by its CosOf"))
-                }
-                Inst::Const(c) if !c.0.is_finite() => {
-                    Some(format!("constant {} at {i} is not finite", c.0))
-                }
-                _ => None,
-            };
-            if let Some(e) = bad {
-                return Err(e);
-            }
-        }
-        for o in &self.outputs {
-            if o.data.len() != o.rows * o.cols {
-                return Err(format!("output {} has the wrong size", o.name));
-            }
-            if o.data.iter().any(|&v| v as usize >= self.insts.len()) {
-                return Err(format!("output {} refers to an undefined value", o.name));
-            }
-        }
-        Ok(())
+    /// Check the invariants of [`verify`] for an n-ary (any-stage) program.
+    pub fn validate(&self) -> Result<(), VerifyError> {
+        verify::verify(self, Stage::Nary)
     }
 }
 
@@ -475,12 +442,13 @@ pub type Observer<'a> = &'a mut dyn FnMut(&'static str, &Program);
 fn run_passes(
     mut p: Program,
     passes: &[(&'static str, Pass)],
+    stage: Stage,
     stats: &mut Vec<PassStats>,
     observe: Observer<'_>,
 ) -> Program {
     for &(name, pass) in passes {
         p = pass(&p);
-        debug_assert_eq!(p.validate(), Ok(()), "after {name}");
+        verify::verify_if(name, &p, stage);
         observe(name, &p);
         stats.push(PassStats::new(name, &p));
     }
@@ -494,11 +462,13 @@ pub fn optimize_nary(
     first: &'static str,
     observe: Observer<'_>,
 ) -> (Program, Vec<PassStats>) {
+    verify::verify_if(first, &p, Stage::Nary);
     observe(first, &p);
     let mut stats = vec![PassStats::new(first, &p)];
     let p = dce::run(&p);
+    verify::verify_if("dce", &p, Stage::Nary);
     observe("dce", &p);
-    let p = run_passes(p, &NARY, &mut stats, observe);
+    let p = run_passes(p, &NARY, Stage::Nary, &mut stats, observe);
     (p, stats)
 }
 
@@ -508,7 +478,7 @@ pub fn optimize_binary(
     mut stats: Vec<PassStats>,
     observe: Observer<'_>,
 ) -> (Program, Vec<PassStats>) {
-    let p = run_passes(p, &BINARY, &mut stats, observe);
+    let p = run_passes(p, &BINARY, Stage::Binary, &mut stats, observe);
     (p, stats)
 }
 
