@@ -11,8 +11,13 @@ pub use interpreted::InterpretedModel;
 pub use pydy_codegen as codegen;
 pub use pydy_runtime as runtime;
 
+/// The README's Rust examples, compiled (and run, where they can) as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
 /// Models generated at build time by `build.rs` with [`pydy_codegen::Build`]: each module is
-/// the generated-code contract of DESIGN.md (constants, `mass_matrix` … `rhs`,
+/// the generated-code contract (the README's "Generated code"; constants, `mass_matrix` … `rhs`,
 /// `total_energy`) plus a unit struct implementing [`pydy_runtime::System`]. Bundled: the
 /// seed's n-link cart pendulums `cart_pendulum_1` … `cart_pendulum_8`, `cart_pendulum_10`,
 /// `cart_pendulum_20`, and every model file in `models/`.
