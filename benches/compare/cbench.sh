@@ -2,12 +2,11 @@
 # The C baseline for benches/eval.rs: SymPy's joint `cse` of M and F printed as C (what
 # PyDy's Cython backend compiles) with a numeric Cholesky solve, timed per rhs call.
 # Usage: benches/compare/cbench.sh [N ...]   (default: 1 2 5 10 20)
-# Needs python3 with sympy and numpy (pip install sympy numpy), gcc, and the shared
-# reference tools (REFERENCE_TOOLS, default ../shared/reference/tools next to the repo).
+# Needs python3 with sympy and numpy (pip install sympy numpy) and gcc. The C program is
+# written by make_cbench.py (beside this script, with the SymPy model of the seed, model.py).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-tools="${REFERENCE_TOOLS:-$here/../../../shared/reference/tools}"
-[ -d "$tools" ] || tools="/work/shared/reference/tools"
+tools="$here"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 ns=("$@")
