@@ -97,7 +97,11 @@ fn bicycle_is_balanced_by_steer_torque() {
     assert_eq!(lin["states"], refl["states"]);
     let (a, a_ref) = (common::flat(&lin["A"]), common::flat(&refl["A"]));
     let scale = a_ref.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    for (x, y) in a.iter().zip(&a_ref).chain(common::flat(&lin["B"]).iter().zip(&common::flat(&refl["B"]))) {
+    for (x, y) in a.iter().zip(&a_ref).chain(
+        common::flat(&lin["B"])
+            .iter()
+            .zip(&common::flat(&refl["B"])),
+    ) {
         assert!((x - y).abs() < 1e-9 * scale, "A or B: {x} vs {y}");
     }
     let design = json(&run_ok(&["lqr", model]));
