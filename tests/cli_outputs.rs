@@ -23,9 +23,10 @@ fn run_ok(args: &[&str]) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
-/// The rolling disc's outputs are in `simulate --json` (one row per time, the contact force,
-/// the energies), as more CSV columns, and in `--plot`'s second picture; the normal force
-/// stays positive and `T + V` is conserved along the run (the disc is conservative).
+/// The rolling disc's outputs are in `simulate --json` (one row per time, the contact
+/// force), as more CSV columns, and in `--plot`'s second picture; the normal force stays
+/// positive. The disc's gravity is a load, not `gravity`, so its potential energy is not
+/// known and neither energy is an output (the pendulum's are: tests/constraint_forces.rs).
 #[test]
 fn simulate_reports_outputs() {
     let dir = tempfile::tempdir().unwrap();
@@ -58,22 +59,19 @@ fn simulate_reports_outputs() {
             "height",
             "contact[0]",
             "contact[1]",
-            "contact[2]",
-            "kinetic_energy",
-            "potential_energy"
+            "contact[2]"
         ]
     );
     let rows = common::rows(&v["outputs"]["values"]);
     assert_eq!(rows.len(), 51);
-    let e0 = rows[0][5] + rows[0][6];
     for row in &rows {
-        assert!(row[4] > 0.0, "the ground pulls the disc: {row:?}");
-        assert!(((row[5] + row[6]) - e0).abs() < 1e-8 * e0.abs());
+        assert_eq!(row.len(), 5);
+        assert!(row[4] > 0.0, "the ground pushes the disc up: {row:?}");
     }
     let csv = std::fs::read_to_string(p("run.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(
-        header.ends_with(",contact[2],kinetic_energy,potential_energy"),
+        header.ends_with(",u3,lean_acceleration,height,contact[0],contact[1],contact[2]"),
         "{header}"
     );
     let svg = std::fs::read_to_string(p("states_outputs.svg")).unwrap();
