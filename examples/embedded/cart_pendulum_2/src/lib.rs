@@ -18,6 +18,8 @@ pub const NR: usize = 1;
 pub const NP: usize = 6;
 /// Length of the state `x = [q; u]`.
 pub const NX: usize = NQ + NU;
+/// Number of outputs (`[outputs]`, `[constraint_forces]`, the energies).
+pub const NO: usize = 2;
 /// Number of drawn points.
 pub const NVP: usize = 3;
 /// Names of the drawn points, the rows of [`point_positions`].
@@ -30,6 +32,8 @@ pub const COORDINATES: [&str; NQ] = ["q0", "q1", "q2"];
 pub const SPEEDS: [&str; NU] = ["u0", "u1", "u2"];
 /// Input names, in the order of `r`.
 pub const INPUTS: [&str; NR] = ["f"];
+/// Output names, in the order of [`outputs`].
+pub const OUTPUTS: [&str; NO] = ["kinetic_energy", "potential_energy"];
 /// Default parameter values, in the order of [`PARAMETERS`].
 #[allow(
     clippy::approx_constant,
@@ -366,6 +370,46 @@ pub fn point_positions(q: &[f64; NQ], p: &[f64; NP]) -> [[f64; 3]; NVP] {
     let w8 = p2 * w4;
     let (w11, w12) = libm::sincos(q2);
     [[q0, 0f64, 0f64], [w7, w8, 0f64], [w7 + p4 * w12, w8 + p4 * w11, 0f64]]
+}
+/// The outputs of `cart_pendulum_2` (length `NO`, order of [`OUTPUTS`]: the model's `[outputs]`, its `[constraint_forces]`, then `kinetic_energy` and `potential_energy` when the energy is known) at the state `x` whose rate is `v`: accelerations `u'` are read from `v`, so `v` must be `ẋ` (as [`outputs`] passes) for them to be the model's.
+///
+/// Arguments: `x` (`[q; u]`), `v` (`ẋ`, length `NX`), `r` ([`INPUTS`]), time `t`, `p` ([`PARAMETERS`]).
+#[allow(
+    clippy::too_many_lines,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::unreadable_literal,
+    clippy::many_single_char_names,
+    clippy::similar_names
+)]
+pub fn outputs_at(
+    x: &[f64; NX],
+    _v: &[f64; NX],
+    _r: &[f64; NR],
+    _t: f64,
+    p: &[f64; NP],
+) -> [f64; NO] {
+    let &[_, x1, x2, x3, x4, x5, ..] = x;
+    let &[p0, p1, p2, p3, p4, p5, ..] = p;
+    let (w8, w9) = libm::sincos(x1);
+    let w10 = p2 * x4;
+    let w12 = x3 - w8 * w10;
+    let (w25, w26) = libm::sincos(x2);
+    let w27 = p4 * x5;
+    let w29 = w12 - w25 * w27;
+    let w33 = w9 * w10 + w26 * w27;
+    [
+        p1 * (x3 * x3) * 0.5f64
+            + p3 * (w12 * w12 + w9 * w9 * (p2 * p2 * (x4 * x4))) * 0.5f64
+            + p5 * (w29 * w29 + w33 * w33) * 0.5f64,
+        p3 * (w8 * (p2 * p0)) + p5 * (p0 * (p2 * w8 + p4 * w25)),
+    ]
+}
+/// The outputs of `cart_pendulum_2` (length `NO`, order of [`OUTPUTS`]) along the motion: [`outputs_at`] at `v = rhs(t, x, r, p)`, so that accelerations and constraint forces are those of the solved dynamics.
+///
+/// Arguments: `x` (`[q; u]`), `r` ([`INPUTS`]), time `t`, `p` ([`PARAMETERS`]).
+pub fn outputs(x: &[f64; NX], r: &[f64; NR], t: f64, p: &[f64; NP]) -> [f64; NO] {
+    outputs_at(x, &rhs(t, x, r, p), r, t, p)
 }
 /// One classical Runge–Kutta (RK4) step of `ẋ = rhs(t, x, r, p)` from `t` to `t + dt`, with the input `r` held over the step; `x` is updated in place (no allocation):
 ///
