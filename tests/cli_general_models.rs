@@ -5,7 +5,8 @@
 //! * `lqr` designs a gain for every model with inputs (constrained ones in their independent
 //!   states), with a closed-loop spectrum in the open left half-plane, or, where the
 //!   independent states have uncontrollable marginal modes (the Whipple bicycle's yaw and
-//!   wheel speed with every independent state designed in), says it cannot in one line with
+//!   wheel speed with every independent state designed in; the two-wheeled cart's zero and
+//!   undamped ±2.3i modes, which its inputs do not reach), says it cannot in one line with
 //!   exit code 1; models without inputs are refused with exit code 2;
 //! * `report` writes a page for the rolling disc (no inputs) and for the 3D gimbal (Z-X-Y
 //!   body with products of inertia, three torque inputs);
@@ -87,9 +88,10 @@ fn lqr_where_the_model_has_inputs() {
         let text = std::fs::read_to_string(&m).unwrap();
         let r = common::run(&["lqr", m.to_str().unwrap()], "");
         let inputs = text.contains("[inputs]");
-        // No stabilizing gain over all six independent states: yaw and wheel speed are
-        // uncontrollable zero eigenvalues (whipple_bicycle_balance designs in four).
-        if m.ends_with("whipple_bicycle.toml") {
+        // No stabilizing gain over all independent states: the bicycle's yaw and wheel speed
+        // are uncontrollable zero eigenvalues (whipple_bicycle_balance designs in four), the
+        // cart's undamped modes are not reached by its inputs.
+        if m.ends_with("whipple_bicycle.toml") || m.ends_with("two_wheeled_cart_incline.toml") {
             assert_eq!(r.code, 1, "{}: {} {}", m.display(), r.stdout, r.stderr);
             assert!(r.stderr.lines().count() == 1, "{}", r.stderr);
         } else if inputs {
