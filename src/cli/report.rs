@@ -331,8 +331,8 @@ fn reduced_text(
     let pick = |s: &[usize]| s.iter().map(|&i| names[i].clone()).collect::<Vec<_>>();
     format!(
         "<p>Designed in the independent states{constrained}: the design states are {d} \
-         (A and B above the reduced linearization's rows and columns of these; every other \
-         state has zero gain). Their dynamics depend on the states left out by {c:.1e} \
+         (the gain is designed on their rows and columns of the reduced A and B above; \
+         every other state has zero gain). Their dynamics depend on the states left out by {c:.1e} \
          (relative). Poles of all independent states ({all}) under the law: {poles}. The \
          closed loop below runs the full nonlinear model, its constraints kept by \
          projection.</p>\n",
