@@ -22,6 +22,7 @@ pub mod model;
 pub mod outputs;
 mod par;
 pub mod python;
+pub mod sympy_dag;
 pub mod systems;
 pub mod write;
 
