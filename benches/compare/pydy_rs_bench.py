@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""pydy_rs (python/) against PyDy's own generators, one run, side by side.
+
+Usage: pydy_rs_bench.py [--links 5,10,20] [--bicycle] [--cython-timeout 1800] [--reps 3]
+Needs the pydy_rs package (pip install ./python), sympy, pydy, numpy, scipy, cython and
+cargo. Prints one JSON object per measurement and a table of medians:
+
+* to_callable: wall time from a formed KanesMethod (M_full, F_full) to a callable rhs:
+  pydy_rs interpreted (export + read + compile), pydy_rs native (the same + writing and
+  building the generated crate with cargo; pyo3/numpy already compiled in the shared cache
+  target by a warm-up model, the model itself never built before), PyDy's cython generator,
+  PyDy's lambdify generator (cse=True). Each in a child process (a fresh interpreter, so
+  SymPy's caches do not carry over, and cython can be stopped at --cython-timeout).
+* per_call: the rhs(x, t, r, p) each returns, at one random state, median over --reps
+  repetitions of a timeit loop (the same PyDy argument parsing wraps all of them).
+Models: SymPy's n_link_pendulum_on_cart(n, cart_force=True) and, with --bicycle, the Whipple
+bicycle as sympy/physics/mechanics/tests/test_kane3.py builds it (unsimplified).
+"""
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import textwrap
+import time
+import timeit
+
+
+def kane(model):
+    """A formed KanesMethod, its constants and its specifieds."""
+    import sympy as sm
+    from sympy.physics.mechanics import dynamicsymbols
+
+    if model == "bicycle":
+        import sympy.physics.mechanics.tests.test_kane3 as tk
+        src = open(tk.__file__).read()
+        body = src.split("def test_bicycle():")[1].split("    # This is the start of entering")[0]
+        ns = {}
+        exec(src.split("@slow")[0], ns)
+        exec(textwrap.dedent(body), ns)
+        k, spec = ns["KM"], []
+    else:
+        from sympy.physics.mechanics.models import n_link_pendulum_on_cart
+        k = n_link_pendulum_on_cart(int(model), cart_force=True, joint_torques=False)
+        spec = [dynamicsymbols("F")]
+    t = dynamicsymbols._t
+    M, F = k.mass_matrix_full, k.forcing_full
+    consts = sorted((s for s in M.free_symbols | F.free_symbols if s != t and s.is_Symbol),
+                    key=str)
+    return k, M, F, consts, spec
+
+
+def child(model, how, reps, cache):
+    """One measurement in this process: prints {"to_callable_s", "per_call_s"}."""
+    import numpy as np
+    from pydy.codegen.ode_function_generators import generate_ode_function as pydy_gen
+
+    k, M, F, consts, spec = kane(model)
+    args = (F, k.q, k.u, consts)
+    kw = dict(mass_matrix=M, specifieds=spec or None)
+    t0 = time.perf_counter()
+    if how.startswith("pydy_rs"):
+        import pydy_rs
+        backend = "native" if how == "pydy_rs_native" else "interpreted"
+        rhs = pydy_rs.generate_ode_function(*args, backend=backend, cache_dir=cache, **kw)
+    else:
+        rhs = pydy_gen(*args, generator=how, **kw)
+    build = time.perf_counter() - t0
+    rng = np.random.default_rng(1)
+    nx = len(k.q) + len(k.u)
+    x, p = rng.uniform(-0.3, 0.3, nx), rng.uniform(0.5, 1.5, len(consts))
+    call = (lambda: rhs(x, 0.0, np.zeros(len(spec)), p)) if spec else (lambda: rhs(x, 0.0, p))
+    call()
+    number = max(1, int(0.2 / max(1e-7, timeit.timeit(call, number=3) / 3)))
+    per = [timeit.timeit(call, number=number) / number for _ in range(reps)]
+    print(json.dumps({"to_callable_s": build, "per_call_s": statistics.median(per)}))
+
+
+def run(model, how, reps, cache, timeout):
+    cmd = [sys.executable, __file__, "--child", model, how, str(reps), cache]
+    t0 = time.perf_counter()
+    try:
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {"error": f"more than {timeout} s"}
+    if out.returncode != 0:
+        return {"error": out.stderr.strip().splitlines()[-1] if out.stderr.strip() else "failed"}
+    r = json.loads(out.stdout.strip().splitlines()[-1])
+    r["wall_s"] = time.perf_counter() - t0
+    return r
+
+
+def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--child":
+        model, how, reps, cache = sys.argv[2:6]
+        return child(model, how, int(reps), cache)
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--links", default="5,10,20")
+    ap.add_argument("--bicycle", action="store_true")
+    ap.add_argument("--cython-timeout", type=float, default=1800)
+    ap.add_argument("--reps", type=int, default=3)
+    a = ap.parse_args()
+    models = a.links.split(",") + (["bicycle"] if a.bicycle else [])
+    cache = tempfile.mkdtemp(prefix="pydy_rs_bench_")
+    # Warm-up: pyo3 and numpy compiled once into the cache's shared target.
+    warm = run("1", "pydy_rs_native", 1, cache, 3600)
+    print(json.dumps({"warm_up_native_n1": warm}), flush=True)
+    hows = ["pydy_rs", "pydy_rs_native", "cython", "lambdify"]
+    rows = []
+    for model in models:
+        for how in hows:
+            timeout = a.cython_timeout if how == "cython" else 3600
+            # to_callable: the median of --reps fresh processes for the cheap ones; one run
+            # for cython and native (a second native run would hit the cache).
+            n = 1 if how in ("cython", "pydy_rs_native") else a.reps
+            res = [run(model, how, a.reps, cache, timeout) for _ in range(n)]
+            ok = [r for r in res if "error" not in r]
+            row = {"model": model, "how": how}
+            if ok:
+                row["to_callable_s"] = statistics.median(r["to_callable_s"] for r in ok)
+                row["per_call_s"] = statistics.median(r["per_call_s"] for r in ok)
+            else:
+                row["error"] = res[0]["error"]
+            print(json.dumps(row), flush=True)
+            rows.append(row)
+    print("\nmodel     generator        to callable    rhs per call")
+    for r in rows:
+        if "error" in r:
+            print(f"{r['model']:<9} {r['how']:<16} {r['error']}")
+        else:
+            print(f"{r['model']:<9} {r['how']:<16} {r['to_callable_s']:10.3f} s  "
+                  f"{r['per_call_s'] * 1e6:10.2f} us")
+
+
+if __name__ == "__main__":
+    main()
