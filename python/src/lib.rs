@@ -270,7 +270,8 @@ impl Model {
             None => self.v = vec![0.0; self.nx()],
         }
         self.run(py, kind, t)?;
-        let sizes = self.compiled[self.compiled_for(py, kind)?].1.sizes();
+        let i = self.compiled_for(py, kind)?;
+        let sizes = self.compiled[i].1.sizes();
         let flat = PyArray1::from_slice(py, &self.out);
         Ok(match kind.shape() {
             Shape::Matrix(r, c) => flat.reshape([r.value(&sizes), c.value(&sizes)])?.into_any(),

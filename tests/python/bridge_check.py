@@ -97,7 +97,9 @@ a, kw = forms["min_mass"]
 ours = pydy_rs.generate_ode_function(*a, time_first=True, **kw)
 ref = pydy_generate(*a, generator="lambdify", time_first=True, **kw)
 rf = lambda x_, t_: np.array([0.3 * t_ + x_[0]])
-for label, rr in (("r_function", rf), ("r_dict", {spec[0]: rf}), ("r_dict_float", {spec[0]: 0.25})):
+rf_first = lambda t_, x_: rf(x_, t_)  # with time_first, PyDy calls r(t, x)
+for label, rr in (("r_function", rf_first), ("r_dict", {spec[0]: rf_first}),
+                  ("r_dict_float", {spec[0]: 0.25})):
     forms_worst[label] = rel(ours(t, x, rr, pdict), ref(t, x, rr, pdict))
 # The generator class through PyDy's own generate_ode_function.
 ours = pydy_generate(*a, generator=pydy_rs.Generator, **kw)
@@ -145,7 +147,8 @@ got = {
 compile_worst = {}
 for name, expr in refs.items():
     f = sm.lambdify(lam_in, expr, modules="numpy")
-    compile_worst[name] = rel(got[name], f(x, r, p, v))
+    want = np.asarray(f(x, r, p, v), dtype=float)
+    compile_worst[name] = rel(got[name], want.reshape(got[name].shape))
 compile_worst["rhs"] = rel(cs.rhs(x, t, r, p), pydy_generate(
     k.forcing_full, q, u, consts, mass_matrix=k.mass_matrix_full, specifieds=spec)(x, t, r, p))
 X = rng.uniform(-1, 1, (7, len(states_x)))
