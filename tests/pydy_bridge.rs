@@ -30,9 +30,9 @@
 mod common;
 
 use common::skip_or_fail_under_ci;
+use pydy::InterpretedModel;
 use pydy::codegen::expr::Context;
 use pydy::codegen::model::Model;
-use pydy::InterpretedModel;
 use pydy::runtime::System;
 use pydy::runtime::constraints::{Consistency, make_consistent};
 use serde_json::{Value, json};
@@ -67,7 +67,13 @@ fn venv(dir: &Path) -> Result<PathBuf, String> {
         .arg(dir))?;
     let py = dir.join("bin/python");
     let pip = |packages: &[&str]| {
-        let head = ["-m", "pip", "install", "--quiet", "--disable-pip-version-check"];
+        let head = [
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+        ];
         sh(Command::new(&py).args(head).args(packages))
     };
     pip(&["sympy==1.14.0", "pydy", "numpy", "scipy"])?;
@@ -95,7 +101,13 @@ fn install_package(py: &Path, work: &Path) -> Result<(), String> {
         .find(|p| p.extension().is_some_and(|e| e == "whl"))
         .ok_or("maturin wrote no wheel")?;
     sh(Command::new(py)
-        .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check"])
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+        ])
         .args(["--no-deps", "--force-reinstall"])
         .arg(&wheel))?;
     Ok(())
@@ -128,7 +140,11 @@ fn bicycle_states() -> (Model, InterpretedModel, Vec<Vec<f64>>) {
     let r = vec![0.0; sys.nr()];
     let states = (0..4)
         .map(|_| {
-            let mut x: Vec<f64> = op.q.iter().chain(&op.u).map(|v| v + 0.3 * rng.next()).collect();
+            let mut x: Vec<f64> =
+                op.q.iter()
+                    .chain(&op.u)
+                    .map(|v| v + 0.3 * rng.next())
+                    .collect();
             make_consistent(&sys, &mut x, &r, 0.0, &p, &Consistency::default()).unwrap();
             x
         })
@@ -168,8 +184,11 @@ fn pydy_rs_package_agrees_with_pydy_and_the_shipped_bicycle() {
     let (model, sys, states) = bicycle_states();
     let names = sys.model().parameters.clone();
     let p = model.parameters();
-    let params: serde_json::Map<String, Value> =
-        names.iter().zip(&p).map(|(n, v)| (n.clone(), json!(v))).collect();
+    let params: serde_json::Map<String, Value> = names
+        .iter()
+        .zip(&p)
+        .map(|(n, v)| (n.clone(), json!(v)))
+        .collect();
     let spec = json!({
         "native_cache": tmp.path().join("native-cache"),
         "bicycle_states": states,
@@ -178,8 +197,11 @@ fn pydy_rs_package_agrees_with_pydy_and_the_shipped_bicycle() {
     let input = tmp.path().join("spec.json");
     std::fs::write(&input, spec.to_string()).unwrap();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/bridge_check.py");
-    let text = sh(Command::new(&py).arg(&script).arg(&input).current_dir(tmp.path()))
-        .unwrap_or_else(|e| panic!("the Python checks failed:\n{e}"));
+    let text = sh(Command::new(&py)
+        .arg(&script)
+        .arg(&input)
+        .current_dir(tmp.path()))
+    .unwrap_or_else(|e| panic!("the Python checks failed:\n{e}"));
     let got: Value = serde_json::from_str(&text).unwrap();
     eprintln!(
         "pydy_bridge: build {:.0} s, checks {:.0} s; timings {}",
@@ -189,7 +211,11 @@ fn pydy_rs_package_agrees_with_pydy_and_the_shipped_bicycle() {
     );
     eprintln!("n-link worst {}", got["nlink_worst"]);
     for n in 1..=10 {
-        assert_small(&format!("n = {n} vs lambdify"), &got["nlink_worst"][n.to_string()], 1e-12);
+        assert_small(
+            &format!("n = {n} vs lambdify"),
+            &got["nlink_worst"][n.to_string()],
+            1e-12,
+        );
     }
     for (k, v) in got["forms_worst"].as_object().unwrap() {
         let tol = if k == "system_integrate" { 1e-6 } else { 1e-12 };
@@ -201,13 +227,25 @@ fn pydy_rs_package_agrees_with_pydy_and_the_shipped_bicycle() {
     assert_eq!(got["batch_bitwise"], json!(true));
     let errors = &got["errors"];
     for (k, want) in [
-        ("unknown_symbol", "`kk` is not among the coordinates, speeds, constants or specifieds"),
+        (
+            "unknown_symbol",
+            "`kk` is not among the coordinates, speeds, constants or specifieds",
+        ),
         ("non_square", "must be square, got shape (6, 5)"),
-        ("mismatched_lengths", "the right-hand side (full form) has shape (5, 1), expected (6, 1)"),
+        (
+            "mismatched_lengths",
+            "the right-hand side (full form) has shape (5, 1), expected (6, 1)",
+        ),
         ("unknown_node", "SymPy node type `Abs` is not supported"),
-        ("specified_not_a_function", "the specified kk is not a function of time"),
+        (
+            "specified_not_a_function",
+            "the specified kk is not a function of time",
+        ),
         ("bad_p_length", "p: expected 6 values, got 5"),
-        ("compile_not_kane", "compile takes a KanesMethod or a pydy System, got int"),
+        (
+            "compile_not_kane",
+            "compile takes a KanesMethod or a pydy System, got int",
+        ),
     ] {
         let e = errors[k].as_str().unwrap();
         assert!(e.contains(want), "{k}: {e:?} does not say {want:?}");
@@ -228,9 +266,15 @@ fn pydy_rs_package_agrees_with_pydy_and_the_shipped_bicycle() {
         sys.rhs(0.0, x, &r, &p, &mut want);
         let got = floats(rhs);
         let scale = want.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-        let d = got.iter().zip(&want).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        let d = got
+            .iter()
+            .zip(&want)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         worst = worst.max(d / scale);
     }
     eprintln!("bicycle: worst relative difference {worst:e}");
-    assert!(worst <= 1e-10, "bicycle rhs vs whipple_bicycle.toml: {worst:e}");
+    assert!(
+        worst <= 1e-10,
+        "bicycle rhs vs whipple_bicycle.toml: {worst:e}"
+    );
 }

@@ -2,6 +2,7 @@
 """pydy_rs (python/) against PyDy's own generators, one run, side by side.
 
 Usage: pydy_rs_bench.py [--links 5,10,20] [--bicycle] [--cython-timeout 1800] [--reps 3]
+                        [--build-reps 1]
 Needs the pydy_rs package (pip install ./python), sympy, pydy, numpy, scipy, cython and
 cargo. Prints one JSON object per measurement and a table of medians:
 
@@ -11,6 +12,7 @@ cargo. Prints one JSON object per measurement and a table of medians:
   target by a warm-up model, the model itself never built before), PyDy's cython generator,
   PyDy's lambdify generator (cse=True). Each in a child process (a fresh interpreter, so
   SymPy's caches do not carry over, and cython can be stopped at --cython-timeout).
+  --build-reps processes each (default 1: SymPy's derivation of n = 20 alone takes minutes).
 * per_call: the rhs(x, t, r, p) each returns, at one random state, median over --reps
   repetitions of a timeit loop (the same PyDy argument parsing wraps all of them).
 Models: SymPy's n_link_pendulum_on_cart(n, cart_force=True) and, with --bicycle, the Whipple
@@ -102,6 +104,7 @@ def main():
     ap.add_argument("--bicycle", action="store_true")
     ap.add_argument("--cython-timeout", type=float, default=1800)
     ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--build-reps", type=int, default=1)
     a = ap.parse_args()
     models = a.links.split(",") + (["bicycle"] if a.bicycle else [])
     cache = tempfile.mkdtemp(prefix="pydy_rs_bench_")
@@ -113,9 +116,9 @@ def main():
     for model in models:
         for how in hows:
             timeout = a.cython_timeout if how == "cython" else 3600
-            # to_callable: the median of --reps fresh processes for the cheap ones; one run
-            # for cython and native (a second native run would hit the cache).
-            n = 1 if how in ("cython", "pydy_rs_native") else a.reps
+            # to_callable: the median of --build-reps fresh processes for the cheap ones;
+            # one run for cython and native (a second native run would hit the cache).
+            n = 1 if how in ("cython", "pydy_rs_native") else a.build_reps
             res = [run(model, how, a.reps, cache, timeout) for _ in range(n)]
             ok = [r for r in res if "error" not in r]
             row = {"model": model, "how": how}

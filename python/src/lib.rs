@@ -290,9 +290,9 @@ impl Model {
         p: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let nx = self.nx();
-        let xa = x
-            .cast::<PyArrayDyn<f64>>()
-            .map_err(|_| args::value_error("x", format!("expected a float64 array of shape (k, {nx})")))?;
+        let xa = x.cast::<PyArrayDyn<f64>>().map_err(|_| {
+            args::value_error("x", format!("expected a float64 array of shape (k, {nx})"))
+        })?;
         let k = match *xa.shape() {
             [k, n] if n == nx => k,
             _ => {
@@ -305,9 +305,9 @@ impl Model {
         let xs = xa.to_vec()?;
         let (ts, t_step) = match args::scalar("t", t) {
             Ok(t) => (vec![t], 0),
-            Err(_) => args::rows("t", t, k, 1)
-                .map(|(v, _)| (v, 1))
-                .map_err(|_| args::value_error("t", format!("expected a float or an array of shape ({k},)")))?,
+            Err(_) => args::rows("t", t, k, 1).map(|(v, _)| (v, 1)).map_err(|_| {
+                args::value_error("t", format!("expected a float or an array of shape ({k},)"))
+            })?,
         };
         let (rs, r_step) = args::rows("r", r, k, self.nr)?;
         let (ps, p_step) = args::rows("p", p, k, self.np)?;
@@ -331,9 +331,12 @@ impl Model {
     fn uses_time(&mut self, py: Python<'_>) -> PyResult<bool> {
         let i = self.compiled_for(py, FnKind::Rhs)?;
         let m = &self.compiled[i].1;
-        Ok(m.functions
-            .iter()
-            .any(|f| f.program.insts.iter().any(|i| matches!(i, Inst::Input(Var::T)))))
+        Ok(m.functions.iter().any(|f| {
+            f.program
+                .insts
+                .iter()
+                .any(|i| matches!(i, Inst::Input(Var::T)))
+        }))
     }
 
     /// The name of the native module (`pydy_rs_<content hash>`).
@@ -388,16 +391,21 @@ fn build(
         arity: &arity,
         children: &children,
     };
-    let hash = content_hash(&dag, &bindings, sizes, [Some(&rhs), mass.as_ref(), qdot.as_ref()]);
+    let hash = content_hash(
+        &dag,
+        &bindings,
+        sizes,
+        [Some(&rhs), mass.as_ref(), qdot.as_ref()],
+    );
     let (nq, nu, nr, np) = sizes;
     let mut ctx = Context::new();
     let atoms = Atoms::new(&mut ctx, nq, nu, nr, np).map_err(codegen_error)?;
     let order = atoms.binding_order(&mut ctx);
     let mut bound = FxHashMap::default();
     for &(node, k) in &bindings {
-        let atom = order
-            .get(k as usize)
-            .ok_or_else(|| PyValueError::new_err(format!("binding to atom {k} of {}", order.len())))?;
+        let atom = order.get(k as usize).ok_or_else(|| {
+            PyValueError::new_err(format!("binding to atom {k} of {}", order.len()))
+        })?;
         bound.insert(node, *atom);
     }
     let ids = read(&mut ctx, &dag, &bound).map_err(codegen_error)?;

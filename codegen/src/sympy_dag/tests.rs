@@ -45,25 +45,25 @@ fn values_and_sharing() {
     let mut ctx = Context::new();
     let x = ctx.symbol("x").unwrap();
     let nodes: &[(&str, &str, &[u32])] = &[
-        ("Symbol", "x", &[]),                                   // 0
-        ("Integer", "1", &[]),                                  // 1
-        ("Add", "", &[0, 1]),                                   // 2: x + 1
-        ("Integer", "2", &[]),                                  // 3
-        ("Pow", "", &[2, 3]),                                   // 4
-        ("Mul", "", &[0, 4]),                                   // 5
-        ("sin", "", &[0]),                                      // 6
-        ("Rational", "3/2", &[]),                               // 7
-        ("Pow", "", &[6, 7]),                                   // 8
-        ("Float", "3602879701896397/36028797018963968", &[]),   // 9: 0.1
-        ("Rational", "1/3", &[]),                               // 10
-        ("Pow", "", &[0, 10]),                                  // 11
-        ("Mul", "", &[9, 11]),                                  // 12
-        ("sec", "", &[0]),                                      // 13
-        ("Pi", "", &[]),                                        // 14
-        ("atan2", "", &[0, 14]),                                // 15
-        ("Exp1", "", &[]),                                      // 16
-        ("Add", "", &[5, 8, 12, 13, 15, 16]),                   // 17
-        ("Add", "", &[1, 0]),                                   // 18: x + 1 again
+        ("Symbol", "x", &[]),                                 // 0
+        ("Integer", "1", &[]),                                // 1
+        ("Add", "", &[0, 1]),                                 // 2: x + 1
+        ("Integer", "2", &[]),                                // 3
+        ("Pow", "", &[2, 3]),                                 // 4
+        ("Mul", "", &[0, 4]),                                 // 5
+        ("sin", "", &[0]),                                    // 6
+        ("Rational", "3/2", &[]),                             // 7
+        ("Pow", "", &[6, 7]),                                 // 8
+        ("Float", "3602879701896397/36028797018963968", &[]), // 9: 0.1
+        ("Rational", "1/3", &[]),                             // 10
+        ("Pow", "", &[0, 10]),                                // 11
+        ("Mul", "", &[9, 11]),                                // 12
+        ("sec", "", &[0]),                                    // 13
+        ("Pi", "", &[]),                                      // 14
+        ("atan2", "", &[0, 14]),                              // 15
+        ("Exp1", "", &[]),                                    // 16
+        ("Add", "", &[5, 8, 12, 13, 15, 16]),                 // 17
+        ("Add", "", &[1, 0]),                                 // 18: x + 1 again
     ];
     let ids = read_nodes(&mut ctx, nodes, &[(0, x)]).unwrap();
     assert_eq!(ids[2], ids[18], "structurally equal nodes are one id");
@@ -83,7 +83,11 @@ fn values_and_sharing() {
 #[test]
 fn errors_name_the_problem() {
     let mut ctx = Context::new();
-    let e = read_nodes(&mut ctx, &[("Integer", "1", &[]), ("Piecewise", "", &[0])], &[]);
+    let e = read_nodes(
+        &mut ctx,
+        &[("Integer", "1", &[]), ("Piecewise", "", &[0])],
+        &[],
+    );
     assert_eq!(
         e.unwrap_err(),
         DagError::UnknownNode {
@@ -91,8 +95,15 @@ fn errors_name_the_problem() {
         }
     );
     let e = read_nodes(&mut ctx, &[("Symbol", "k", &[])], &[]).unwrap_err();
-    assert_eq!(e.to_string(), "`k` is not among the coordinates, speeds, constants or specifieds");
-    let e = read_nodes(&mut ctx, &[("Derivative", "Derivative(q1(t), t)", &[])], &[]);
+    assert_eq!(
+        e.to_string(),
+        "`k` is not among the coordinates, speeds, constants or specifieds"
+    );
+    let e = read_nodes(
+        &mut ctx,
+        &[("Derivative", "Derivative(q1(t), t)", &[])],
+        &[],
+    );
     assert!(matches!(e, Err(DagError::Unbound { .. })));
     let big = "1".repeat(50);
     let e = read_nodes(&mut ctx, &[("Integer", &big, &[])], &[]).unwrap_err();
@@ -101,7 +112,11 @@ fn errors_name_the_problem() {
     assert!(matches!(e, Err(DagError::Arity { .. })));
     let e = read_nodes(&mut ctx, &[("Add", "", &[3])], &[]);
     assert!(matches!(e, Err(DagError::Malformed(_))));
-    let e = read_nodes(&mut ctx, &[("Integer", "1", &[]), ("Rational", "1/0", &[])], &[]);
+    let e = read_nodes(
+        &mut ctx,
+        &[("Integer", "1", &[]), ("Rational", "1/0", &[])],
+        &[],
+    );
     assert!(matches!(e, Err(DagError::Number { .. })));
 }
 
@@ -118,7 +133,10 @@ fn pydy_forms() {
         qdot: Some(Matrix::column(vec![u])),
     };
     let eom = equations(&mut ctx, "m", &a, &forms).unwrap();
-    assert_eq!(eom.mass_matrix_full.data, vec![ctx.one(), ctx.zero(), ctx.zero(), p]);
+    assert_eq!(
+        eom.mass_matrix_full.data,
+        vec![ctx.one(), ctx.zero(), ctx.zero(), p]
+    );
     assert_eq!(eom.forcing_full.data, vec![u, f]);
     assert_eq!(eom.mass_matrix.data, vec![p]);
     let bad = Forms {
@@ -131,12 +149,18 @@ fn pydy_forms() {
         qdot: None,
     };
     let e = equations(&mut ctx, "m", &a, &bad).unwrap_err();
-    assert_eq!(e.to_string(), "the mass matrix must be square, got shape (2, 1)");
+    assert_eq!(
+        e.to_string(),
+        "the mass matrix must be square, got shape (2, 1)"
+    );
     let bad = Forms {
         rhs: Matrix::column(vec![f]),
         mass: None,
         qdot: None,
     };
     let e = equations(&mut ctx, "m", &a, &bad).unwrap_err();
-    assert_eq!(e.to_string(), "the right-hand side has shape (1, 1), expected (2, 1)");
+    assert_eq!(
+        e.to_string(),
+        "the right-hand side has shape (1, 1), expected (2, 1)"
+    );
 }
