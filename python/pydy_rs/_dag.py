@@ -49,8 +49,8 @@ class Dag:
             if e.is_Rational:
                 return self._new("Rational", "%d/%d" % (e.p, e.q), ())
             if e.is_Float:
-                # The exact binary value of the float, as a fraction.
-                r = Rational(e)
+                # The binary64 value lambdify computes with, as an exact fraction.
+                r = Rational(float(e))
                 return self._new("Float", "%d/%d" % (r.p, r.q), ())
             return self._new(type(e).__name__, str(e), ())
         if e.is_Symbol:

@@ -25,7 +25,8 @@ class Generator(_pydy.ODEFunctionGenerator):
     generates is PyDy's own, so arguments mean what PyDy documents: ``p`` an array or a dict,
     ``r`` an array, a function or a dict, ``time_first``, ``constants_arg_type`` and
     ``specifieds_arg_type``. Extra keyword arguments: ``backend`` (``"interpreted"`` or
-    ``"native"``), ``cache_dir`` (native builds); ``force_c_contiguous`` is accepted and
+    ``"native"``), ``cache_dir`` (native builds), ``wait`` (``False``: return at once, with
+    the interpreter until the native build is done); ``force_c_contiguous`` is accepted and
     ignored (any strides work).
 
     Inconsistent input raises ``ValueError`` naming the problem: a symbol that is none of the
@@ -36,13 +37,13 @@ class Generator(_pydy.ODEFunctionGenerator):
     def __init__(self, right_hand_side, coordinates, speeds, constants=(), mass_matrix=None,
                  coordinate_derivatives=None, specifieds=None, linear_sys_solver="numpy",
                  constants_arg_type=None, specifieds_arg_type=None, time_first=False,
-                 backend="interpreted", cache_dir=None, force_c_contiguous=None):
+                 backend="interpreted", cache_dir=None, wait=True, force_c_contiguous=None):
         constants = _sequence(constants)
         specifieds = _sequence(specifieds)
         self.system = CompiledSystem(
             right_hand_side, coordinates, speeds, constants, mass_matrix=mass_matrix,
             coordinate_derivatives=coordinate_derivatives, specifieds=specifieds,
-            backend=backend, cache_dir=cache_dir)
+            backend=backend, wait=wait, cache_dir=cache_dir)
         self._t = 0.0
         super().__init__(right_hand_side, coordinates, speeds, constants,
                          mass_matrix=mass_matrix,
@@ -78,21 +79,22 @@ class Generator(_pydy.ODEFunctionGenerator):
         self.eval_arrays = self._eval_arrays(["mass_matrix", "forcing", "forcing_full"])
 
     def _create_base_rhs_function(self):
+        # PyDy's base rhs gets q and u, slices of the x that rhs was called with; the
+        # wrapper below keeps x (and t, which PyDy's generated functions do not take) so
+        # the compiled rhs reads the state once, without joining q and u again.
         s = self.system
         if self.specifieds is None:
-            self._base_rhs = lambda q, u, p: s._base_rhs(q, u, self._t, s._empty, p)
+            self._base_rhs = lambda q, u, p: s._base_x(self._x, self._t, s._empty, p)
         else:
-            self._base_rhs = lambda q, u, r, p: s._base_rhs(q, u, self._t, r, p)
+            self._base_rhs = lambda q, u, r, p: s._base_x(self._x, self._t, r, p)
 
     def _create_rhs_function(self):
         inner = super()._create_rhs_function()
-        if not self.system.uses_time:
-            return inner
-        # PyDy's generated functions do not take t; ours read it when the equations do.
-        t_idx = 0 if self.time_first else 1
+        x_idx = 1 if self.time_first else 0
+        t_idx = 1 - x_idx
 
         def rhs(*args):
-            self._t = args[t_idx]
+            self._x, self._t = args[x_idx], args[t_idx]
             return inner(*args)
 
         rhs.__doc__ = inner.__doc__

@@ -165,15 +165,14 @@ class CompiledSystem:
         """``ẋ`` at ``rhs(x, t, p)`` or ``rhs(x, t, r, p)`` (see the class docs)."""
         r, p = self._split(x, t, rp)
         if self._native is not None:
-            return self._native.rhs(float(t), _f64(x), _f64(r), _f64(p))
-        return self._model.rhs(x, float(t), r, p)
+            return self._native.rhs(t, _f64(x), _f64(r), _f64(p))
+        return self._model.rhs(x, t, r, p)
 
-    def _base_rhs(self, q, u, t, r, p):
-        """PyDy's base rhs: ``q`` and ``u`` apart, ``r`` and ``p`` arrays already."""
+    def _base_x(self, x, t, r, p):
+        """PyDy's base rhs: ``r`` and ``p`` parsed already (arrays or sequences)."""
         if self._native is not None:
-            x = np.concatenate((q, u))
-            return self._native.rhs(float(t), x, _f64(r), _f64(p))
-        return self._model.rhs_qu(q, u, float(t), r, p)
+            return self._native.rhs(t, _f64(x), _f64(r), _f64(p))
+        return self._model.rhs(x, t, r, p)
 
     def _eval(self, name, x, t, rp, v=None):
         r, p = self._split(x, t, rp)
@@ -214,4 +213,6 @@ class CompiledSystem:
 
 
 def _f64(a):
+    if type(a) is np.ndarray and a.dtype == np.float64:
+        return a
     return np.ascontiguousarray(a, dtype=float)
