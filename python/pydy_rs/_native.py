@@ -5,7 +5,9 @@ The crate is written into ``CACHE/<module>/crate`` (``<module>`` is ``pydy_rs_<h
 hash of the exported DAG and the pydy-rs version) and built with ``cargo build --release``
 into the shared ``CACHE/target``; the library is copied to ``CACHE/<module>/<module>.so``
 (atomically), which is what later runs load: the same model is never built twice. ``CACHE``
-is ``cache_dir``, else ``$PYDY_RS_CACHE``, else ``~/.cache/pydy_rs``.
+is ``cache_dir``, else ``$PYDY_RS_CACHE``, else ``~/.cache/pydy_rs``; the cargo target
+directory is ``$PYDY_RS_CARGO_TARGET_DIR`` if set (so several caches can share compiled
+dependencies), else ``CACHE/target``.
 """
 
 import importlib.machinery
@@ -56,7 +58,7 @@ def load(model, cache_dir=None, cargo=None):
     crate = home / "crate"
     home.mkdir(parents=True, exist_ok=True)
     model.write_native_crate(str(crate))
-    target = root / "target"
+    target = Path(os.environ.get("PYDY_RS_CARGO_TARGET_DIR") or root / "target")
     cargo = cargo or os.environ.get("CARGO", "cargo")
     env = dict(os.environ, CARGO_TARGET_DIR=str(target))
     env.pop("CARGO_ENCODED_RUSTFLAGS", None)
