@@ -197,10 +197,14 @@ fn pydy_rs_package_agrees_with_pydy_and_the_shipped_bicycle() {
     let input = tmp.path().join("spec.json");
     std::fs::write(&input, spec.to_string()).unwrap();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/bridge_check.py");
+    // The native model crate is built fresh (a new cache), its dependencies (pyo3, numpy)
+    // once per target directory.
+    let native_target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pydy-bridge-native");
     let text = sh(Command::new(&py)
         .arg(&script)
         .arg(&input)
-        .current_dir(tmp.path()))
+        .current_dir(tmp.path())
+        .env("PYDY_RS_CARGO_TARGET_DIR", &native_target))
     .unwrap_or_else(|e| panic!("the Python checks failed:\n{e}"));
     let got: Value = serde_json::from_str(&text).unwrap();
     eprintln!(
