@@ -324,7 +324,7 @@ impl Model {
                 m.eval_into(FnKind::Rhs, x, (r, ts[j * t_step], &[]), p, scratch, o);
             }
         });
-        Ok(PyArray1::from_vec(py, out).reshape([k, nx])?)
+        PyArray1::from_vec(py, out).reshape([k, nx])
     }
 
     /// Does any compiled function read `t` explicitly?
