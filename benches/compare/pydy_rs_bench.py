@@ -2,7 +2,7 @@
 """pydy_rs (python/) against PyDy's own generators, one run, side by side.
 
 Usage: pydy_rs_bench.py [--links 5,10,20] [--bicycle] [--cython-timeout 1800] [--reps 3]
-                        [--build-reps 1]
+                        [--build-reps 1] [--cache DIR]
 Needs the pydy_rs package (pip install ./python), sympy, pydy, numpy, scipy, cython and
 cargo. Prints one JSON object per measurement and a table of medians:
 
@@ -105,9 +105,10 @@ def main():
     ap.add_argument("--cython-timeout", type=float, default=1800)
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--build-reps", type=int, default=1)
+    ap.add_argument("--cache", help="native cache directory to reuse (default: a fresh one)")
     a = ap.parse_args()
-    models = a.links.split(",") + (["bicycle"] if a.bicycle else [])
-    cache = tempfile.mkdtemp(prefix="pydy_rs_bench_")
+    models = [m for m in a.links.split(",") if m] + (["bicycle"] if a.bicycle else [])
+    cache = a.cache or tempfile.mkdtemp(prefix="pydy_rs_bench_")
     # Warm-up: pyo3 and numpy compiled once into the cache's shared target.
     warm = run("1", "pydy_rs_native", 1, cache, 3600)
     print(json.dumps({"warm_up_native_n1": warm}), flush=True)
