@@ -61,7 +61,8 @@ def child(model, how, reps, cache):
     from pydy.codegen.ode_function_generators import generate_ode_function as pydy_gen
 
     k, M, F, consts, spec = kane(model)
-    args = (F, k.q, k.u, consts)
+    # Lists: PyDy adds coordinates + speeds, which for Matrix q, u of different lengths fails.
+    args = (F, list(k.q), list(k.u), consts)
     kw = dict(mass_matrix=M, specifieds=spec or None)
     t0 = time.perf_counter()
     if how.startswith("pydy_rs"):
