@@ -8,7 +8,8 @@ Usage: bridge_check.py SPEC.json  -> prints a JSON report on stdout.
 * PyDy's other two forms (full rhs, minimal mass matrix with coordinate derivatives), p as a
   dict, r as an array, a function and a dict, time_first; PyDy's System with
   generator=pydy_rs.Generator against System with lambdify.
-* pydy_rs.compile(KanesMethod): M_full, F_full, the three Jacobians against lambdified
+* pydy_rs.compile(KanesMethod) and compile(System): M_full, F_full, the three Jacobians
+  against lambdified
   SymPy Jacobians, rhs_batch equal to rhs row by row, bit for bit.
 * Errors: ValueError naming the problem for every class of bad input.
 * backend="native" (if the spec asks): equal to the interpreter, then loaded from the cache
@@ -151,6 +152,10 @@ for name, expr in refs.items():
     compile_worst[name] = rel(got[name], want.reshape(got[name].shape))
 compile_worst["rhs"] = rel(cs.rhs(x, t, r, p), pydy_generate(
     k.forcing_full, q, u, consts, mass_matrix=k.mass_matrix_full, specifieds=spec)(x, t, r, p))
+# compile(System): the System's constants and specifieds, sorted by name (as consts here).
+cs_sys = pydy_rs.compile(sys_ours)
+assert list(cs_sys.constants) == list(consts) and list(cs_sys.specifieds) == spec
+compile_worst["system"] = rel(cs_sys.rhs(x, t, r, p), cs.rhs(x, t, r, p))
 X = rng.uniform(-1, 1, (7, len(states_x)))
 R = rng.uniform(-1, 1, (7, 1))
 batch = cs.rhs_batch(X, t, R, p)
