@@ -9,8 +9,7 @@ Usage: bridge_check.py SPEC.json  -> prints a JSON report on stdout.
   dict, r as an array, a function and a dict, time_first; PyDy's System with
   generator=pydy_rs.Generator against System with lambdify.
 * pydy_rs.compile(KanesMethod) and compile(System): M_full, F_full, the three Jacobians
-  against lambdified
-  SymPy Jacobians, rhs_batch equal to rhs row by row, bit for bit.
+  against lambdified SymPy Jacobians, rhs_batch equal to rhs row by row, bit for bit.
 * Errors: ValueError naming the problem for every class of bad input.
 * backend="native" (if the spec asks): equal to the interpreter, then loaded from the cache
   with cargo unavailable.
