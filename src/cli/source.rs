@@ -29,6 +29,9 @@ pub fn load(src: &Source, g: &Global, ui: &Ui) -> anyhow::Result<Model> {
         (None, Some(path)) => Model::from_file_with(path, &limits)?,
         _ => return Err(input("give either --links N or a MODEL.toml file")),
     };
+    for w in model.warnings() {
+        ui.warning(&w.to_string());
+    }
     let mut model = model;
     for (name, value) in &g.params {
         model

@@ -32,6 +32,13 @@ impl Ui {
         }
     }
 
+    /// A warning about the input (one line each, e.g. a model's
+    /// [`warnings`](pydy_codegen::model::Model::warnings)): shown even with `--quiet`, which
+    /// silences status, not doubts about the model.
+    pub fn warning(&self, msg: &str) {
+        let _ = writeln!(std::io::stderr().lock(), "pydy-gen: {msg}");
+    }
+
     /// A detail with the elapsed time, only with `--verbose`.
     pub fn detail(&self, msg: &str) {
         if self.verbose {

@@ -6,23 +6,29 @@
 //! triangular parts: an equation with one unknown left is solved for it (its coefficient is
 //! then a factor of `det K`, so it vanishes only where `K` is singular), and an unknown that
 //! appears in only one remaining equation is solved from it last. What is left is a coupled
-//! core, solved by Cramer's rule `x = adj(K) b / det K`, whose only denominator is the core's
-//! determinant, again a factor of `det K`. Determinants and cofactors use Laplace expansion
-//! with memoized minors; cores larger than [`MAX_CORE`] are refused.
+//! core, split into its independent blocks in triangular order ([`super::blocks`]: three
+//! Euler-angle triples make three 3 × 3 blocks, not one 9 × 9 core), each solved by Cramer's
+//! rule `x = adj(K_B) b_B / det K_B`, whose only denominator is the block's determinant,
+//! again a factor of `det K` (so no `0/0` wherever `K` is regular). Determinants and
+//! cofactors use Laplace expansion with memoized minors; blocks larger than [`MAX_CORE`]
+//! or denser than [`MINOR_BUDGET`] allows are refused.
 
+use super::blocks::block_triangular;
 use crate::expr::hash::{FxHashMap, FxHashSet};
 use crate::expr::rational::Rational;
 use crate::expr::{Context, Evaluator, ExprId, Matrix, Node};
 
-/// Largest coupled core solved by Cramer's rule.
-pub const MAX_CORE: usize = 8;
+/// Largest coupled block solved by Cramer's rule (the blocks are independent, so the
+/// system itself may be of any size).
+pub const MAX_CORE: usize = 16;
 
 /// Why a system was not solved.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum SolveError {
     /// `K` is singular (structurally, or its determinant vanishes at random points).
     Singular,
-    /// The coupled core has this many equations (more than [`MAX_CORE`]).
+    /// A coupled block has this many equations (more than [`MAX_CORE`], or too dense for
+    /// [`MINOR_BUDGET`]).
     TooLarge(usize),
 }
 
@@ -85,18 +91,57 @@ pub fn solve(ctx: &mut Context, k: &Matrix, b: &Matrix) -> Result<Matrix, SolveE
         }
     }
     if !rows.is_empty() {
-        // The coupled core: Cramer's rule on b minus the known unknowns' contributions.
+        // The coupled core, split into its blocks (dependencies first); one block keeps
+        // the core's order.
+        let blocks = match block_triangular(ctx, k, &rows, &cols) {
+            None => return Err(SolveError::Singular),
+            Some(bl) if bl.len() == 1 => vec![(rows, cols)],
+            Some(bl) => bl,
+        };
+        for (rows, cols) in blocks {
+            if rows.len() == 1 {
+                x[cols[0]] = Some(back_substitute(ctx, k, b, &x, rows[0], cols[0], m));
+            } else {
+                solve_block(ctx, k, b, &mut x, &rows, &cols)?;
+            }
+        }
+    }
+    for &(r, c) in deferred.iter().rev() {
+        x[c] = Some(back_substitute(ctx, k, b, &x, r, c, m));
+    }
+    let mut out = Matrix::zeros(ctx, n, m);
+    for (c, sol) in x.into_iter().enumerate() {
+        let sol = sol.expect("every unknown solved");
+        for (col, v) in sol.into_iter().enumerate() {
+            out.set(c, col, v);
+        }
+    }
+    Ok(out)
+}
+
+/// One coupled block: Cramer's rule on `b` minus the known unknowns' contributions,
+/// `x = adj(K_B) b_B / det K_B`, whose only denominator is the block's determinant.
+fn solve_block(
+    ctx: &mut Context,
+    k: &Matrix,
+    b: &Matrix,
+    x: &mut [Option<Vec<ExprId>>],
+    rows: &[usize],
+    cols: &[usize],
+) -> Result<(), SolveError> {
+    let m = b.cols;
+    {
         if rows.len() > MAX_CORE {
             return Err(SolveError::TooLarge(rows.len()));
         }
-        let core = sub_matrix(k, &rows, &cols);
-        let (det, adj) = det_adj(ctx, &core);
+        let core = sub_matrix(k, rows, cols);
+        let (det, adj) = det_adj(ctx, &core).ok_or(SolveError::TooLarge(rows.len()))?;
         if is_singular(ctx, det) {
             return Err(SolveError::Singular);
         }
         let rhs: Vec<Vec<ExprId>> = rows
             .iter()
-            .map(|&r| reduced_rhs(ctx, k, b, &x, r, m))
+            .map(|&r| reduced_rhs(ctx, k, b, x, r, m))
             .collect();
         for (a, &c) in cols.iter().enumerate() {
             let sol: Vec<ExprId> = (0..m)
@@ -113,17 +158,7 @@ pub fn solve(ctx: &mut Context, k: &Matrix, b: &Matrix) -> Result<Matrix, SolveE
             x[c] = Some(sol);
         }
     }
-    for &(r, c) in deferred.iter().rev() {
-        x[c] = Some(back_substitute(ctx, k, b, &x, r, c, m));
-    }
-    let mut out = Matrix::zeros(ctx, n, m);
-    for (c, sol) in x.into_iter().enumerate() {
-        let sol = sol.expect("every unknown solved");
-        for (col, v) in sol.into_iter().enumerate() {
-            out.set(c, col, v);
-        }
-    }
-    Ok(out)
+    Ok(())
 }
 
 /// `b_r − Σ_{known k} K_rk x_k`, per column of `b`.
@@ -245,42 +280,52 @@ fn sub_matrix(k: &Matrix, rows: &[usize], cols: &[usize]) -> Matrix {
 }
 
 /// `det K` and the adjugate `adj K` (so that `K⁻¹ = adj K / det K`), by Laplace expansion
-/// with memoized minors. For `n ≤` [`MAX_CORE`] (bit masks of rows and columns).
-pub fn det_adj(ctx: &mut Context, k: &Matrix) -> (ExprId, Matrix) {
+/// with memoized minors, each expanded along its sparsest row. For `n ≤` [`MAX_CORE`] (bit
+/// masks of rows and columns); `None` when more than [`MINOR_BUDGET`] distinct minors
+/// would be needed (a dense block: `n · 2ⁿ` minors, 384 for 6 × 6, 49 152 for 12 × 12;
+/// the 3 × 3 blocks of Euler-angle kinematics need a handful each).
+pub fn det_adj(ctx: &mut Context, k: &Matrix) -> Option<(ExprId, Matrix)> {
     let n = k.rows;
     assert!(n <= MAX_CORE && k.cols == n);
     let mut memo: FxHashMap<(u32, u32), ExprId> = FxHashMap::default();
     let all = (1u32 << n) - 1;
-    let det = minor(ctx, k, all, all, &mut memo);
+    let det = minor(ctx, k, all, all, &mut memo)?;
     let mut adj = Matrix::zeros(ctx, n, n);
     if n == 1 {
         adj.set(0, 0, ctx.one());
-        return (det, adj);
+        return Some((det, adj));
     }
     for i in 0..n {
         for j in 0..n {
             // adj_ji = (−1)^{i+j} M_ij, the minor without row i and column j.
-            let mij = minor(ctx, k, all & !(1 << i), all & !(1 << j), &mut memo);
+            let mij = minor(ctx, k, all & !(1 << i), all & !(1 << j), &mut memo)?;
             let v = if (i + j) % 2 == 0 { mij } else { ctx.neg(mij) };
             adj.set(j, i, v);
         }
     }
-    (det, adj)
+    Some((det, adj))
 }
 
-/// The determinant of the rows and columns of `k` in the masks (equal counts).
+/// The most distinct minors [`det_adj`] builds before it gives up.
+pub const MINOR_BUDGET: usize = 200_000;
+
+/// The determinant of the rows and columns of `k` in the masks (equal counts); `None`
+/// past the budget.
 fn minor(
     ctx: &mut Context,
     k: &Matrix,
     rows: u32,
     cols: u32,
     memo: &mut FxHashMap<(u32, u32), ExprId>,
-) -> ExprId {
+) -> Option<ExprId> {
     if rows == 0 {
-        return ctx.one();
+        return Some(ctx.one());
     }
     if let Some(&d) = memo.get(&(rows, cols)) {
-        return d;
+        return Some(d);
+    }
+    if memo.len() >= MINOR_BUDGET {
+        return None;
     }
     // Expand along the row with the fewest non-zero entries.
     let row_ids: Vec<usize> = (0..k.rows).filter(|r| rows & (1 << r) != 0).collect();
@@ -300,7 +345,7 @@ fn minor(
         if ctx.is_zero(e) {
             continue;
         }
-        let sub = minor(ctx, k, rows & !(1 << r), cols & !(1 << c), memo);
+        let sub = minor(ctx, k, rows & !(1 << r), cols & !(1 << c), memo)?;
         if ctx.is_zero(sub) {
             continue;
         }
@@ -310,7 +355,7 @@ fn minor(
     }
     let d = ctx.sum(terms);
     memo.insert((rows, cols), d);
-    d
+    Some(d)
 }
 
 /// Is `e` zero, structurally or at three pseudo-random points (every atom drawn in

@@ -16,6 +16,7 @@
 //! | `Particle`, `RigidBody`, `inertia`      | [`Particle`], [`RigidBody`], [`Inertia`]    |
 //! | `KanesMethod(N, q, u, kd, …).kanes_equations(bodies, loads)` | [`KanesMethod::kanes_equations`] |
 
+mod blocks;
 mod body;
 mod eom;
 mod error;
@@ -25,6 +26,7 @@ pub mod linsolve;
 pub mod mat3;
 mod orient;
 mod points;
+mod rates;
 mod vector;
 mod world;
 

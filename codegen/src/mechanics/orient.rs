@@ -108,6 +108,7 @@ impl World {
         });
         let f = self.orient_new_dcm(ctx, name, parent, r, Vector::zero());
         let omega = Vector::new(ctx, f, w);
+        self.frames[f.index()].orient_rate = Some(omega.clone());
         self.set_ang_vel(ctx, f, parent, omega)?;
         Ok(f)
     }

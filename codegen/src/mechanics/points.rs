@@ -126,6 +126,15 @@ impl World {
 
     /// `p.v2pt_theory(other, outframe, fixedframe)`: two points fixed in `fixed`,
     /// `ᴺv_p = ᴺv_o + ᴺω_B × r_{o→p}`. Sets and returns the velocity.
+    ///
+    /// `ω × r` has its components in the frames of `r`'s, as SymPy's `Vector.cross` gives
+    /// them: when a set angular velocity is not the rate of its frame's orientation, the
+    /// frames a vector's parts are in decide its time derivative (each part's transport term
+    /// uses its own frame's set angular velocity), so the acceleration derived from this
+    /// velocity is SymPy's only in SymPy's frames. After
+    /// [`World::set_rates_consistent`] the components are in `ω`'s frames instead (the same
+    /// vector and, every rate being its orientation's, the same derivative; the seed's link
+    /// velocities then sum in the inertial frame: n = 10, 569 operations against 753).
     pub fn v2pt_theory(
         &mut self,
         ctx: &mut Context,
@@ -137,7 +146,8 @@ impl World {
         let vo = self.vel(ctx, other, out)?;
         let w = self.ang_vel(ctx, fixed, out)?;
         let r = self.pos_from(ctx, p, other)?;
-        let wr = self.cross(ctx, &w, &r)?;
+        let in_r = !self.rates_consistent;
+        let wr = self.cross_in(ctx, &w, &r, in_r)?;
         let v = vo.add(ctx, &wr);
         self.set_vel(p, out, v.clone());
         Ok(v)

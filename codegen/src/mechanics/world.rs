@@ -26,10 +26,13 @@ use crate::expr::hash::FxHashMap;
 use crate::expr::{Context, ExprId};
 
 #[derive(Clone, Debug)]
-struct FrameData {
+pub(super) struct FrameData {
     name: String,
     /// Orientation parent and `ᴾR_self`.
-    orient: Option<(FrameId, Mat3)>,
+    pub(super) orient: Option<(FrameId, Mat3)>,
+    /// The orientation's own rate `ᴾω_self` (what orienting put on the edge to the parent,
+    /// before any `set_ang_vel`).
+    pub(super) orient_rate: Option<Vector>,
     /// Angular-velocity edges in insertion order: `(other, ᵒᵗʰᵉʳω_self)`.
     ang_vel: Vec<(FrameId, Vector)>,
 }
@@ -48,11 +51,13 @@ pub(super) struct PointData {
 /// Frames and points, with memoized direction cosines and angular velocities.
 #[derive(Clone, Debug, Default)]
 pub struct World {
-    frames: Vec<FrameData>,
+    pub(super) frames: Vec<FrameData>,
     pub(super) points: Vec<PointData>,
     root_dcm: FxHashMap<FrameId, Mat3>,
     pair_dcm: FxHashMap<(FrameId, FrameId), Mat3>,
     omega: FxHashMap<(FrameId, FrameId), Vector>,
+    /// `v2pt_theory` may put `ω × r` in `ω`'s frames (see [`World::set_rates_consistent`]).
+    pub(super) rates_consistent: bool,
 }
 
 impl World {
@@ -69,6 +74,7 @@ impl World {
         self.frames.push(FrameData {
             name: name.to_string(),
             orient: None,
+            orient_rate: None,
             ang_vel: Vec::new(),
         });
         FrameId(self.frames.len() as u32 - 1)
@@ -97,6 +103,7 @@ impl World {
     ) -> FrameId {
         let f = self.frame(name);
         self.frames[f.index()].orient = Some((parent, dcm));
+        self.frames[f.index()].orient_rate = Some(omega.clone());
         self.insert_edge(ctx, f, parent, omega);
         f
     }
@@ -133,7 +140,7 @@ impl World {
         self.omega.clear();
     }
 
-    fn root_of(&self, mut f: FrameId) -> FrameId {
+    pub(super) fn root_of(&self, mut f: FrameId) -> FrameId {
         while let Some((p, _)) = &self.frames[f.index()].orient {
             f = *p;
         }
@@ -357,9 +364,9 @@ impl World {
     /// `a × b`, each result component in the frame of `a`'s component, or with `in_b` in
     /// the frame of `b`'s (SymPy's `Vector.cross` convention, which model files' `cross`
     /// follows: it keeps a constraint's `ω × r` in the body frame, and the dependent
-    /// rolling disc's M_full + F_full at 98 operations instead of 230). The two-point
-    /// theorems use `a`'s frame: the seed's link velocities then sum in the inertial frame
-    /// (n = 10: 569 operations against 753).
+    /// rolling disc's M_full + F_full at 98 operations instead of 230). `v2pt_theory` uses
+    /// `b`'s frames too, or `a`'s when every rate is its orientation's
+    /// ([`World::set_rates_consistent`]).
     pub fn cross_in(
         &mut self,
         ctx: &mut Context,

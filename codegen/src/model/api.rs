@@ -1,5 +1,6 @@
 //! [`Model`]: a validated model file, what the CLI, `build.rs` and the runtime wiring use.
 
+use super::ang_vel::{ModelWarning, check_rates};
 use super::derive::{Extras, derive, drawn_positions};
 use super::error::{ModelError, ModelErrorKind, quote};
 use super::lower::{Names, build, declare_all};
@@ -38,6 +39,11 @@ pub struct Model {
     pub(super) values: Vec<f64>,
     pub(super) names: Names,
     pub(super) visual: Option<VisualParts>,
+    /// What the file says that is valid but probably not meant (see [`Model::warnings`]).
+    pub(super) warnings: Vec<ModelWarning>,
+    /// Every set `ang_vel` is its orientation's rate (the derivation may then save
+    /// operations: `World::set_rates_consistent`).
+    pub(super) rates_consistent: bool,
 }
 
 impl PartialEq for Model {
@@ -166,8 +172,12 @@ impl Model {
         let values: Vec<f64> = doc.parameters.as_ref().map_or(vec![], |p| {
             p.get_ref().0.iter().map(|(_, v)| *v.get_ref()).collect()
         });
-        let (names, controller, simulation, visual) = validate_doc(&src, &doc, &values)?;
+        let v = validate_doc(&src, &doc, &values)?;
+        let (names, controller, simulation, visual) =
+            (v.names, v.controller, v.simulation, v.visual);
         Ok(Model {
+            warnings: v.warnings,
+            rates_consistent: v.rates_consistent,
             name: doc.name.get_ref().clone(),
             system: None,
             controller,
@@ -243,8 +253,8 @@ impl Model {
             path: &self.path,
             text: &self.text,
         };
-        let b =
-            build(ctx, src, &self.doc).map_err(|e| MechanicsError::Unsupported(e.to_string()))?;
+        let b = build(ctx, src, &self.doc, self.rates_consistent)
+            .map_err(|e| MechanicsError::Unsupported(e.to_string()))?;
         let drawn = match &self.visual {
             Some((names, ..)) => names
                 .iter()
@@ -264,6 +274,13 @@ impl Model {
                 drawn,
             },
         )
+    }
+
+    /// What the file says that is valid but probably not meant, one line each (the CLI
+    /// prints them on stderr): a set `ang_vel` that is not the rate of its frame's
+    /// orientation ([`ModelWarning::AngVelNotOrientationRate`]).
+    pub fn warnings(&self) -> &[ModelWarning] {
+        &self.warnings
     }
 
     /// Parameter names in the model's order (the `PARAMETERS` order).
@@ -385,13 +402,19 @@ fn schema_error(src: &Src<'_>, e: &toml::de::Error) -> ModelError {
     ModelError::at(src.path, src.text, at, ModelErrorKind::Schema, e.message())
 }
 
+/// What [`validate_doc`] finds in a valid document.
+struct Validated {
+    names: Names,
+    controller: Controller,
+    simulation: Simulation,
+    visual: Option<VisualParts>,
+    warnings: Vec<ModelWarning>,
+    rates_consistent: bool,
+}
+
 /// Everything checked about a general document at parameter values `values`: the
 /// validator of files and of models built in code alike.
-fn validate_doc(
-    src: &Src<'_>,
-    doc: &Doc,
-    values: &[f64],
-) -> Result<(Names, Controller, Simulation, Option<VisualParts>), ModelError> {
+fn validate_doc(src: &Src<'_>, doc: &Doc, values: &[f64]) -> Result<Validated, ModelError> {
     let name = doc.name.get_ref();
     if let Some(p) = identifier_problem(name) {
         return Err(src.at(
@@ -422,8 +445,14 @@ fn validate_doc(
     };
     check_masses(&c, doc)?;
     let mut ctx = Context::new();
-    let mut b = build(&mut ctx, *src, doc)?;
+    let mut b = build(&mut ctx, *src, doc, false)?;
     super::check::check(&mut ctx, src, doc, &b, values)?;
+    let frame_names: Vec<String> = doc
+        .frames
+        .iter()
+        .map(|f| f.get_ref().name.get_ref().clone())
+        .collect();
+    let (warnings, rates_consistent) = check_rates(&mut ctx, src, &mut b, &frame_names, values);
     let nx = b.q.len() + b.u.len();
     let controller = sections::controller(src, doc.controller.as_ref(), nx, b.inputs.len())?;
     let sim = doc.simulation.as_ref().map(|s| s.get_ref());
@@ -452,5 +481,12 @@ fn validate_doc(
             ));
         }
     }
-    Ok((names, controller, simulation, visual))
+    Ok(Validated {
+        names,
+        controller,
+        simulation,
+        visual,
+        warnings,
+        rates_consistent,
+    })
 }

@@ -16,14 +16,14 @@ use super::source::Src;
 use crate::expr::{Context, Evaluator, ExprId};
 
 /// Random states tried by the numeric tests.
-const TRIALS: usize = 3;
+pub(super) const TRIALS: usize = 3;
 
 /// A small deterministic generator (xorshift64*), for reproducible random states.
-struct Rng(u64);
+pub(super) struct Rng(pub(super) u64);
 
 impl Rng {
     /// Uniform in [−1, 1].
-    fn next(&mut self) -> f64 {
+    pub(super) fn next(&mut self) -> f64 {
         self.0 ^= self.0 >> 12;
         self.0 ^= self.0 << 25;
         self.0 ^= self.0 >> 27;
@@ -33,7 +33,7 @@ impl Rng {
 }
 
 /// Evaluators at random states (q, u, q', r, t random; parameters at their values).
-fn random_states(ctx: &mut Context, b: &Built, params: &[f64]) -> Vec<Evaluator> {
+pub(super) fn random_states(ctx: &mut Context, b: &Built, params: &[f64]) -> Vec<Evaluator> {
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     (0..TRIALS)
         .map(|_| {

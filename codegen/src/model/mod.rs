@@ -29,6 +29,7 @@
 //! # Ok::<(), pydy_codegen::model::ModelError>(())
 //! ```
 
+mod ang_vel;
 mod api;
 mod check;
 mod derive;
@@ -50,6 +51,7 @@ mod tests_values;
 mod value;
 mod values;
 
+pub use ang_vel::ModelWarning;
 pub use api::Model;
 pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,

@@ -87,7 +87,11 @@ pub(super) fn reduce(
             .map(|(i, j)| b.get(i, j))
             .collect(),
     };
-    let (det, adj) = linsolve::det_adj(ctx, &b_dep);
+    let (det, adj) = linsolve::det_adj(ctx, &b_dep).ok_or_else(|| {
+        MechanicsError::Unsupported(format!(
+            "{m} dependent speeds in constraints too dense to solve symbolically"
+        ))
+    })?;
     if linsolve::is_singular(ctx, det) {
         return Err(MechanicsError::ConstraintsSingular);
     }

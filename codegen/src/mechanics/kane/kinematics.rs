@@ -62,8 +62,11 @@ pub(super) fn solve_kinematics(
     let sol = linsolve::solve(ctx, &k, &Matrix::column(rhs)).map_err(|e| match e {
         SolveError::Singular => MechanicsError::KinematicsSingular,
         SolveError::TooLarge(n) => MechanicsError::Unsupported(format!(
-            "the kinematic equations couple {n} coordinate rates in one block (at most {} are supported)",
-            linsolve::MAX_CORE
+            "the kinematic equations couple {n} coordinate rates in one block that cannot be \
+             split (at most {} coupled rates, and a block no denser than {} minors, are \
+             supported)",
+            linsolve::MAX_CORE,
+            linsolve::MINOR_BUDGET
         )),
     })?;
     ctx.check()?;

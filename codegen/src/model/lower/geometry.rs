@@ -115,8 +115,15 @@ impl Lowering<'_, '_> {
             };
             let omega = self.vector(w, &format!("{what} ang_vel"))?;
             self.world
-                .set_ang_vel(self.ctx, id, reference, omega)
+                .set_ang_vel(self.ctx, id, reference, omega.clone())
                 .map_err(|e| self.mech(&span, &what, e))?;
+            self.set_ang_vels.push(SetAngVel {
+                index: i,
+                frame: id,
+                reference,
+                omega,
+                span: w.span(),
+            });
         } else if let Some(r) = &f.ang_vel_in {
             return Err(self.err(
                 &r.span(),

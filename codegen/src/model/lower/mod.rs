@@ -40,6 +40,18 @@ pub(crate) struct Built {
     pub velocity: Vec<ExprId>,
     /// Every declared point, by declaration order (0 = origin), with its name.
     pub point_names: Vec<(String, PointId)>,
+    /// Every set `ang_vel`, in file order.
+    pub set_ang_vels: Vec<SetAngVel>,
+}
+
+/// A frame's set `ang_vel` (`frames[index]`): `ᴿω_F = omega` with `R` = `reference`.
+pub(crate) struct SetAngVel {
+    pub index: usize,
+    pub frame: FrameId,
+    pub reference: FrameId,
+    pub omega: Vector,
+    /// The `ang_vel` string's span.
+    pub span: Range<usize>,
 }
 
 /// The tables an expression is evaluated against, filled as the model is read.
@@ -137,6 +149,7 @@ struct Lowering<'a, 'c> {
     ctx: &'c mut Context,
     world: World,
     tab: Tables,
+    set_ang_vels: Vec<SetAngVel>,
 }
 
 impl Lowering<'_, '_> {
@@ -303,8 +316,15 @@ pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError>
     Ok(names)
 }
 
-/// Build the whole system of `doc` in `ctx`.
-pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built, ModelError> {
+/// Build the whole system of `doc` in `ctx`. `rates_consistent`: every set `ang_vel` is
+/// known to be its orientation's rate ([`World::set_rates_consistent`]; `false` is always
+/// right, `true` saves operations).
+pub(crate) fn build(
+    ctx: &mut Context,
+    src: Src<'_>,
+    doc: &Doc,
+    rates_consistent: bool,
+) -> Result<Built, ModelError> {
     let names = declare_all(&src, doc)?;
     let sym_err = |e: crate::expr::ExprError| {
         src.at(
@@ -342,6 +362,7 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
     let u = symbols(s.independent.iter().chain(&s.dependent).collect(), true)?;
     let (frame_name, origin_name) = frame_and_origin(doc);
     let mut world = World::new();
+    world.set_rates_consistent(rates_consistent);
     let inertial = world.frame(frame_name.get_ref());
     let origin = world.point(origin_name.get_ref());
     world.set_vel(origin, inertial, Vector::zero());
@@ -359,6 +380,7 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
             points: vec![origin],
             inertial,
         },
+        set_ang_vels: Vec::new(),
     };
     for (i, f) in doc.frames.iter().enumerate() {
         l.frame(i, f)?;
@@ -503,5 +525,6 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
         configuration,
         velocity,
         point_names,
+        set_ang_vels: l.set_ang_vels,
     })
 }
