@@ -189,7 +189,8 @@ fn well_formed_cases_with_hostile_values() {
         .unwrap();
 }
 
-/// All masses zero (the mass matrix is singular): never NaN on stdout, a clear error.
+/// All masses zero (the mass matrix is singular): never NaN on stdout, a clear error naming
+/// the rank.
 #[test]
 fn zero_masses_are_a_clear_error() {
     for links in ["1", "2", "3"] {
@@ -206,8 +207,8 @@ fn zero_masses_are_a_clear_error() {
         assert_eq!(o.code, 1, "{}", o.stderr);
         assert!(o.stdout.is_empty());
         assert!(
-            o.stderr
-                .contains("mass_matrix_full is singular or not positive definite"),
+            o.stderr.contains("the mass matrix is singular")
+                && o.stderr.contains(&format!("(rank 0 of {})", n + 1)),
             "{}",
             o.stderr
         );

@@ -1,5 +1,7 @@
-//! Numerical faults of a model at a point ([`Fault`]): a mass matrix that is singular or not positive
-//! definite (zero or negative masses passed at run time), non-finite parameters or states.
+//! Numerical faults of a model at a point ([`Fault`]): a mass matrix that is singular (with its
+//! rank: massless bodies, zero inertias or a coordinate singularity) or not positive definite
+//! (negative masses passed at run time), kinematic equations that cannot be solved for the
+//! rates (gimbal lock), non-finite parameters or states.
 //!
 //! Kane's first-order form has `M_full = diag(K, M)`: the kinematic block `K` (`nq × nq`,
 //! the identity for `q̇ = u`) and the mass matrix `M` (`nu × nu`, the lower-right block),
@@ -45,6 +47,13 @@ pub enum Fault {
         /// What the factorization found.
         reason: String,
     },
+    /// The kinematic equations are singular at the state (`k_q̇` cannot be solved for
+    /// `q̇`: a coordinate singularity such as gimbal lock).
+    #[error("{reason}")]
+    Kinematics {
+        /// What was found ([`kinematics_problem`]).
+        reason: String,
+    },
     /// The right-hand side `ẋ` is not finite although state, inputs and mass matrix are.
     #[error("the right-hand side is not finite (inputs r = {r:?})")]
     NonFiniteRhs {
@@ -74,12 +83,14 @@ pub fn mass_matrix_problem<S: System + ?Sized>(sys: &S, x: &[f64], p: &[f64]) ->
         // Reduced dynamic rows over the differentiated constraints: not symmetric, so only
         // regularity is checked (full-pivot LU, smallest pivot against the largest).
         let m = nalgebra::DMatrix::from_fn(nu, nu, |i, j| full[(nq + i) * nx + nq + j]);
-        let lu = m.full_piv_lu();
+        let lu = m.clone().full_piv_lu();
         let d = lu.u().diagonal().map(f64::abs);
         let (lo, hi) = (d.min(), d.max());
         return if nu > 0 && (hi == 0.0 || lo <= nu as f64 * 64.0 * f64::EPSILON * hi) {
             Some(format!(
-                "singular (pivot ratio {:.3e})",
+                "singular (rank {} of {nu}, pivot ratio {:.3e}): zero masses or inertias, \
+                 dependent constraints or a coordinate singularity (gimbal lock) can cause this",
+                rank(nu, |i, j| m[(i, j)]),
                 if hi > 0.0 { lo / hi } else { 0.0 }
             ))
         } else {
@@ -96,7 +107,11 @@ pub fn mass_matrix_problem<S: System + ?Sized>(sys: &S, x: &[f64], p: &[f64]) ->
 pub fn cholesky_problem(n: usize, a: impl Fn(usize, usize) -> f64) -> Option<String> {
     let scale = (0..n).map(|i| a(i, i).abs()).fold(0.0f64, f64::max);
     if n > 0 && scale == 0.0 {
-        return Some("singular (all diagonal entries are zero: are the masses zero?)".into());
+        return Some(format!(
+            "singular (rank {} of {n}; all diagonal entries are zero: are all masses and \
+             inertias zero?)",
+            rank(n, &a)
+        ));
     }
     let tol = n as f64 * 64.0 * f64::EPSILON * scale;
     let mut l = vec![0.0; n * n];
@@ -112,7 +127,10 @@ pub fn cholesky_problem(n: usize, a: impl Fn(usize, usize) -> f64) -> Option<Str
         }
         if d <= tol {
             return Some(format!(
-                "singular (pivot {j} = {d:.3e}, relative {:.3e}): are the masses zero?",
+                "singular (rank {} of {n}; pivot {j} = {d:.3e}, relative {:.3e}): zero masses \
+                 or inertias (massless bodies that leave a speed without inertia), or a \
+                 coordinate singularity (gimbal lock), can cause this",
+                rank(n, &a),
                 d / scale
             ));
         }
@@ -127,6 +145,42 @@ pub fn cholesky_problem(n: usize, a: impl Fn(usize, usize) -> f64) -> Option<Str
         }
     }
     None
+}
+
+/// The numerical rank of the `n × n` matrix `a(i, j)`: singular values above
+/// `n · 64ε · σ_max` (the tolerance of the pivots above).
+pub fn rank(n: usize, a: impl Fn(usize, usize) -> f64) -> usize {
+    let m = nalgebra::DMatrix::from_fn(n, n, a);
+    let sv = m.singular_values();
+    let top = sv.iter().copied().fold(0.0f64, f64::max);
+    if top == 0.0 || !top.is_finite() {
+        return 0;
+    }
+    let tol = n as f64 * 64.0 * f64::EPSILON * top;
+    sv.iter().filter(|&&s| s > tol).count()
+}
+
+/// Why the kinematic rows of `F_full` (the solved `q̇`, the first `nq` entries) are not
+/// finite at `x` although the state is, or `None`: `k_q̇` is singular there, a coordinate
+/// singularity of the chosen angles (gimbal lock), not a matter of masses.
+pub fn kinematics_problem<S: System + ?Sized>(
+    sys: &S,
+    x: &[f64],
+    r: &[f64],
+    t: f64,
+    p: &[f64],
+) -> Option<String> {
+    let (nq, nx) = (sys.nq(), sys.nx());
+    if x.len() != nx || p.len() != sys.np() || r.len() != sys.nr() {
+        return None;
+    }
+    let mut f = vec![0.0; nx];
+    sys.forcing_full(x, r, t, p, &mut f);
+    let (i, v) = first_non_finite(&f[..nq])?;
+    Some(format!(
+        "the kinematic equations cannot be solved for the coordinate rates here (q'[{i}] = \
+         {v}): k_q' is singular, a coordinate singularity of the chosen angles (gimbal lock)"
+    ))
 }
 
 /// The first non-finite entry of `v`, as `(index, value)`.

@@ -257,6 +257,47 @@ impl Evaluable {
     }
 }
 
+/// Why `ẋ` is not finite at a finite state: the kinematic rows of `F_full` (the solved
+/// `q̇`: `k_q̇` singular, a coordinate singularity, which the masses cannot cause), or the
+/// mass matrix's rank (massless bodies, zero inertias, or a coordinate singularity).
+fn singular_rhs(m: &CompiledModel, x: &[f64], case: &Case, v: &[f64]) -> String {
+    let run = |k: FnKind| m.eval(k, x, &case.r, case.t, &case.params, v);
+    let nq = m.nx() - m.nu();
+    if let Some(f) = run(FnKind::ForcingFull) {
+        if let Some(i) = f[..nq].iter().position(|y| !y.is_finite()) {
+            return format!(
+                "xdot is not finite: the kinematic equations cannot be solved for the \
+                 coordinate rates at this state (q'[{i}] = {}; k_q' is singular: a coordinate \
+                 singularity of the chosen angles, such as gimbal lock)",
+                f[i]
+            );
+        }
+    }
+    let nu = m.nu();
+    match run(FnKind::MassMatrix) {
+        Some(mm) if mm.iter().all(|y| y.is_finite()) => {
+            let rank = pydy_runtime::fault::rank(nu, |i, j| mm[i * nu + j]);
+            if rank < nu {
+                format!(
+                    "xdot is not finite: the mass matrix is singular at this state and these \
+                     parameters (rank {rank} of {nu}): zero masses or inertias (a massless body \
+                     that leaves a speed without inertia), dependent constraints, or a \
+                     coordinate singularity (gimbal lock) can cause this"
+                )
+            } else {
+                format!(
+                    "xdot is not finite: mass_matrix_full is singular or not positive definite \
+                     at this state and these parameters (the mass matrix has full rank {nu}; \
+                     negative masses, or constraints that are dependent here?)"
+                )
+            }
+        }
+        _ => "xdot is not finite: the mass matrix is not finite at this state and these \
+              parameters"
+            .to_string(),
+    }
+}
+
 fn rows(vals: Vec<f64>, cols: usize) -> Vec<Vec<f64>> {
     vals.chunks(cols.max(1)).map(<[f64]>::to_vec).collect()
 }
@@ -272,18 +313,8 @@ pub fn evaluate_case(ev: &Evaluable, case: &Case) -> anyhow::Result<CaseResult> 
             .eval(kind, &x, &case.r, case.t, &case.params, &v)
             .ok_or_else(|| anyhow::anyhow!("internal error: {} was not generated", kind.name()))?;
         if out.iter().any(|y| !y.is_finite()) {
-            if kind == FnKind::Rhs && m.rhs_solve == pydy_codegen::compile::RhsSolve::Lu {
-                anyhow::bail!(
-                    "xdot is not finite: mass_matrix_full is singular at this state and these \
-                     parameters"
-                );
-            }
             if kind == FnKind::Rhs {
-                anyhow::bail!(
-                    "xdot is not finite: mass_matrix_full is singular or not positive \
-                     definite at this state and these parameters (are all masses and lengths \
-                     positive?)"
-                );
+                anyhow::bail!("{}", singular_rhs(m, &x, case, &v));
             }
             anyhow::bail!(
                 "{} is not finite at this state and these parameters",

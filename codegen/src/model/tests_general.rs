@@ -358,22 +358,28 @@ fn duplicates_across_namespaces() {
     );
 }
 
+/// A mass may be zero (a massless body or particle, third version) but not negative or
+/// non-finite.
 #[test]
-fn masses_must_be_positive() {
+fn masses_must_not_be_negative() {
     bad(
         "m = 1.0",
         "m = -1.0",
         ModelErrorKind::Value,
         "m\"\n[[loads",
-        "finite and positive",
+        "finite and not negative",
     );
     bad(
         "mass = \"m\"",
-        "mass = \"m - 1\"",
+        "mass = \"m - 2\"",
         ModelErrorKind::Value,
-        "m - 1",
-        "= 0 at",
+        "m - 2",
+        "= -1 at",
     );
+    for zero in ["mass = \"m - 1\"", "mass = \"0\""] {
+        let text = PEND.replacen("mass = \"m\"", zero, 1);
+        Model::from_str(&text, "m.toml").unwrap_or_else(|e| panic!("{zero}: {e}"));
+    }
     bad(
         "mass = \"m\"",
         "mass = \"log(0)\"",

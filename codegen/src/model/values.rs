@@ -4,7 +4,7 @@
 //! The rules of a model's *form* (kinematics linear in q̇ and solvable, constraint counts,
 //! velocity constraints linear in u: [`super::check`]) are checked once, when the model is
 //! read. A new parameter value re-checks only what depends on values: every mass finite and
-//! positive, the operating point and the starts finite. A value that makes a matrix singular
+//! not negative, the operating point and the starts finite. A value that makes a matrix singular
 //! (a length of zero, say) shows up where that matrix is solved, as a runtime error there.
 
 use super::api::Model;
@@ -28,7 +28,8 @@ fn input(s: Sym) -> Option<usize> {
     if let Sym::Input(i) = s { Some(i) } else { None }
 }
 
-/// Every particle's and body's mass at the values of `c` is finite and positive.
+/// Every particle's and body's mass at the values of `c` is finite and not negative (zero:
+/// a massless body or particle, MODEL_FORMAT.md's third version).
 pub(super) fn check_masses(c: &Constants<'_>, doc: &Doc) -> Result<(), ModelError> {
     let particles = doc.particles.iter().map(|p| &p.get_ref().mass);
     let bodies = doc.bodies.iter().map(|b| &b.get_ref().mass);
@@ -38,13 +39,14 @@ pub(super) fn check_masses(c: &Constants<'_>, doc: &Doc) -> Result<(), ModelErro
             &Spanned::new(e.span(), NumOrExpr::Expr(e.get_ref().clone())),
             &what,
         )?;
-        if v <= 0.0 {
+        if !(v >= 0.0) || !v.is_finite() {
             return Err(c.src.in_expr(
                 e,
                 0,
                 ModelErrorKind::Value,
                 format!(
-                    "mass {} = {v} at the parameter values; a mass must be finite and positive",
+                    "mass {} = {v} at the parameter values; a mass must be finite and not \
+                     negative (0 for a massless body or particle)",
                     quote(e.get_ref())
                 ),
             ));

@@ -189,9 +189,13 @@ impl<'a, S: System + ?Sized, C: Controller> ClosedLoop<'a, S, C> {
                 FaultSite::Input => Fault::NonFiniteInput { r },
                 FaultSite::Rhs => match fault::first_non_finite(&state) {
                     Some((index, value)) => Fault::NonFiniteState { index, value },
-                    None => match fault::mass_matrix_problem(self.sys, &state, self.p) {
-                        Some(reason) => Fault::MassMatrix { reason },
-                        None => Fault::NonFiniteRhs { r },
+                    None => match (
+                        fault::kinematics_problem(self.sys, &state, &r, t, self.p),
+                        fault::mass_matrix_problem(self.sys, &state, self.p),
+                    ) {
+                        (Some(reason), _) => Fault::Kinematics { reason },
+                        (None, Some(reason)) => Fault::MassMatrix { reason },
+                        (None, None) => Fault::NonFiniteRhs { r },
                     },
                 },
             };
