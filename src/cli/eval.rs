@@ -257,22 +257,27 @@ impl Evaluable {
     }
 }
 
-/// Why `ẋ` is not finite at a finite state: the kinematic rows of `F_full` (the solved
-/// `q̇`: `k_q̇` singular, a coordinate singularity, which the masses cannot cause), or the
-/// mass matrix's rank (massless bodies, zero inertias, or a coordinate singularity).
+/// The kinematic rows of `F_full` (the solved `q̇`) not finite at a finite state: `k_q̇` is
+/// singular there, a coordinate singularity, which the masses cannot cause.
+fn singular_kinematics(m: &CompiledModel, x: &[f64], case: &Case, v: &[f64]) -> Option<String> {
+    if x.iter().chain(&case.params).chain(&case.r).any(|y| !y.is_finite()) {
+        return None;
+    }
+    let nq = m.nx() - m.nu();
+    let f = m.eval(FnKind::ForcingFull, x, &case.r, case.t, &case.params, v)?;
+    let i = f[..nq].iter().position(|y| !y.is_finite())?;
+    Some(format!(
+        "the kinematic equations cannot be solved for the coordinate rates at this state \
+         (q'[{i}] = {}; k_q' is singular: a coordinate singularity of the chosen angles, \
+         such as gimbal lock)",
+        f[i]
+    ))
+}
+
+/// Why `ẋ` is not finite at a finite state with solvable kinematics: the mass matrix's rank
+/// (massless bodies, zero inertias, or a coordinate singularity).
 fn singular_rhs(m: &CompiledModel, x: &[f64], case: &Case, v: &[f64]) -> String {
     let run = |k: FnKind| m.eval(k, x, &case.r, case.t, &case.params, v);
-    let nq = m.nx() - m.nu();
-    if let Some(f) = run(FnKind::ForcingFull) {
-        if let Some(i) = f[..nq].iter().position(|y| !y.is_finite()) {
-            return format!(
-                "xdot is not finite: the kinematic equations cannot be solved for the \
-                 coordinate rates at this state (q'[{i}] = {}; k_q' is singular: a coordinate \
-                 singularity of the chosen angles, such as gimbal lock)",
-                f[i]
-            );
-        }
-    }
     let nu = m.nu();
     match run(FnKind::MassMatrix) {
         Some(mm) if mm.iter().all(|y| y.is_finite()) => {
@@ -313,6 +318,9 @@ pub fn evaluate_case(ev: &Evaluable, case: &Case) -> anyhow::Result<CaseResult> 
             .eval(kind, &x, &case.r, case.t, &case.params, &v)
             .ok_or_else(|| anyhow::anyhow!("internal error: {} was not generated", kind.name()))?;
         if out.iter().any(|y| !y.is_finite()) {
+            if let Some(why) = singular_kinematics(m, &x, case, &v) {
+                anyhow::bail!("{} is not finite: {why}", kind.name());
+            }
             if kind == FnKind::Rhs {
                 anyhow::bail!("{}", singular_rhs(m, &x, case, &v));
             }
