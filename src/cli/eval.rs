@@ -260,7 +260,11 @@ impl Evaluable {
 /// The kinematic rows of `F_full` (the solved `q̇`) not finite at a finite state: `k_q̇` is
 /// singular there, a coordinate singularity, which the masses cannot cause.
 fn singular_kinematics(m: &CompiledModel, x: &[f64], case: &Case, v: &[f64]) -> Option<String> {
-    if x.iter().chain(&case.params).chain(&case.r).any(|y| !y.is_finite()) {
+    if x.iter()
+        .chain(&case.params)
+        .chain(&case.r)
+        .any(|y| !y.is_finite())
+    {
         return None;
     }
     let nq = m.nx() - m.nu();
