@@ -50,6 +50,18 @@ pub(crate) struct Built {
     /// `[outputs]` as scalars (a vector's inertial components `name.x`, `.y`, `.z`), which
     /// may contain `q̇` and `u̇`.
     pub outputs: Vec<(String, ExprId)>,
+    /// Every set `ang_vel`, in file order.
+    pub set_ang_vels: Vec<SetAngVel>,
+}
+
+/// A frame's set `ang_vel` (`frames[index]`): `ᴿω_F = omega` with `R` = `reference`.
+pub(crate) struct SetAngVel {
+    pub index: usize,
+    pub frame: FrameId,
+    pub reference: FrameId,
+    pub omega: Vector,
+    /// The `ang_vel` string's span.
+    pub span: Range<usize>,
 }
 
 /// The tables an expression is evaluated against, filled as the model is read.
@@ -147,6 +159,7 @@ struct Lowering<'a, 'c> {
     ctx: &'c mut Context,
     world: World,
     tab: Tables,
+    set_ang_vels: Vec<SetAngVel>,
 }
 
 impl Lowering<'_, '_> {
@@ -314,10 +327,17 @@ pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError>
 }
 
 /// Build the whole system of `doc` in `ctx`, and with `[constraint_forces]` the same system
-/// again with their auxiliary speeds ([`auxiliary`]).
-pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built, ModelError> {
-    let mut b = build_pass(ctx, src, doc, None)?;
-    b.aux = auxiliary::build_aux(ctx, src, doc)?;
+/// again with their auxiliary speeds ([`auxiliary`]). `rates_consistent`: every set
+/// `ang_vel` is known to be its orientation's rate ([`World::set_rates_consistent`]; `false`
+/// is always right, `true` saves operations).
+pub(crate) fn build(
+    ctx: &mut Context,
+    src: Src<'_>,
+    doc: &Doc,
+    rates_consistent: bool,
+) -> Result<Built, ModelError> {
+    let mut b = build_pass(ctx, src, doc, rates_consistent, None)?;
+    b.aux = auxiliary::build_aux(ctx, src, doc, rates_consistent)?;
     Ok(b)
 }
 
@@ -333,6 +353,7 @@ fn build_pass(
     ctx: &mut Context,
     src: Src<'_>,
     doc: &Doc,
+    rates_consistent: bool,
     aux: Option<(&AuxPlan<'_>, &mut Vec<Vector>)>,
 ) -> Result<Built, ModelError> {
     let names = declare_all(&src, doc)?;
@@ -372,6 +393,7 @@ fn build_pass(
     let u = symbols(s.independent.iter().chain(&s.dependent).collect(), true)?;
     let (frame_name, origin_name) = frame_and_origin(doc);
     let mut world = World::new();
+    world.set_rates_consistent(rates_consistent);
     let inertial = world.frame(frame_name.get_ref());
     let origin = world.point(origin_name.get_ref());
     world.set_vel(origin, inertial, Vector::zero());
@@ -389,6 +411,7 @@ fn build_pass(
             points: vec![origin],
             inertial,
         },
+        set_ang_vels: Vec::new(),
     };
     for (i, f) in doc.frames.iter().enumerate() {
         l.frame(i, f)?;
@@ -547,5 +570,6 @@ fn build_pass(
         point_names,
         aux: None,
         outputs,
+        set_ang_vels: l.set_ang_vels,
     })
 }
