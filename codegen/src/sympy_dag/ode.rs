@@ -184,5 +184,6 @@ pub fn equations(
         energy: None,
         constraints: Constraints::default(),
         points: Vec::new(),
+        outputs: Vec::new(),
     })
 }
