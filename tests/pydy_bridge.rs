@@ -22,8 +22,9 @@
 //!   from `KanesMethod`), compiled by `pydy_rs.compile`, against `models/whipple_bicycle.toml`
 //!   through the project's own derivation and interpreter, at states made consistent with the
 //!   model's constraints (the two formulations scale the constraint rows differently, so they
-//!   agree on the constraint manifold): ≤ 1e-10 relative (the rhs passes through the solve
-//!   of a 10 × 10 unsymmetric system with condition ~1e4 in both).
+//!   agree on the constraint manifold): ≤ 1e-12 relative (both evaluate in binary64 in a
+//!   different operation order and solve a 10 × 10 unsymmetric system by LU, condition ~30
+//!   at these states; measured 2.3e-14).
 //!
 //! Without python3, venv, pip or the network this is skipped locally and fails under CI=true.
 
@@ -278,7 +279,7 @@ fn pydy_rs_package_agrees_with_pydy_and_the_shipped_bicycle() {
     }
     eprintln!("bicycle: worst relative difference {worst:e}");
     assert!(
-        worst <= 1e-10,
+        worst <= 1e-12,
         "bicycle rhs vs whipple_bicycle.toml: {worst:e}"
     );
 }
