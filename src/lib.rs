@@ -5,6 +5,7 @@
 #![forbid(unsafe_code)]
 
 pub mod analysis;
+pub mod events;
 mod interpreted;
 
 pub use interpreted::InterpretedModel;

@@ -5,7 +5,7 @@
 // Published constants (periods, initial values, references) are kept to all quoted digits.
 #![allow(clippy::excessive_precision)]
 
-use pydy_runtime::ode::{self, Method, OdeError, OdeRhs, Options, dopri5, radau5, rk4};
+use pydy_runtime::ode::{self, Method, OdeError, OdeRhs, Options, dop853, dopri5, radau5, rk4};
 
 // ---------------------------------------------------------------- problems
 
@@ -166,7 +166,7 @@ fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
 
 // ---------------------------------------------------------------- known solutions
 
-/// All three methods reproduce the harmonic oscillator (ω = 2, 3 periods) at every output
+/// All four methods reproduce the harmonic oscillator (ω = 2, 3 periods) at every output
 /// time. Bounds: at rtol = atol = 1e-10 the adaptive methods' global error is a small multiple
 /// of the tolerance times the number of periods (measured ≈ 1e-9 for Dopri5); RK4's global
 /// error is ≈ T·(ωh)⁴/… ≈ 1e-10 for h = 1e-3.
@@ -176,6 +176,7 @@ fn harmonic_oscillator_all_methods() {
     let opts = Options::with_tol(1e-10, 1e-10);
     for (method, bound) in [
         (Method::Dopri5, 1e-8),
+        (Method::Dop853, 1e-8),
         (Method::Radau5, 1e-8),
         (Method::Rk4 { h: 1e-3 }, 1e-9),
     ] {
@@ -218,6 +219,60 @@ fn dopri5_order_of_convergence() {
     eprintln!("dopri5: slope vs tol {s_tol:.3}, vs rhs evals {s_work:.3}");
     assert!((0.8..=1.2).contains(&s_tol), "{s_tol}");
     assert!((-6.0..=-4.0).contains(&s_work), "{s_work}");
+}
+
+/// DOP853 converges at order 8: over rtol = atol = 1e-8 … 1e-13 the global error at t = 10
+/// falls like (accepted steps)^(−8) (fitted slope within [−9.5, −6.5]; at looser tolerances a
+/// whole period takes fewer than 15 steps, too few for the asymptotic regime, where the
+/// steps grow by 10^(1/8) per decade of tolerance), and it is proportional to the tolerance
+/// (slope within [0.8, 1.2], error-per-step control with local extrapolation).
+#[test]
+fn dop853_order_of_convergence() {
+    let (mut lt, mut le, mut ln) = (vec![], vec![], vec![]);
+    for e in 8..=13 {
+        let tol = 10f64.powi(-e);
+        let mut f = Oscillator { w: 1.0 };
+        let s = dop853::solve(
+            &mut f,
+            0.0,
+            &[1.0, 0.0],
+            &[10.0],
+            &Options::with_tol(tol, tol),
+        )
+        .unwrap();
+        let err = max_abs_diff(s.last(), &f.exact(10.0));
+        lt.push(tol.ln());
+        le.push(err.ln());
+        ln.push((s.stats.steps as f64).ln());
+    }
+    let s_tol = slope(&lt, &le);
+    let s_work = slope(&ln, &le);
+    eprintln!("dop853: slope vs tol {s_tol:.3}, vs steps {s_work:.3}");
+    assert!((0.8..=1.2).contains(&s_tol), "{s_tol}");
+    assert!((-9.5..=-6.5).contains(&s_work), "{s_work}");
+}
+
+/// DOP853's dense output (order 7) does not change the steps: 1 or 1000 output times give the
+/// same steps and bit-identical final states (only the three dense-output evaluations per
+/// step with outputs are added), and the interpolated values are as accurate as the steps
+/// (bound 5e-9 at tol 1e-10, as for Dopri5).
+#[test]
+fn dop853_dense_output() {
+    let opts = Options::with_tol(1e-10, 1e-10);
+    let mut f = Oscillator { w: 1.0 };
+    let one = dop853::solve(&mut f, 0.0, &[1.0, 0.0], &[10.0], &opts).unwrap();
+    let t_eval = linspace(0.0, 10.0, 1000);
+    let many = dop853::solve(&mut f, 0.0, &[1.0, 0.0], &t_eval, &opts).unwrap();
+    assert_eq!(one.stats.steps, many.stats.steps);
+    assert_eq!(one.stats.rejected, many.stats.rejected);
+    assert_eq!(one.last(), many.last());
+    assert!(many.stats.rhs_evals <= one.stats.rhs_evals + 3 * many.stats.steps);
+    let step_err = max_abs_diff(one.last(), &f.exact(10.0));
+    let dense_err = (0..many.len())
+        .map(|k| max_abs_diff(many.state(k), &f.exact(many.t[k])))
+        .fold(0.0, f64::max);
+    eprintln!("dop853 dense {dense_err:e} vs step {step_err:e}; {:?}", one.stats);
+    assert!(dense_err < 5e-9, "{dense_err}");
 }
 
 /// RK4 is 4th order in h: halving h divides the global error by ≈ 16 (fitted slope of
@@ -360,6 +415,19 @@ fn arenstorf_orbit_is_periodic() {
     let err = max_abs_diff(s.last(), &AREN_Y0);
     eprintln!("arenstorf: err {err:e}, {:?}", s.stats);
     assert!(err < 1e-6, "{err:e}");
+    // DOP853 at the same tolerance: as accurate, with fewer evaluations (order 8).
+    let d8 = dop853::solve(
+        &mut Arenstorf,
+        0.0,
+        &AREN_Y0,
+        &[AREN_T],
+        &Options::with_tol(1e-12, 1e-12),
+    )
+    .unwrap();
+    let err8 = max_abs_diff(d8.last(), &AREN_Y0);
+    eprintln!("arenstorf dop853: err {err8:e}, {:?}", d8.stats);
+    assert!(err8 < 1e-6, "{err8:e}");
+    assert!(d8.stats.rhs_evals < s.stats.rhs_evals, "{:?}", d8.stats);
     // At the default-ish tolerance 1e-7 the orbit is still qualitatively right (error < 1e-2).
     let s = dopri5::solve(
         &mut Arenstorf,
@@ -374,8 +442,8 @@ fn arenstorf_orbit_is_periodic() {
     assert!(err < 1e-2, "{err:e}");
 }
 
-/// Brusselator at t = 20 against the 32-digit reference: Dopri5 at rtol = atol = 1e-10
-/// agrees to 1e-8 (global error ≈ 10–100 × tol over this oscillatory interval), Radau5 at
+/// Brusselator at t = 20 against the 32-digit reference: Dopri5 and DOP853 at rtol = atol =
+/// 1e-10 agree to 1e-8 (global error ≈ 10–100 × tol over this oscillatory interval), Radau5 at
 /// 1e-10 to 1e-7.
 #[test]
 fn brusselator_reference() {
@@ -392,6 +460,10 @@ fn brusselator_reference() {
     );
     assert!(ed < 1e-8, "{ed:e}");
     assert!(er < 1e-7, "{er:e}");
+    let d8 = dop853::solve(&mut Brusselator, 0.0, &[1.5, 3.0], &[20.0], &opts).unwrap();
+    let e8 = max_abs_diff(d8.last(), &BRUSS_REF_20);
+    eprintln!("brusselator: dop853 {e8:e} {:?}", d8.stats);
+    assert!(e8 < 1e-8, "{e8:e}");
 }
 
 /// Van der Pol, μ = 1000, t = 2000 (VDPOL of the Test Set for IVP Solvers): Radau5 with the
@@ -478,7 +550,12 @@ fn robertson_stiff_reference() {
 #[test]
 fn blow_up_is_reported() {
     let blow = |_t: f64, x: &[f64], dx: &mut [f64]| dx[0] = x[0] * x[0];
-    for method in [Method::Dopri5, Method::Radau5, Method::Rk4 { h: 1e-3 }] {
+    for method in [
+        Method::Dopri5,
+        Method::Dop853,
+        Method::Radau5,
+        Method::Rk4 { h: 1e-3 },
+    ] {
         let mut f = ode::FnRhs::new(1, blow);
         let e = ode::solve(method, &mut f, 0.0, &[1.0], &[2.0], &Options::default()).unwrap_err();
         eprintln!("{method:?}: {e}");
@@ -495,7 +572,12 @@ fn blow_up_is_reported() {
 /// A right-hand side that returns NaN past t = 0.5 is reported as `NonFinite` near t = 0.5.
 #[test]
 fn nan_rhs_is_reported() {
-    for method in [Method::Dopri5, Method::Radau5, Method::Rk4 { h: 1e-2 }] {
+    for method in [
+        Method::Dopri5,
+        Method::Dop853,
+        Method::Radau5,
+        Method::Rk4 { h: 1e-2 },
+    ] {
         let mut f = ode::FnRhs::new(2, |t: f64, x: &[f64], dx: &mut [f64]| {
             dx[0] = x[1];
             dx[1] = if t > 0.5 { f64::NAN } else { -x[0] };
@@ -533,6 +615,10 @@ fn limits_and_invalid_input() {
     assert!(matches!(
         radau5::solve(&mut f, 0.0, &[1.0, 0.0], &[100.0], &o),
         Err(OdeError::MaxSteps { .. })
+    ));
+    assert!(matches!(
+        dop853::solve(&mut f, 0.0, &[1.0, 0.0], &[1e4], &o),
+        Err(OdeError::MaxSteps { steps: 10, .. })
     ));
     assert!(matches!(
         rk4::solve(&mut f, 0.0, &[1.0, 0.0], &[100.0], 0.01, 10),

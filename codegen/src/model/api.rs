@@ -233,6 +233,7 @@ impl Model {
         doc.operating_point = None;
         doc.controller = None;
         doc.simulation = None;
+        doc.events.clear();
         toml::to_string(&doc).unwrap_or_else(|e| format!("# cannot write the model: {e}\n"))
     }
 
@@ -415,6 +416,7 @@ fn validate_doc(
         }
     }
     let names = declare_all(src, doc)?;
+    super::events::check(src, doc)?;
     let c = Constants {
         src: *src,
         names: &names,

@@ -33,6 +33,7 @@ mod api;
 mod check;
 mod derive;
 mod error;
+mod events;
 mod ident;
 mod lower;
 mod parse;
@@ -51,6 +52,7 @@ mod value;
 mod values;
 
 pub use api::Model;
+pub use events::{EventDirection, EventSpec, ExtraEvent};
 pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,
 };

@@ -171,6 +171,8 @@ pub(crate) struct Doc {
     pub simulation: Option<Spanned<SimulationDecl>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub visual: Option<Spanned<VisualDecl>>,
+    #[serde(default, skip_serializing_if = "is_empty")]
+    pub events: Vec<Spanned<super::events::EventDecl>>,
 }
 
 /// `[coordinates]` / `[speeds]`.

@@ -34,6 +34,7 @@
 //! so output times never shorten the steps. All work vectors are allocated once, before the
 //! first step.
 
+use super::dense::{Step, finish_step};
 use super::{
     OdeError, OdeRhs, Options, Solution, all_finite, check_accepted, check_problem, emit_outputs,
     initial_step, norm2,
@@ -229,20 +230,22 @@ pub fn solve<F: OdeRhs + ?Sized>(
             x.copy_from_slice(x1);
             k1.copy_from_slice(k7);
             let (r1, r2, r3, r4, r5) = (&*r1, &*r2, &*r3, &*r4, &*r5);
-            next_out = emit_outputs(
-                &mut sol,
-                next_out,
-                t,
-                x,
-                |ti, out| {
+            let step = Step {
+                t_old,
+                t_new: t,
+                x_new: x,
+                interp: |ti: f64, out: &mut [f64]| {
                     let th = (ti - t_old) * h_inv;
                     let th1 = 1.0 - th;
                     for i in 0..n {
                         out[i] = r1[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])));
                     }
                 },
-                &mut out_buf,
-            );
+            };
+            let Some(after) = finish_step(f, &mut sol, next_out, step, &mut out_buf) else {
+                return Ok(sol);
+            };
+            next_out = after;
             check_accepted(f, t_old, t, x, sol.stats.steps, || norm2(r1))?;
             if next_out == sol.t.len() {
                 return Ok(sol);

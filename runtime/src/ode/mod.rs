@@ -5,8 +5,14 @@
 //! * [`rk4`] — classical fixed-step Runge–Kutta of order 4 (HNW I, §II.1), for real-time use.
 //! * [`radau5`] — implicit Radau IIA of order 5 with simplified Newton iterations (HNW II,
 //!   §IV.8), for stiff problems (closed loops with fast poles).
+//! * [`dop853`] — explicit Dormand–Prince 8(5,3) with its order-7 dense output (HNW I,
+//!   §II.5–II.6, Hairer's `DOP853`), for tight tolerances.
 //!
-//! All three take an [`OdeRhs`], an initial time and state, and a list of output times
+//! Every method shows each accepted step's interpolant to [`OdeRhs::dense_step`] when the
+//! right-hand side asks for it ([`OdeRhs::wants_dense`]), which may end the integration inside
+//! the step ([`Solution::stopped_at`]; the simulator's events, [`crate::sim::events`]).
+//!
+//! All of them take an [`OdeRhs`], an initial time and state, and a list of output times
 //! `t_eval` (non-decreasing, all `≥ t0`; integration runs to the last of them). The adaptive
 //! methods never shorten a step to hit an output time: outputs come from the method's dense
 //! output, as with SciPy's `odeint` time array. The only shortened step is the last, which ends
@@ -22,11 +28,15 @@
 //! Error norm (all methods): Hairer's weighted RMS norm
 //! `‖e‖ = sqrt(1/n Σ (eᵢ / skᵢ)²)`, `skᵢ = atol + rtol · max(|x₀ᵢ|, |x₁ᵢ|)`.
 
+pub mod dense;
+pub mod dop853;
+mod dop853_tableau;
 pub mod dopri5;
 pub(crate) mod lu;
 pub mod radau5;
 pub mod rk4;
 
+pub use dense::DenseStep;
 use thiserror::Error;
 
 /// The right-hand side of `ẋ = f(t, x)`, with optional Jacobian and a per-step hook.
@@ -51,6 +61,18 @@ pub trait OdeRhs {
     /// `x` changed, in which case the method re-evaluates the derivative there.
     fn project(&mut self, _t: f64, _x: &mut [f64]) -> bool {
         false
+    }
+    /// Whether [`OdeRhs::dense_step`] wants to see every accepted step (default `false`; DOP853
+    /// then computes its dense output only for steps with output times).
+    fn wants_dense(&self) -> bool {
+        false
+    }
+    /// Called after every accepted step (before [`OdeRhs::accept_step`]) with the step's
+    /// interpolant, if [`OdeRhs::wants_dense`]. Returning `Some(t_stop)`, `t_old < t_stop ≤
+    /// t_new`, ends the integration at `t_stop`: the solution then has the outputs before it
+    /// and the interpolated state at `t_stop` as its last row ([`Solution::stopped_at`]).
+    fn dense_step(&mut self, _step: &dyn DenseStep) -> Option<f64> {
+        None
     }
 }
 
@@ -227,12 +249,27 @@ pub enum Method {
     },
     /// Implicit Radau IIA order 5 ([`radau5`]).
     Radau5,
+    /// Adaptive Dormand–Prince 8(5,3) ([`dop853`]).
+    Dop853,
+}
+
+impl Method {
+    /// The method's name as the CLI spells it (`dopri5`, `dop853`, `rk4`, `radau5`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Dopri5 => "dopri5",
+            Method::Dop853 => "dop853",
+            Method::Rk4 { .. } => "rk4",
+            Method::Radau5 => "radau5",
+        }
+    }
 }
 
 /// States at the requested output times, and the work done.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Solution {
-    /// Output times (a copy of `t_eval`).
+    /// Output times (a copy of `t_eval`; when the integration was stopped inside a step, the
+    /// entries up to the stop time and then the stop time itself).
     pub t: Vec<f64>,
     /// States, row `k` (`x[k * dim .. (k + 1) * dim]`) at `t[k]`.
     pub x: Vec<f64>,
@@ -240,6 +277,8 @@ pub struct Solution {
     pub dim: usize,
     /// Work counters.
     pub stats: Stats,
+    /// The time at which [`OdeRhs::dense_step`] ended the integration, if it did.
+    pub stopped_at: Option<f64>,
 }
 
 impl Solution {
@@ -268,7 +307,8 @@ impl Solution {
     }
 }
 
-/// Integrates with the chosen method; see [`dopri5::solve`], [`rk4::solve`], [`radau5::solve`].
+/// Integrates with the chosen method; see [`dopri5::solve`], [`dop853::solve`], [`rk4::solve`],
+/// [`radau5::solve`].
 pub fn solve<F: OdeRhs + ?Sized>(
     method: Method,
     f: &mut F,
@@ -281,6 +321,7 @@ pub fn solve<F: OdeRhs + ?Sized>(
         Method::Dopri5 => dopri5::solve(f, t0, x0, t_eval, opts),
         Method::Rk4 { h } => rk4::solve(f, t0, x0, t_eval, h, opts.max_steps),
         Method::Radau5 => radau5::solve(f, t0, x0, t_eval, opts),
+        Method::Dop853 => dop853::solve(f, t0, x0, t_eval, opts),
     }
 }
 
@@ -322,6 +363,7 @@ pub(crate) fn check_problem<F: OdeRhs + ?Sized>(
         x: Vec::with_capacity(t_eval.len() * n),
         dim: n,
         stats: Stats::default(),
+        stopped_at: None,
     })
 }
 

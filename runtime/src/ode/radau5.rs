@@ -49,6 +49,7 @@
 
 use nalgebra::Complex;
 
+use super::dense::{Step, finish_step};
 use super::{
     OdeError, OdeRhs, Options, Solution, all_finite, check_accepted, check_problem, emit_outputs,
     initial_step, lu, norm2,
@@ -496,19 +497,21 @@ pub fn solve<F: OdeRhs + ?Sized>(
             {
                 let (y, q1, q2, q3) = (&*y, &*q1, &*q2, &*q3);
                 let (c1m1, c2m1) = (k.c1m1, k.c2m1);
-                next_out = emit_outputs(
-                    &mut sol,
-                    next_out,
-                    x,
-                    y,
-                    |t, out| {
+                let step = Step {
+                    t_old: x_old,
+                    t_new: x,
+                    x_new: y,
+                    interp: |t: f64, out: &mut [f64]| {
                         let s = (t - x) / hold;
                         for i in 0..n {
                             out[i] = y[i] + s * (q1[i] + (s - c2m1) * (q2[i] + (s - c1m1) * q3[i]));
                         }
                     },
-                    &mut out_buf,
-                );
+                };
+                match finish_step(f, &mut sol, next_out, step, &mut out_buf) {
+                    Some(after) => next_out = after,
+                    None => return Ok(sol),
+                }
             }
             check_accepted(f, x_old, x, y, sol.stats.steps, || norm2(y))?;
             if next_out == sol.t.len() {

@@ -19,6 +19,7 @@
 //! step sequence stays uniform (as a real-time loop needs). Output times on the grid get the
 //! step values exactly.
 
+use super::dense::{Step, finish_step};
 use super::{OdeError, OdeRhs, Solution, all_finite, check_problem, emit_outputs, norm2};
 
 /// Integrates `ẋ = f(t, x)` with fixed step `h` from `(t0, x0)`; states at `t_eval`.
@@ -116,14 +117,16 @@ pub fn solve<F: OdeRhs + ?Sized>(
         let t_old = t;
         {
             let (x, x1, k1, f_new) = (&*x, &*x1, &*k1, &*f_new);
-            next_out = emit_outputs(
-                &mut sol,
-                next_out,
+            let step = Step {
+                t_old,
                 t_new,
-                x1,
-                |ti, out| hermite(t_old, hs, x, k1, x1, f_new, ti, out),
-                &mut out_buf,
-            );
+                x_new: x1,
+                interp: |ti: f64, out: &mut [f64]| hermite(t_old, hs, x, k1, x1, f_new, ti, out),
+            };
+            match finish_step(f, &mut sol, next_out, step, &mut out_buf) {
+                Some(after) => next_out = after,
+                None => return Ok(sol),
+            }
         }
         t = t_new;
         x.copy_from_slice(x1);

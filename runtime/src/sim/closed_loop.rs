@@ -4,6 +4,7 @@
 
 use super::controller::Controller;
 use super::error::SimError;
+use super::events::Events;
 use crate::System;
 use crate::fault::{self, Fault};
 use crate::ode::{self, OdeError, OdeRhs, lu};
@@ -40,6 +41,8 @@ pub struct ClosedLoop<'a, S: System + ?Sized, C: Controller> {
     // Constraint projection (constrained systems only).
     project: bool,
     pub(super) projection: crate::ode::Projection,
+    // Events located on every accepted step's interpolant (see `super::events`).
+    events: Option<Events<'a>>,
 }
 
 /// Where [`ClosedLoop::rhs`] last saw a non-finite value.
@@ -78,7 +81,20 @@ impl<'a, S: System + ?Sized, C: Controller> ClosedLoop<'a, S, C> {
             fault_r: vec![0.0; nr],
             project: sys.n_dependent_q() + sys.n_dependent_u() > 0,
             projection: crate::ode::Projection::default(),
+            events: None,
         }
+    }
+
+    /// Locate `events` on every accepted step (and stop at a terminal one); the detector
+    /// starts at the state given to [`ClosedLoop::start_at`].
+    pub fn with_events(mut self, events: Events<'a>) -> Self {
+        self.events = Some(events);
+        self
+    }
+
+    /// The event detector, with the crossings found so far.
+    pub fn take_events(&mut self) -> Option<Events<'a>> {
+        self.events.take()
     }
 
     /// Project onto the constraint manifold after every accepted step (the default for
@@ -143,6 +159,10 @@ impl<'a, S: System + ?Sized, C: Controller> ClosedLoop<'a, S, C> {
         self.t_last = t0;
         if x0.len() == self.x_last.len() {
             self.x_last.copy_from_slice(x0);
+        }
+        if let Some(ev) = &mut self.events {
+            self.controller.control(t0, x0, &mut self.r);
+            ev.start(t0, x0, &self.r, self.p);
         }
     }
 
@@ -282,6 +302,16 @@ impl<S: System + ?Sized, C: Controller> OdeRhs for ClosedLoop<'_, S, C> {
 
     fn project(&mut self, t: f64, x: &mut [f64]) -> bool {
         self.project && self.project_state(t, x)
+    }
+
+    fn wants_dense(&self) -> bool {
+        self.events.as_ref().is_some_and(|e| !e.is_empty())
+    }
+
+    fn dense_step(&mut self, step: &dyn ode::DenseStep) -> Option<f64> {
+        let events = self.events.as_mut()?;
+        let controller = &mut self.controller;
+        events.step(step, &mut |t, x, r| controller.control(t, x, r), self.p)
     }
 
     fn accept_step(&mut self, t: f64, x: &[f64]) -> bool {

@@ -40,12 +40,14 @@
 mod closed_loop;
 mod controller;
 mod error;
+pub mod events;
 
 /// The kinds of [`SimError::Fault`] (defined in [`crate::fault`], re-exported here).
 pub use crate::fault::Fault;
 pub use closed_loop::ClosedLoop;
 pub use controller::{ConstantInput, Controller, LinearFeedback};
 pub use error::SimError;
+pub use events::{Direction, Event, EventHit, Events};
 
 use crate::fault;
 use crate::ode::{self, Method, Options, Stats};
@@ -168,6 +170,31 @@ impl Simulation {
         x0: &[f64],
         controller: C,
     ) -> Result<(Trajectory, Stats), SimError> {
+        self.run_inner(sys, p, x0, controller, None)
+            .map(|(traj, stats, _)| (traj, stats))
+    }
+
+    /// [`Simulation::run`] with `events` located along the run ([`events`]): the crossings
+    /// found, in time order; a terminal one ends the trajectory at its time (its last row).
+    pub fn run_with_events<S: System + ?Sized, C: Controller>(
+        &self,
+        sys: &S,
+        p: &[f64],
+        x0: &[f64],
+        controller: C,
+        events: Events<'_>,
+    ) -> Result<(Trajectory, Stats, Vec<EventHit>), SimError> {
+        self.run_inner(sys, p, x0, controller, Some(events))
+    }
+
+    fn run_inner<S: System + ?Sized, C: Controller>(
+        &self,
+        sys: &S,
+        p: &[f64],
+        x0: &[f64],
+        controller: C,
+        events: Option<Events<'_>>,
+    ) -> Result<(Trajectory, Stats, Vec<EventHit>), SimError> {
         let (nx, nr, np) = (sys.nx(), sys.nr(), sys.np());
         let bad = |s: String| Err(SimError::InvalidInput(s));
         if x0.len() != nx {
@@ -226,6 +253,9 @@ impl Simulation {
             .with_divergence_limit(self.divergence_limit, x_ref)
             .with_analytic_jacobian(self.analytic_jacobian)
             .with_projection(self.project);
+        if let Some(ev) = events {
+            cl = cl.with_events(ev);
+        }
         cl.start_at(t0, x0);
         let mut sol = ode::solve(self.method, &mut cl, t0, x0, &self.t_eval, &self.options())
             .map_err(|e| cl.failure(e))?;
@@ -238,6 +268,12 @@ impl Simulation {
             for (row, &t) in rows.iter_mut().zip(&sol.t) {
                 cl.project_state(t, row);
             }
+        }
+        let mut hits = cl.take_events().map_or(vec![], |mut e| e.take_hits());
+        if cl.projects() {
+            for h in &mut hits {
+                cl.project_state(h.t, &mut h.state);
+            }
             sol.stats.projection = Some(cl.projection);
         }
         let traj = Trajectory {
@@ -246,7 +282,7 @@ impl Simulation {
             x: rows,
             t: sol.t,
         };
-        Ok((traj, sol.stats))
+        Ok((traj, sol.stats, hits))
     }
 
     /// Open-loop simulation with constant inputs `r`.

@@ -40,6 +40,8 @@ pub(crate) struct Built {
     pub velocity: Vec<ExprId>,
     /// Every declared point, by declaration order (0 = origin), with its name.
     pub point_names: Vec<(String, PointId)>,
+    /// The `[[events]]` expressions, then those given to [`build_with`].
+    pub events: Vec<ExprId>,
 }
 
 /// The tables an expression is evaluated against, filled as the model is read.
@@ -144,6 +146,15 @@ impl Lowering<'_, '_> {
         let scope = self.tab.scope(allow);
         let v = eval_str(self.ctx, &mut self.world, &scope, &self.src, e, what)?;
         to_scalar(&self.src, e, what, v)
+    }
+
+    /// An event's expression (read against `src`): a scalar function of the state.
+    fn event(&mut self, src: &Src<'_>, e: &Expr, what: &str) -> Result<ExprId, ModelError> {
+        let scope = self.tab.scope(Allow::All);
+        let v = eval_str(self.ctx, &mut self.world, &scope, src, e, what)?;
+        let id = to_scalar(src, e, what, v)?;
+        super::events::check_state_function(self.ctx, src, e, what, id)?;
+        Ok(id)
     }
 
     fn vector(&mut self, e: &Expr, what: &str) -> Result<Vector, ModelError> {
@@ -305,6 +316,17 @@ pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError>
 
 /// Build the whole system of `doc` in `ctx`.
 pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built, ModelError> {
+    build_with(ctx, src, doc, &[])
+}
+
+/// [`build`], with more event expressions (each read against its own text, `what` naming
+/// it in messages) after the model's `[[events]]`.
+pub(crate) fn build_with(
+    ctx: &mut Context,
+    src: Src<'_>,
+    doc: &Doc,
+    extra_events: &[(Src<'_>, Expr, String)],
+) -> Result<Built, ModelError> {
     let names = declare_all(&src, doc)?;
     let sym_err = |e: crate::expr::ExprError| {
         src.at(
@@ -475,6 +497,16 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
             velocity.push(l.scalar(e, &format!("constraints.velocity[{i}]"), Allow::All)?);
         }
     }
+    let mut events = Vec::new();
+    for (i, ev) in doc.events.iter().enumerate() {
+        let ev = ev.get_ref();
+        let what = format!("events[{i}] {}", quote(ev.name.get_ref()));
+        let src = l.src;
+        events.push(l.event(&src, &ev.expression, &what)?);
+    }
+    for (src, e, what) in extra_events {
+        events.push(l.event(src, e, what)?);
+    }
     let mut point_names = vec![(origin_name.get_ref().clone(), origin)];
     for (p, id) in doc.points.iter().zip(&l.tab.points[1..]) {
         point_names.push((p.get_ref().name.get_ref().clone(), *id));
@@ -503,5 +535,6 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
         configuration,
         velocity,
         point_names,
+        events,
     })
 }

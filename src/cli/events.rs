@@ -1,0 +1,67 @@
+//! `simulate`'s events: `--stop-when EXPR` as one more terminal event, and the crossings in
+//! the JSON and CSV outputs.
+
+use pydy_codegen::model::{EventDirection, ExtraEvent};
+use pydy_runtime::Trajectory;
+use pydy_runtime::sim::EventHit;
+use serde_json::json;
+use std::io::Write;
+
+/// `--stop-when`'s event: `A < B` stops when `A − B` falls through 0, `A > B` when it
+/// rises through 0, and a plain expression when it crosses 0 either way.
+pub fn stop_when(text: &str) -> ExtraEvent {
+    let split = |op: char| {
+        let (a, b) = text.split_once(op)?;
+        Some(format!("({a}) - ({b})"))
+    };
+    let (expression, direction) = if let Some(e) = split('<') {
+        (e, EventDirection::Falling)
+    } else if let Some(e) = split('>') {
+        (e, EventDirection::Rising)
+    } else {
+        (text.to_string(), EventDirection::Both)
+    };
+    ExtraEvent {
+        name: "stop_when".into(),
+        label: "--stop-when".into(),
+        expression,
+        direction,
+    }
+}
+
+/// The crossings as JSON: `[{"name", "t", "state", "terminal"}, …]`.
+pub fn hits_json(hits: &[EventHit]) -> serde_json::Value {
+    hits.iter()
+        .map(|h| json!({"name": h.name, "t": h.t, "state": h.state, "terminal": h.terminal}))
+        .collect()
+}
+
+/// The trajectory's CSV with the crossings among its rows: a last column `event`, empty on
+/// the output rows and naming the event on its row (in time order; an event row comes after
+/// an output row of the same time).
+pub fn csv_with_events(traj: &Trajectory, hits: &[EventHit], mut w: impl Write) -> std::io::Result<()> {
+    write!(w, "t")?;
+    for name in &traj.names {
+        write!(w, ",{name}")?;
+    }
+    writeln!(w, ",event")?;
+    let mut k = 0;
+    let row = |w: &mut dyn Write, t: f64, x: &[f64], name: &str| -> std::io::Result<()> {
+        write!(w, "{t}")?;
+        for v in x {
+            write!(w, ",{v}")?;
+        }
+        writeln!(w, ",{name}")
+    };
+    for (t, x) in traj.t.iter().zip(&traj.x) {
+        while k < hits.len() && hits[k].t < *t {
+            row(&mut w, hits[k].t, &hits[k].state, &hits[k].name)?;
+            k += 1;
+        }
+        row(&mut w, *t, x, "")?;
+    }
+    for h in &hits[k..] {
+        row(&mut w, h.t, &h.state, &h.name)?;
+    }
+    Ok(())
+}
