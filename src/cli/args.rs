@@ -286,6 +286,50 @@ pub struct SimulateArgs {
     /// Example: `--html viewer.html`.
     #[arg(long, value_name = "F.html", value_parser = parse_html_path)]
     pub html: Option<PathBuf>,
+    /// Stop the run when EXPR (of t, the coordinates, speeds, inputs and parameters) crosses
+    /// zero; `A < B` stops when A falls below B, `A > B` when it rises above. Located on the
+    /// integrator's dense output (a terminal event named stop_when, besides the model's
+    /// [[events]]). Example: `--stop-when "q < 0"`.
+    #[arg(long, value_name = "EXPR")]
+    pub stop_when: Option<String>,
+    /// Integrator (default: dopri5 open loop, radau5 closed loop). dop853 (order 8) needs far
+    /// fewer steps at tight tolerances; rk4 uses the fixed step --step.
+    /// Example: `--method dop853`.
+    #[arg(long, value_enum, value_name = "METHOD")]
+    pub method: Option<MethodArg>,
+    /// RK4's fixed step in seconds (default 1e-3; only with --method rk4).
+    /// Example: `--method rk4 --step 0.01`.
+    #[arg(
+        long,
+        value_name = "S",
+        value_parser = parse_positive_step,
+        allow_negative_numbers = true
+    )]
+    pub step: Option<f64>,
+}
+
+/// `simulate --method`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MethodArg {
+    /// Dormand–Prince 5(4).
+    Dopri5,
+    /// Dormand–Prince 8(5,3).
+    Dop853,
+    /// Classical Runge–Kutta, fixed step (--step).
+    Rk4,
+    /// Radau IIA order 5 (implicit, for stiff closed loops).
+    Radau5,
+}
+
+fn parse_positive_step(s: &str) -> Result<f64, String> {
+    let x: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| "not a number; expected seconds, e.g. --step 0.001".to_string())?;
+    if !(x.is_finite() && x > 0.0) {
+        return Err("must be a positive, finite number of seconds, e.g. --step 0.001".into());
+    }
+    Ok(x)
 }
 
 #[derive(Args, Debug, Clone)]

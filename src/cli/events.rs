@@ -1,31 +1,61 @@
 //! `simulate`'s events: `--stop-when EXPR` as one more terminal event, and the crossings in
 //! the JSON and CSV outputs.
 
-use pydy_codegen::model::{EventDirection, ExtraEvent};
+use pydy_codegen::model::{EventDirection, ExtraEvent, ModelError};
 use pydy_runtime::Trajectory;
 use pydy_runtime::sim::EventHit;
 use serde_json::json;
 use std::io::Write;
 
 /// `--stop-when`'s event: `A < B` stops when `A − B` falls through 0, `A > B` when it
-/// rises through 0, and a plain expression when it crosses 0 either way.
-pub fn stop_when(text: &str) -> ExtraEvent {
-    let split = |op: char| {
-        let (a, b) = text.split_once(op)?;
-        Some(format!("({a}) - ({b})"))
-    };
-    let (expression, direction) = if let Some(e) = split('<') {
-        (e, EventDirection::Falling)
-    } else if let Some(e) = split('>') {
-        (e, EventDirection::Rising)
-    } else {
-        (text.to_string(), EventDirection::Both)
-    };
-    ExtraEvent {
-        name: "stop_when".into(),
-        label: "--stop-when".into(),
-        expression,
-        direction,
+/// rises through 0, and a plain expression when it crosses 0 either way. The comparison is
+/// read as the expression `(A)-(B)`; [`StopWhen::relocate`] maps a message's column back
+/// to the text as given.
+pub struct StopWhen {
+    /// The event.
+    pub event: ExtraEvent,
+    /// Length of `A` in a comparison.
+    split: Option<usize>,
+}
+
+impl StopWhen {
+    /// Reads `--stop-when TEXT`.
+    pub fn new(text: &str) -> StopWhen {
+        let split = |op: char| text.split_once(op).map(|(a, b)| (format!("({a})-({b})"), a.len()));
+        let (expression, direction, split) = if let Some((e, n)) = split('<') {
+            (e, EventDirection::Falling, Some(n))
+        } else if let Some((e, n)) = split('>') {
+            (e, EventDirection::Rising, Some(n))
+        } else {
+            (text.to_string(), EventDirection::Both, None)
+        };
+        StopWhen {
+            event: ExtraEvent {
+                name: "stop_when".into(),
+                label: "--stop-when".into(),
+                expression,
+                direction,
+            },
+            split,
+        }
+    }
+
+    /// A message about `(A)-(B)` with its column moved to the same place in `A < B`.
+    pub fn relocate(&self, mut e: ModelError) -> ModelError {
+        if let (Some(n), true) = (self.split, e.path == self.event.label && e.column > 0) {
+            let i = e.column - 1; // 0-based in "(A)-(B)"
+            let j = if i == 0 {
+                0
+            } else if i <= n {
+                i - 1
+            } else if i >= n + 4 {
+                i - 3
+            } else {
+                n
+            };
+            e.column = j + 1;
+        }
+        e
     }
 }
 

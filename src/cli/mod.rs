@@ -9,6 +9,7 @@ mod control;
 mod eom;
 mod error;
 mod eval;
+mod events;
 mod expand;
 mod generate;
 pub mod linearize;

@@ -1,7 +1,9 @@
 //! `pydy-gen simulate`: the seed's open loop, or its LQR closed loop, with every output the
 //! CLI contract names (JSON, CSV, state plot, GIF animation, HTML viewer).
 
-use super::args::{Global, SimulateArgs};
+use super::args::{Global, MethodArg, SimulateArgs};
+use super::error::input;
+use super::events;
 use super::control;
 use super::output::{self, shown};
 use super::source;
@@ -11,7 +13,8 @@ use anyhow::Context as _;
 use pydy_codegen::model::{Model, View};
 use pydy_runtime::ode::{Method, Stats};
 use pydy_runtime::scenario::{self, LqrDesign};
-use pydy_runtime::sim::Simulation;
+use pydy::events::CompiledEvents;
+use pydy_runtime::sim::{ConstantInput, EventHit, Events, Simulation, energy_drift};
 use pydy_runtime::viz::{PointGeometry, SceneGeometry, ViewPlane, Visual, html, plot};
 use pydy_runtime::{System, Trajectory};
 use serde_json::json;
@@ -23,6 +26,8 @@ use std::path::PathBuf;
 pub const CLOSED_LOOP_TOL: (f64, f64) = (1e-8, 1e-10);
 /// See [`CLOSED_LOOP_TOL`].
 pub const OPEN_LOOP_TOL: (f64, f64) = (1e-10, 1e-10);
+/// RK4's step without `--step`.
+pub const RK4_STEP: f64 = 1e-3;
 
 /// One finished run.
 pub struct Run {
@@ -31,6 +36,18 @@ pub struct Run {
     pub design: Option<LqrDesign>,
     pub energy_drift: Option<f64>,
     pub method: &'static str,
+    /// The events found, in time order (a terminal one ends the trajectory); `None` when
+    /// the run had no events to look for.
+    pub events: Option<Vec<EventHit>>,
+}
+
+/// How to run beyond the model's defaults: the integrator and the events to locate.
+#[derive(Default)]
+pub struct RunOptions<'a> {
+    /// The integrator (`None`: Dopri5 open loop, Radau5 closed loop).
+    pub method: Option<Method>,
+    /// Events located along the run.
+    pub events: Option<&'a CompiledEvents>,
 }
 
 /// Simulate `model` from its initial state (open or closed loop) over `[0, t_end]`.
@@ -41,6 +58,18 @@ pub fn run(
     t_end: f64,
     points: usize,
     ui: &Ui,
+) -> anyhow::Result<Run> {
+    run_with(model, sys, closed, (t_end, points), ui, &RunOptions::default())
+}
+
+/// [`run`] with a chosen integrator and events.
+pub fn run_with(
+    model: &Model,
+    sys: &dyn System,
+    closed: bool,
+    (t_end, points): (f64, usize),
+    ui: &Ui,
+    opts: &RunOptions<'_>,
 ) -> anyhow::Result<Run> {
     let p = model.parameters();
     let mut x0 = model.initial_state(closed);
@@ -57,34 +86,45 @@ pub fn run(
         )
         .with_context(|| format!("the initial state of {} is not consistent", model.name))?;
     }
+    let detector = || opts.events.map_or_else(|| Events::new(vec![]), |e| e.detector());
     if closed {
         let d = control::design(model, sys, ui)?;
         let (rtol, atol) = CLOSED_LOOP_TOL;
+        let method = opts
+            .method
+            .unwrap_or_else(scenario::recommended_closed_loop_method);
         let sim = Simulation::linspace(0.0, t_end, points)
-            .method(scenario::recommended_closed_loop_method())
+            .method(method)
             .tolerances(rtol, atol);
-        let (trajectory, stats) = scenario::closed_loop(sys, &p, &d, &x0, &sim)
+        let (trajectory, stats, events) = sim
+            .run_with_events(sys, &p, &x0, d.feedback(), detector())
             .with_context(|| format!("closed-loop simulation of {}", model.name))?;
         Ok(Run {
             trajectory,
             stats,
             design: Some(d),
             energy_drift: None,
-            method: "radau5",
+            method: method.name(),
+            events: opts.events.filter(|e| !e.is_empty()).map(|_| events),
         })
     } else {
         let (rtol, atol) = OPEN_LOOP_TOL;
+        let method = opts.method.unwrap_or(Method::Dopri5);
         let sim = Simulation::linspace(0.0, t_end, points)
-            .method(Method::Dopri5)
+            .method(method)
             .tolerances(rtol, atol);
-        let ol = scenario::open_loop(sys, &p, &x0, &sim)
+        let r = ConstantInput(vec![0.0; sys.nr()]);
+        let (trajectory, stats, events) = sim
+            .run_with_events(sys, &p, &x0, r, detector())
             .with_context(|| format!("open-loop simulation of {}", model.name))?;
+        let energy_drift = energy_drift(sys, &p, &trajectory);
         Ok(Run {
-            trajectory: ol.trajectory,
-            stats: ol.stats,
+            trajectory,
+            stats,
             design: None,
-            energy_drift: ol.energy_drift,
-            method: "dopri5",
+            energy_drift,
+            method: method.name(),
+            events: opts.events.filter(|e| !e.is_empty()).map(|_| events),
         })
     }
 }
@@ -118,6 +158,9 @@ pub fn run_json(run: &Run) -> serde_json::Value {
     }
     if let Some(e) = run.energy_drift {
         v["energy_relative_drift"] = json!(e);
+    }
+    if let Some(events) = &run.events {
+        v["events"] = super::events::hits_json(events);
     }
     v
 }
@@ -182,8 +225,28 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     } else {
         None
     };
+    let stop_when: Option<events::StopWhen> = a.stop_when.as_deref().map(events::StopWhen::new);
+    let extra: Vec<_> = stop_when.iter().map(|s| s.event.clone()).collect();
+    let compiled = CompiledEvents::new(&model, &extra).map_err(|e| match &stop_when {
+        Some(s) => s.relocate(e),
+        None => e,
+    })?;
+    let method = match (a.method, a.step) {
+        (Some(MethodArg::Rk4), h) => Some(Method::Rk4 {
+            h: h.unwrap_or(RK4_STEP),
+        }),
+        (_, Some(_)) => return Err(input("--step is RK4's fixed step: use it with --method rk4")),
+        (Some(MethodArg::Dopri5), None) => Some(Method::Dopri5),
+        (Some(MethodArg::Dop853), None) => Some(Method::Dop853),
+        (Some(MethodArg::Radau5), None) => Some(Method::Radau5),
+        (None, None) => None,
+    };
+    let opts = RunOptions {
+        method,
+        events: Some(&compiled),
+    };
     let t0 = std::time::Instant::now();
-    let run = run(&model, sys.as_ref(), a.lqr, t_end, points, ui)?;
+    let run = run_with(&model, sys.as_ref(), a.lqr, (t_end, points), ui, &opts)?;
     ui.detail(&format!(
         "simulated {t_end} s in {:.1} ms: {} steps, {} rejected, {} rhs evaluations",
         t0.elapsed().as_secs_f64() * 1e3,
@@ -199,7 +262,10 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     }
     if let Some(p) = &a.csv {
         let mut buf = Vec::new();
-        traj.to_csv(&mut buf)?;
+        match &run.events {
+            Some(hits) => events::csv_with_events(traj, hits, &mut buf)?,
+            None => traj.to_csv(&mut buf)?,
+        }
         output::write_file(p, &buf)?;
         ui.info(&format!("wrote {}", shown(p)));
     }
@@ -251,6 +317,10 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
             "stats": run_json(&run)["stats"],
             "energy_relative_drift": run.energy_drift,
         });
+        let mut summary = summary;
+        if let Some(hits) = &run.events {
+            summary["events"] = events::hits_json(hits);
+        }
         output::print_stdout(&serde_json::to_string_pretty(&summary)?)?;
     }
     Ok(())

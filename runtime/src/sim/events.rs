@@ -281,3 +281,104 @@ fn sign(v: f64) -> f64 {
         0.0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ode::{self, Method, OdeRhs, Options};
+
+    /// `ẋ = 1` (every method integrates it exactly, so `x(t) = t` on every interpolant too)
+    /// with the detector on its steps.
+    struct Line<'a>(Events<'a>);
+
+    impl OdeRhs for Line<'_> {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, _t: f64, _x: &[f64], dx: &mut [f64]) {
+            dx[0] = 1.0;
+        }
+        fn wants_dense(&self) -> bool {
+            true
+        }
+        fn dense_step(&mut self, step: &dyn ode::DenseStep) -> Option<f64> {
+            self.0.step(step, &mut |_, _, _| {}, &[])
+        }
+    }
+
+    /// `g = sin(5πx)`: zeros every 0.2 (falling at 0.2, 0.6, …, rising at 0.4, 0.8, …).
+    fn wave<'a>(direction: Direction, terminal: bool) -> Event<'a> {
+        Event {
+            name: "wave".into(),
+            direction,
+            terminal,
+            g: Box::new(|_t, x, _r, _p| (5.0 * std::f64::consts::PI * x[0]).sin()),
+        }
+    }
+
+    fn run(method: Method, ev: Event<'_>) -> (ode::Solution, Vec<EventHit>) {
+        let mut f = Line(Events::new(vec![ev]));
+        f.0.start(0.0, &[0.0], &[], &[]);
+        let mut o = Options::with_tol(1e-10, 1e-10);
+        o.h_max = 0.5;
+        let s = ode::solve(method, &mut f, 0.0, &[0.0], &[2.1], &o).unwrap();
+        (s, f.0.take_hits())
+    }
+
+    const METHODS: [Method; 4] = [
+        Method::Rk4 { h: 0.5 },
+        Method::Dopri5,
+        Method::Dop853,
+        Method::Radau5,
+    ];
+
+    /// Steps of 0.5 s (RK4's fixed step; the adaptive methods reach their `h_max` = 0.5 on
+    /// this exact problem) jump over two or three zeros each, 0.2 s apart and of opposite
+    /// directions: all ten in (0, 2.1] are found, in order, each within 1e-10 of 0.2k (the
+    /// interpolant is exact here, so only the 1e-12 bracket remains), and the zero at the
+    /// start is not an event.
+    #[test]
+    fn crossings_closer_than_the_step_are_all_found() {
+        for method in METHODS {
+            let (s, hits) = run(method, wave(Direction::Both, false));
+            let mean_step = 2.1 / s.stats.steps as f64;
+            assert!(mean_step > 0.2, "{method:?}: {:?}", s.stats);
+            let t: Vec<f64> = hits.iter().map(|h| h.t).collect();
+            assert_eq!(t.len(), 10, "{method:?}: {t:?}");
+            for (k, t) in t.iter().enumerate() {
+                let want = 0.2 * (k + 1) as f64;
+                assert!((t - want).abs() < 1e-10, "{method:?}: {t} vs {want}");
+                assert!((hits[k].state[0] - want).abs() < 1e-10);
+            }
+            assert_eq!(s.stopped_at, None);
+            assert_eq!(s.t, vec![2.1]);
+        }
+    }
+
+    /// Directions filter: rising only gives 0.4, 0.8, …, 2.0 (five), falling only 0.2, …, 1.8.
+    #[test]
+    fn directions_filter_crossings() {
+        for method in METHODS {
+            let (_, up) = run(method, wave(Direction::Rising, false));
+            let (_, down) = run(method, wave(Direction::Falling, false));
+            let t = |h: &[EventHit]| h.iter().map(|h| (h.t * 5.0).round() as i64).collect::<Vec<_>>();
+            assert_eq!(t(&up), vec![2, 4, 6, 8, 10], "{method:?}");
+            assert_eq!(t(&down), vec![1, 3, 5, 7, 9], "{method:?}");
+        }
+    }
+
+    /// A terminal rising event stops the integration at its first crossing, 0.4 (inside a
+    /// step): the solution's last row is the state there and no later output is produced.
+    #[test]
+    fn terminal_event_stops_inside_a_step() {
+        for method in METHODS {
+            let (s, hits) = run(method, wave(Direction::Rising, true));
+            assert_eq!(hits.len(), 1, "{method:?}: {hits:?}");
+            let t = hits[0].t;
+            assert!((t - 0.4).abs() < 1e-10, "{method:?}: {t}");
+            assert_eq!(s.stopped_at, Some(t));
+            assert_eq!(s.t, vec![t]);
+            assert!((s.last()[0] - 0.4).abs() < 1e-10);
+        }
+    }
+}
