@@ -42,7 +42,13 @@ impl CompiledEvents {
     pub fn value(&self, k: usize, t: f64, x: &[f64], r: &[f64], p: &[f64]) -> f64 {
         let mut scratch = Vec::new();
         let mut out = [0.0];
-        run(&self.programs[k], self.nq, (t, x, r, p), &mut scratch, &mut out);
+        run(
+            &self.programs[k],
+            self.nq,
+            (t, x, r, p),
+            &mut scratch,
+            &mut out,
+        );
         out[0]
     }
 

@@ -271,7 +271,10 @@ fn dop853_dense_output() {
     let dense_err = (0..many.len())
         .map(|k| max_abs_diff(many.state(k), &f.exact(many.t[k])))
         .fold(0.0, f64::max);
-    eprintln!("dop853 dense {dense_err:e} vs step {step_err:e}; {:?}", one.stats);
+    eprintln!(
+        "dop853 dense {dense_err:e} vs step {step_err:e}; {:?}",
+        one.stats
+    );
     assert!(dense_err < 5e-9, "{dense_err}");
 }
 

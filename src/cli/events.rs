@@ -21,7 +21,10 @@ pub struct StopWhen {
 impl StopWhen {
     /// Reads `--stop-when TEXT`.
     pub fn new(text: &str) -> StopWhen {
-        let split = |op: char| text.split_once(op).map(|(a, b)| (format!("({a})-({b})"), a.len()));
+        let split = |op: char| {
+            text.split_once(op)
+                .map(|(a, b)| (format!("({a})-({b})"), a.len()))
+        };
         let (expression, direction, split) = if let Some((e, n)) = split('<') {
             (e, EventDirection::Falling, Some(n))
         } else if let Some((e, n)) = split('>') {
@@ -44,14 +47,12 @@ impl StopWhen {
     pub fn relocate(&self, mut e: ModelError) -> ModelError {
         if let (Some(n), true) = (self.split, e.path == self.event.label && e.column > 0) {
             let i = e.column - 1; // 0-based in "(A)-(B)"
-            let j = if i == 0 {
-                0
-            } else if i <= n {
-                i - 1
-            } else if i >= n + 4 {
-                i - 3
-            } else {
-                n
+            // "(" A ")-(" B ")": A from 1, B from n + 4; the parentheses of B map to its start.
+            let j = match i {
+                0 => 0,
+                i if i <= n => i - 1,
+                i if i <= n + 2 => n,
+                i => (i.max(n + 4)) - 3,
             };
             e.column = j + 1;
         }
@@ -69,7 +70,11 @@ pub fn hits_json(hits: &[EventHit]) -> serde_json::Value {
 /// The trajectory's CSV with the crossings among its rows: a last column `event`, empty on
 /// the output rows and naming the event on its row (in time order; an event row comes after
 /// an output row of the same time).
-pub fn csv_with_events(traj: &Trajectory, hits: &[EventHit], mut w: impl Write) -> std::io::Result<()> {
+pub fn csv_with_events(
+    traj: &Trajectory,
+    hits: &[EventHit],
+    mut w: impl Write,
+) -> std::io::Result<()> {
     write!(w, "t")?;
     for name in &traj.names {
         write!(w, ",{name}")?;

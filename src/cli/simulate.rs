@@ -2,18 +2,18 @@
 //! CLI contract names (JSON, CSV, state plot, GIF animation, HTML viewer).
 
 use super::args::{Global, MethodArg, SimulateArgs};
+use super::control;
 use super::error::input;
 use super::events;
-use super::control;
 use super::output::{self, shown};
 use super::source;
 use super::system::runnable;
 use super::ui::Ui;
 use anyhow::Context as _;
+use pydy::events::CompiledEvents;
 use pydy_codegen::model::{Model, View};
 use pydy_runtime::ode::{Method, Stats};
 use pydy_runtime::scenario::{self, LqrDesign};
-use pydy::events::CompiledEvents;
 use pydy_runtime::sim::{ConstantInput, EventHit, Events, Simulation, energy_drift};
 use pydy_runtime::viz::{PointGeometry, SceneGeometry, ViewPlane, Visual, html, plot};
 use pydy_runtime::{System, Trajectory};
@@ -59,7 +59,14 @@ pub fn run(
     points: usize,
     ui: &Ui,
 ) -> anyhow::Result<Run> {
-    run_with(model, sys, closed, (t_end, points), ui, &RunOptions::default())
+    run_with(
+        model,
+        sys,
+        closed,
+        (t_end, points),
+        ui,
+        &RunOptions::default(),
+    )
 }
 
 /// [`run`] with a chosen integrator and events.
@@ -86,7 +93,10 @@ pub fn run_with(
         )
         .with_context(|| format!("the initial state of {} is not consistent", model.name))?;
     }
-    let detector = || opts.events.map_or_else(|| Events::new(vec![]), |e| e.detector());
+    let detector = || {
+        opts.events
+            .map_or_else(|| Events::new(vec![]), |e| e.detector())
+    };
     if closed {
         let d = control::design(model, sys, ui)?;
         let (rtol, atol) = CLOSED_LOOP_TOL;
@@ -235,7 +245,11 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         (Some(MethodArg::Rk4), h) => Some(Method::Rk4 {
             h: h.unwrap_or(RK4_STEP),
         }),
-        (_, Some(_)) => return Err(input("--step is RK4's fixed step: use it with --method rk4")),
+        (_, Some(_)) => {
+            return Err(input(
+                "--step is RK4's fixed step: use it with --method rk4",
+            ));
+        }
         (Some(MethodArg::Dopri5), None) => Some(Method::Dopri5),
         (Some(MethodArg::Dop853), None) => Some(Method::Dop853),
         (Some(MethodArg::Radau5), None) => Some(Method::Radau5),

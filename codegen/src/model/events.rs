@@ -191,7 +191,11 @@ impl Model {
                     path: &e.label,
                     text,
                 };
-                (s, Spanned::new(0..text.len(), e.expression.clone()), e.label.clone())
+                (
+                    s,
+                    Spanned::new(0..text.len(), e.expression.clone()),
+                    e.label.clone(),
+                )
             })
             .collect();
         let mut ctx = Context::new();

@@ -52,10 +52,10 @@ mod value;
 mod values;
 
 pub use api::Model;
-pub use events::{EventDirection, EventSpec, ExtraEvent};
 pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,
 };
+pub use events::{EventDirection, EventSpec, ExtraEvent};
 pub use ident::{MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier};
 pub use parse::{MAX_DEPTH, MAX_TREE_DEPTH};
 

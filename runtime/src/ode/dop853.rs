@@ -272,7 +272,9 @@ mod tests {
     /// interpolant is exact up to rounding at every interior output.
     #[test]
     fn dense_output_exact_for_degree_7() {
-        let mut f = FnRhs::new(1, |t: f64, _x: &[f64], dx: &mut [f64]| dx[0] = 7.0 * t.powi(6));
+        let mut f = FnRhs::new(1, |t: f64, _x: &[f64], dx: &mut [f64]| {
+            dx[0] = 7.0 * t.powi(6)
+        });
         let t_eval: Vec<f64> = (0..=40).map(|k| k as f64 * 0.025).collect();
         let s = solve(&mut f, 0.0, &[0.0], &t_eval, &Options::with_tol(1e-3, 1e-3)).unwrap();
         for (k, &t) in s.t.iter().enumerate() {
@@ -284,7 +286,9 @@ mod tests {
     /// Order 8 of the step: `ẋ = 8t⁷` is integrated exactly (to rounding) whatever the steps.
     #[test]
     fn exact_for_degree_8_polynomial() {
-        let mut f = FnRhs::new(1, |t: f64, _x: &[f64], dx: &mut [f64]| dx[0] = 8.0 * t.powi(7));
+        let mut f = FnRhs::new(1, |t: f64, _x: &[f64], dx: &mut [f64]| {
+            dx[0] = 8.0 * t.powi(7)
+        });
         let s = solve(&mut f, 0.0, &[0.0], &[2.0], &Options::with_tol(1e-2, 1e-2)).unwrap();
         assert!((s.last()[0] - 256.0).abs() < 1e-11, "{}", s.last()[0]);
     }

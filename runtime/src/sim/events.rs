@@ -361,7 +361,11 @@ mod tests {
         for method in METHODS {
             let (_, up) = run(method, wave(Direction::Rising, false));
             let (_, down) = run(method, wave(Direction::Falling, false));
-            let t = |h: &[EventHit]| h.iter().map(|h| (h.t * 5.0).round() as i64).collect::<Vec<_>>();
+            let t = |h: &[EventHit]| {
+                h.iter()
+                    .map(|h| (h.t * 5.0).round() as i64)
+                    .collect::<Vec<_>>()
+            };
             assert_eq!(t(&up), vec![2, 4, 6, 8, 10], "{method:?}");
             assert_eq!(t(&down), vec![1, 3, 5, 7, 9], "{method:?}");
         }
