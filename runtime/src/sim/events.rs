@@ -42,6 +42,9 @@ impl Direction {
     }
 }
 
+/// The controller's inputs `r(t, x)`, written into the last argument.
+pub(crate) type Inputs<'a> = dyn FnMut(f64, &[f64], &mut [f64]) + 'a;
+
 /// An event function `g(t, x, r, p)`.
 pub type EventFn<'a> = Box<dyn FnMut(f64, &[f64], &[f64], &[f64]) -> f64 + 'a>;
 
@@ -133,7 +136,7 @@ impl<'a> Events<'a> {
     pub(crate) fn step(
         &mut self,
         step: &dyn DenseStep,
-        inputs: &mut dyn FnMut(f64, &[f64], &mut [f64]),
+        inputs: &mut Inputs<'_>,
         p: &[f64],
     ) -> Option<f64> {
         let (ta, tb) = (step.t_old(), step.t_new());
@@ -193,13 +196,7 @@ impl<'a> Events<'a> {
     }
 
     /// Every event function at time `s` of the step, into `values`.
-    fn eval_all(
-        &mut self,
-        step: &dyn DenseStep,
-        inputs: &mut dyn FnMut(f64, &[f64], &mut [f64]),
-        p: &[f64],
-        s: f64,
-    ) {
+    fn eval_all(&mut self, step: &dyn DenseStep, inputs: &mut Inputs<'_>, p: &[f64], s: f64) {
         step.eval(s, &mut self.x);
         inputs(s, &self.x, &mut self.r);
         for (v, e) in self.values.iter_mut().zip(&mut self.events) {
@@ -212,7 +209,7 @@ impl<'a> Events<'a> {
         &mut self,
         k: usize,
         step: &dyn DenseStep,
-        inputs: &mut dyn FnMut(f64, &[f64], &mut [f64]),
+        inputs: &mut Inputs<'_>,
         p: &[f64],
         s: f64,
     ) -> f64 {
@@ -226,7 +223,7 @@ impl<'a> Events<'a> {
         &mut self,
         k: usize,
         step: &dyn DenseStep,
-        inputs: &mut dyn FnMut(f64, &[f64], &mut [f64]),
+        inputs: &mut Inputs<'_>,
         p: &[f64],
         (mut a, mut b): (f64, f64),
         new: f64,
