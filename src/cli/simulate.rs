@@ -1,18 +1,21 @@
 //! `pydy-gen simulate`: the seed's open loop, or its LQR closed loop, with every output the
 //! CLI contract names (JSON, CSV, state plot, GIF animation, HTML viewer).
 
-use super::args::{Global, SimulateArgs};
+use super::args::{Global, MethodArg, SimulateArgs};
 use super::control;
+use super::error::input;
+use super::events;
 use super::output::{self, shown};
 use super::outputs::Track;
 use super::source;
 use super::system::runnable;
 use super::ui::Ui;
 use anyhow::Context as _;
+use pydy::events::CompiledEvents;
 use pydy_codegen::model::{Model, View};
 use pydy_runtime::ode::{Method, Stats};
 use pydy_runtime::scenario::{self, LqrDesign};
-use pydy_runtime::sim::Simulation;
+use pydy_runtime::sim::{ConstantInput, EventHit, Events, Simulation, energy_drift};
 use pydy_runtime::viz::{PointGeometry, SceneGeometry, ViewPlane, Visual, html, plot};
 use pydy_runtime::{System, Trajectory};
 use serde_json::json;
@@ -24,6 +27,8 @@ use std::path::PathBuf;
 pub const CLOSED_LOOP_TOL: (f64, f64) = (1e-8, 1e-10);
 /// See [`CLOSED_LOOP_TOL`].
 pub const OPEN_LOOP_TOL: (f64, f64) = (1e-10, 1e-10);
+/// RK4's step without `--step`.
+pub const RK4_STEP: f64 = 1e-3;
 
 /// One finished run.
 pub struct Run {
@@ -34,6 +39,18 @@ pub struct Run {
     pub method: &'static str,
     /// The model's outputs at the output times.
     pub outputs: Track,
+    /// The events found, in time order (a terminal one ends the trajectory); `None` when
+    /// the run had no events to look for.
+    pub events: Option<Vec<EventHit>>,
+}
+
+/// How to run beyond the model's defaults: the integrator and the events to locate.
+#[derive(Default)]
+pub struct RunOptions<'a> {
+    /// The integrator (`None`: Dopri5 open loop, Radau5 closed loop).
+    pub method: Option<Method>,
+    /// Events located along the run.
+    pub events: Option<&'a CompiledEvents>,
 }
 
 /// Simulate `model` from its initial state (open or closed loop) over `[0, t_end]`.
@@ -44,6 +61,25 @@ pub fn run(
     t_end: f64,
     points: usize,
     ui: &Ui,
+) -> anyhow::Result<Run> {
+    run_with(
+        model,
+        sys,
+        closed,
+        (t_end, points),
+        ui,
+        &RunOptions::default(),
+    )
+}
+
+/// [`run`] with a chosen integrator and events.
+pub fn run_with(
+    model: &Model,
+    sys: &dyn System,
+    closed: bool,
+    (t_end, points): (f64, usize),
+    ui: &Ui,
+    opts: &RunOptions<'_>,
 ) -> anyhow::Result<Run> {
     let p = model.parameters();
     let mut x0 = model.initial_state(closed);
@@ -60,13 +96,21 @@ pub fn run(
         )
         .with_context(|| format!("the initial state of {} is not consistent", model.name))?;
     }
+    let detector = || {
+        opts.events
+            .map_or_else(|| Events::new(vec![]), |e| e.detector())
+    };
     if closed {
         let d = control::design(model, sys, ui)?;
         let (rtol, atol) = CLOSED_LOOP_TOL;
+        let method = opts
+            .method
+            .unwrap_or_else(scenario::recommended_closed_loop_method);
         let sim = Simulation::linspace(0.0, t_end, points)
-            .method(scenario::recommended_closed_loop_method())
+            .method(method)
             .tolerances(rtol, atol);
-        let (trajectory, stats) = scenario::closed_loop(sys, &p, &d, &x0, &sim)
+        let (trajectory, stats, events) = sim
+            .run_with_events(sys, &p, &x0, d.feedback(), detector())
             .with_context(|| format!("closed-loop simulation of {}", model.name))?;
         let outputs = Track::of_run(sys, &p, &trajectory, Some(&d));
         Ok(Run {
@@ -74,24 +118,30 @@ pub fn run(
             stats,
             design: Some(d),
             energy_drift: None,
-            method: "radau5",
+            method: method.name(),
             outputs,
+            events: opts.events.filter(|e| !e.is_empty()).map(|_| events),
         })
     } else {
         let (rtol, atol) = OPEN_LOOP_TOL;
+        let method = opts.method.unwrap_or(Method::Dopri5);
         let sim = Simulation::linspace(0.0, t_end, points)
-            .method(Method::Dopri5)
+            .method(method)
             .tolerances(rtol, atol);
-        let ol = scenario::open_loop(sys, &p, &x0, &sim)
+        let r = ConstantInput(vec![0.0; sys.nr()]);
+        let (trajectory, stats, events) = sim
+            .run_with_events(sys, &p, &x0, r, detector())
             .with_context(|| format!("open-loop simulation of {}", model.name))?;
-        let outputs = Track::of_run(sys, &p, &ol.trajectory, None);
+        let outputs = Track::of_run(sys, &p, &trajectory, None);
+        let energy_drift = energy_drift(sys, &p, &trajectory);
         Ok(Run {
-            trajectory: ol.trajectory,
-            stats: ol.stats,
+            trajectory,
+            stats,
             design: None,
-            energy_drift: ol.energy_drift,
-            method: "dopri5",
+            energy_drift,
+            method: method.name(),
             outputs,
+            events: opts.events.filter(|e| !e.is_empty()).map(|_| events),
         })
     }
 }
@@ -128,6 +178,9 @@ pub fn run_json(run: &Run) -> serde_json::Value {
     }
     if !run.outputs.names.is_empty() {
         v["outputs"] = json!({"names": run.outputs.names, "values": run.outputs.values});
+    }
+    if let Some(events) = &run.events {
+        v["events"] = super::events::hits_json(events);
     }
     v
 }
@@ -199,8 +252,32 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     } else {
         None
     };
+    let stop_when: Option<events::StopWhen> = a.stop_when.as_deref().map(events::StopWhen::new);
+    let extra: Vec<_> = stop_when.iter().map(|s| s.event.clone()).collect();
+    let compiled = CompiledEvents::new(&model, &extra).map_err(|e| match &stop_when {
+        Some(s) => s.relocate(e),
+        None => e,
+    })?;
+    let method = match (a.method, a.step) {
+        (Some(MethodArg::Rk4), h) => Some(Method::Rk4 {
+            h: h.unwrap_or(RK4_STEP),
+        }),
+        (_, Some(_)) => {
+            return Err(input(
+                "--step is RK4's fixed step: use it with --method rk4",
+            ));
+        }
+        (Some(MethodArg::Dopri5), None) => Some(Method::Dopri5),
+        (Some(MethodArg::Dop853), None) => Some(Method::Dop853),
+        (Some(MethodArg::Radau5), None) => Some(Method::Radau5),
+        (None, None) => None,
+    };
+    let opts = RunOptions {
+        method,
+        events: Some(&compiled),
+    };
     let t0 = std::time::Instant::now();
-    let run = run(&model, sys.as_ref(), a.lqr, t_end, points, ui)?;
+    let run = run_with(&model, sys.as_ref(), a.lqr, (t_end, points), ui, &opts)?;
     ui.detail(&format!(
         "simulated {t_end} s in {:.1} ms: {} steps, {} rejected, {} rhs evaluations",
         t0.elapsed().as_secs_f64() * 1e3,
@@ -216,7 +293,11 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     }
     if let Some(p) = &a.csv {
         let mut buf = Vec::new();
-        run.outputs.appended_to(traj).to_csv(&mut buf)?;
+        let traj = run.outputs.appended_to(traj);
+        match &run.events {
+            Some(hits) => events::csv_with_events(&traj, hits, &mut buf)?,
+            None => traj.to_csv(&mut buf)?,
+        }
         output::write_file(p, &buf)?;
         ui.info(&format!("wrote {}", shown(p)));
     }
@@ -290,6 +371,10 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
             "stats": run_json(&run)["stats"],
             "energy_relative_drift": run.energy_drift,
         });
+        let mut summary = summary;
+        if let Some(hits) = &run.events {
+            summary["events"] = events::hits_json(hits);
+        }
         output::print_stdout(&serde_json::to_string_pretty(&summary)?)?;
     }
     Ok(())

@@ -246,6 +246,7 @@ impl Model {
         doc.operating_point = None;
         doc.controller = None;
         doc.simulation = None;
+        doc.events.clear();
         toml::to_string(&doc).unwrap_or_else(|e| format!("# cannot write the model: {e}\n"))
     }
 
@@ -456,6 +457,7 @@ fn validate_doc(src: &Src<'_>, doc: &Doc, values: &[f64]) -> Result<Validated, M
         }
     }
     let names = declare_all(src, doc)?;
+    super::events::check(src, doc)?;
     let c = Constants {
         src: *src,
         names: &names,

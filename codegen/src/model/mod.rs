@@ -34,6 +34,7 @@ mod api;
 mod check;
 mod derive;
 mod error;
+mod events;
 mod ident;
 mod lower;
 mod parse;
@@ -56,6 +57,7 @@ pub use api::Model;
 pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,
 };
+pub use events::{EventDirection, EventSpec, ExtraEvent};
 pub use ident::{MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier};
 pub use parse::{MAX_DEPTH, MAX_TREE_DEPTH};
 

@@ -52,6 +52,8 @@ pub(crate) struct Built {
     pub outputs: Vec<(String, ExprId)>,
     /// Every set `ang_vel`, in file order.
     pub set_ang_vels: Vec<SetAngVel>,
+    /// The `[[events]]` expressions, then those given to [`build_with`].
+    pub events: Vec<ExprId>,
 }
 
 /// A frame's set `ang_vel` (`frames[index]`): `ᴿω_F = omega` with `R` = `reference`.
@@ -167,6 +169,15 @@ impl Lowering<'_, '_> {
         let scope = self.tab.scope(allow);
         let v = eval_str(self.ctx, &mut self.world, &scope, &self.src, e, what)?;
         to_scalar(&self.src, e, what, v)
+    }
+
+    /// An event's expression (read against `src`): a scalar function of the state.
+    fn event(&mut self, src: &Src<'_>, e: &Expr, what: &str) -> Result<ExprId, ModelError> {
+        let scope = self.tab.scope(Allow::All);
+        let v = eval_str(self.ctx, &mut self.world, &scope, src, e, what)?;
+        let id = to_scalar(src, e, what, v)?;
+        super::events::check_state_function(self.ctx, src, e, what, id)?;
+        Ok(id)
     }
 
     fn vector(&mut self, e: &Expr, what: &str) -> Result<Vector, ModelError> {
@@ -336,7 +347,19 @@ pub(crate) fn build(
     doc: &Doc,
     rates_consistent: bool,
 ) -> Result<Built, ModelError> {
-    let mut b = build_pass(ctx, src, doc, rates_consistent, None)?;
+    build_with(ctx, src, doc, rates_consistent, &[])
+}
+
+/// [`build`], with more event expressions (each read against its own text, `what` naming
+/// it in messages) after the model's `[[events]]`.
+pub(crate) fn build_with(
+    ctx: &mut Context,
+    src: Src<'_>,
+    doc: &Doc,
+    rates_consistent: bool,
+    extra_events: &[(Src<'_>, Expr, String)],
+) -> Result<Built, ModelError> {
+    let mut b = build_pass(ctx, src, doc, rates_consistent, None, extra_events)?;
     b.aux = auxiliary::build_aux(ctx, src, doc, rates_consistent)?;
     Ok(b)
 }
@@ -348,13 +371,14 @@ pub(crate) type AuxPlan<'d> = Vec<(usize, Vec<(ExprId, &'d Expr)>)>;
 
 /// One lowering of `doc`; with `aux`, each named point's velocity gets `Σ uaₖ dₖ` right after
 /// it is set (so every velocity derived from it has them), and the directions' vectors are
-/// returned in plan order.
+/// returned in plan order. `extra_events` are read after the model's `[[events]]`.
 fn build_pass(
     ctx: &mut Context,
     src: Src<'_>,
     doc: &Doc,
     rates_consistent: bool,
     aux: Option<(&AuxPlan<'_>, &mut Vec<Vector>)>,
+    extra_events: &[(Src<'_>, Expr, String)],
 ) -> Result<Built, ModelError> {
     let names = declare_all(&src, doc)?;
     let sym_err = |e: crate::expr::ExprError| {
@@ -540,6 +564,16 @@ fn build_pass(
         true => l.outputs(doc, &bodies, gravity.as_ref(), origin)?,
         false => Vec::new(),
     };
+    let mut events = Vec::new();
+    for (i, ev) in doc.events.iter().enumerate() {
+        let ev = ev.get_ref();
+        let what = format!("events[{i}] {}", quote(ev.name.get_ref()));
+        let src = l.src;
+        events.push(l.event(&src, &ev.expression, &what)?);
+    }
+    for (src, e, what) in extra_events {
+        events.push(l.event(src, e, what)?);
+    }
     let mut point_names = vec![(origin_name.get_ref().clone(), origin)];
     for (p, id) in doc.points.iter().zip(&l.tab.points[1..]) {
         point_names.push((p.get_ref().name.get_ref().clone(), *id));
@@ -571,5 +605,6 @@ fn build_pass(
         aux: None,
         outputs,
         set_ang_vels: l.set_ang_vels,
+        events,
     })
 }
