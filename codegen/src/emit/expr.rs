@@ -19,6 +19,7 @@ use super::ast::{self, Op};
 use super::plan::Plan;
 use crate::contract::{Arg, FnKind};
 use crate::error::CodegenError;
+use crate::expr::{Func, Func2};
 use crate::ir::{Inst, Program, Val};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
@@ -217,6 +218,23 @@ impl ExprWriter<'_> {
                     let a = self.operand(a, Prec::Atom)?;
                     (ast::method(a, "powi", vec![k]), Prec::Atom)
                 }
+            }
+            // `core` has `f64::abs`; `sign`, `heaviside`, `nan_min` and `nan_max` are the
+            // module's helpers (`emit::nonsmooth`), std or not.
+            Inst::Call(Func::Abs, a) => {
+                let a = self.operand(a, Prec::Atom)?;
+                (ast::method(a, "abs", Vec::new()), Prec::Atom)
+            }
+            Inst::Call(f @ (Func::Sign | Func::Heaviside), a) => {
+                let a = self.operand(a, Prec::Sum)?;
+                let f = ast::path(&[&ast::ident(f.name())]);
+                (ast::call(f, vec![a]), Prec::Atom)
+            }
+            Inst::Call2(f @ (Func2::Min | Func2::Max), a, b) => {
+                let a = self.operand(a, Prec::Sum)?;
+                let b = self.operand(b, Prec::Sum)?;
+                let f = ast::path(&[&ast::ident(super::nonsmooth::helper2(f))]);
+                (ast::call(f, vec![a, b]), Prec::Atom)
             }
             Inst::Call(f, a) => {
                 if libm {

@@ -28,6 +28,7 @@ mod format;
 mod gain;
 pub mod ident;
 mod module;
+mod nonsmooth;
 mod plan;
 mod runtime;
 

@@ -45,7 +45,7 @@ fn str_array(names: &[String]) -> TokenStream {
 
 /// The function `name` of the source file `source` (one of the numeric solves of
 /// [`crate::ir`]), as a private item.
-fn kernel(source: &str, name: &str) -> Result<TokenStream, CodegenError> {
+pub(super) fn kernel(source: &str, name: &str) -> Result<TokenStream, CodegenError> {
     let file = syn::parse_file(source).map_err(syntax)?;
     let mut f = file
         .items
@@ -118,6 +118,7 @@ fn solvers(model: &CompiledModel, math: Math) -> Result<TokenStream, CodegenErro
         .functions
         .iter()
         .any(|f| f.program.insts.iter().any(|i| matches!(i, Inst::Powi(..))));
+    items.push(super::nonsmooth::helpers(model)?);
     if math == Math::Libm && uses_powi {
         items.push(quote! {
             /// `x^k` by binary powering (`core` has no `f64::powi`).

@@ -8,7 +8,11 @@
 //!
 //! Rules: `d(Σ cᵢ tᵢ) = Σ cᵢ dtᵢ`; `d(c Π bᵢ^eᵢ) = Σᵢ c eᵢ bᵢ^(eᵢ−1) dbᵢ Π_{j≠i} bⱼ^eⱼ`;
 //! `d sin a = cos a da`, `d cos a = −sin a da`, `d tan a = (1 + tan² a) da`,
-//! `d exp a = exp a da`, `d log a = da / a`, `d √a = da / (2√a)`.
+//! `d exp a = exp a da`, `d log a = da / a`, `d √a = da / (2√a)`; the non-smooth ones as
+//! SymPy takes them away from their switch: `d|a| = sign a da`, `d sign a = d H(a) = 0`
+//! (SymPy's `DiracDelta`, zero away from 0), `d min(a, b) = H(b − a) da + H(a − b) db` and
+//! `d max(a, b) = H(a − b) da + H(b − a) db` (the active argument's derivative; with
+//! `H(0) = ½` the mean of both at a tie, as SymPy's).
 //! Each node is differentiated once per variable (memo tables live in the [`Context`]),
 //! and the variable masks skip every subexpression that cannot contain the variable.
 
@@ -184,8 +188,22 @@ impl Context {
                         let one = self.one();
                         self.sub(one, t2)
                     }
+                    Func::Abs => self.sign(a),
+                    Func::Sign | Func::Heaviside => self.zero(),
                 };
                 self.mul(outer, da)
+            }
+            Node::Fun2(f @ (Func2::Min | Func2::Max), a, b) => {
+                // The derivative of the active argument: H(b − a) selects a for min.
+                let (da, db) = (d(self, a), d(self, b));
+                let ab = self.sub(a, b);
+                let ba = self.sub(b, a);
+                let (wa, wb) = if f == Func2::Min { (ba, ab) } else { (ab, ba) };
+                let ha = self.heaviside(wa);
+                let hb = self.heaviside(wb);
+                let ta = self.mul(ha, da);
+                let tb = self.mul(hb, db);
+                self.add(ta, tb)
             }
             Node::Fun2(Func2::Atan2, y, x) => {
                 // d atan2(y, x) = (x dy − y dx) / (x² + y²)
@@ -250,5 +268,31 @@ mod tests {
         let dd = c.diff(d, qd).unwrap();
         let lc = c.mul(l, cq);
         assert_eq!(dd, lc);
+    }
+
+    /// SymPy's derivatives of the non-smooth functions: `|x|' = sign x`, `sign' = H' = 0`,
+    /// and `min`/`max` follow the active argument (`H(b − a)` is 1 where `a < b`).
+    #[test]
+    fn nonsmooth_derivatives() {
+        let mut c = Context::new();
+        let x = c.symbol("x").unwrap();
+        let y = c.symbol("y").unwrap();
+        let x2 = c.pow(x, 2);
+        let ax = c.abs(x2);
+        let d = c.diff(ax, x).unwrap();
+        let sx2 = c.sign(x2);
+        let two = c.int(2);
+        assert_eq!(d, c.product([two, x, sx2]));
+        for e in [c.sign(x), c.heaviside(x)] {
+            assert!(c.is_zero(c.diff(e, x).unwrap()));
+        }
+        let m = c.min(x2, y);
+        let d = c.diff(m, y).unwrap();
+        let x2y = c.sub(x2, y);
+        assert_eq!(d, c.heaviside(x2y));
+        let mx = c.max(x2, y);
+        let d = c.diff(mx, x).unwrap();
+        let h = c.heaviside(x2y);
+        assert_eq!(d, c.product([two, x, h]));
     }
 }

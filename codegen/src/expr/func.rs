@@ -1,6 +1,7 @@
 //! The elementary functions of one and two arguments: their names and numeric values, and
 //! their nodes with the identities applied at construction (parity, values at 0 and 1).
 
+use super::nonsmooth_f64::{heaviside, nan_max, nan_min, sign};
 use super::{Context, ExprError, ExprId, Node, Rational};
 
 /// Elementary functions of one argument.
@@ -30,6 +31,12 @@ pub enum Func {
     Cosh,
     /// `tanh x`
     Tanh,
+    /// `|x|` (SymPy's `Abs`)
+    Abs,
+    /// `sign x`: −1, 0 or 1 (SymPy's `sign`; `sign 0 = 0`)
+    Sign,
+    /// The step `H(x)`: 0 for `x < 0`, ½ at 0, 1 for `x > 0` (SymPy's `Heaviside(x, 1/2)`)
+    Heaviside,
 }
 
 /// Elementary functions of two arguments.
@@ -37,6 +44,10 @@ pub enum Func {
 pub enum Func2 {
     /// `atan2(y, x)`: the angle of the point `(x, y)`, in `(−π, π]`.
     Atan2,
+    /// The smaller of two numbers (SymPy's `Min`).
+    Min,
+    /// The larger of two numbers (SymPy's `Max`).
+    Max,
 }
 
 impl Func2 {
@@ -44,13 +55,18 @@ impl Func2 {
     pub fn name(self) -> &'static str {
         match self {
             Func2::Atan2 => "atan2",
+            Func2::Min => "min",
+            Func2::Max => "max",
         }
     }
 
-    /// The value at `(a, b)`, as the emitted code computes it (`a.atan2(b)`).
+    /// The value at `(a, b)`, as the emitted code computes it (`a.atan2(b)`; `min` and
+    /// `max` as the generated module's helpers, [`nan_min`] and [`nan_max`]).
     pub fn eval(self, a: f64, b: f64) -> f64 {
         match self {
             Func2::Atan2 => a.atan2(b),
+            Func2::Min => nan_min(a, b),
+            Func2::Max => nan_max(a, b),
         }
     }
 }
@@ -71,7 +87,15 @@ impl Func {
             Func::Sinh => "sinh",
             Func::Cosh => "cosh",
             Func::Tanh => "tanh",
+            Func::Abs => "abs",
+            Func::Sign => "sign",
+            Func::Heaviside => "heaviside",
         }
+    }
+
+    /// Is `f` one of the non-smooth functions (`abs`, `sign`, `heaviside`)?
+    pub fn is_nonsmooth(self) -> bool {
+        matches!(self, Func::Abs | Func::Sign | Func::Heaviside)
     }
 
     /// The value at `x`, computed as the emitted code computes it (`f64` methods of std).
@@ -89,6 +113,9 @@ impl Func {
             Func::Sinh => x.sinh(),
             Func::Cosh => x.cosh(),
             Func::Tanh => x.tanh(),
+            Func::Abs => x.abs(),
+            Func::Sign => sign(x),
+            Func::Heaviside => heaviside(x),
         }
     }
 
@@ -131,6 +158,9 @@ impl Context {
         if self.is_poison(a) {
             return a;
         }
+        if f.is_nonsmooth() {
+            return self.nonsmooth(f, a);
+        }
         if let Some(r) = self.as_num(a) {
             if r.is_zero() {
                 return match f {
@@ -143,6 +173,7 @@ impl Context {
                     | Func::Tanh => self.zero(),
                     Func::Cos | Func::Exp | Func::Cosh => self.one(),
                     Func::Log => self.poison(ExprError::DivisionByZero("log(0)")),
+                    Func::Abs | Func::Sign | Func::Heaviside => unreachable!("handled above"),
                     Func::Acos => {
                         let pi = self.pi();
                         let half = self.rational(1, 2);
@@ -171,13 +202,17 @@ impl Context {
         self.intern_node(Node::Fun(f, a))
     }
 
-    /// `f(a, b)` (no simplification beyond poison propagation).
+    /// `f(a, b)` (`atan2`: no simplification beyond poison propagation; `min`, `max`: see
+    /// [`Context::min`]).
     pub fn fun2(&mut self, f: Func2, a: ExprId, b: ExprId) -> ExprId {
         if self.is_poison(a) {
             return a;
         }
         if self.is_poison(b) {
             return b;
+        }
+        if matches!(f, Func2::Min | Func2::Max) {
+            return self.min_max(f, a, b);
         }
         self.intern_node(Node::Fun2(f, a, b))
     }

@@ -15,7 +15,8 @@
 //!   A number times a sum is distributed (`2(a + b) = 2a + 2b`), as SymPy does.
 //! * Cheap identities at construction: `x + 0`, `x·1`, `x·0`, numeric folding,
 //!   `sin(−x) = −sin x`, `cos(−x) = cos x`, `tan(−x) = −tan x`, `sin 0 = 0`, `cos 0 = 1`,
-//!   `exp 0 = 1`, `log 1 = 0`.
+//!   `exp 0 = 1`, `log 1 = 0`; for `abs`, `sign`, `heaviside`, `min`, `max` see
+//!   `nonsmooth.rs` (exact values at numbers, parity, sorted `min`/`max` arguments).
 //!
 //! Orders depend on ids, so a canonical form is unique within one context (two ways of
 //! writing the same sum or product give the same id), and building the same expressions in
@@ -33,6 +34,8 @@ mod eval;
 mod func;
 pub mod hash;
 mod matrix;
+mod nonsmooth;
+pub mod nonsmooth_f64;
 mod print;
 pub mod rational;
 mod walk;

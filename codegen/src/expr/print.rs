@@ -10,7 +10,10 @@
 //! Printing is a tree walk, so its output grows with the *tree* size of an expression; it is
 //! meant for equations a person reads, not for code (the IR and the emitter handle that).
 
-use super::{Context, ExprId, Func, Node, Rational};
+use super::{Context, ExprId, Func, Func2, Node, Rational};
+use nonsmooth::Nonsmooth;
+
+mod nonsmooth;
 
 /// Output syntax.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -188,6 +191,12 @@ impl Context {
                 Style::Latex => "\\pi",
                 _ => "pi",
             }),
+            Node::Fun(f, a) if f.is_nonsmooth() => {
+                self.write_nonsmooth(Nonsmooth::One(*f), &[*a], style, out)
+            }
+            Node::Fun2(f @ (Func2::Min | Func2::Max), a, b) => {
+                self.write_nonsmooth(Nonsmooth::Two(*f), &[*a, *b], style, out)
+            }
             Node::Fun2(f, a, b) => {
                 match style {
                     Style::Latex => out.push_str("\\operatorname{atan_2}{\\left("),

@@ -11,7 +11,11 @@
 //!     y = c Π bᵢ^eᵢ           ẏ = Σᵢ c eᵢ bᵢ^(eᵢ−1) Π_{j≠i} bⱼ^eⱼ · ḃᵢ
 //!     y = f(a)                ẏ = f′(a) · ȧ
 //!     y = atan2(a, b)         ẏ = (b ȧ − a ḃ) / (a² + b²)
+//!     y = |a|                 ẏ = sign(a) ȧ;   y = sign a, H(a):  ẏ = 0
+//!     y = min(a, b)           ẏ = H(b − a) ȧ + H(a − b) ḃ   (max: a and b swapped in H)
 //! ```
+//! (the non-smooth ones as SymPy differentiates them away from the switch, as
+//! `expr::calculus` does)
 //! (and the binary forms `a ± b`, `a·b`, `a/b`, `−a`, `a^k`, `sin_cos`, so any program can
 //! be differentiated). A derivative that is zero is not materialized, and a sum with one
 //! unit term is its term, so a chain `s = s′ + t` whose `t` is free of `w_k` costs nothing.
@@ -289,7 +293,34 @@ fn derive(b: &mut Builder, y: Val, inst: &Inst, d: &dyn Fn(Val) -> Option<Val>) 
                     let o = affine(b, 1.0, vec![(t2, -1.0)]);
                     chain(b, 1.0, vec![(o, 1)], da)
                 }
+                Func::Abs => {
+                    let s = b.push(Inst::Call(Func::Sign, a));
+                    chain(b, 1.0, vec![(s, 1)], da)
+                }
+                Func::Sign | Func::Heaviside => None,
             }
+        }
+        Inst::Call2(f @ (Func2::Min | Func2::Max), a, c) => {
+            let (da, dc) = (d(a), d(c));
+            if da.is_none() && dc.is_none() {
+                return None;
+            }
+            let step = |b: &mut Builder, x: Val, z: Val| {
+                let diff = affine(b, 0.0, vec![(x, 1.0), (z, -1.0)]);
+                b.push(Inst::Call(Func::Heaviside, diff))
+            };
+            let mut ts = Vec::new();
+            // H(c − a) is 1 where a is the smaller: it weighs ȧ in min, ċ in max.
+            let (wa, wc) = if f == Func2::Min { (c, a) } else { (a, c) };
+            if let Some(da) = da {
+                let h = step(b, wa, wc);
+                ts.push((prod(b, 1.0, vec![(h, 1), (da, 1)]), 1.0));
+            }
+            if let Some(dc) = dc {
+                let h = step(b, wc, wa);
+                ts.push((prod(b, 1.0, vec![(h, 1), (dc, 1)]), 1.0));
+            }
+            sum(b, ts)
         }
         Inst::Call2(Func2::Atan2, a, c) => {
             let (da, dc) = (d(a), d(c));

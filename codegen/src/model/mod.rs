@@ -35,6 +35,7 @@ mod derive;
 mod error;
 mod ident;
 mod lower;
+mod nonsmooth_call;
 mod parse;
 mod raw;
 mod schema;

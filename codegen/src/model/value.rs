@@ -77,6 +77,11 @@ pub(crate) const RESERVED: &[&str] = &[
     "exp",
     "log",
     "sqrt",
+    "abs",
+    "sign",
+    "heaviside",
+    "min",
+    "max",
     "dot",
     "cross",
     "normalize",
@@ -272,6 +277,9 @@ impl Scope<'_> {
                         ))
                     }
                 };
+                if let Some(v) = self.nonsmooth_call(ctx, world, at, ast, name, args)? {
+                    return Ok(Val::S(v));
+                }
                 if let Some(f) = func(name) {
                     want(1)?;
                     let x = self.eval(ctx, world, at, &args[0])?;
@@ -354,8 +362,8 @@ impl Scope<'_> {
                             sp,
                             ModelErrorKind::Name,
                             "calls an unknown function (known: sin cos tan asin acos atan \
-                             atan2 sinh cosh tanh exp log sqrt dot cross normalize magnitude \
-                             pos vel ang_vel)",
+                             atan2 sinh cosh tanh exp log sqrt abs sign heaviside min max dot \
+                             cross normalize magnitude pos vel ang_vel)",
                         ));
                     }
                 }
