@@ -284,7 +284,8 @@ mod tests {
         let two = c.int(2);
         assert_eq!(d, c.product([two, x, sx2]));
         for e in [c.sign(x), c.heaviside(x)] {
-            assert!(c.is_zero(c.diff(e, x).unwrap()));
+            let d = c.diff(e, x).unwrap();
+            assert!(c.is_zero(d));
         }
         let m = c.min(x2, y);
         let d = c.diff(m, y).unwrap();

@@ -122,10 +122,11 @@ mod tests {
         let two = c.int(2);
         assert_eq!(c.min(one, two), one);
         assert_eq!(c.max(one, two), two);
+        let hnx = c.heaviside(nx);
         for v in [-2.5, -0.0, 0.0, 1.5] {
             let mut ev = Evaluator::new();
             ev.set(&c, x, v);
-            let [h, hn] = ev.eval(&c, &[hx, c.heaviside(nx)]).unwrap()[..] else {
+            let [h, hn] = ev.eval(&c, &[hx, hnx]).unwrap()[..] else {
                 unreachable!()
             };
             assert_eq!(h, super::super::nonsmooth_f64::heaviside(v));

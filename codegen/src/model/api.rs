@@ -2,6 +2,7 @@
 
 use super::derive::{Extras, derive, drawn_positions};
 use super::error::{ModelError, ModelErrorKind, quote};
+use super::expressions::{Defs, read as read_expressions};
 use super::lower::{Names, build, declare_all};
 use super::raw::RawModel;
 use super::schema::{Doc, Ordered};
@@ -37,6 +38,7 @@ pub struct Model {
     pub(super) text: String,
     pub(super) values: Vec<f64>,
     pub(super) names: Names,
+    pub(super) defs: Defs,
     pub(super) visual: Option<VisualParts>,
 }
 
@@ -166,7 +168,7 @@ impl Model {
         let values: Vec<f64> = doc.parameters.as_ref().map_or(vec![], |p| {
             p.get_ref().0.iter().map(|(_, v)| *v.get_ref()).collect()
         });
-        let (names, controller, simulation, visual) = validate_doc(&src, &doc, &values)?;
+        let (names, defs, controller, simulation, visual) = validate_doc(&src, &doc, &values)?;
         Ok(Model {
             name: doc.name.get_ref().clone(),
             system: None,
@@ -177,6 +179,7 @@ impl Model {
             text: text.clone(),
             values,
             names,
+            defs,
             visual,
         })
     }
@@ -391,7 +394,7 @@ fn validate_doc(
     src: &Src<'_>,
     doc: &Doc,
     values: &[f64],
-) -> Result<(Names, Controller, Simulation, Option<VisualParts>), ModelError> {
+) -> Result<(Names, Defs, Controller, Simulation, Option<VisualParts>), ModelError> {
     let name = doc.name.get_ref();
     if let Some(p) = identifier_problem(name) {
         return Err(src.at(
@@ -415,10 +418,12 @@ fn validate_doc(
         }
     }
     let names = declare_all(src, doc)?;
+    let defs = read_expressions(src, doc, &names)?;
     let c = Constants {
         src: *src,
         names: &names,
         values,
+        defs: &defs,
     };
     check_masses(&c, doc)?;
     let mut ctx = Context::new();
@@ -452,5 +457,5 @@ fn validate_doc(
             ));
         }
     }
-    Ok((names, controller, simulation, visual))
+    Ok((names, defs, controller, simulation, visual))
 }

@@ -33,6 +33,7 @@ mod api;
 mod check;
 mod derive;
 mod error;
+mod expressions;
 mod ident;
 mod lower;
 mod nonsmooth_call;

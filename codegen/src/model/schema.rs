@@ -148,6 +148,9 @@ pub(crate) struct Doc {
     pub parameters: Option<Spanned<Ordered<f64>>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub inputs: Option<Spanned<Ordered<f64>>>,
+    /// `[expressions]`: `name = "scalar expression"`, in file order.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expressions: Option<Spanned<Ordered<String>>>,
     pub coordinates: Spanned<NameLists>,
     pub speeds: Spanned<NameLists>,
     pub kinematics: Spanned<Kinematics>,

@@ -2,6 +2,7 @@
 //! and `[visual]`, checked against the model's sizes and names.
 
 use super::error::{ModelError, ModelErrorKind, quote};
+use super::expressions::{Def, Defs, values};
 use super::lower::{Names, eval_str};
 use super::raw::{RawController, RawMatrix, RawQ, RawR};
 use super::schema::{Doc, NumOrExpr, Ordered, StateSpec};
@@ -181,11 +182,13 @@ pub(crate) fn simulation_times(
     Ok(out)
 }
 
-/// Evaluates constant expressions (numbers, `pi`, parameters) at given parameter values.
+/// Evaluates constant expressions (numbers, `pi`, parameters and the constant
+/// `[expressions]`) at given parameter values.
 pub(crate) struct Constants<'a> {
     pub src: Src<'a>,
     pub names: &'a Names,
     pub values: &'a [f64],
+    pub defs: &'a Defs,
 }
 
 impl Constants<'_> {
@@ -206,6 +209,22 @@ impl Constants<'_> {
         let mut world = World::new();
         let mut params = Vec::new();
         let mut ev = Evaluator::new();
+        // The texts that can matter: this one and, transitively, the definitions of the
+        // expressions they may mention (a superset: by substring, as for parameters).
+        let defs = &self.defs.0;
+        let mut needed = vec![false; defs.len()];
+        for i in (0..defs.len()).rev() {
+            let n = defs[i].name.get_ref().as_str();
+            needed[i] = e.get_ref().contains(n)
+                || (i + 1..defs.len()).any(|j| needed[j] && defs[j].text.get_ref().contains(n));
+        }
+        let mentioned = |k: &str| {
+            e.get_ref().contains(k)
+                || defs
+                    .iter()
+                    .zip(&needed)
+                    .any(|(d, &n)| n && d.text.get_ref().contains(k))
+        };
         let mut keys: Vec<(&String, usize)> = self
             .names
             .iter()
@@ -219,7 +238,7 @@ impl Constants<'_> {
             // A parameter whose name is not in the text cannot be referred to: it needs no
             // symbol (the slot is never read). This keeps one value at O(its own size)
             // rather than O(number of parameters), for sweeps.
-            if !e.get_ref().contains(k.as_str()) {
+            if !mentioned(k.as_str()) {
                 params.push(ctx.zero());
                 continue;
             }
@@ -230,7 +249,7 @@ impl Constants<'_> {
             ev.set(&ctx, s, self.values[i]);
             params.push(s);
         }
-        let scope = Scope {
+        let mut scope = Scope {
             names: self.names,
             params: &params,
             inputs: &[],
@@ -242,7 +261,13 @@ impl Constants<'_> {
             frames_ready: 0,
             points_ready: 0,
             allow: Allow::Constants,
+            exprs: &[],
+            defs: self.defs,
         };
+        // Only the constant ones are built; a use of another is refused before it is read.
+        let only = |i: usize, d: &Def| needed[i] && d.uses.nonconstant.is_none();
+        let exprs = values(&mut ctx, &mut world, &scope, &self.src, &only)?;
+        scope.exprs = &exprs;
         let val = eval_str(&mut ctx, &mut world, &scope, &self.src, &e, what)?;
         let x = match val {
             super::value::Val::S(x) => ev.eval(&ctx, &[x]).map_or(f64::NAN, |v| v[0]),

@@ -7,6 +7,7 @@
 //! else `exp(b log a)`. `q'` is `d/dt q` (a coordinate only).
 
 use super::error::{ModelError, ModelErrorKind, quote};
+use super::expressions::Defs;
 use super::parse::{Ast, AstKind, BinOp};
 use super::source::Src;
 use crate::expr::{Context, ExprId, Func, Rational};
@@ -26,6 +27,8 @@ pub(crate) enum Sym {
     Time,
     Frame(usize),
     Point(usize),
+    /// The `i`-th entry of `[expressions]`.
+    Expr(usize),
 }
 
 impl Sym {
@@ -38,6 +41,7 @@ impl Sym {
             Sym::Time => "the time",
             Sym::Frame(_) => "a frame",
             Sym::Point(_) => "a point",
+            Sym::Expr(_) => "an expression",
         }
     }
 }
@@ -107,6 +111,9 @@ pub(crate) struct Scope<'a> {
     pub frames_ready: usize,
     pub points_ready: usize,
     pub allow: Allow,
+    /// The values of `[expressions]` in this scope's context, and their definitions.
+    pub exprs: &'a [ExprId],
+    pub defs: &'a Defs,
 }
 
 /// One expression string being evaluated: for located messages.
@@ -176,6 +183,7 @@ impl Scope<'_> {
                     Val::S(self.u[i])
                 }
                 Sym::Time => Val::S(self.time(ctx, at, sp)?),
+                Sym::Expr(i) => self.expression(at, sp, i)?,
                 Sym::Frame(_) => {
                     return Err(at.err(
                         sp,

@@ -170,6 +170,7 @@ impl Model {
             src,
             names,
             values: &values,
+            defs: &self.defs,
         };
         let with = |e: ModelError| {
             ModelError::whole_file(&self.path, e.kind, format!("with {name} = {value}: {e}"))
@@ -203,13 +204,28 @@ impl Model {
     pub(crate) fn constant(&self, e: &str) -> f64 {
         let (src, names, values) = self.constants();
         let v = Spanned::new(0..0, NumOrExpr::Expr(e.into()));
-        Constants { src, names, values }.value(&v, "test").unwrap()
+        let defs = &self.defs;
+        Constants {
+            src,
+            names,
+            values,
+            defs,
+        }
+        .value(&v, "test")
+        .unwrap()
     }
 
     /// The operating point at the current parameter values.
     pub fn operating_point(&self) -> OperatingPoint {
         let (src, names, values) = self.constants();
-        operating_point(&Constants { src, names, values }, &self.doc).unwrap_or_else(|_| {
+        let defs = &self.defs;
+        let c = Constants {
+            src,
+            names,
+            values,
+            defs,
+        };
+        operating_point(&c, &self.doc).unwrap_or_else(|_| {
             OperatingPoint {
                 q: vec![0.0; self.nq()],
                 u: vec![0.0; self.nu()],
@@ -221,7 +237,13 @@ impl Model {
     /// `[simulation]` with every default filled in, at the current parameter values.
     pub fn simulation(&self) -> SimulationSetup {
         let (src, names, values) = self.constants();
-        let c = Constants { src, names, values };
+        let defs = &self.defs;
+        let c = Constants {
+            src,
+            names,
+            values,
+            defs,
+        };
         let op = self.operating_point();
         starts(&c, &self.doc, &op, &self.simulation).unwrap_or_else(|_| SimulationSetup {
             t_end: self.simulation.t_end,

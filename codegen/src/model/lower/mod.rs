@@ -4,6 +4,7 @@
 //! checked here (and in `check` for the numeric ones), with located messages.
 
 use super::error::{ModelError, ModelErrorKind, quote};
+use super::expressions::{self, Defs};
 use super::ident::identifier_problem;
 use super::parse::parse;
 use super::schema::{Doc, Expr, FrameDecl, PointDecl};
@@ -52,6 +53,8 @@ struct Tables {
     frames: Vec<FrameId>,
     points: Vec<PointId>,
     inertial: FrameId,
+    exprs: Vec<ExprId>,
+    defs: Defs,
 }
 
 impl Tables {
@@ -68,6 +71,8 @@ impl Tables {
             frames_ready: self.frames.len(),
             points_ready: self.points.len(),
             allow,
+            exprs: &self.exprs,
+            defs: &self.defs,
         }
     }
 }
@@ -291,6 +296,11 @@ pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError>
     for (i, k) in s.independent.iter().chain(&s.dependent).enumerate() {
         declare(src, &mut names, k, Sym::Speed(i))?;
     }
+    if let Some(e) = &doc.expressions {
+        for (i, (k, _)) in e.get_ref().0.iter().enumerate() {
+            declare(src, &mut names, k, Sym::Expr(i))?;
+        }
+    }
     let (frame, origin) = frame_and_origin(doc);
     declare(src, &mut names, &frame, Sym::Frame(0))?;
     for (i, f) in doc.frames.iter().enumerate() {
@@ -306,6 +316,7 @@ pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError>
 /// Build the whole system of `doc` in `ctx`.
 pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built, ModelError> {
     let names = declare_all(&src, doc)?;
+    let defs = expressions::read(&src, doc, &names)?;
     let sym_err = |e: crate::expr::ExprError| {
         src.at(
             &doc.name.span(),
@@ -358,8 +369,13 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
             frames: vec![inertial],
             points: vec![origin],
             inertial,
+            exprs: Vec::new(),
+            defs,
         },
     };
+    let scope = l.tab.scope(Allow::All);
+    let exprs = expressions::values(l.ctx, &mut l.world, &scope, &l.src, &|_, _| true)?;
+    l.tab.exprs = exprs;
     for (i, f) in doc.frames.iter().enumerate() {
         l.frame(i, f)?;
     }
