@@ -16,6 +16,7 @@ pub mod crate_writer;
 pub mod emit;
 pub mod error;
 pub mod expr;
+pub mod ident;
 pub mod ir;
 pub mod mechanics;
 pub mod model;

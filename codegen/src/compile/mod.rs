@@ -10,7 +10,7 @@
 //! needs none of them). The result, a [`CompiledModel`], is what the emitter
 //! writes and what the interpreter runs ([`CompiledModel::eval`]).
 
-use crate::emit::ident::{check_identifier, check_model_name};
+use crate::emit::ident::{check_model_name, check_name};
 use crate::error::CodegenError;
 use crate::expr::{Context, ExprId, Matrix, Node};
 use crate::ir::{self, Inst, Lowering, Observer, Output, PassStats, Program, Signature, Var};
@@ -372,7 +372,7 @@ fn function(
 
 fn check_names(what: &'static str, names: &[String]) -> Result<(), CodegenError> {
     for n in names {
-        check_identifier(what, n)?;
+        check_name(what, n)?;
     }
     Ok(())
 }

@@ -1,52 +1,41 @@
-//! Validation of names that become Rust identifiers.
-//!
-//! Only plain ASCII identifiers are accepted (`[A-Za-z_][A-Za-z0-9_]*`, not `_` alone, not a
-//! keyword of any edition, reserved or not): no raw identifiers, no Unicode (so no
-//! look-alikes or bidirectional controls), nothing that could close a string, open a
-//! comment or start an attribute. Rejected values are reported escaped. The keyword list
-//! is the model layer's ([`crate::model::RUST_KEYWORDS`]): the front end reports a bad name
-//! with its file position, and the emitter checks the same rule again as a last line.
+//! Names in the emitter, by the one rule of [`crate::ident`]: the checks as
+//! [`CodegenError`]s (the front end reports a bad name with its file position; the
+//! emitter checks the same rule again as a last line), and the identifiers the emitter
+//! makes from the model's name (its type). Rejected values are reported escaped.
 
 use crate::error::CodegenError;
-use crate::model::{MAX_IDENT_LEN, RUST_KEYWORDS};
+pub use crate::ident::is_identifier;
+use crate::ident::{identifier_problem, name_problem};
 
-/// Crate names a generated crate must not take.
-const RESERVED_CRATES: &[&str] = &["std", "core", "alloc", "proc_macro", "test", "build"];
-
-/// Is `s` a plain, non-keyword ASCII Rust identifier?
-pub fn is_identifier(s: &str) -> bool {
-    let mut chars = s.chars();
-    let Some(first) = chars.next() else {
-        return false;
-    };
-    (first.is_ascii_alphabetic() || first == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && s != "_"
-        && !RUST_KEYWORDS.contains(&s)
-}
-
-/// Check a name that becomes an identifier.
-pub fn check_identifier(what: &'static str, s: &str) -> Result<(), CodegenError> {
-    if is_identifier(s) && s.len() <= MAX_IDENT_LEN {
-        Ok(())
-    } else {
-        Err(CodegenError::InvalidIdentifier {
+/// Check the name of a parameter, coordinate, speed or input (a string in generated code;
+/// a Rust keyword is fine).
+pub fn check_name(what: &'static str, s: &str) -> Result<(), CodegenError> {
+    match name_problem(s) {
+        None => Ok(()),
+        Some(_) => Err(CodegenError::InvalidIdentifier {
             what,
             value: s.escape_default().to_string(),
-        })
+        }),
     }
 }
 
 /// Check a model name: an identifier that also works as a crate and module name.
 pub fn check_model_name(s: &str) -> Result<(), CodegenError> {
-    check_identifier("model name", s)?;
-    if RESERVED_CRATES.contains(&s) || s.starts_with("__") {
-        return Err(CodegenError::InvalidIdentifier {
-            what: "model name (reserved)",
+    match identifier_problem(s) {
+        None => Ok(()),
+        Some(p) if name_problem(s).is_none() => Err(CodegenError::InvalidIdentifier {
+            what: if p.contains("keyword") {
+                "model name (a Rust keyword)"
+            } else {
+                "model name (reserved)"
+            },
             value: s.to_string(),
-        });
+        }),
+        Some(_) => Err(CodegenError::InvalidIdentifier {
+            what: "model name",
+            value: s.escape_default().to_string(),
+        }),
     }
-    Ok(())
 }
 
 /// Names a generated module defines in its own namespace (its constants) or relies on from

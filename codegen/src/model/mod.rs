@@ -15,8 +15,9 @@
 //!    One validator ([`lower::build`] + [`check::check`]) serves files and models built in
 //!    code ([`Model::validate`] re-reads what [`Model::to_toml_string`] writes).
 //!
-//! A model file is untrusted input to a compiler: names become Rust identifiers, so only
-//! plain ASCII, non-keyword identifiers pass ([`identifier_problem`]); numbers are checked
+//! A model file is untrusted input to a compiler: names are plain ASCII identifiers
+//! ([`name_problem`]; Rust keywords are fine, they never become identifiers), and the
+//! model's name, which does, is also no keyword ([`identifier_problem`]); numbers are checked
 //! finite; expressions are parsed, never evaluated by a shell or `eval`, and nesting is
 //! bounded.
 //!
@@ -34,7 +35,6 @@ mod check;
 mod derive;
 mod error;
 mod expressions;
-mod ident;
 mod lower;
 mod nonsmooth_call;
 mod parse;
@@ -56,7 +56,9 @@ pub use api::Model;
 pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,
 };
-pub use ident::{MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier};
+pub use crate::ident::{
+    MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier, name_problem,
+};
 pub use parse::{MAX_DEPTH, MAX_TREE_DEPTH};
 
 use crate::systems::MAX_LINKS;

@@ -3,6 +3,7 @@
 //! declared.
 
 use super::*;
+use crate::mechanics::rotation_sequence;
 
 impl Lowering<'_, '_> {
     pub(super) fn frame(&mut self, i: usize, f: &Spanned<FrameDecl>) -> Result<(), ModelError> {
@@ -53,16 +54,27 @@ impl Lowering<'_, '_> {
                     let Some(angles) = &f.angles else {
                         return Err(missing("angles"));
                     };
-                    let ok = seq.get_ref().len() == 3
-                        && seq.get_ref().chars().all(|c| "XYZ123".contains(c));
-                    if !ok || angles.get_ref().len() != 3 {
+                    // SymPy's spellings: "ZXY", "zxy", "312" (also mixed).
+                    if rotation_sequence(seq.get_ref()).is_err() {
                         return Err(self.err(
                             &seq.span(),
                             ModelErrorKind::Value,
                             format!(
-                                "{what}: {} must be a sequence of three axes (\"ZXY\", \"312\") \
-                                 with three angles",
+                                "{what}: {} is not a rotation sequence: write three axes, no \
+                                 axis twice in a row, as letters or digits (\"ZXY\", \"zxy\" \
+                                 or \"312\"; \"ZXZ\" or \"313\")",
                                 quote(seq.get_ref())
+                            ),
+                        ));
+                    }
+                    if angles.get_ref().len() != 3 {
+                        return Err(self.err(
+                            &angles.span(),
+                            ModelErrorKind::Value,
+                            format!(
+                                "{what}: the rotation sequence {} needs three angles, not {}",
+                                quote(seq.get_ref()),
+                                angles.get_ref().len()
                             ),
                         ));
                     }

@@ -5,7 +5,7 @@
 
 use super::error::{ModelError, ModelErrorKind, quote};
 use super::expressions::{self, Defs};
-use super::ident::identifier_problem;
+use crate::ident::name_problem;
 use super::parse::parse;
 use super::schema::{Doc, Expr, FrameDecl, PointDecl};
 use super::source::Src;
@@ -225,7 +225,7 @@ fn declare(
 ) -> Result<(), ModelError> {
     let n = name.get_ref();
     let span = name.span();
-    if let Some(p) = identifier_problem(n) {
+    if let Some(p) = name_problem(n) {
         return Err(src.at(
             &span,
             ModelErrorKind::Identifier,
