@@ -67,10 +67,7 @@ fn reaches(defs: &[(Ast, Vec<usize>)], from: usize, target: usize, seen: &mut Ve
     if std::mem::replace(&mut seen[from], true) {
         return false;
     }
-    defs[from]
-        .1
-        .iter()
-        .any(|&j| reaches(defs, j, target, seen))
+    defs[from].1.iter().any(|&j| reaches(defs, j, target, seen))
 }
 
 /// Read and check `[expressions]` against the declared `names` (see the module docs).
@@ -161,7 +158,8 @@ pub(crate) fn read(src: &Src<'_>, doc: &Doc, names: &Names) -> Result<Defs, Mode
                             n = quote(n)
                         )
                     } else {
-                        let (line, _) = super::error::line_column(src.text, entries[j].0.span().start);
+                        let (line, _) =
+                            super::error::line_column(src.text, entries[j].0.span().start);
                         format!(
                             "is defined further down (line {line}); an expression may use only \
                              the expressions above it"
@@ -198,7 +196,13 @@ impl Scope<'_> {
             ))
         };
         match (self.allow, &def.uses) {
-            (Allow::Constants, Uses { nonconstant: Some(w), .. }) => {
+            (
+                Allow::Constants,
+                Uses {
+                    nonconstant: Some(w),
+                    ..
+                },
+            ) => {
                 return refuse(w, "only parameters and numbers are allowed here");
             }
             (Allow::Configuration, Uses { rate: Some(w), .. }) => {

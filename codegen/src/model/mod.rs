@@ -52,12 +52,12 @@ mod tests_values;
 mod value;
 mod values;
 
+pub use crate::ident::{
+    MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier, name_problem,
+};
 pub use api::Model;
 pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,
-};
-pub use crate::ident::{
-    MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier, name_problem,
 };
 pub use parse::{MAX_DEPTH, MAX_TREE_DEPTH};
 

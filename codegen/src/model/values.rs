@@ -225,12 +225,10 @@ impl Model {
             values,
             defs,
         };
-        operating_point(&c, &self.doc).unwrap_or_else(|_| {
-            OperatingPoint {
-                q: vec![0.0; self.nq()],
-                u: vec![0.0; self.nu()],
-                r: vec![0.0; self.nr()],
-            }
+        operating_point(&c, &self.doc).unwrap_or_else(|_| OperatingPoint {
+            q: vec![0.0; self.nq()],
+            u: vec![0.0; self.nu()],
+            r: vec![0.0; self.nr()],
         })
     }
 

@@ -71,12 +71,24 @@ mod tests {
         let text: Vec<String> = all.iter().map(|&e| c.print(e, Style::Text)).collect();
         assert_eq!(
             text,
-            ["abs(x)", "sign(x)", "heaviside(x)", "min(x, y)", "max(x, y)"]
+            [
+                "abs(x)",
+                "sign(x)",
+                "heaviside(x)",
+                "min(x, y)",
+                "max(x, y)"
+            ]
         );
         let sp: Vec<String> = all.iter().map(|&e| c.print(e, Style::Sympy)).collect();
         assert_eq!(
             sp,
-            ["Abs(x)", "sign(x)", "Heaviside(x, 1/2)", "Min(x, y)", "Max(x, y)"]
+            [
+                "Abs(x)",
+                "sign(x)",
+                "Heaviside(x, 1/2)",
+                "Min(x, y)",
+                "Max(x, y)"
+            ]
         );
         let tex: Vec<String> = all.iter().map(|&e| c.print(e, Style::Latex)).collect();
         assert_eq!(
