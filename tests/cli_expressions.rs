@@ -133,7 +133,7 @@ fn rotation_sequences_and_model_names() {
     );
 }
 
-/// Keyword names go through unchanged: `eval` reports them as written.
+/// Keyword names go through unchanged: `linearize` reports the states and inputs as written.
 #[test]
 fn keyword_names_are_kept() {
     let dir = Scratch::new("kw");

@@ -46,6 +46,8 @@ mod source;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
+mod tests_expressions;
+#[cfg(test)]
 mod tests_general;
 #[cfg(test)]
 mod tests_values;

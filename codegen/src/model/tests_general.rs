@@ -349,12 +349,13 @@ fn duplicates_across_namespaces() {
         "sin = ",
         "reserved",
     );
+    // A Rust keyword is a name like any other (issue 18); `__` stays the emitter's.
     bad(
         "l = 2.0",
-        "fn = 2.0",
+        "__l = 2.0",
         ModelErrorKind::Identifier,
-        "fn = ",
-        "keyword",
+        "__l = ",
+        "reserved for generated names",
     );
 }
 
