@@ -51,6 +51,9 @@ pub enum Func2 {
 }
 
 impl Func2 {
+    /// Every function of two arguments (the IR text form reads them by name).
+    pub const ALL: [Func2; 3] = [Func2::Atan2, Func2::Min, Func2::Max];
+
     /// The SymPy / Rust name.
     pub fn name(self) -> &'static str {
         match self {
@@ -72,6 +75,25 @@ impl Func2 {
 }
 
 impl Func {
+    /// Every elementary function of one argument (the IR text form reads them by name).
+    pub const ALL: [Func; 15] = [
+        Func::Sin,
+        Func::Cos,
+        Func::Tan,
+        Func::Exp,
+        Func::Log,
+        Func::Sqrt,
+        Func::Asin,
+        Func::Acos,
+        Func::Atan,
+        Func::Sinh,
+        Func::Cosh,
+        Func::Tanh,
+        Func::Abs,
+        Func::Sign,
+        Func::Heaviside,
+    ];
+
     /// The SymPy / Rust name (`sin`, `cos`, …; `log` is the natural logarithm).
     pub fn name(self) -> &'static str {
         match self {

@@ -21,7 +21,8 @@ fn constant_expressions_in_constant_places() {
     let e = err(&BELT.replace("q = { x = \"rest\"", "q = { x = \"dx\""));
     assert_eq!(e.kind, ModelErrorKind::Type, "{e}");
     assert!(
-        e.message.contains("`dx` is an expression that uses the coordinate `th`"),
+        e.message
+            .contains("`dx` is an expression that uses the coordinate `th`"),
         "{e}"
     );
 }
@@ -45,7 +46,8 @@ fn configuration_constraints_and_speeds() {
         );
     let e = err(&text);
     assert!(
-        e.message.contains("`friction` is an expression that uses the coordinate rate of `x`")
+        e.message
+            .contains("`friction` is an expression that uses the coordinate rate of `x`")
             && e.message.contains("configuration constraint"),
         "{e}"
     );
