@@ -23,6 +23,7 @@ pub mod model;
 pub mod outputs;
 mod par;
 pub mod python;
+pub mod sympy_dag;
 pub mod systems;
 pub mod write;
 

@@ -30,6 +30,7 @@
 //! # Ok::<(), pydy_codegen::model::ModelError>(())
 //! ```
 
+mod ang_vel;
 mod api;
 mod check;
 mod derive;
@@ -57,6 +58,7 @@ mod values;
 pub use crate::ident::{
     MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier, name_problem,
 };
+pub use ang_vel::ModelWarning;
 pub use api::Model;
 pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,
