@@ -48,7 +48,7 @@ fn bad_expressions() {
         "vrel = \"x' - vb\"",
         "vrel = \"x' - vb + 0*friction\"",
         ("vrel =", "friction"),
-        "is part of a cycle: `vrel` uses `friction`, which uses `vrel`",
+        "is part of a cycle: \"vrel\" uses \"friction\", which uses \"vrel\"",
     );
     bad(
         &belt,
@@ -69,21 +69,21 @@ fn bad_expressions() {
         "dx = \"l*sin(th)\"",
         "k = \"l*sin(th)\"",
         ("k = \"l", "k"),
-        "`k` is declared twice: as an expression here and as a parameter",
+        "\"k\" is declared twice: as an expression here and as a parameter",
     );
     bad(
         &belt,
         "dy = \"-l*cos(th)\"",
         "dy = \"-l*cos(th)*N.y\"",
         ("dy =", "N.y"),
-        "`N.y` is a frame; an expression is a scalar",
+        "\"N.y\" is a frame; an expression is a scalar",
     );
     bad(
         &belt,
         "mass = \"m\"",
         "mass = \"m + 0*vrel\"",
         ("mass = \"m +", "vrel"),
-        "is an expression that uses the coordinate rate of `x`; only parameters and numbers",
+        "is an expression that uses the coordinate rate of \"x\"; only parameters and numbers",
     );
 }
 

@@ -22,7 +22,7 @@ fn constant_expressions_in_constant_places() {
     assert_eq!(e.kind, ModelErrorKind::Type, "{e}");
     assert!(
         e.message
-            .contains("`dx` is an expression that uses the coordinate `th`"),
+            .contains("\"dx\" is an expression that uses the coordinate \"th\""),
         "{e}"
     );
 }
@@ -47,7 +47,7 @@ fn configuration_constraints_and_speeds() {
     let e = err(&text);
     assert!(
         e.message
-            .contains("`friction` is an expression that uses the coordinate rate of `x`")
+            .contains("\"friction\" is an expression that uses the coordinate rate of \"x\"")
             && e.message.contains("configuration constraint"),
         "{e}"
     );
