@@ -3,6 +3,7 @@
 use super::ang_vel::{ModelWarning, check_rates};
 use super::derive::{Extras, derive, drawn_positions};
 use super::error::{ModelError, ModelErrorKind, quote};
+use super::expressions::{Defs, read as read_expressions};
 use super::lower::{Names, build, declare_all};
 use super::raw::RawModel;
 use super::schema::{Doc, Ordered};
@@ -38,6 +39,7 @@ pub struct Model {
     pub(super) text: String,
     pub(super) values: Vec<f64>,
     pub(super) names: Names,
+    pub(super) defs: Defs,
     pub(super) visual: Option<VisualParts>,
     /// What the file says that is valid but probably not meant (see [`Model::warnings`]).
     pub(super) warnings: Vec<ModelWarning>,
@@ -173,8 +175,8 @@ impl Model {
             p.get_ref().0.iter().map(|(_, v)| *v.get_ref()).collect()
         });
         let v = validate_doc(&src, &doc, &values)?;
-        let (names, controller, simulation, visual) =
-            (v.names, v.controller, v.simulation, v.visual);
+        let (names, defs, controller, simulation, visual) =
+            (v.names, v.defs, v.controller, v.simulation, v.visual);
         Ok(Model {
             warnings: v.warnings,
             rates_consistent: v.rates_consistent,
@@ -187,6 +189,7 @@ impl Model {
             text: text.clone(),
             values,
             names,
+            defs,
             visual,
         })
     }
@@ -424,6 +427,7 @@ fn schema_error(src: &Src<'_>, e: &toml::de::Error) -> ModelError {
 /// What [`validate_doc`] finds in a valid document.
 struct Validated {
     names: Names,
+    defs: Defs,
     controller: Controller,
     simulation: Simulation,
     visual: Option<VisualParts>,
@@ -458,10 +462,12 @@ fn validate_doc(src: &Src<'_>, doc: &Doc, values: &[f64]) -> Result<Validated, M
     }
     let names = declare_all(src, doc)?;
     super::events::check(src, doc)?;
+    let defs = read_expressions(src, doc, &names)?;
     let c = Constants {
         src: *src,
         names: &names,
         values,
+        defs: &defs,
     };
     check_masses(&c, doc)?;
     let mut ctx = Context::new();
@@ -520,6 +526,7 @@ fn validate_doc(src: &Src<'_>, doc: &Doc, values: &[f64]) -> Result<Validated, M
     }
     Ok(Validated {
         names,
+        defs,
         controller,
         simulation,
         visual,

@@ -16,11 +16,11 @@
 
 use super::api::Model;
 use super::error::{ModelError, ModelErrorKind, quote};
-use super::ident::identifier_problem;
 use super::lower::build_with;
 use super::schema::{Doc, Expr};
 use super::source::Src;
 use crate::expr::{Context, ExprId, Node};
+use crate::ident::name_problem as identifier_problem;
 use crate::ir::{self, Lowering, Output, Program, Signature};
 use serde::{Deserialize, Serialize};
 use toml::Spanned;

@@ -8,6 +8,7 @@
 //! is its acceleration (from the solved dynamics).
 
 use super::error::{ModelError, ModelErrorKind, quote};
+use super::expressions::Defs;
 use super::parse::{Ast, AstKind, BinOp};
 use super::source::Src;
 use crate::expr::{Context, ExprId, Func, Rational};
@@ -27,6 +28,8 @@ pub(crate) enum Sym {
     Time,
     Frame(usize),
     Point(usize),
+    /// The `i`-th entry of `[expressions]`.
+    Expr(usize),
 }
 
 impl Sym {
@@ -39,6 +42,7 @@ impl Sym {
             Sym::Time => "the time",
             Sym::Frame(_) => "a frame",
             Sym::Point(_) => "a point",
+            Sym::Expr(_) => "an expression",
         }
     }
 }
@@ -80,6 +84,11 @@ pub(crate) const RESERVED: &[&str] = &[
     "exp",
     "log",
     "sqrt",
+    "abs",
+    "sign",
+    "heaviside",
+    "min",
+    "max",
     "dot",
     "cross",
     "normalize",
@@ -105,6 +114,9 @@ pub(crate) struct Scope<'a> {
     pub frames_ready: usize,
     pub points_ready: usize,
     pub allow: Allow,
+    /// The values of `[expressions]` in this scope's context, and their definitions.
+    pub exprs: &'a [ExprId],
+    pub defs: &'a Defs,
 }
 
 /// One expression string being evaluated: for located messages.
@@ -174,6 +186,7 @@ impl Scope<'_> {
                     Val::S(self.u[i])
                 }
                 Sym::Time => Val::S(self.time(ctx, at, sp)?),
+                Sym::Expr(i) => self.expression(at, sp, i)?,
                 Sym::Frame(_) => {
                     return Err(at.err(
                         sp,
@@ -284,6 +297,9 @@ impl Scope<'_> {
                         ))
                     }
                 };
+                if let Some(v) = self.nonsmooth_call(ctx, world, at, ast, name, args)? {
+                    return Ok(Val::S(v));
+                }
                 if let Some(f) = func(name) {
                     want(1)?;
                     let x = self.eval(ctx, world, at, &args[0])?;
@@ -366,8 +382,8 @@ impl Scope<'_> {
                             sp,
                             ModelErrorKind::Name,
                             "calls an unknown function (known: sin cos tan asin acos atan \
-                             atan2 sinh cosh tanh exp log sqrt dot cross normalize magnitude \
-                             pos vel ang_vel)",
+                             atan2 sinh cosh tanh exp log sqrt abs sign heaviside min max dot \
+                             cross normalize magnitude pos vel ang_vel)",
                         ));
                     }
                 }

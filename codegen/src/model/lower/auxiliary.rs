@@ -106,7 +106,7 @@ pub(crate) fn build_aux(
     for (name, entry) in &cf.get_ref().0 {
         let e = entry.get_ref();
         let what = format!("constraint_forces.{}", name.get_ref());
-        if let Some(p) = super::super::ident::identifier_problem(name.get_ref()) {
+        if let Some(p) = crate::ident::name_problem(name.get_ref()) {
             return Err(src.at(
                 &name.span(),
                 ModelErrorKind::Identifier,

@@ -4,12 +4,13 @@
 //! checked here (and in `check` for the numeric ones), with located messages.
 
 use super::error::{ModelError, ModelErrorKind, quote};
-use super::ident::identifier_problem;
+use super::expressions::{self, Defs};
 use super::parse::parse;
 use super::schema::{Doc, Expr, FrameDecl, PointDecl};
 use super::source::Src;
 use super::value::{Allow, At, RESERVED, Scope, Sym, Val};
 use crate::expr::{Context, ExprId};
+use crate::ident::name_problem;
 use crate::mechanics::{Body, FrameId, Inertia, Load, Particle, PointId, RigidBody, Vector, World};
 use std::collections::HashMap;
 use std::ops::Range;
@@ -76,6 +77,8 @@ struct Tables {
     frames: Vec<FrameId>,
     points: Vec<PointId>,
     inertial: FrameId,
+    exprs: Vec<ExprId>,
+    defs: Defs,
 }
 
 impl Tables {
@@ -92,6 +95,8 @@ impl Tables {
             frames_ready: self.frames.len(),
             points_ready: self.points.len(),
             allow,
+            exprs: &self.exprs,
+            defs: &self.defs,
         }
     }
 }
@@ -254,7 +259,7 @@ fn declare(
 ) -> Result<(), ModelError> {
     let n = name.get_ref();
     let span = name.span();
-    if let Some(p) = identifier_problem(n) {
+    if let Some(p) = name_problem(n) {
         return Err(src.at(
             &span,
             ModelErrorKind::Identifier,
@@ -325,6 +330,11 @@ pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError>
     for (i, k) in s.independent.iter().chain(&s.dependent).enumerate() {
         declare(src, &mut names, k, Sym::Speed(i))?;
     }
+    if let Some(e) = &doc.expressions {
+        for (i, (k, _)) in e.get_ref().0.iter().enumerate() {
+            declare(src, &mut names, k, Sym::Expr(i))?;
+        }
+    }
     let (frame, origin) = frame_and_origin(doc);
     declare(src, &mut names, &frame, Sym::Frame(0))?;
     for (i, f) in doc.frames.iter().enumerate() {
@@ -381,6 +391,7 @@ fn build_pass(
     extra_events: &[(Src<'_>, Expr, String)],
 ) -> Result<Built, ModelError> {
     let names = declare_all(&src, doc)?;
+    let defs = expressions::read(&src, doc, &names)?;
     let sym_err = |e: crate::expr::ExprError| {
         src.at(
             &doc.name.span(),
@@ -434,9 +445,14 @@ fn build_pass(
             frames: vec![inertial],
             points: vec![origin],
             inertial,
+            exprs: Vec::new(),
+            defs,
         },
         set_ang_vels: Vec::new(),
     };
+    let scope = l.tab.scope(Allow::All);
+    let exprs = expressions::values(l.ctx, &mut l.world, &scope, &l.src, &|_, _| true)?;
+    l.tab.exprs = exprs;
     for (i, f) in doc.frames.iter().enumerate() {
         l.frame(i, f)?;
     }

@@ -49,7 +49,7 @@ impl Lowering<'_, '_> {
         let mut out = Vec::new();
         for (name, e) in &table.get_ref().0 {
             let what = format!("outputs.{}", name.get_ref());
-            if let Some(p) = super::super::ident::identifier_problem(name.get_ref()) {
+            if let Some(p) = crate::ident::name_problem(name.get_ref()) {
                 return Err(self.err(
                     &name.span(),
                     ModelErrorKind::Identifier,
