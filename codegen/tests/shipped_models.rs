@@ -161,21 +161,3 @@ fn every_shipped_model_matches_sympy() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
-
-/// The test models of the kinematics solver (`tests/data/models/kinematics`: a dense 6 × 6
-/// block of coupled rates) derive what SymPy derives, with the same checks as the shipped
-/// models.
-#[test]
-fn kinematics_test_models_match_sympy() {
-    let dir = root().join("tests/data/models/kinematics");
-    let mut n = 0;
-    for e in std::fs::read_dir(&dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.extension().is_some_and(|x| x == "toml") {
-            let stem = p.file_stem().unwrap().to_str().unwrap().to_string();
-            check_at(&p, &dir.join(format!("{stem}.reference.json")), &stem);
-            n += 1;
-        }
-    }
-    assert!(n >= 1, "no models in {dir:?}");
-}

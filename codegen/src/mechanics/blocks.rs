@@ -94,8 +94,8 @@ fn tarjan(deps: &[Vec<usize>]) -> Vec<Vec<usize>> {
         s.next += 1;
         s.stack.push(v);
         s.on_stack[v] = true;
-        for k in 0..s.deps[v].len() {
-            let w = s.deps[v][k];
+        let deps = s.deps;
+        for &w in &deps[v] {
             match s.index[w] {
                 None => {
                     visit(s, w);
@@ -177,6 +177,67 @@ mod tests {
         assert_eq!(b[pos(0)].1, vec![4, 5]);
         assert_eq!(b[pos(2)].1, vec![0, 1]);
         assert_eq!(b[pos(4)].1, vec![2, 3]);
+    }
+
+    /// `K x = b` with `K` made of trigonometric entries of random coordinates, solved
+    /// symbolically; the residual at a random point is rounding only.
+    fn residual_of(n: usize, nonzero: impl Fn(usize, usize) -> bool) -> f64 {
+        use crate::expr::{Evaluator, ExprId};
+        let mut ctx = Context::new();
+        let q: Vec<ExprId> = (0..n)
+            .map(|i| ctx.dynamic_symbol(&format!("q{i}")).unwrap())
+            .collect();
+        let mut data = Vec::with_capacity(n * n);
+        for i in 0..n {
+            for j in 0..n {
+                data.push(if !nonzero(i, j) {
+                    ctx.zero()
+                } else if i == j {
+                    let c = ctx.cos(q[(i + 1) % n]);
+                    let two = ctx.int(2);
+                    ctx.add(two, c)
+                } else {
+                    let a = ctx.add(q[i], q[j]);
+                    ctx.sin(a)
+                });
+            }
+        }
+        let k = Matrix {
+            rows: n,
+            cols: n,
+            data: data.clone(),
+        };
+        let b: Vec<ExprId> = q.iter().map(|&x| ctx.cos(x)).collect();
+        let x = crate::mechanics::linsolve::solve(&mut ctx, &k, &Matrix::column(b.clone()))
+            .expect("solvable");
+        let mut ev = Evaluator::new();
+        for (i, &s) in q.iter().enumerate() {
+            ev.set(&ctx, s, 0.1 + 0.37 * i as f64);
+        }
+        let kv = ev.eval(&ctx, &data).unwrap();
+        let xv = ev.eval(&ctx, &x.data).unwrap();
+        let bv = ev.eval(&ctx, &b).unwrap();
+        (0..n)
+            .map(|i| ((0..n).map(|j| kv[i * n + j] * xv[j]).sum::<f64>() - bv[i]).abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// Twelve coupled rates in four dense 3 × 3 blocks, the later blocks also using the
+    /// earlier blocks' unknowns (block lower triangular): more than one block of the old
+    /// 8-rate core, solved exactly (residual at rounding).
+    #[test]
+    fn twelve_rates_in_triangular_blocks_solve() {
+        let r = residual_of(12, |i, j| {
+            i / 3 == j / 3 || (j / 3 + 1 == i / 3 && j % 3 == 0)
+        });
+        assert!(r < 1e-12, "{r:e}");
+    }
+
+    /// A dense 6 × 6 block, solved whole by Cramer's rule.
+    #[test]
+    fn a_dense_six_by_six_block_solves() {
+        let r = residual_of(6, |_, _| true);
+        assert!(r < 1e-12, "{r:e}");
     }
 
     #[test]

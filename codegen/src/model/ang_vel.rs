@@ -100,10 +100,20 @@ pub(super) fn check_rates(
         .map(|&p| p * (1.0 + 0.3 * rng.next()) + 0.1 * rng.next())
         .collect();
     let states = random_states(ctx, b, &varied);
-    for k in 0..b.set_ang_vels.len() {
-        let s = &b.set_ang_vels[k];
-        let (index, frame, reference, span) = (s.index, s.frame, s.reference, s.span.clone());
-        let omega = s.omega.clone();
+    let sets: Vec<_> = b
+        .set_ang_vels
+        .iter()
+        .map(|s| {
+            (
+                s.index,
+                s.frame,
+                s.reference,
+                s.span.clone(),
+                s.omega.clone(),
+            )
+        })
+        .collect();
+    for (index, frame, reference, span, omega) in sets {
         let a = agreement(ctx, b, &kin, &states, frame, reference, &omega);
         match a {
             Agreement::Same | Agreement::NotApplicable => {}
@@ -144,10 +154,10 @@ impl Kinematics {
             let mut row = Vec::new();
             for (j, &v) in qd.iter().enumerate() {
                 // The form check has run: every equation is linear in the rates.
-                if let Ok(d) = ctx.diff(e, v) {
-                    if !ctx.is_zero(d) {
-                        row.push((j, d));
-                    }
+                if let Ok(d) = ctx.diff(e, v)
+                    && !ctx.is_zero(d)
+                {
+                    row.push((j, d));
                 }
             }
             if let [(j, c)] = row[..] {
