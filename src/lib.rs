@@ -5,6 +5,7 @@
 #![forbid(unsafe_code)]
 
 pub mod analysis;
+pub mod driven;
 mod interpreted;
 
 pub use interpreted::InterpretedModel;

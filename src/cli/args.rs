@@ -143,7 +143,7 @@ pub enum Command {
     ///
     /// Input:  {"cases": [{"params": {"g": 9.81, "m0": 1.0}, "q": [...], "u": [...],
     ///                     "r": [...], "t": 0.0}]}
-    /// `params` may leave names out (they take the model's defaults); `r` defaults to zeros
+    /// `params` may leave names out (they take the model's defaults); `r` to the model's `[inputs]` defaults
     /// and `t` to 0. Output (stdout): {"cases": [{"mass_matrix", "forcing",
     /// "mass_matrix_full", "forcing_full", "xdot", "forcing_full_jacobian_x",
     /// "forcing_full_jacobian_r"}]}, matrices as lists of rows.
@@ -231,6 +231,18 @@ pub enum Format {
     Latex,
 }
 
+/// When `eom` prints the CSE'd form (`x0 = …` lines for the shared subexpressions, then the
+/// matrices).
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cse {
+    /// When the plain form would have more than `eom::CSE_TREE_NODES` nodes (text and sympy).
+    Auto,
+    /// Always (text and sympy).
+    Always,
+    /// Never: every entry written out in full.
+    Never,
+}
+
 #[derive(Args, Debug, Clone)]
 pub struct EomArgs {
     #[command(flatten)]
@@ -238,6 +250,11 @@ pub struct EomArgs {
     /// Output syntax. Example: `--format sympy`.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+    /// Name the shared subexpressions (`x0 = …` lines, then the matrices): `auto` does so
+    /// when the written-out form would exceed 100 000 expression nodes (a large model such as
+    /// the Whipple bicycle); LaTeX is never CSE'd. Example: `--cse always`.
+    #[arg(long, value_enum, default_value_t = Cse::Auto)]
+    pub cse: Cse,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -286,6 +303,11 @@ pub struct SimulateArgs {
     /// Example: `--html viewer.html`.
     #[arg(long, value_name = "F.html", value_parser = parse_html_path)]
     pub html: Option<PathBuf>,
+    /// Drive input NAME by an expression of t, the coordinates, the speeds and the
+    /// parameters (replaces its `[simulation.inputs]` entry; repeatable). Under `--lqr` the
+    /// feedback is added to it. Example: `--input F='0.1*sin(2*t)'`.
+    #[arg(long = "input", value_name = "NAME=EXPR", value_parser = parse_input)]
+    pub inputs: Vec<(String, String)>,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -324,6 +346,16 @@ pub struct Sweep {
 
 /// Most values a sweep takes.
 pub const MAX_SWEEP: usize = 1_000_000;
+
+fn parse_input(s: &str) -> Result<(String, String), String> {
+    let bad = || format!("`{s}` is not NAME=EXPR (e.g. F='0.1*sin(2*t)')");
+    let (name, expr) = s.split_once('=').ok_or_else(bad)?;
+    let (name, expr) = (name.trim(), expr.trim());
+    if name.is_empty() || expr.is_empty() {
+        return Err(bad());
+    }
+    Ok((name.to_string(), expr.to_string()))
+}
 
 fn parse_sweep(s: &str) -> Result<Sweep, String> {
     let bad = || format!("`{s}` is not NAME=START:STOP:COUNT (e.g. v=0:10:1001)");

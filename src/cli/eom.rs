@@ -1,9 +1,9 @@
 //! `pydy-gen eom`: print Fr, Fr*, M and f as text, SymPy or LaTeX.
 
-use super::args::{EomArgs, Format, Global};
+use super::args::{Cse, EomArgs, Format, Global};
 use super::source;
 use super::ui::Ui;
-use pydy_codegen::expr::{Context, ExprId, Matrix, Node, Style};
+use pydy_codegen::expr::{Context, ExprId, Matrix, Node, SharedPrint, Style};
 use pydy_codegen::mechanics::EquationsOfMotion;
 use std::io::{self, BufWriter, Write};
 
@@ -12,7 +12,7 @@ pub fn run(a: &EomArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let (ctx, eom) = source::derive(&model, ui)?;
     let stdout = io::stdout();
     let mut out = BufWriter::new(stdout.lock());
-    write_eom(&mut out, &ctx, &eom, a.format)?;
+    write_eom(&mut out, &ctx, &eom, a.format, a.cse)?;
     out.flush()?;
     ui.detail("printed");
     Ok(())
@@ -37,12 +37,51 @@ fn matrices(eom: &EquationsOfMotion) -> [&Matrix; 4] {
     [&eom.fr, &eom.frstar, &eom.mass_matrix, &eom.forcing]
 }
 
+/// `--cse auto` prints the CSE'd form above this many tree nodes (the plain print of the
+/// seed at n = 3 has about 2 000; the Whipple bicycle's has billions, 139 MB printed).
+pub const CSE_TREE_NODES: u64 = 100_000;
+
+/// Every entry of the four matrices, row-major, matrix after matrix.
+fn entries(eom: &EquationsOfMotion) -> Vec<ExprId> {
+    matrices(eom)
+        .iter()
+        .flat_map(|m| (0..m.rows).flat_map(move |i| (0..m.cols).map(move |j| m.get(i, j))))
+        .collect()
+}
+
+/// The printed entries (row-major, matrix after matrix) and the definitions before them.
+fn printed(ctx: &Context, eom: &EquationsOfMotion, style: Style, cse: Cse) -> SharedPrint {
+    let all = entries(eom);
+    let shared = match cse {
+        Cse::Always => style != Style::Latex,
+        Cse::Never => false,
+        Cse::Auto => style != Style::Latex && ctx.tree_size(&all, CSE_TREE_NODES + 1) > CSE_TREE_NODES,
+    };
+    if shared {
+        ctx.print_shared(&all, style)
+    } else {
+        SharedPrint {
+            definitions: vec![],
+            roots: all.iter().map(|&e| ctx.print(e, style)).collect(),
+        }
+    }
+}
+
 pub fn write_eom(
     out: &mut impl Write,
     ctx: &Context,
     eom: &EquationsOfMotion,
     format: Format,
+    cse: Cse,
 ) -> io::Result<()> {
+    let style = match format {
+        Format::Text => Style::Text,
+        Format::Sympy => Style::Sympy,
+        Format::Latex => Style::Latex,
+    };
+    let SharedPrint { definitions, roots } = printed(ctx, eom, style, cse);
+    let mut text = roots.into_iter();
+    let mut next = || text.next().unwrap_or_default();
     let names = |v: &[ExprId]| v.iter().map(|&e| atom_name(ctx, e)).collect::<Vec<_>>();
     let (q, u, r, p) = (
         names(&eom.q),
@@ -61,6 +100,12 @@ pub fn write_eom(
                 r.join(", "),
                 p.join(", ")
             )?;
+            if !definitions.is_empty() {
+                writeln!(out, "\n# shared subexpressions")?;
+            }
+            for (name, def) in &definitions {
+                writeln!(out, "{name} = {def}")?;
+            }
             for ((key, _, title), m) in SECTIONS.iter().zip(matrices(eom)) {
                 writeln!(out, "\n# {title}, {} x {}", m.rows, m.cols)?;
                 for i in 0..m.rows {
@@ -70,7 +115,7 @@ pub fn write_eom(
                         } else {
                             format!("[{i}][{j}]")
                         };
-                        writeln!(out, "{key}{idx} = {}", ctx.print(m.get(i, j), Style::Text))?;
+                        writeln!(out, "{key}{idx} = {}", next())?;
                     }
                 }
             }
@@ -91,13 +136,17 @@ pub fn write_eom(
                     dynamic.join(" ")
                 )?;
             }
+            if !definitions.is_empty() {
+                writeln!(out, "# shared subexpressions (CSE)")?;
+            }
+            for (name, def) in &definitions {
+                writeln!(out, "{name} = {def}")?;
+            }
             for ((key, _, title), m) in SECTIONS.iter().zip(matrices(eom)) {
                 writeln!(out, "# {title}")?;
                 writeln!(out, "{key} = Matrix([")?;
-                for i in 0..m.rows {
-                    let row: Vec<String> = (0..m.cols)
-                        .map(|j| ctx.print(m.get(i, j), Style::Sympy))
-                        .collect();
+                for _ in 0..m.rows {
+                    let row: Vec<String> = (0..m.cols).map(|_| next()).collect();
                     writeln!(out, "    [{}],", row.join(", "))?;
                 }
                 writeln!(out, "])")?;
@@ -109,9 +158,7 @@ pub fn write_eom(
                 writeln!(out, "% {title}")?;
                 writeln!(out, "{sym} = \\begin{{bmatrix}}")?;
                 for i in 0..m.rows {
-                    let row: Vec<String> = (0..m.cols)
-                        .map(|j| ctx.print(m.get(i, j), Style::Latex))
-                        .collect();
+                    let row: Vec<String> = (0..m.cols).map(|_| next()).collect();
                     let end = if i + 1 < m.rows { " \\\\" } else { "" };
                     writeln!(out, "  {}{end}", row.join(" & "))?;
                 }

@@ -39,7 +39,7 @@ pub fn run(a: &EvalArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     }
     let cases = parse_input(&text)?;
     let (ctx, eom) = source::derive(&model, ui)?;
-    let ev = Evaluable::new(ctx, eom)?;
+    let ev = Evaluable::new(ctx, eom)?.with_default_inputs(model.input_defaults());
     let cases = cases
         .into_iter()
         .enumerate()
@@ -191,13 +191,25 @@ const EVALUATED: [FnKind; 9] = [
 /// interpreter, so `eval` checks exactly the programs the emitter writes.
 pub struct Evaluable {
     model: CompiledModel,
+    /// The `r` of a case that gives none: the model's `[inputs]` defaults.
+    default_inputs: Vec<f64>,
 }
 
 impl Evaluable {
     pub fn new(mut ctx: Context, eom: EquationsOfMotion) -> anyhow::Result<Evaluable> {
         let model = compile_only(&mut ctx, &eom, &EVALUATED)
             .map_err(|e| anyhow::anyhow!("cannot compile {}: {e}", eom.name))?;
-        Ok(Evaluable { model })
+        let default_inputs = vec![0.0; model.nr()];
+        Ok(Evaluable {
+            model,
+            default_inputs,
+        })
+    }
+
+    /// Use `r` (the model's `[inputs]` defaults) for cases that give no `r`.
+    pub fn with_default_inputs(mut self, r: Vec<f64>) -> Evaluable {
+        self.default_inputs = r;
+        self
     }
 
     /// Check a case against the model (lengths, names, finiteness) and fill in defaults.
@@ -218,8 +230,7 @@ impl Evaluable {
             }
             params[k] = v;
         }
-        let nr = m.nr();
-        let r = c.r.unwrap_or_else(|| vec![0.0; nr]);
+        let r = c.r.unwrap_or_else(|| self.default_inputs.clone());
         for (key, v, names) in [
             ("q", &c.q, &m.coordinates),
             ("u", &c.u, &m.speeds),

@@ -11,7 +11,9 @@ use anyhow::Context as _;
 use pydy_codegen::model::{Model, View};
 use pydy_runtime::ode::{Method, Stats};
 use pydy_runtime::scenario::{self, LqrDesign};
-use pydy_runtime::sim::Simulation;
+use pydy::driven::DrivenInputs;
+use pydy_codegen::model::InputLaw;
+use pydy_runtime::sim::{Simulation, energy_drift};
 use pydy_runtime::viz::{PointGeometry, SceneGeometry, ViewPlane, Visual, html, plot};
 use pydy_runtime::{System, Trajectory};
 use serde_json::json;
@@ -33,7 +35,8 @@ pub struct Run {
     pub method: &'static str,
 }
 
-/// Simulate `model` from its initial state (open or closed loop) over `[0, t_end]`.
+/// Simulate `model` from its initial state (open or closed loop) over `[0, t_end]`, its
+/// inputs driven by `[simulation.inputs]` (see [`run_with`]).
 pub fn run(
     model: &Model,
     sys: &dyn System,
@@ -42,8 +45,25 @@ pub fn run(
     points: usize,
     ui: &Ui,
 ) -> anyhow::Result<Run> {
+    let law = model.input_law(&[])?;
+    run_with(model, sys, closed, t_end, points, ui, &law)
+}
+
+/// [`run`] with the inputs of `law` ([`pydy::driven`]): driven inputs follow their
+/// expressions, the others are the `[inputs]` defaults in the open loop and the operating
+/// point's under LQR, whose feedback is added to them.
+pub fn run_with(
+    model: &Model,
+    sys: &dyn System,
+    closed: bool,
+    t_end: f64,
+    points: usize,
+    ui: &Ui,
+    law: &InputLaw,
+) -> anyhow::Result<Run> {
     let p = model.parameters();
     let mut x0 = model.initial_state(closed);
+    let nq = sys.nq();
     if sys.n_dependent_q() + sys.n_dependent_u() > 0 {
         // Dependent entries of the start are solved from the constraints (MODEL_FORMAT).
         let r0 = model.operating_point().r;
@@ -63,7 +83,11 @@ pub fn run(
         let sim = Simulation::linspace(0.0, t_end, points)
             .method(scenario::recommended_closed_loop_method())
             .tolerances(rtol, atol);
-        let (trajectory, stats) = scenario::closed_loop(sys, &p, &d, &x0, &sim)
+        let fb = d.feedback();
+        let base = fb.r_ref.clone();
+        let inputs = DrivenInputs::new(law.clone(), base, p.clone(), nq).with_feedback(fb);
+        let (trajectory, stats) = sim
+            .run(sys, &p, &x0, inputs)
             .with_context(|| format!("closed-loop simulation of {}", model.name))?;
         Ok(Run {
             trajectory,
@@ -77,13 +101,16 @@ pub fn run(
         let sim = Simulation::linspace(0.0, t_end, points)
             .method(Method::Dopri5)
             .tolerances(rtol, atol);
-        let ol = scenario::open_loop(sys, &p, &x0, &sim)
+        let inputs = DrivenInputs::new(law.clone(), model.input_defaults(), p.clone(), nq);
+        let (trajectory, stats) = sim
+            .run(sys, &p, &x0, inputs)
             .with_context(|| format!("open-loop simulation of {}", model.name))?;
+        let energy_drift = energy_drift(sys, &p, &trajectory);
         Ok(Run {
-            trajectory: ol.trajectory,
-            stats: ol.stats,
+            trajectory,
+            stats,
             design: None,
-            energy_drift: ol.energy_drift,
+            energy_drift,
             method: "dopri5",
         })
     }
@@ -161,6 +188,8 @@ pub fn scene_of<'a>(model: &Model, sys: &'a dyn System) -> anyhow::Result<impl S
 
 pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let model = source::load(&a.source, g, ui)?;
+    // Checked before anything runs or is written: a bad input expression is an input error.
+    let law = model.input_law(&a.inputs)?;
     let outputs: [(&str, &Option<PathBuf>); 5] = [
         ("--json", &a.json),
         ("--csv", &a.csv),
@@ -183,7 +212,7 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         None
     };
     let t0 = std::time::Instant::now();
-    let run = run(&model, sys.as_ref(), a.lqr, t_end, points, ui)?;
+    let run = run_with(&model, sys.as_ref(), a.lqr, t_end, points, ui, &law)?;
     ui.detail(&format!(
         "simulated {t_end} s in {:.1} ms: {} steps, {} rejected, {} rhs evaluations",
         t0.elapsed().as_secs_f64() * 1e3,

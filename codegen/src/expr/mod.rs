@@ -40,7 +40,7 @@ mod walk;
 pub use eval::{Evaluator, MissingValue};
 pub use func::{Func, Func2};
 pub use matrix::Matrix;
-pub use print::Style;
+pub use print::{SharedPrint, Style};
 pub use rational::Rational;
 
 use hash::FxHashMap;

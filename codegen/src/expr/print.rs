@@ -4,13 +4,32 @@
 //!   derivatives with primes (`q1'`), powers as `**`.
 //! * [`Style::Sympy`]: text that `sympy.sympify` parses back to the same expression, given
 //!   the symbols: dynamic symbols as `q1(t)`, derivatives as `Derivative(q1(t), (t, k))`,
-//!   rationals as `1/2` (SymPy parses integer division of literals as a `Rational`).
+//!   rationals as `Rational(1, 2)` (the printed matrices are Python source: `1/2` would
+//!   be the float `0.5` there), so the text is exact under `exec` and `sympify` alike.
 //! * [`Style::Latex`]: `\sin{\left(q_{1} \right)}`, `\dot{q}_{1}`, `\frac{…}{…}`.
 //!
 //! Printing is a tree walk, so its output grows with the *tree* size of an expression; it is
 //! meant for equations a person reads, not for code (the IR and the emitter handle that).
+//! [`Context::print_shared`] prints the DAG instead (the CSE'd form): every subexpression
+//! used more than once is named once (`x0`, `x1`, …, children before parents) and printed as
+//! its name wherever it is used, so the output is linear in the DAG's size;
+//! [`Context::tree_size`] says how large the plain form would be.
 
+use super::hash::FxHashMap;
 use super::{Context, ExprId, Func, Node, Rational};
+
+/// The names of the shared subexpressions being printed ([`Context::print_shared`]).
+type Shared = FxHashMap<ExprId, String>;
+
+/// The CSE'd form of some expressions: definitions `(name, text)` in dependency order, then
+/// the expressions themselves, in the order given.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SharedPrint {
+    /// `name = text` lines, each using only earlier names.
+    pub definitions: Vec<(String, String)>,
+    /// The printed roots.
+    pub roots: Vec<String>,
+}
 
 /// Output syntax.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -36,11 +55,81 @@ impl Context {
     /// Print `e` in the given style.
     pub fn print(&self, e: ExprId, style: Style) -> String {
         let mut s = String::new();
-        self.write(e, style, &mut s);
+        self.write(e, style, &Shared::default(), &mut s);
         s
     }
 
-    fn prec(&self, e: ExprId) -> Prec {
+    /// The number of nodes of the trees of `roots` (what [`Context::print`] walks), counted
+    /// up to `cap` (a DAG of depth d can stand for a tree of 2^d nodes).
+    pub fn tree_size(&self, roots: &[ExprId], cap: u64) -> u64 {
+        let mut size: FxHashMap<ExprId, u64> = FxHashMap::default();
+        for e in self.topo_order(roots) {
+            let n = self
+                .children(e)
+                .iter()
+                .fold(1u64, |acc, c| acc.saturating_add(size[c]))
+                .min(cap);
+            size.insert(e, n);
+        }
+        roots
+            .iter()
+            .fold(0u64, |acc, r| acc.saturating_add(size[r]))
+            .min(cap)
+    }
+
+    /// `roots` in the CSE'd form (see the module docs). Names are `x0`, `x1`, … unless the
+    /// context has a symbol of such a name; then a longer prefix (`xx0`, …) is used.
+    pub fn print_shared(&self, roots: &[ExprId], style: Style) -> SharedPrint {
+        let order = self.topo_order(roots);
+        let mut uses: FxHashMap<ExprId, u32> = FxHashMap::default();
+        for &r in roots {
+            *uses.entry(r).or_default() += 1;
+        }
+        for &e in &order {
+            for c in self.children(e) {
+                *uses.entry(c).or_default() += 1;
+            }
+        }
+        let shared: Vec<ExprId> = order
+            .into_iter()
+            .filter(|&e| uses[&e] > 1 && !self.prints_as_atom(e))
+            .collect();
+        let mut prefix = String::from("x");
+        while (0..shared.len()).any(|k| self.lookup_symbol(&format!("{prefix}{k}")).is_some()) {
+            prefix.push('x');
+        }
+        let mut names = Shared::default();
+        let mut definitions = Vec::with_capacity(shared.len());
+        for (k, &e) in shared.iter().enumerate() {
+            let mut text = String::new();
+            self.write_node(e, style, &names, &mut text);
+            let name = format!("{prefix}{k}");
+            names.insert(e, name.clone());
+            definitions.push((name, text));
+        }
+        let roots = roots
+            .iter()
+            .map(|&r| {
+                let mut text = String::new();
+                self.write(r, style, &names, &mut text);
+                text
+            })
+            .collect();
+        SharedPrint { definitions, roots }
+    }
+
+    /// Numbers, symbols, `t` and `pi`: never worth a name.
+    fn prints_as_atom(&self, e: ExprId) -> bool {
+        matches!(
+            self.node(e),
+            Node::Num(_) | Node::Sym(_) | Node::Dyn { .. } | Node::Time
+        ) || self.is_pi(e)
+    }
+
+    fn prec(&self, e: ExprId, shared: &Shared) -> Prec {
+        if shared.contains_key(&e) {
+            return Prec::Atom;
+        }
         match self.node(e) {
             Node::Add { .. } => Prec::Add,
             Node::Mul { coeff, factors } => {
@@ -63,21 +152,21 @@ impl Context {
         }
     }
 
-    fn write_paren(&self, e: ExprId, min: Prec, style: Style, out: &mut String) {
-        if self.prec(e) < min {
+    fn write_paren(&self, e: ExprId, min: Prec, style: Style, sh: &Shared, out: &mut String) {
+        if self.prec(e, sh) < min {
             out.push_str(if style == Style::Latex {
                 "\\left("
             } else {
                 "("
             });
-            self.write(e, style, out);
+            self.write(e, style, sh, out);
             out.push_str(if style == Style::Latex {
                 "\\right)"
             } else {
                 ")"
             });
         } else {
-            self.write(e, style, out);
+            self.write(e, style, sh, out);
         }
     }
 
@@ -112,12 +201,23 @@ impl Context {
                 out.push('-');
             }
             out.push_str(&format!("\\frac{{{}}}{{{}}}", r.numer().abs(), r.denom()));
+        } else if style == Style::Sympy {
+            out.push_str(&format!("Rational({}, {})", r.numer(), r.denom()));
         } else {
             out.push_str(&format!("{}/{}", r.numer(), r.denom()));
         }
     }
 
-    fn write(&self, e: ExprId, style: Style, out: &mut String) {
+    /// `e`, or its name if it is shared.
+    fn write(&self, e: ExprId, style: Style, sh: &Shared, out: &mut String) {
+        match sh.get(&e) {
+            Some(name) => out.push_str(name),
+            None => self.write_node(e, style, sh, out),
+        }
+    }
+
+    /// `e` itself (its children by name where shared).
+    fn write_node(&self, e: ExprId, style: Style, sh: &Shared, out: &mut String) {
         match self.node(e) {
             Node::Num(r) => self.write_rational(*r, style, out),
             Node::Sym(s) => self.write_symbol(self.symbol_name(*s), style, out),
@@ -171,7 +271,7 @@ impl Context {
                         out.push_str(if neg { " - " } else { " + " });
                     }
                     first = false;
-                    self.write_term(c.abs(), t, style, out);
+                    self.write_term(c.abs(), t, style, sh, out);
                 }
                 if !constant.is_zero() {
                     out.push_str(if constant.is_negative() { " - " } else { " + " });
@@ -182,7 +282,7 @@ impl Context {
                 if coeff.is_negative() {
                     out.push('-');
                 }
-                self.write_product(coeff.abs(), factors, style, out);
+                self.write_product(coeff.abs(), factors, style, sh, out);
             }
             Node::Fun(..) if self.is_pi(e) => out.push_str(match style {
                 Style::Latex => "\\pi",
@@ -196,9 +296,9 @@ impl Context {
                         out.push('(');
                     }
                 }
-                self.write(*a, style, out);
+                self.write(*a, style, sh, out);
                 out.push_str(", ");
-                self.write(*b, style, out);
+                self.write(*b, style, sh, out);
                 out.push_str(if style == Style::Latex {
                     " \\right)}"
                 } else {
@@ -216,18 +316,18 @@ impl Context {
                     Style::Latex => {
                         if *f == Func::Sqrt {
                             out.push_str("\\sqrt{");
-                            self.write(*a, style, out);
+                            self.write(*a, style, sh, out);
                             out.push('}');
                         } else {
                             out.push_str(&format!("\\{name}{{\\left("));
-                            self.write(*a, style, out);
+                            self.write(*a, style, sh, out);
                             out.push_str(" \\right)}");
                         }
                     }
                     _ => {
                         out.push_str(name);
                         out.push('(');
-                        self.write(*a, style, out);
+                        self.write(*a, style, sh, out);
                         out.push(')');
                     }
                 }
@@ -237,12 +337,12 @@ impl Context {
     }
 
     /// `c · t` for `c > 0`, `t` a monomial.
-    fn write_term(&self, c: Rational, t: ExprId, style: Style, out: &mut String) {
+    fn write_term(&self, c: Rational, t: ExprId, style: Style, sh: &Shared, out: &mut String) {
         match self.node(t) {
-            Node::Mul { coeff, factors } if coeff.is_one() => {
-                self.write_product(c, factors, style, out)
+            Node::Mul { coeff, factors } if coeff.is_one() && !sh.contains_key(&t) => {
+                self.write_product(c, factors, style, sh, out)
             }
-            _ => self.write_product(c, &[(t, 1)], style, out),
+            _ => self.write_product(c, &[(t, 1)], style, sh, out),
         }
     }
 
@@ -252,6 +352,7 @@ impl Context {
         c: Rational,
         factors: &[(ExprId, i32)],
         style: Style,
+        sh: &Shared,
         out: &mut String,
     ) {
         let num: Vec<(ExprId, i32)> = factors.iter().copied().filter(|f| f.1 > 0).collect();
@@ -265,37 +366,48 @@ impl Context {
         let cd = Rational::int(c.denom());
         if style == Style::Latex && (!den.is_empty() || !cd.is_one()) {
             out.push_str("\\frac{");
-            self.write_factors(cn, &num, style, out);
+            self.write_factors(cn, &num, style, sh, out);
             out.push_str("}{");
-            self.write_factors(cd, &den, style, out);
+            self.write_factors(cd, &den, style, sh, out);
             out.push('}');
             return;
         }
         if style != Style::Latex && !cd.is_one() {
             // Write the rational coefficient as one literal, e.g. 3/2*x.
             let mut f = String::new();
-            self.write_factors(Rational::ONE, &num, style, &mut f);
-            out.push_str(&format!("{}/{}", cn.numer(), cd.numer()));
+            self.write_factors(Rational::ONE, &num, style, sh, &mut f);
+            if style == Style::Sympy {
+                out.push_str(&format!("Rational({}, {})", cn.numer(), cd.numer()));
+            } else {
+                out.push_str(&format!("{}/{}", cn.numer(), cd.numer()));
+            }
             if !num.is_empty() {
                 out.push('*');
                 out.push_str(&f);
             }
         } else {
-            self.write_factors(cn, &num, style, out);
+            self.write_factors(cn, &num, style, sh, out);
         }
         if !den.is_empty() {
             out.push('/');
             if den.len() == 1 && den[0].1 == 1 {
-                self.write_paren(den[0].0, Prec::Atom, style, out);
+                self.write_paren(den[0].0, Prec::Atom, style, sh, out);
             } else {
                 out.push('(');
-                self.write_factors(Rational::ONE, &den, style, out);
+                self.write_factors(Rational::ONE, &den, style, sh, out);
                 out.push(')');
             }
         }
     }
 
-    fn write_factors(&self, c: Rational, fs: &[(ExprId, i32)], style: Style, out: &mut String) {
+    fn write_factors(
+        &self,
+        c: Rational,
+        fs: &[(ExprId, i32)],
+        style: Style,
+        sh: &Shared,
+        out: &mut String,
+    ) {
         let sep = if style == Style::Latex { " " } else { "*" };
         let mut first = true;
         if !c.is_one() || fs.is_empty() {
@@ -308,9 +420,9 @@ impl Context {
             }
             first = false;
             if k == 1 {
-                self.write_paren(b, Prec::Mul, style, out);
+                self.write_paren(b, Prec::Mul, style, sh, out);
             } else {
-                self.write_paren(b, Prec::Atom, style, out);
+                self.write_paren(b, Prec::Atom, style, sh, out);
                 if style == Style::Latex {
                     out.push_str(&format!("^{{{k}}}"));
                 } else {

@@ -424,6 +424,7 @@ fn validate_doc(
     let mut ctx = Context::new();
     let mut b = build(&mut ctx, *src, doc)?;
     super::check::check(&mut ctx, src, doc, &b, values)?;
+    super::drive::check(&mut ctx, *src, doc, &b, &names)?;
     let nx = b.q.len() + b.u.len();
     let controller = sections::controller(src, doc.controller.as_ref(), nx, b.inputs.len())?;
     let sim = doc.simulation.as_ref().map(|s| s.get_ref());

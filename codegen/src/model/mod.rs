@@ -32,6 +32,7 @@
 mod api;
 mod check;
 mod derive;
+mod drive;
 mod error;
 mod ident;
 mod lower;
@@ -51,6 +52,7 @@ mod value;
 mod values;
 
 pub use api::Model;
+pub use drive::InputLaw;
 pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,
 };

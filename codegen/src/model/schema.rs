@@ -317,6 +317,10 @@ pub(crate) struct SimulationDecl {
     pub q0: Option<Spanned<StateSpec>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub u0: Option<Spanned<StateSpec>>,
+    /// `[simulation.inputs]`: inputs as expressions of `t`, `q`, `u` and parameters (PyDy's
+    /// "specified" functions) for `simulate`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<Spanned<Ordered<NumOrExpr>>>,
     /// `[simulation.lqr]`: the start of the closed loop (`simulate --lqr`), if different.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lqr: Option<Spanned<StartDecl>>,

@@ -53,17 +53,24 @@ pub(super) fn check_masses(c: &Constants<'_>, doc: &Doc) -> Result<(), ModelErro
     Ok(())
 }
 
-/// The operating point's `q`, `u`, `r` at the values of `c` (zeros where not given).
+/// The `[inputs]` defaults, in file order: the inputs' values wherever none is given.
+pub(super) fn input_defaults(doc: &Doc) -> Vec<f64> {
+    doc.inputs.as_ref().map_or(vec![], |t| {
+        t.get_ref().0.iter().map(|(_, v)| *v.get_ref()).collect()
+    })
+}
+
+/// The operating point's `q`, `u`, `r` at the values of `c`: `q` and `u` are 0 where not
+/// given, `r` its `[inputs]` default.
 pub(super) fn operating_point(c: &Constants<'_>, doc: &Doc) -> Result<OperatingPoint, ModelError> {
     let c_n = doc.coordinates.get_ref();
     let s_n = doc.speeds.get_ref();
     let nq = c_n.independent.len() + c_n.dependent.len();
     let nu = s_n.independent.len() + s_n.dependent.len();
-    let nr = doc.inputs.as_ref().map_or(0, |t| t.get_ref().0.len());
     let mut op = OperatingPoint {
         q: vec![0.0; nq],
         u: vec![0.0; nu],
-        r: vec![0.0; nr],
+        r: input_defaults(doc),
     };
     if let Some(o) = &doc.operating_point {
         let o = o.get_ref();
@@ -213,9 +220,16 @@ impl Model {
             OperatingPoint {
                 q: vec![0.0; self.nq()],
                 u: vec![0.0; self.nu()],
-                r: vec![0.0; self.nr()],
+                r: input_defaults(&self.doc),
             }
         })
+    }
+
+    /// The `[inputs]` defaults in `INPUTS` order: the inputs' values wherever none is given
+    /// (an `eval` case without `r`, an operating point that leaves an input out, the inputs
+    /// of a simulation that `[simulation.inputs]` does not drive).
+    pub fn input_defaults(&self) -> Vec<f64> {
+        input_defaults(&self.doc)
     }
 
     /// `[simulation]` with every default filled in, at the current parameter values.
