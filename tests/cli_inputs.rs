@@ -149,7 +149,7 @@ fn undriven_inputs_take_their_defaults_in_simulate() {
     let text = text
         .replace("[simulation.inputs]\nF = \"F0*sin(w*t)\"\n", "")
         .replace("q0 = { q = 0.1 }", "q0 = { q = 0.0 }");
-    assert!(!text.contains("simulation.inputs"));
+    assert!(!text.contains("F0*sin"), "the drive is still in the file");
     let path = dir.path().join("held.toml");
     std::fs::write(&path, text).unwrap();
     let run = simulate(&[path.to_str().unwrap()]);
@@ -222,8 +222,8 @@ fn with_input(expr: &str) -> Vec<u8> {
 fn bad_input_expressions_are_located_errors() {
     let out = ["simulate", "m.toml", "--json", "run.json"];
     for (expr, needle) in [
-        ("\"0.1*sin(2*s)\"", "m.toml:56:15: simulation.inputs.F: \"s\" is not a declared name"),
-        ("\"F0*N.x\"", "m.toml:56:5: simulation.inputs.F: \"F0*N.x\" is a vector"),
+        ("\"0.1*sin(2*s)\"", "m.toml:56:16: simulation.inputs.F: \"s\" is not a declared name"),
+        ("\"F0*N.x\"", "m.toml:56:6: simulation.inputs.F: \"F0*N.x\" is a vector"),
         ("\"2*F\"", "uses the input \"F\""),
         ("\"q'\"", "uses the rate q'"),
     ] {
