@@ -115,7 +115,12 @@ impl Controller for DrivenInputs {
             let mut jac = std::mem::take(&mut self.jac);
             let mut scratch = std::mem::take(&mut self.scratch);
             jac.resize(self.law.driven.len() * nx, 0.0);
-            interpret_into(&self.law.jacobian_x, &self.args(t, x), &mut scratch, &mut jac);
+            interpret_into(
+                &self.law.jacobian_x,
+                &self.args(t, x),
+                &mut scratch,
+                &mut jac,
+            );
             for (k, &i) in self.law.driven.iter().enumerate() {
                 for j in 0..nx {
                     out[i * nx + j] += jac[k * nx + j];
@@ -139,10 +144,60 @@ impl Controller for DrivenInputs {
             ));
         }
         match &self.feedback {
-            Some(fb) if fb.x_ref.len() != nx || fb.k.len() != nr * nx => Err(format!(
-                "driven inputs: the feedback is not {nr} × {nx}"
-            )),
+            Some(fb) if fb.x_ref.len() != nx || fb.k.len() != nr * nx => {
+                Err(format!("driven inputs: the feedback is not {nr} × {nx}"))
+            }
             _ => Ok(()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pydy_codegen::model::Model;
+
+    /// `∂r/∂x` of a state-dependent driven input, with and without a feedback, equals
+    /// central differences of `r(t, x)` (step 1e-6 on O(1) values: truncation ~1e-12,
+    /// rounding ~1e-10, so 1e-8 separates a right Jacobian from a wrong one).
+    #[test]
+    fn jacobian_matches_central_differences() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/forced_oscillator.toml");
+        let model = Model::from_file(path).unwrap();
+        let law = model
+            .input_law(&[("F".into(), "-2*q*u + sin(t)*q**2 + F0".into())])
+            .unwrap();
+        assert!(law.state_dependent);
+        let p = model.parameters();
+        let fb = LinearFeedback::new(vec![0.7, -0.3], vec![0.1, 0.0]);
+        for with_fb in [false, true] {
+            let mut c = DrivenInputs::new(law.clone(), vec![0.4], p.clone(), 1);
+            if with_fb {
+                c = c.with_feedback(fb.clone());
+            }
+            let (t, x) = (0.7, [0.3, -0.8]);
+            let mut r = [0.0];
+            c.control(t, &x, &mut r);
+            let want = -2.0 * 0.3 * -0.8 + t.sin() * 0.09 + 0.5;
+            let fbv = if with_fb {
+                0.7 * (0.1 - 0.3) - 0.3 * 0.8
+            } else {
+                0.0
+            };
+            assert!((r[0] - want - fbv).abs() < 1e-15, "{r:?}");
+            let mut jac = [0.0; 2];
+            assert!(c.jacobian_x(t, &x, &mut jac));
+            for j in 0..2 {
+                let h = 1e-6;
+                let (mut xp, mut xm) = (x, x);
+                xp[j] += h;
+                xm[j] -= h;
+                let (mut rp, mut rm) = ([0.0], [0.0]);
+                c.control(t, &xp, &mut rp);
+                c.control(t, &xm, &mut rm);
+                let fd = (rp[0] - rm[0]) / (2.0 * h);
+                assert!((jac[j] - fd).abs() < 1e-8, "{with_fb} {j}: {jac:?} vs {fd}");
+            }
         }
     }
 }

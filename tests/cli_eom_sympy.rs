@@ -87,7 +87,10 @@ fn check(
     });
     let cases_path = dir.join(format!("{name}.json"));
     std::fs::write(&cases_path, data.to_string()).unwrap();
-    let checker = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/check_eom_sympy.py");
+    let checker = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/python/check_eom_sympy.py"
+    );
     let out = std::process::Command::new("python3")
         .arg(checker)
         .arg(&script)
@@ -113,7 +116,14 @@ fn seed_round_trips_plain_and_cse() {
     }
     let dir = Scratch::new("eom-sympy-seed");
     let (m, src) = (Model::cart_pendulum(2), ["--links", "2"]);
-    check(dir.path(), &m, &src, &["--cse", "never"], &["--exec"], "plain");
+    check(
+        dir.path(),
+        &m,
+        &src,
+        &["--cse", "never"],
+        &["--exec"],
+        "plain",
+    );
     let plain = dir.path().join("plain.py");
     let plain = plain.to_str().unwrap();
     let flags = ["--same-as", plain];

@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{Scratch, fails_with, json, run, rows};
+use common::{Scratch, fails_with, json, rows, run};
 use serde_json::Value;
 
 const MODEL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/models/forced_oscillator.toml");
@@ -201,7 +201,10 @@ fn eval_and_linearize_use_the_input_defaults() {
     assert_ne!(case(None), case(Some(0.0)));
     // u' = (F - k q - c u) / m at the default F.
     let f = common::flat(&case(None)["cases"][0]["forcing"]);
-    assert!((f[0] - (0.4 - 4.0 * 0.3 + 0.4 * 0.2)).abs() < 1e-15, "{f:?}");
+    assert!(
+        (f[0] - (0.4 - 4.0 * 0.3 + 0.4 * 0.2)).abs() < 1e-15,
+        "{f:?}"
+    );
     let r = run(&["linearize", MODEL], "");
     assert_eq!(r.code, 0, "{}", r.stderr);
     let lin = json(&r.stdout);
@@ -222,8 +225,14 @@ fn with_input(expr: &str) -> Vec<u8> {
 fn bad_input_expressions_are_located_errors() {
     let out = ["simulate", "m.toml", "--json", "run.json"];
     for (expr, needle) in [
-        ("\"0.1*sin(2*s)\"", "m.toml:56:16: simulation.inputs.F: \"s\" is not a declared name"),
-        ("\"F0*N.x\"", "m.toml:56:6: simulation.inputs.F: \"F0*N.x\" is a vector"),
+        (
+            "\"0.1*sin(2*s)\"",
+            "m.toml:56:16: simulation.inputs.F: \"s\" is not a declared name",
+        ),
+        (
+            "\"F0*N.x\"",
+            "m.toml:56:6: simulation.inputs.F: \"F0*N.x\" is a vector",
+        ),
         ("\"2*F\"", "uses the input \"F\""),
         ("\"q'\"", "uses the rate q'"),
     ] {
@@ -239,10 +248,16 @@ fn bad_input_expressions_are_located_errors() {
     );
     let ok = with_input("\"0\"");
     for (flag, needle) in [
-        ("G=1", "--input:1:1: --input G: \"G\" is not an input of this model"),
+        (
+            "G=1",
+            "--input:1:1: --input G: \"G\" is not an input of this model",
+        ),
         ("F", "is not NAME=EXPR"),
         ("=1", "is not NAME=EXPR"),
-        ("F=sin(x)", "--input:1:3: --input F: \"x\" is not a declared name"),
+        (
+            "F=sin(x)",
+            "--input:1:3: --input F: \"x\" is not a declared name",
+        ),
     ] {
         let mut args = out.to_vec();
         args.extend(["--input", flag]);

@@ -55,7 +55,9 @@ fn printed(ctx: &Context, eom: &EquationsOfMotion, style: Style, cse: Cse) -> Sh
     let shared = match cse {
         Cse::Always => style != Style::Latex,
         Cse::Never => false,
-        Cse::Auto => style != Style::Latex && ctx.tree_size(&all, CSE_TREE_NODES + 1) > CSE_TREE_NODES,
+        Cse::Auto => {
+            style != Style::Latex && ctx.tree_size(&all, CSE_TREE_NODES + 1) > CSE_TREE_NODES
+        }
     };
     if shared {
         ctx.print_shared(&all, style)

@@ -501,8 +501,14 @@ mod tests {
         let (name, def) = &p.definitions[0];
         assert_eq!(name, "xx0");
         assert!(def == "m + sin(q(t))" || def == "sin(q(t)) + m", "{def}");
-        assert!(p.roots[0].contains("xx0") && !p.roots[0].contains("sin"), "{p:?}");
-        assert!(p.roots[1].contains("xx0") && !p.roots[1].contains("sin"), "{p:?}");
+        assert!(
+            p.roots[0].contains("xx0") && !p.roots[0].contains("sin"),
+            "{p:?}"
+        );
+        assert!(
+            p.roots[1].contains("xx0") && !p.roots[1].contains("sin"),
+            "{p:?}"
+        );
         assert_eq!(p.roots[2], "xx0");
         assert_eq!(c.tree_size(&[e1, e2], u64::MAX), 2 * (1 + 1 + 4));
         assert_eq!(c.tree_size(&[e1, e2], 5), 5);
