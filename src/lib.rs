@@ -6,6 +6,7 @@
 
 pub mod analysis;
 pub mod events;
+pub mod driven;
 mod interpreted;
 
 pub use interpreted::InterpretedModel;

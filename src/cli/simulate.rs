@@ -11,11 +11,12 @@ use super::source;
 use super::system::runnable;
 use super::ui::Ui;
 use anyhow::Context as _;
+use pydy::driven::DrivenInputs;
 use pydy::events::CompiledEvents;
-use pydy_codegen::model::{Model, View};
+use pydy_codegen::model::{InputLaw, Model, View};
 use pydy_runtime::ode::{Method, Stats};
 use pydy_runtime::scenario::{self, LqrDesign};
-use pydy_runtime::sim::{ConstantInput, EventHit, Events, Simulation, energy_drift};
+use pydy_runtime::sim::{EventHit, Events, Simulation, energy_drift};
 use pydy_runtime::viz::{PointGeometry, SceneGeometry, ViewPlane, Visual, html, plot};
 use pydy_runtime::{System, Trajectory};
 use serde_json::json;
@@ -53,7 +54,8 @@ pub struct RunOptions<'a> {
     pub events: Option<&'a CompiledEvents>,
 }
 
-/// Simulate `model` from its initial state (open or closed loop) over `[0, t_end]`.
+/// Simulate `model` from its initial state (open or closed loop) over `[0, t_end]`, its
+/// inputs driven by `[simulation.inputs]` (see [`run_with`]).
 pub fn run(
     model: &Model,
     sys: &dyn System,
@@ -62,6 +64,7 @@ pub fn run(
     points: usize,
     ui: &Ui,
 ) -> anyhow::Result<Run> {
+    let law = model.input_law(&[])?;
     run_with(
         model,
         sys,
@@ -69,10 +72,13 @@ pub fn run(
         (t_end, points),
         ui,
         &RunOptions::default(),
+        &law,
     )
 }
 
-/// [`run`] with a chosen integrator and events.
+/// [`run`] with a chosen integrator, events, and the inputs of `law` ([`pydy::driven`]):
+/// driven inputs follow their expressions, the others are the `[inputs]` defaults in the
+/// open loop and the operating point's under LQR, whose feedback is added to them.
 pub fn run_with(
     model: &Model,
     sys: &dyn System,
@@ -80,9 +86,11 @@ pub fn run_with(
     (t_end, points): (f64, usize),
     ui: &Ui,
     opts: &RunOptions<'_>,
+    law: &InputLaw,
 ) -> anyhow::Result<Run> {
     let p = model.parameters();
     let mut x0 = model.initial_state(closed);
+    let nq = sys.nq();
     if sys.n_dependent_q() + sys.n_dependent_u() > 0 {
         // Dependent entries of the start are solved from the constraints (MODEL_FORMAT).
         let r0 = model.operating_point().r;
@@ -109,8 +117,11 @@ pub fn run_with(
         let sim = Simulation::linspace(0.0, t_end, points)
             .method(method)
             .tolerances(rtol, atol);
+        let fb = d.feedback();
+        let base = fb.r_ref.clone();
+        let inputs = DrivenInputs::new(law.clone(), base, p.clone(), nq).with_feedback(fb);
         let (trajectory, stats, events) = sim
-            .run_with_events(sys, &p, &x0, d.feedback(), detector())
+            .run_with_events(sys, &p, &x0, inputs, detector())
             .with_context(|| format!("closed-loop simulation of {}", model.name))?;
         let outputs = Track::of_run(sys, &p, &trajectory, Some(&d));
         Ok(Run {
@@ -128,9 +139,9 @@ pub fn run_with(
         let sim = Simulation::linspace(0.0, t_end, points)
             .method(method)
             .tolerances(rtol, atol);
-        let r = ConstantInput(vec![0.0; sys.nr()]);
+        let inputs = DrivenInputs::new(law.clone(), model.input_defaults(), p.clone(), nq);
         let (trajectory, stats, events) = sim
-            .run_with_events(sys, &p, &x0, r, detector())
+            .run_with_events(sys, &p, &x0, inputs, detector())
             .with_context(|| format!("open-loop simulation of {}", model.name))?;
         let outputs = Track::of_run(sys, &p, &trajectory, None);
         let energy_drift = energy_drift(sys, &p, &trajectory);
@@ -231,6 +242,8 @@ pub fn outputs_plot_path(p: &std::path::Path) -> Option<PathBuf> {
 
 pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let model = source::load(&a.source, g, ui)?;
+    // Checked before anything runs or is written: a bad input expression is an input error.
+    let law = model.input_law(&a.inputs)?;
     let outputs: [(&str, &Option<PathBuf>); 5] = [
         ("--json", &a.json),
         ("--csv", &a.csv),
@@ -277,7 +290,7 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         events: Some(&compiled),
     };
     let t0 = std::time::Instant::now();
-    let run = run_with(&model, sys.as_ref(), a.lqr, (t_end, points), ui, &opts)?;
+    let run = run_with(&model, sys.as_ref(), a.lqr, (t_end, points), ui, &opts, &law)?;
     ui.detail(&format!(
         "simulated {t_end} s in {:.1} ms: {} steps, {} rejected, {} rhs evaluations",
         t0.elapsed().as_secs_f64() * 1e3,

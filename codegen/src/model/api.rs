@@ -479,6 +479,7 @@ fn validate_doc(src: &Src<'_>, doc: &Doc, values: &[f64]) -> Result<Validated, M
         .map(|f| f.get_ref().name.get_ref().clone())
         .collect();
     let (warnings, rates_consistent) = check_rates(&mut ctx, src, &mut b, &frame_names, values);
+    super::drive::check(&mut ctx, *src, doc, &b, &names)?;
     let nx = b.q.len() + b.u.len();
     let state_names: Vec<(String, bool)> = {
         let (c, s) = (doc.coordinates.get_ref(), doc.speeds.get_ref());

@@ -34,6 +34,7 @@ mod ang_vel;
 mod api;
 mod check;
 mod derive;
+mod drive;
 mod error;
 mod events;
 mod expressions;
@@ -61,6 +62,7 @@ pub use crate::ident::{
 };
 pub use ang_vel::ModelWarning;
 pub use api::Model;
+pub use drive::InputLaw;
 pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,
 };

@@ -65,6 +65,8 @@ pub(crate) struct SetAngVel {
     pub omega: Vector,
     /// The `ang_vel` string's span.
     pub span: Range<usize>,
+    /// Every frame, by declaration order (0 = the inertial frame).
+    pub frames: Vec<FrameId>,
 }
 
 /// The tables an expression is evaluated against, filled as the model is read.
@@ -599,6 +601,7 @@ fn build_pass(
         inputs,
         q,
         u,
+        frames,
         ..
     } = l.tab;
     Ok(Built {
@@ -622,5 +625,6 @@ fn build_pass(
         outputs,
         set_ang_vels: l.set_ang_vels,
         events,
+        frames,
     })
 }
