@@ -163,6 +163,7 @@ impl Model {
     fn general(text: String, path: &str) -> Result<Model, ModelError> {
         let src = Src { path, text: &text };
         let doc: Doc = toml::from_str(&text).map_err(|e| schema_error(&src, &e))?;
+        let doc = super::joints::expand(&src, doc)?;
         let values: Vec<f64> = doc.parameters.as_ref().map_or(vec![], |p| {
             p.get_ref().0.iter().map(|(_, v)| *v.get_ref()).collect()
         });

@@ -34,6 +34,7 @@ mod check;
 mod derive;
 mod error;
 mod ident;
+mod joints;
 mod lower;
 mod parse;
 mod raw;

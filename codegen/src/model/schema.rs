@@ -1,6 +1,7 @@
 //! The general model file as written (MODEL_FORMAT.md): serde structs with spans, before
 //! validation. The same structs serialize back to TOML (`pydy-gen expand`).
 
+pub(crate) use super::joints::{ActuatorDecl, JointDecl};
 use super::raw::RawController;
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::ser::{SerializeMap, Serializer};
@@ -127,6 +128,11 @@ impl Serialize for StateSpec {
     }
 }
 
+/// A section left out (span `0..0`, which no table of a file can have: `name` comes first).
+fn missing<T: Default>() -> Spanned<T> {
+    Spanned::new(0..0, T::default())
+}
+
 fn is_empty<T>(v: &[T]) -> bool {
     v.is_empty()
 }
@@ -148,8 +154,13 @@ pub(crate) struct Doc {
     pub parameters: Option<Spanned<Ordered<f64>>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub inputs: Option<Spanned<Ordered<f64>>>,
+    /// Optional only in a document with joints (which declare their own coordinates);
+    /// [`super::joints::expand`] refuses a document without it otherwise.
+    #[serde(default = "missing")]
     pub coordinates: Spanned<NameLists>,
+    #[serde(default = "missing")]
     pub speeds: Spanned<NameLists>,
+    #[serde(default = "missing")]
     pub kinematics: Spanned<Kinematics>,
     #[serde(default, skip_serializing_if = "is_empty")]
     pub frames: Vec<Spanned<FrameDecl>>,
@@ -161,6 +172,13 @@ pub(crate) struct Doc {
     pub bodies: Vec<Spanned<BodyDecl>>,
     #[serde(default, skip_serializing_if = "is_empty")]
     pub loads: Vec<Spanned<LoadDecl>>,
+    /// `[[joints]]` (SymPy's joints): expanded into frames, points and kinematics before
+    /// anything else reads the document ([`super::joints::expand`]).
+    #[serde(default, skip_serializing_if = "is_empty")]
+    pub joints: Vec<Spanned<JointDecl>>,
+    /// `[[actuators]]` (SymPy's actuators): expanded into loads.
+    #[serde(default, skip_serializing_if = "is_empty")]
+    pub actuators: Vec<Spanned<ActuatorDecl>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub constraints: Option<Spanned<ConstraintsDecl>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -174,7 +192,7 @@ pub(crate) struct Doc {
 }
 
 /// `[coordinates]` / `[speeds]`.
-#[derive(Deserialize, Serialize, Debug, Clone, PartialEq)]
+#[derive(Deserialize, Serialize, Debug, Clone, PartialEq, Default)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct NameLists {
     pub independent: Vec<Spanned<String>>,
@@ -183,7 +201,7 @@ pub(crate) struct NameLists {
 }
 
 /// `[kinematics]`.
-#[derive(Deserialize, Serialize, Debug, Clone, PartialEq)]
+#[derive(Deserialize, Serialize, Debug, Clone, PartialEq, Default)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct Kinematics {
     pub equations: Vec<Expr>,
@@ -232,7 +250,9 @@ pub(crate) struct PointDecl {
 #[serde(deny_unknown_fields)]
 pub(crate) struct ParticleDecl {
     pub name: Spanned<String>,
-    pub point: Spanned<String>,
+    /// Default (as SymPy's `Particle(name)`): a point `<name>_masscenter` of its own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point: Option<Spanned<String>>,
     pub mass: Expr,
 }
 
@@ -261,8 +281,12 @@ pub(crate) struct InertiaDecl {
 #[serde(deny_unknown_fields)]
 pub(crate) struct BodyDecl {
     pub name: Spanned<String>,
-    pub masscenter: Spanned<String>,
-    pub frame: Spanned<String>,
+    /// Default (as SymPy's `RigidBody(name)`): a point `<name>_masscenter` of its own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub masscenter: Option<Spanned<String>>,
+    /// Default: a frame `<name>_frame` of its own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<Spanned<String>>,
     pub mass: Expr,
     pub inertia: Spanned<InertiaDecl>,
     #[serde(default, skip_serializing_if = "Option::is_none")]

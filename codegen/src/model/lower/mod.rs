@@ -303,6 +303,21 @@ pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError>
     Ok(names)
 }
 
+/// A body's frame or point; [`super::joints::expand`] gives every body its own before
+/// lowering, so a missing one is a document that skipped the expansion.
+fn own<'d>(
+    v: &'d Option<Spanned<String>>,
+    body: &Spanned<String>,
+) -> Result<&'d Spanned<String>, ModelError> {
+    v.as_ref().ok_or_else(|| {
+        ModelError::whole_file(
+            body.get_ref(),
+            ModelErrorKind::Schema,
+            "a body without its frame or point reached the lowering unexpanded",
+        )
+    })
+}
+
 /// Build the whole system of `doc` in `ctx`.
 pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built, ModelError> {
     let names = declare_all(&src, doc)?;
@@ -370,7 +385,7 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
     for (i, p) in doc.particles.iter().enumerate() {
         let p = p.get_ref();
         let what = format!("particles[{i}] {}", quote(p.name.get_ref()));
-        let point = l.point_ref(&p.point, &format!("{what} point"))?;
+        let point = l.point_ref(own(&p.point, &p.name)?, &format!("{what} point"))?;
         let mass = l.scalar(&p.mass, &format!("{what} mass"), Allow::Constants)?;
         bodies.push(Body::Particle(Particle {
             name: p.name.get_ref().clone(),
@@ -381,8 +396,8 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
     for (i, b) in doc.bodies.iter().enumerate() {
         let b = b.get_ref();
         let what = format!("bodies[{i}] {}", quote(b.name.get_ref()));
-        let masscenter = l.point_ref(&b.masscenter, &format!("{what} masscenter"))?;
-        let frame = l.frame_ref(&b.frame, &format!("{what} frame"))?;
+        let masscenter = l.point_ref(own(&b.masscenter, &b.name)?, &format!("{what} masscenter"))?;
+        let frame = l.frame_ref(own(&b.frame, &b.name)?, &format!("{what} frame"))?;
         let mass = l.scalar(&b.mass, &format!("{what} mass"), Allow::Constants)?;
         let ine = b.inertia.get_ref();
         let iframe = match &ine.frame {
