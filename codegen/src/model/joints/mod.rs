@@ -279,7 +279,7 @@ fn check_tree(
             if at == *d.child.get_ref() || path.len() > joints.len() + 2 {
                 path.reverse();
                 return Err(src.at(
-                    &j.span(),
+                    &d.parent.span(),
                     ModelErrorKind::Value,
                     format!(
                         "joint {}: the joints form a cycle ({}) that no body connects to the \
