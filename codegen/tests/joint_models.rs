@@ -178,3 +178,42 @@ fn double_pendulum_matches_sympys_closed_form() {
         assert!(rel_err(&v[1], &ff) < 1e-13, "{:?}", v[1]);
     }
 }
+
+/// The Rust builder (`model::builder`, SymPy's `System` shape) writes the same model as the
+/// shipped file of SymPy's System example: the same names in the same order and the same
+/// equations (bit-identical values: the same document, up to its `[visual]`).
+#[test]
+fn builder_writes_the_shipped_system_example() {
+    use pydy_codegen::model::builder::{Actuator, Joint, SystemBuilder};
+    let mut s = SystemBuilder::from_newtonian("system_cart_pendulum", "rail_frame", "rail_masscenter");
+    s.parameter("g", 9.81).parameter("l", 0.5).parameter("mc", 1.0).parameter("mp", 0.3).parameter("k", 0.2);
+    s.input("F", 0.0);
+    s.apply_uniform_gravity("-g*rail_frame.y");
+    s.rigid_body("cart", "mc", &[]);
+    s.particle("bob", "mp");
+    s.add_joints([
+        Joint::prismatic("slider", "rail_frame", "cart")
+            .coordinates(&["qc"])
+            .speeds(&["uc"])
+            .joint_axis("rail_frame.x"),
+        Joint::pin("pin", "cart", "bob")
+            .coordinates(&["qp"])
+            .speeds(&["up"])
+            .joint_axis("cart_frame.z")
+            .child_interframe("bob_frame")
+            .child_point("l*bob_frame.y"),
+    ]);
+    s.add_force("cart_masscenter", "F*rail_frame.x");
+    s.add_actuators([Actuator::torque("k*qp", "cart_frame.z", "bob_frame").reaction_frame("cart")]);
+    let built = s.build().unwrap_or_else(|e| panic!("{e}\n{}", s.to_toml_string()));
+    let shipped = load("system_cart_pendulum");
+    assert_eq!(built.parameter_names(), shipped.parameter_names());
+    assert_eq!(built.coordinate_names(), shipped.coordinate_names());
+    assert_eq!(built.input_names(), shipped.input_names());
+    let (c1, e1) = derive(&built);
+    let (c2, e2) = derive(&shipped);
+    let mut rng = Lcg(13);
+    let p: Vec<f64> = (0..5).map(|_| 1.5 + rng.next()).collect();
+    let (q, u, r) = random_state(&mut rng, &shipped);
+    assert_eq!(values(&c1, &e1, &p, &q, &u, &r), values(&c2, &e2, &p, &q, &u, &r));
+}

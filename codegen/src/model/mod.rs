@@ -30,6 +30,7 @@
 //! ```
 
 mod api;
+pub mod builder;
 mod check;
 mod derive;
 mod error;
