@@ -83,7 +83,13 @@ fn cycle_of_joints() {
     let files: &[(&str, &[u8])] = &[("m.toml", text.as_bytes())];
     for args in COMMANDS {
         fails_with(args, "", files, 2, &place);
-        fails_with(args, "", files, 2, "the joints form a cycle (bob -> cart -> bob)");
+        fails_with(
+            args,
+            "",
+            files,
+            2,
+            "the joints form a cycle (bob -> cart -> bob)",
+        );
     }
 }
 
@@ -106,7 +112,13 @@ fn pathway_with_one_point() {
     let files: &[(&str, &[u8])] = &[("m.toml", text.as_bytes())];
     for args in COMMANDS {
         fails_with(args, "", files, 2, &place);
-        fails_with(args, "", files, 2, "a pathway needs at least two points, not 1");
+        fails_with(
+            args,
+            "",
+            files,
+            2,
+            "a pathway needs at least two points, not 1",
+        );
     }
 }
 

@@ -22,13 +22,23 @@ fn load(stem: &str) -> Model {
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
     }
 }
 
 /// M, f, M_full, F_full of `eom` at parameters `p` and the state (q, u, r), flattened.
-fn values(ctx: &Context, eom: &EquationsOfMotion, p: &[f64], q: &[f64], u: &[f64], r: &[f64]) -> Vec<Vec<f64>> {
+fn values(
+    ctx: &Context,
+    eom: &EquationsOfMotion,
+    p: &[f64],
+    q: &[f64],
+    u: &[f64],
+    r: &[f64],
+) -> Vec<Vec<f64>> {
     let mut ev = Evaluator::new();
     for (syms, vals) in [(&eom.params, p), (&eom.q, q), (&eom.u, u), (&eom.r, r)] {
         assert_eq!(syms.len(), vals.len());
@@ -36,21 +46,30 @@ fn values(ctx: &Context, eom: &EquationsOfMotion, p: &[f64], q: &[f64], u: &[f64
             ev.set(ctx, s, v);
         }
     }
-    [&eom.mass_matrix, &eom.forcing, &eom.mass_matrix_full, &eom.forcing_full]
-        .iter()
-        .map(|m| ev.eval(ctx, &m.data).unwrap())
-        .collect()
+    [
+        &eom.mass_matrix,
+        &eom.forcing,
+        &eom.mass_matrix_full,
+        &eom.forcing_full,
+    ]
+    .iter()
+    .map(|m| ev.eval(ctx, &m.data).unwrap())
+    .collect()
 }
 
 fn rel_err(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
     let scale = b.iter().fold(1e-300f64, |m, x| m.max(x.abs()));
-    a.iter().zip(b).fold(0.0, |m, (x, y)| m.max((x - y).abs() / scale))
+    a.iter()
+        .zip(b)
+        .fold(0.0, |m, (x, y)| m.max((x - y).abs() / scale))
 }
 
 fn derive(m: &Model) -> (Context, EquationsOfMotion) {
     let mut ctx = Context::new();
-    let eom = m.derive(&mut ctx).unwrap_or_else(|e| panic!("{}: {e}", m.name));
+    let eom = m
+        .derive(&mut ctx)
+        .unwrap_or_else(|e| panic!("{}: {e}", m.name));
     (ctx, eom)
 }
 
@@ -95,8 +114,9 @@ fn joint_models() -> Vec<String> {
         .filter_map(|e| {
             let p = e.ok()?.path();
             let text = std::fs::read_to_string(&p).ok()?;
-            (p.extension()? == "toml" && (text.contains("[[joints]]") || text.contains("[[actuators]]")))
-                .then(|| p.file_stem().unwrap().to_str().unwrap().to_string())
+            (p.extension()? == "toml"
+                && (text.contains("[[joints]]") || text.contains("[[actuators]]")))
+            .then(|| p.file_stem().unwrap().to_str().unwrap().to_string())
         })
         .collect();
     out.sort();
@@ -113,16 +133,33 @@ fn expansion_rereads_to_the_same_equations() {
     for stem in stems {
         let m = load(&stem);
         let text = m.to_toml_string();
-        assert!(!text.contains("[[joints]]") && !text.contains("[[actuators]]"), "{stem}");
-        let again = Model::from_str(&text, "expanded.toml").unwrap_or_else(|e| panic!("{stem}: {e}"));
-        assert_eq!(again.to_toml_string(), text, "{stem}: expand is not a fixed point");
+        assert!(
+            !text.contains("[[joints]]") && !text.contains("[[actuators]]"),
+            "{stem}"
+        );
+        let again =
+            Model::from_str(&text, "expanded.toml").unwrap_or_else(|e| panic!("{stem}: {e}"));
+        assert_eq!(
+            again.to_toml_string(),
+            text,
+            "{stem}: expand is not a fixed point"
+        );
         assert_eq!(again.structure_key(), m.structure_key(), "{stem}");
         let (c1, e1) = derive(&m);
         let (c2, e2) = derive(&again);
-        let p: Vec<f64> = m.parameter_names().iter().enumerate().map(|(i, _)| 0.5 + 0.1 * i as f64).collect();
+        let p: Vec<f64> = m
+            .parameter_names()
+            .iter()
+            .enumerate()
+            .map(|(i, _)| 0.5 + 0.1 * i as f64)
+            .collect();
         let mut rng = Lcg(11);
         let (q, u, r) = random_state(&mut rng, &m);
-        assert_eq!(values(&c1, &e1, &p, &q, &u, &r), values(&c2, &e2, &p, &q, &u, &r), "{stem}");
+        assert_eq!(
+            values(&c1, &e1, &p, &q, &u, &r),
+            values(&c2, &e2, &p, &q, &u, &r),
+            "{stem}"
+        );
     }
 }
 
@@ -142,7 +179,10 @@ fn system_cart_pendulum_matches_sympys_closed_form() {
         let (qp, up, f) = (q[1], u[1], r[0]);
         let v = values(&ctx, &eom, &p, &q, &u, &r);
         let mm = [mp + mc, mp * l * qp.cos(), mp * l * qp.cos(), mp * l * l];
-        let ff = [mp * l * up * up * qp.sin() + f, -mp * g * l * qp.sin() + k * qp];
+        let ff = [
+            mp * l * up * up * qp.sin() + f,
+            -mp * g * l * qp.sin() + k * qp,
+        ];
         assert!(rel_err(&v[0], &mm) < 1e-13, "{:?}", v[0]);
         assert!(rel_err(&v[1], &ff) < 1e-13, "{:?}", v[1]);
     }
@@ -185,8 +225,13 @@ fn double_pendulum_matches_sympys_closed_form() {
 #[test]
 fn builder_writes_the_shipped_system_example() {
     use pydy_codegen::model::builder::{Actuator, Joint, SystemBuilder};
-    let mut s = SystemBuilder::from_newtonian("system_cart_pendulum", "rail_frame", "rail_masscenter");
-    s.parameter("g", 9.81).parameter("l", 0.5).parameter("mc", 1.0).parameter("mp", 0.3).parameter("k", 0.2);
+    let mut s =
+        SystemBuilder::from_newtonian("system_cart_pendulum", "rail_frame", "rail_masscenter");
+    s.parameter("g", 9.81)
+        .parameter("l", 0.5)
+        .parameter("mc", 1.0)
+        .parameter("mp", 0.3)
+        .parameter("k", 0.2);
     s.input("F", 0.0);
     s.apply_uniform_gravity("-g*rail_frame.y");
     s.rigid_body("cart", "mc", &[]);
@@ -205,7 +250,9 @@ fn builder_writes_the_shipped_system_example() {
     ]);
     s.add_force("cart_masscenter", "F*rail_frame.x");
     s.add_actuators([Actuator::torque("k*qp", "cart_frame.z", "bob_frame").reaction_frame("cart")]);
-    let built = s.build().unwrap_or_else(|e| panic!("{e}\n{}", s.to_toml_string()));
+    let built = s
+        .build()
+        .unwrap_or_else(|e| panic!("{e}\n{}", s.to_toml_string()));
     let shipped = load("system_cart_pendulum");
     assert_eq!(built.parameter_names(), shipped.parameter_names());
     assert_eq!(built.coordinate_names(), shipped.coordinate_names());
@@ -215,5 +262,8 @@ fn builder_writes_the_shipped_system_example() {
     let mut rng = Lcg(13);
     let p: Vec<f64> = (0..5).map(|_| 1.5 + rng.next()).collect();
     let (q, u, r) = random_state(&mut rng, &shipped);
-    assert_eq!(values(&c1, &e1, &p, &q, &u, &r), values(&c2, &e2, &p, &q, &u, &r));
+    assert_eq!(
+        values(&c1, &e1, &p, &q, &u, &r),
+        values(&c2, &e2, &p, &q, &u, &r)
+    );
 }

@@ -196,7 +196,10 @@ impl SystemBuilder {
         head.insert("name".into(), s(name));
         head.insert("inertial_frame".into(), s(frame));
         head.insert("origin".into(), s(origin));
-        SystemBuilder { head, ..SystemBuilder::default() }
+        SystemBuilder {
+            head,
+            ..SystemBuilder::default()
+        }
     }
     /// A parameter and its default value (in call order).
     pub fn parameter(&mut self, name: &str, value: f64) -> &mut SystemBuilder {
@@ -210,7 +213,12 @@ impl SystemBuilder {
     }
     /// `RigidBody(name, mass=…)` with its own frame `NAME_frame` and mass centre
     /// `NAME_masscenter`; `inertia` as `[("xx", "…"), …]` in that frame (missing: 0).
-    pub fn rigid_body(&mut self, name: &str, mass: &str, inertia: &[(&str, &str)]) -> &mut SystemBuilder {
+    pub fn rigid_body(
+        &mut self,
+        name: &str,
+        mass: &str,
+        inertia: &[(&str, &str)],
+    ) -> &mut SystemBuilder {
         let mut t = Table::new();
         t.insert("name".into(), s(name));
         t.insert("mass".into(), s(mass));
@@ -229,23 +237,38 @@ impl SystemBuilder {
     }
     /// `add_joints`.
     pub fn add_joints(&mut self, joints: impl IntoIterator<Item = Joint>) -> &mut SystemBuilder {
-        self.joints.extend(joints.into_iter().map(|j| Value::Table(j.0)));
+        self.joints
+            .extend(joints.into_iter().map(|j| Value::Table(j.0)));
         self
     }
     /// `add_actuators`.
-    pub fn add_actuators(&mut self, actuators: impl IntoIterator<Item = Actuator>) -> &mut SystemBuilder {
-        self.actuators.extend(actuators.into_iter().map(|a| Value::Table(a.0)));
+    pub fn add_actuators(
+        &mut self,
+        actuators: impl IntoIterator<Item = Actuator>,
+    ) -> &mut SystemBuilder {
+        self.actuators
+            .extend(actuators.into_iter().map(|a| Value::Table(a.0)));
         self
     }
     /// `add_loads(Force(point, force))`.
     pub fn add_force(&mut self, point: &str, force: &str) -> &mut SystemBuilder {
-        let t: Table = [("point".to_string(), s(point)), ("force".to_string(), s(force))].into_iter().collect();
+        let t: Table = [
+            ("point".to_string(), s(point)),
+            ("force".to_string(), s(force)),
+        ]
+        .into_iter()
+        .collect();
         self.loads.push(Value::Table(t));
         self
     }
     /// `add_loads(Torque(frame, torque))`.
     pub fn add_torque(&mut self, frame: &str, torque: &str) -> &mut SystemBuilder {
-        let t: Table = [("frame".to_string(), s(frame)), ("torque".to_string(), s(torque))].into_iter().collect();
+        let t: Table = [
+            ("frame".to_string(), s(frame)),
+            ("torque".to_string(), s(torque)),
+        ]
+        .into_iter()
+        .collect();
         self.loads.push(Value::Table(t));
         self
     }
@@ -279,12 +302,18 @@ impl SystemBuilder {
             }
         }
         out.push('\n');
-        out.push_str(&toml::to_string(&t).unwrap_or_else(|e| format!("# cannot write the model: {e}\n")));
+        out.push_str(
+            &toml::to_string(&t).unwrap_or_else(|e| format!("# cannot write the model: {e}\n")),
+        );
         out
     }
     /// The validated model (`System.form_eoms` then is [`Model::derive`]).
     pub fn build(&self) -> Result<Model, ModelError> {
-        let name = self.head.get("name").and_then(Value::as_str).unwrap_or("model");
+        let name = self
+            .head
+            .get("name")
+            .and_then(Value::as_str)
+            .unwrap_or("model");
         Model::from_str(&self.to_toml_string(), &format!("{name}.toml"))
     }
 }

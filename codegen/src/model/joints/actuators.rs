@@ -29,14 +29,24 @@ fn sp(span: &Range<usize>, t: impl Into<String>) -> Spanned<String> {
 fn force_at(span: &Range<usize>, point: &str, force: String) -> Spanned<LoadDecl> {
     Spanned::new(
         span.clone(),
-        LoadDecl { point: Some(sp(span, point)), force: Some(sp(span, force)), frame: None, torque: None },
+        LoadDecl {
+            point: Some(sp(span, point)),
+            force: Some(sp(span, force)),
+            frame: None,
+            torque: None,
+        },
     )
 }
 
 fn torque_on(span: &Range<usize>, frame: &str, torque: String) -> Spanned<LoadDecl> {
     Spanned::new(
         span.clone(),
-        LoadDecl { point: None, force: None, frame: Some(sp(span, frame)), torque: Some(sp(span, torque)) },
+        LoadDecl {
+            point: None,
+            force: None,
+            frame: Some(sp(span, frame)),
+            torque: Some(sp(span, torque)),
+        },
     )
 }
 
@@ -56,13 +66,23 @@ pub(crate) fn loads(
         None => format!("actuator {}", quote(kind)),
     };
     let need = |e: &Option<Expr>, key: &str| -> Result<String, ModelError> {
-        e.as_ref().map(|e| format!("({})", e.get_ref())).ok_or_else(|| {
-            src.at(&span, ModelErrorKind::Schema, format!("{what}: a {kind} needs {key}"))
-        })
+        e.as_ref()
+            .map(|e| format!("({})", e.get_ref()))
+            .ok_or_else(|| {
+                src.at(
+                    &span,
+                    ModelErrorKind::Schema,
+                    format!("{what}: a {kind} needs {key}"),
+                )
+            })
     };
     let refuse = |present: &[(&str, bool)]| -> Result<(), ModelError> {
         match present.iter().find(|(_, p)| *p) {
-            Some((key, _)) => Err(src.at(&span, ModelErrorKind::Schema, format!("{what}: a {kind} has no {key}"))),
+            Some((key, _)) => Err(src.at(
+                &span,
+                ModelErrorKind::Schema,
+                format!("{what}: a {kind} has no {key}"),
+            )),
             None => Ok(()),
         }
     };
@@ -74,7 +94,15 @@ pub(crate) fn loads(
             ("damping", d.damping.is_some()),
             ("force", d.force.is_some()),
         ])?;
-        return torque(src, d, &span, &what, frames, pins, need(&d.torque, "torque")?);
+        return torque(
+            src,
+            d,
+            &span,
+            &what,
+            frames,
+            pins,
+            need(&d.torque, "torque")?,
+        );
     }
     refuse(&[
         ("torque", d.torque.is_some()),
@@ -84,14 +112,25 @@ pub(crate) fn loads(
         ("pin_joint", d.pin_joint.is_some()),
     ])?;
     let Some(path) = &d.pathway else {
-        return Err(src.at(&span, ModelErrorKind::Schema, format!("{what}: a {kind} needs pathway = [\"P\", \"Q\"]")));
+        return Err(src.at(
+            &span,
+            ModelErrorKind::Schema,
+            format!("{what}: a {kind} needs pathway = [\"P\", \"Q\"]"),
+        ));
     };
-    let pts: Vec<&str> = path.get_ref().iter().map(|p| p.get_ref().as_str()).collect();
+    let pts: Vec<&str> = path
+        .get_ref()
+        .iter()
+        .map(|p| p.get_ref().as_str())
+        .collect();
     if pts.len() < 2 {
         return Err(src.at(
             &path.span(),
             ModelErrorKind::Shape,
-            format!("{what}: a pathway needs at least two points, not {}", pts.len()),
+            format!(
+                "{what}: a pathway needs at least two points, not {}",
+                pts.len()
+            ),
         ));
     }
     let segs: Vec<(&str, &str)> = pts.windows(2).map(|w| (w[0], w[1])).collect();
@@ -99,19 +138,39 @@ pub(crate) fn loads(
     let len = |p: &str, q: &str| format!("magnitude({})", r(p, q));
     let length: Vec<String> = segs.iter().map(|(p, q)| len(p, q)).collect();
     let length = length.join(" + ");
-    let rate: Vec<String> =
-        segs.iter().map(|(p, q)| format!("dot(vel({q}) - vel({p}), {})/{}", r(p, q), len(p, q))).collect();
+    let rate: Vec<String> = segs
+        .iter()
+        .map(|(p, q)| format!("dot(vel({q}) - vel({p}), {})/{}", r(p, q), len(p, q)))
+        .collect();
     let rate = rate.join(" + ");
     let (f, extra) = match kind {
         "LinearSpring" => {
-            let l0 = d.equilibrium_length.as_ref().map_or("0".to_string(), |e| format!("({})", e.get_ref()));
-            (format!("-{}*({length} - {l0})", need(&d.stiffness, "stiffness")?), [("damping", d.damping.is_some()), ("force", d.force.is_some())])
+            let l0 = d
+                .equilibrium_length
+                .as_ref()
+                .map_or("0".to_string(), |e| format!("({})", e.get_ref()));
+            (
+                format!("-{}*({length} - {l0})", need(&d.stiffness, "stiffness")?),
+                [
+                    ("damping", d.damping.is_some()),
+                    ("force", d.force.is_some()),
+                ],
+            )
         }
         "LinearDamper" => (
             format!("-{}*({rate})", need(&d.damping, "damping")?),
-            [("stiffness", d.stiffness.is_some()), ("force", d.force.is_some())],
+            [
+                ("stiffness", d.stiffness.is_some()),
+                ("force", d.force.is_some()),
+            ],
         ),
-        "ForceActuator" => (need(&d.force, "force")?, [("stiffness", d.stiffness.is_some()), ("damping", d.damping.is_some())]),
+        "ForceActuator" => (
+            need(&d.force, "force")?,
+            [
+                ("stiffness", d.stiffness.is_some()),
+                ("damping", d.damping.is_some()),
+            ],
+        ),
         other => {
             return Err(src.at(
                 &d.kind.span(),
@@ -130,7 +189,11 @@ pub(crate) fn loads(
     }
     let mut out = Vec::new();
     for (p, q) in segs {
-        out.push(force_at(&span, p, format!("-{f}*{}/{}", r(p, q), len(p, q))));
+        out.push(force_at(
+            &span,
+            p,
+            format!("-{f}*{}/{}", r(p, q), len(p, q)),
+        ));
         out.push(force_at(&span, q, format!("{f}*{}/{}", r(p, q), len(p, q))));
     }
     Ok(out)
@@ -145,7 +208,12 @@ fn torque(
     pins: &HashMap<String, PinInfo>,
     t: String,
 ) -> Result<Vec<Spanned<LoadDecl>>, ModelError> {
-    let frame_of = |n: &Spanned<String>| frames.get(n.get_ref()).cloned().unwrap_or_else(|| n.get_ref().clone());
+    let frame_of = |n: &Spanned<String>| {
+        frames
+            .get(n.get_ref())
+            .cloned()
+            .unwrap_or_else(|| n.get_ref().clone())
+    };
     let (axis, target, reaction) = match &d.pin_joint {
         Some(j) => {
             if d.axis.is_some() || d.target_frame.is_some() || d.reaction_frame.is_some() {
@@ -156,19 +224,35 @@ fn torque(
                 ));
             }
             let Some((axis, child, parent)) = pins.get(j.get_ref()) else {
-                return Err(src.at(&j.span(), ModelErrorKind::Name, format!("{what}: {} is not a PinJoint", quote(j.get_ref()))));
+                return Err(src.at(
+                    &j.span(),
+                    ModelErrorKind::Name,
+                    format!("{what}: {} is not a PinJoint", quote(j.get_ref())),
+                ));
             };
             (format!("({axis})"), child.clone(), Some(parent.clone()))
         }
         None => {
             let axis = d.axis.as_ref().map(|e| format!("({})", e.get_ref()));
             let Some(axis) = axis else {
-                return Err(src.at(span, ModelErrorKind::Schema, format!("{what}: a TorqueActuator needs axis (or pin_joint)")));
+                return Err(src.at(
+                    span,
+                    ModelErrorKind::Schema,
+                    format!("{what}: a TorqueActuator needs axis (or pin_joint)"),
+                ));
             };
             let Some(target) = &d.target_frame else {
-                return Err(src.at(span, ModelErrorKind::Schema, format!("{what}: a TorqueActuator needs target_frame")));
+                return Err(src.at(
+                    span,
+                    ModelErrorKind::Schema,
+                    format!("{what}: a TorqueActuator needs target_frame"),
+                ));
             };
-            (axis, frame_of(target), d.reaction_frame.as_ref().map(frame_of))
+            (
+                axis,
+                frame_of(target),
+                d.reaction_frame.as_ref().map(frame_of),
+            )
         }
     };
     let mut out = vec![torque_on(span, &target, format!("{t}*{axis}"))];

@@ -127,9 +127,15 @@ mod tests {
         assert_eq!(refs("l*B.x + pos(P, O)"), ["l", "B", "P", "O"]);
         assert_eq!(bare_name("P"), Some("P".into()));
         assert_eq!(bare_name("l*B.x"), None);
-        assert_eq!(rename_frame("B.y + 2*B .z + Bx", "B", "C"), "C.y + 2*C .z + Bx");
+        assert_eq!(
+            rename_frame("B.y + 2*B .z + Bx", "B", "C"),
+            "C.y + 2*C .z + Bx"
+        );
         assert_eq!(const_vector("B.y + B.z", "B"), Ok([0.0, 1.0, 1.0]));
-        assert_eq!(const_vector("-sqrt(2)*B.x/2", "B"), Ok([-(2f64.sqrt()) / 2.0, 0.0, 0.0]));
+        assert_eq!(
+            const_vector("-sqrt(2)*B.x/2", "B"),
+            Ok([-(2f64.sqrt()) / 2.0, 0.0, 0.0])
+        );
         assert!(const_vector("l*B.x", "B").is_err());
         assert!(const_vector("N.x", "B").is_err());
     }

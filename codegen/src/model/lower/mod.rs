@@ -396,7 +396,8 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
     for (i, b) in doc.bodies.iter().enumerate() {
         let b = b.get_ref();
         let what = format!("bodies[{i}] {}", quote(b.name.get_ref()));
-        let masscenter = l.point_ref(own(&b.masscenter, &b.name)?, &format!("{what} masscenter"))?;
+        let masscenter =
+            l.point_ref(own(&b.masscenter, &b.name)?, &format!("{what} masscenter"))?;
         let frame = l.frame_ref(own(&b.frame, &b.name)?, &format!("{what} frame"))?;
         let mass = l.scalar(&b.mass, &format!("{what} mass"), Allow::Constants)?;
         let ine = b.inertia.get_ref();
