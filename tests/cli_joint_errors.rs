@@ -161,6 +161,6 @@ fn other_refusals() {
         "child_point = \"l*bob_frame.w\"",
         "child_point = \"l*bob_frame.w\"",
         "\"l*",
-        "child_point",
+        "expected x, y or z after `bob_frame.`",
     );
 }

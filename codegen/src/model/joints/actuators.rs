@@ -86,6 +86,23 @@ pub(crate) fn loads(
             None => Ok(()),
         }
     };
+    const KINDS: [&str; 4] = [
+        "LinearSpring",
+        "LinearDamper",
+        "ForceActuator",
+        "TorqueActuator",
+    ];
+    if !KINDS.contains(&kind) {
+        return Err(src.at(
+            &d.kind.span(),
+            ModelErrorKind::Value,
+            format!(
+                "{what}: unknown type {}; SymPy's actuators: {}",
+                quote(kind),
+                KINDS.join(", ")
+            ),
+        ));
+    }
     if kind == "TorqueActuator" {
         refuse(&[
             ("pathway", d.pathway.is_some()),
