@@ -63,15 +63,29 @@ fn unknown_body() {
     );
 }
 
+/// The pin's child made the cart, which the slider already places: reported at the pin's
+/// `child` (the line after its `parent = "cart"`).
 #[test]
 fn child_with_a_parent_already() {
-    bad(
+    let text = BASE.replacen(
         "parent = \"cart\"\nchild = \"bob\"",
         "parent = \"cart\"\nchild = \"cart\"",
-        "child = \"cart\"\ncoordinates = \"qp\"",
-        "\"cart\"",
-        "already has a parent (joint \"slider\")",
+        1,
     );
+    let line = at(&text, "parent = \"cart\"", "p");
+    let n: usize = line.split(':').nth(1).unwrap().parse().unwrap();
+    let place = format!("m.toml:{}:9:", n + 1);
+    let files: &[(&str, &[u8])] = &[("m.toml", text.as_bytes())];
+    for args in COMMANDS {
+        fails_with(args, "", files, 2, &place);
+        fails_with(
+            args,
+            "",
+            files,
+            2,
+            "already has a parent (joint \"slider\")",
+        );
+    }
 }
 
 /// Two bodies joined to each other and not to the ground.
