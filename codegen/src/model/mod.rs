@@ -32,12 +32,14 @@
 
 mod ang_vel;
 mod api;
+pub mod builder;
 mod check;
 mod derive;
 mod drive;
 mod error;
 mod events;
 mod expressions;
+mod joints;
 mod lower;
 mod nonsmooth_call;
 mod parse;
