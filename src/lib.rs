@@ -5,8 +5,8 @@
 #![forbid(unsafe_code)]
 
 pub mod analysis;
-pub mod events;
 pub mod driven;
+pub mod events;
 mod interpreted;
 
 pub use interpreted::InterpretedModel;

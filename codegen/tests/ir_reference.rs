@@ -135,8 +135,11 @@ fn every_pass_preserves_values() {
                     FnKind::MassMatrixFullTimesJacobianX => (&mvj_want, 1e-12, 0.0),
                     FnKind::Rhs => (&c.xdot, 1e-11, 1.0),
                     // No SymPy reference for these (the seed has no constraints; its drawn
-                    // points are checked against the model in the viz and CLI tests).
-                    FnKind::TotalEnergy
+                    // points are checked against the model in the viz and CLI tests, its
+                    // outputs (the energies) in tests/constraint_forces.rs).
+                    FnKind::Outputs
+                    | FnKind::OutputsAt
+                    | FnKind::TotalEnergy
                     | FnKind::PointPositions
                     | FnKind::ConfigurationConstraints
                     | FnKind::ConfigurationConstraintsJacobianQ

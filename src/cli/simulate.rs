@@ -290,7 +290,15 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         events: Some(&compiled),
     };
     let t0 = std::time::Instant::now();
-    let run = run_with(&model, sys.as_ref(), a.lqr, (t_end, points), ui, &opts, &law)?;
+    let run = run_with(
+        &model,
+        sys.as_ref(),
+        a.lqr,
+        (t_end, points),
+        ui,
+        &opts,
+        &law,
+    )?;
     ui.detail(&format!(
         "simulated {t_end} s in {:.1} ms: {} steps, {} rejected, {} rhs evaluations",
         t0.elapsed().as_secs_f64() * 1e3,

@@ -292,10 +292,10 @@ impl Context {
                 _ => "pi",
             }),
             Node::Fun(f, a) if f.is_nonsmooth() => {
-                self.write_nonsmooth(Nonsmooth::One(*f), &[*a], style, out)
+                self.write_nonsmooth(Nonsmooth::One(*f), &[*a], style, sh, out)
             }
             Node::Fun2(f @ (Func2::Min | Func2::Max), a, b) => {
-                self.write_nonsmooth(Nonsmooth::Two(*f), &[*a, *b], style, out)
+                self.write_nonsmooth(Nonsmooth::Two(*f), &[*a, *b], style, sh, out)
             }
             Node::Fun2(f, a, b) => {
                 match style {

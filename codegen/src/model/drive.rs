@@ -70,7 +70,7 @@ impl Model {
             });
         }
         let mut ctx = Context::new();
-        let b = build(&mut ctx, src, &self.doc)?;
+        let b = build(&mut ctx, src, &self.doc, self.rates_consistent)?;
         let exprs = lower_entries(&mut ctx, &b, &self.names, &entries)?;
         compile(&ctx, &b, exprs).map_err(|e| {
             ModelError::whole_file(
@@ -138,6 +138,8 @@ fn lower_entries(
         frames_ready: b.frames.len(),
         points_ready: points.len(),
         allow: Allow::All,
+        exprs: &b.exprs,
+        defs: &b.defs,
     };
     let mut out: Vec<(usize, ExprId)> = Vec::new();
     for e in entries {

@@ -21,6 +21,7 @@ impl Context {
         f: Nonsmooth,
         args: &[ExprId],
         style: Style,
+        sh: &super::Shared,
         out: &mut String,
     ) {
         let (open, close) = match (style, f) {
@@ -49,7 +50,7 @@ impl Context {
             if i > 0 {
                 out.push_str(", ");
             }
-            self.write(a, style, out);
+            self.write(a, style, sh, out);
         }
         out.push_str(close);
     }

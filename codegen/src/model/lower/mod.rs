@@ -55,6 +55,11 @@ pub(crate) struct Built {
     pub set_ang_vels: Vec<SetAngVel>,
     /// The `[[events]]` expressions, then those given to [`build_with`].
     pub events: Vec<ExprId>,
+    /// Every frame, by declaration order (0 = the inertial frame).
+    pub frames: Vec<FrameId>,
+    /// The `[expressions]` values and definitions (for reading more expressions later).
+    pub exprs: Vec<ExprId>,
+    pub defs: Defs,
 }
 
 /// A frame's set `ang_vel` (`frames[index]`): `ᴿω_F = omega` with `R` = `reference`.
@@ -65,8 +70,6 @@ pub(crate) struct SetAngVel {
     pub omega: Vector,
     /// The `ang_vel` string's span.
     pub span: Range<usize>,
-    /// Every frame, by declaration order (0 = the inertial frame).
-    pub frames: Vec<FrameId>,
 }
 
 /// The tables an expression is evaluated against, filled as the model is read.
@@ -618,6 +621,8 @@ fn build_pass(
         q,
         u,
         frames,
+        exprs,
+        defs,
         ..
     } = l.tab;
     Ok(Built {
@@ -642,5 +647,7 @@ fn build_pass(
         set_ang_vels: l.set_ang_vels,
         events,
         frames,
+        exprs,
+        defs,
     })
 }
