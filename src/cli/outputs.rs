@@ -15,13 +15,16 @@ pub struct Track {
     pub values: Vec<Vec<f64>>,
 }
 
+/// The inputs at a time and state: `control(t, x, r)` writes `r`.
+pub type InputsAt<'a> = &'a mut dyn FnMut(f64, &[f64], &mut [f64]);
+
 impl Track {
     /// The outputs of `sys` along `traj` under the inputs `control` gives.
     pub fn along(
         sys: &dyn System,
         p: &[f64],
         traj: &Trajectory,
-        control: &mut dyn FnMut(f64, &[f64], &mut [f64]),
+        control: InputsAt<'_>,
     ) -> Track {
         let names = sys.output_names();
         let mut r = vec![0.0; sys.nr()];
