@@ -19,7 +19,6 @@ const JOINT_MODELS: [&str; 10] = [
     "joints_chaos_pendulum",
     "joints_spherical_pendulum",
     "joints_planar_puck",
-    "joints_cylindrical_collar",
     "joints_welded_pendulum",
     "joints_spring_damper",
 ];

@@ -168,7 +168,7 @@ fn eval_numerical_faults_are_runtime_errors() {
         r#"{"cases": [{"params": {"m0": 0, "m1": 0}, "q": [0, 1], "u": [0, 0]}]}"#,
         &[],
         1,
-        "mass_matrix_full is singular",
+        "the mass matrix is singular at this state and these parameters (rank 0 of 2)",
     );
     fails_with(
         &["eval", "--links", "1"],

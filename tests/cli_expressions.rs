@@ -18,7 +18,7 @@ fn at(text: &str, line_pat: &str, pat: &str) -> String {
     let (i, line) = text
         .lines()
         .enumerate()
-        .find(|(_, l)| l.contains(line_pat))
+        .find(|(_, l)| !l.trim_start().starts_with('#') && l.contains(line_pat))
         .unwrap_or_else(|| panic!("{line_pat:?} is in no line"));
     format!("m.toml:{}:{}:", i + 1, line.find(pat).unwrap() + 1)
 }
@@ -26,8 +26,21 @@ fn at(text: &str, line_pat: &str, pat: &str) -> String {
 /// `base` with `from` replaced by `to` fails with exit 2 under `eom`, `linearize` and
 /// generation, at `line_pat`/`pat` of the edited text, naming `needle`; nothing is written.
 fn bad(base: &str, from: &str, to: &str, (line_pat, pat): (&str, &str), needle: &str) {
-    assert!(base.contains(from), "{from:?} is not in the model");
-    let text = base.replacen(from, to, 1);
+    // Replace in the first line that is not a comment (the shipped files quote their
+    // expressions in comments too).
+    let mut done = false;
+    let text: String = base
+        .lines()
+        .map(|l| {
+            if !done && !l.trim_start().starts_with('#') && l.contains(from) {
+                done = true;
+                format!("{}\n", l.replacen(from, to, 1))
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    assert!(done, "{from:?} is in no line of the model");
     let files: &[(&str, &[u8])] = &[("m.toml", text.as_bytes())];
     let place = at(&text, line_pat, pat);
     for args in [
@@ -138,7 +151,7 @@ fn rotation_sequences_and_model_names() {
 fn keyword_names_are_kept() {
     let dir = Scratch::new("kw");
     std::fs::write(dir.path().join("m.toml"), shipped("keyword_names")).unwrap();
-    let r = run_in(dir.path(), &["eval", "m.toml"], "");
+    let r = run_in(dir.path(), &["linearize", "m.toml"], "");
     assert_eq!(r.code, 0, "{}", r.stderr);
     for name in [
         "\"type\"", "\"self\"", "\"do\"", "\"fn\"", "\"move\"", "\"box\"",

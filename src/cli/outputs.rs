@@ -20,12 +20,7 @@ pub type InputsAt<'a> = &'a mut dyn FnMut(f64, &[f64], &mut [f64]);
 
 impl Track {
     /// The outputs of `sys` along `traj` under the inputs `control` gives.
-    pub fn along(
-        sys: &dyn System,
-        p: &[f64],
-        traj: &Trajectory,
-        control: InputsAt<'_>,
-    ) -> Track {
+    pub fn along(sys: &dyn System, p: &[f64], traj: &Trajectory, control: InputsAt<'_>) -> Track {
         let names = sys.output_names();
         let mut r = vec![0.0; sys.nr()];
         let mut out = vec![0.0; names.len()];
