@@ -154,7 +154,7 @@ fn keyword_names_are_kept() {
     let r = run_in(dir.path(), &["linearize", "m.toml"], "");
     assert_eq!(r.code, 0, "{}", r.stderr);
     for name in [
-        "\"type\"", "\"self\"", "\"do\"", "\"fn\"", "\"move\"", "\"box\"",
+        "\"do\"", "\"fn\"", "\"loop\"", "\"move\"", "\"ref\"", "\"dyn\"", "\"box\"",
     ] {
         assert!(r.stdout.contains(name), "{name} in {}", r.stdout);
     }
