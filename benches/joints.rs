@@ -11,7 +11,7 @@ use pydy::codegen::model::Model;
 use std::hint::black_box;
 use std::time::Duration;
 
-const JOINT_MODELS: [&str; 10] = [
+const JOINT_MODELS: [&str; 9] = [
     "cart_pendulum_joints",
     "system_cart_pendulum",
     "joints_double_pendulum",
