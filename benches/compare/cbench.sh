@@ -3,7 +3,8 @@
 # PyDy's Cython backend compiles) with a numeric Cholesky solve, timed per rhs call.
 # Usage: benches/compare/cbench.sh [N ...]   (default: 1 2 5 10 20)
 # Needs python3 with sympy and numpy (pip install sympy numpy) and gcc. The C program is
-# written by make_cbench.py (beside this script, with the SymPy model of the seed, model.py).
+# written by make_cbench.py (beside this script; the seed's SymPy model is the tests' own,
+# codegen/tests/python/seed_model.py).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 tools="$here"
