@@ -138,6 +138,30 @@ pub(crate) fn downsample(rgb: &[u8], width: u32, height: u32, k: u32) -> Vec<u8>
     out
 }
 
+/// The common start of a time-series figure: `traj` validated, `root` cleared to white,
+/// the area under the title (if any), and the time axis' range (a unit interval about a
+/// single instant).
+pub(super) fn start_figure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    traj: &Trajectory,
+    title: &str,
+    k: u32,
+) -> Result<(DrawingArea<DB, Shift>, Range<f64>), VizError> {
+    register_fonts();
+    traj.validate()?;
+    root.fill(&WHITE).map_err(VizError::draw)?;
+    let body = if title.is_empty() {
+        root.clone()
+    } else {
+        root.margin(10 * k, 0, 0, 0)
+            .titled(title, ("sans-serif", 22 * k).into_font().color(&BLACK))
+            .map_err(VizError::draw)?
+    };
+    let (t0, t1) = (traj.t[0], traj.t[traj.t.len() - 1]);
+    let t_range = if t1 > t0 { t0..t1 } else { t0 - 0.5..t0 + 0.5 };
+    Ok((body, t_range))
+}
+
 /// Draws both panels onto `root`, every size (fonts, margins, strokes) multiplied by `k`.
 fn draw_state_plot<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -145,21 +169,7 @@ fn draw_state_plot<DB: DrawingBackend>(
     opts: &PlotOptions,
     k: u32,
 ) -> Result<PlotLayout, VizError> {
-    register_fonts();
-    traj.validate()?;
-    root.fill(&WHITE).map_err(VizError::draw)?;
-    let body = if opts.title.is_empty() {
-        root.clone()
-    } else {
-        root.margin(10 * k, 0, 0, 0)
-            .titled(
-                &opts.title,
-                ("sans-serif", 22 * k).into_font().color(&BLACK),
-            )
-            .map_err(VizError::draw)?
-    };
-    let (t0, t1) = (traj.t[0], traj.t[traj.t.len() - 1]);
-    let t_range = if t1 > t0 { t0..t1 } else { t0 - 0.5..t0 + 0.5 };
+    let (body, t_range) = start_figure(root, traj, &opts.title, k)?;
     let nx = traj.nx();
     let panels = body.split_evenly((2, 1));
     let specs = [

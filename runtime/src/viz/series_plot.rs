@@ -5,8 +5,8 @@
 use super::error::{VizError, write_all, write_atomically};
 use super::plot::{
     PlotOptions, SUPERSAMPLE, check_size, downsample, draw_panel, encode_png, extension,
+    start_figure,
 };
-use super::register_fonts;
 use crate::Trajectory;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -58,21 +58,7 @@ fn draw<DB: DrawingBackend>(
     labels: (&str, &str),
     k: u32,
 ) -> Result<(), VizError> {
-    register_fonts();
-    series.validate()?;
-    root.fill(&WHITE).map_err(VizError::draw)?;
-    let body = if opts.title.is_empty() {
-        root.clone()
-    } else {
-        root.margin(10 * k, 0, 0, 0)
-            .titled(
-                &opts.title,
-                ("sans-serif", 22 * k).into_font().color(&BLACK),
-            )
-            .map_err(VizError::draw)?
-    };
-    let (t0, t1) = (series.t[0], series.t[series.t.len() - 1]);
-    let t_range = if t1 > t0 { t0..t1 } else { t0 - 0.5..t0 + 0.5 };
+    let (body, t_range) = start_figure(root, series, &opts.title, k)?;
     draw_panel(root, &body, series, t_range, labels, 0..series.nx(), k)?;
     Ok(())
 }
