@@ -6,6 +6,8 @@
 
 mod support;
 
+use support::cargo;
+
 use pydy_codegen::expr::Context;
 use pydy_codegen::{CrateOptions, FnKind, RuntimeDependency, compile, write_crate};
 use std::path::Path;
@@ -16,25 +18,6 @@ fn model(n: usize, name: &str) -> pydy_codegen::CompiledModel {
     let mut eom = pydy_codegen::systems::cart_pendulum(&mut ctx, n).unwrap();
     eom.name = name.to_string();
     compile(&mut ctx, &eom).unwrap()
-}
-
-fn cargo(dir: &Path, target: &Path, args: &[&str], rustflags: &str) {
-    let out = Command::new(env!("CARGO"))
-        .arg(args[0])
-        .arg("--offline")
-        .args(&args[1..])
-        .current_dir(dir)
-        .env("CARGO_TARGET_DIR", target)
-        .env("RUSTFLAGS", rustflags)
-        .env_remove("CARGO_ENCODED_RUSTFLAGS")
-        .output()
-        .expect("cargo runs");
-    assert!(
-        out.status.success(),
-        "cargo {args:?} in {} failed:\n{}",
-        dir.display(),
-        String::from_utf8_lossy(&out.stderr)
-    );
 }
 
 const X: [f64; 8] = [0.1, -0.7, 1.3, 0.4, 0.5, -1.1, 0.9, 0.2];

@@ -9,6 +9,8 @@
 
 mod support;
 
+use support::cargo;
+
 use pydy_codegen::expr::Context;
 use pydy_codegen::model::Model;
 use pydy_codegen::{CompiledModel, CrateOptions, FnKind, RuntimeDependency, compile, write_crate};
@@ -21,25 +23,6 @@ fn compiled(name: &str) -> CompiledModel {
     let mut ctx = Context::new();
     let eom = model.derive(&mut ctx).unwrap();
     compile(&mut ctx, &eom).unwrap()
-}
-
-fn cargo(dir: &Path, target: &Path, args: &[&str], rustflags: &str) {
-    let out = Command::new(env!("CARGO"))
-        .arg(args[0])
-        .arg("--offline")
-        .args(&args[1..])
-        .current_dir(dir)
-        .env("CARGO_TARGET_DIR", target)
-        .env("RUSTFLAGS", rustflags)
-        .env_remove("CARGO_ENCODED_RUSTFLAGS")
-        .output()
-        .expect("cargo runs");
-    assert!(
-        out.status.success(),
-        "cargo {args:?} in {} failed:\n{}",
-        dir.display(),
-        String::from_utf8_lossy(&out.stderr)
-    );
 }
 
 /// The functions the client prints, in its order (both models have no constraints).

@@ -248,3 +248,24 @@ pub fn client(root: &std::path::Path, deps: &str, main: &str) -> std::path::Path
     std::fs::write(dir.join("src/main.rs"), main).unwrap();
     dir
 }
+
+/// Run `cargo ARGS` offline in `dir` with its own target directory and `RUSTFLAGS`
+/// (the generated crates' tests); fails the test with cargo's stderr.
+pub fn cargo(dir: &std::path::Path, target: &std::path::Path, args: &[&str], rustflags: &str) {
+    let out = std::process::Command::new(env!("CARGO"))
+        .arg(args[0])
+        .arg("--offline")
+        .args(&args[1..])
+        .current_dir(dir)
+        .env("CARGO_TARGET_DIR", target)
+        .env("RUSTFLAGS", rustflags)
+        .env_remove("CARGO_ENCODED_RUSTFLAGS")
+        .output()
+        .expect("cargo runs");
+    assert!(
+        out.status.success(),
+        "cargo {args:?} in {} failed:\n{}",
+        dir.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
