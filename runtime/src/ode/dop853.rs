@@ -38,10 +38,8 @@
 
 use super::dense::{Step, finish_step};
 use super::dop853_tableau::{A, C, D, E3, E5};
-use super::{
-    OdeError, OdeRhs, Options, Solution, all_finite, check_accepted, check_problem, emit_outputs,
-    initial_step, norm2,
-};
+use super::explicit::{self, Start};
+use super::{OdeError, OdeRhs, Options, Solution, all_finite, check_accepted, norm2};
 
 /// Hairer's defaults: safety factor and the bounds of `h_new/h`.
 const SAFE: f64 = 0.9;
@@ -84,11 +82,8 @@ pub fn solve<F: OdeRhs + ?Sized>(
     t_eval: &[f64],
     opts: &Options,
 ) -> Result<Solution, OdeError> {
-    opts.validate()?;
-    let mut sol = check_problem(f, t0, x0, t_eval)?;
     let n = x0.len();
-    let t_end = *t_eval.last().expect("checked non-empty");
-    let uround = f64::EPSILON;
+    let t_end = *t_eval.last().unwrap_or(&t0);
     let (rtol, atol) = (opts.rtol, opts.atol);
 
     let mut k: Vec<Vec<f64>> = vec![vec![0.0; n]; STAGES_DENSE];
@@ -102,49 +97,29 @@ pub fn solve<F: OdeRhs + ?Sized>(
     let mut x_old = vec![0.0; n];
     let mut out_buf = vec![0.0; n];
 
-    let mut t = t0;
-    let mut next_out = emit_outputs(&mut sol, 0, t, &x, |_, _| {}, &mut out_buf);
-    if next_out == sol.t.len() {
-        return Ok(sol);
-    }
-    f.rhs(t, &x, &mut k[0]);
-    sol.stats.rhs_evals += 1;
-    if !all_finite(&k[0]) {
-        return Err(OdeError::NonFinite {
-            t,
-            state_norm: norm2(&x),
-        });
-    }
-    let mut h = match opts.h0 {
-        Some(h0) => h0.min(opts.h_max),
-        None => {
-            let (k0, rest) = k.split_first_mut().expect("16 stages");
-            initial_step(f, t, &x, k0, 8, opts, &mut x1, &mut rest[0], &mut sol.stats)
+    let (mut sol, mut next_out, mut h) = {
+        let (k0, rest) = k.split_first_mut().expect("16 stages");
+        match explicit::start(
+            f,
+            (t0, x0, t_eval),
+            opts,
+            8,
+            k0,
+            (&mut x1, &mut rest[0]),
+            &mut out_buf,
+        )? {
+            Start::Done(sol) => return Ok(sol),
+            Start::Run { sol, next_out, h } => (sol, next_out, h),
         }
     };
+    let mut t = t0;
     let mut reject = false;
     let mut last_nonfinite = false;
     let mut nsteps = 0usize;
 
     loop {
-        if nsteps >= opts.max_steps {
-            return Err(OdeError::MaxSteps { t, steps: nsteps });
-        }
-        if 0.1 * h.abs() <= t.abs() * uround || h <= 0.0 || !h.is_finite() {
-            return Err(if last_nonfinite {
-                OdeError::NonFinite {
-                    t,
-                    state_norm: norm2(&x),
-                }
-            } else {
-                OdeError::StepSizeUnderflow { t, h }
-            });
-        }
-        let last = t + 1.01 * h >= t_end;
-        if last {
-            h = t_end - t;
-        }
-        nsteps += 1;
+        let (hs, last) = explicit::next_step((t, &x, t_end), h, &mut nsteps, last_nonfinite, opts)?;
+        h = hs;
         let t_new = if last { t_end } else { t + h };
 
         // Stages 2..12, then the order-8 solution (row 12 of the tableau is b).
@@ -195,27 +170,8 @@ pub fn solve<F: OdeRhs + ?Sized>(
         sol.stats.rhs_evals += 1;
         let interior_output = next_out < sol.t.len() && sol.t[next_out] < t_new;
         if interior_output || f.wants_dense() {
-            for s in 13..STAGES_DENSE {
-                combine(&mut xs, &x, h, A[s], &k);
-                f.rhs(t + C[s] * h, &xs, &mut k[s]);
-            }
+            dense_coefficients(f, (t, h), (&x, &x1), &mut xs, &mut k, &mut fd);
             sol.stats.rhs_evals += STAGES_DENSE - STAGES;
-            for i in 0..n {
-                let d = x1[i] - x[i];
-                let bspl = h * k[0][i] - d;
-                fd[0][i] = d;
-                fd[1][i] = bspl;
-                fd[2][i] = d - h * k[12][i] - bspl;
-            }
-            for (row, out) in D.iter().zip(fd.iter_mut().skip(3)) {
-                out.fill(0.0);
-                for &(j, dj) in *row {
-                    let hd = h * dj;
-                    for (o, kj) in out.iter_mut().zip(&k[j]) {
-                        *o += hd * kj;
-                    }
-                }
-            }
         }
         let t_old = t;
         x_old.copy_from_slice(&x);
@@ -260,6 +216,39 @@ pub fn solve<F: OdeRhs + ?Sized>(
         }
         reject = false;
         h = h_new;
+    }
+}
+
+/// The dense output of an accepted step `h` from `(t, x)` to `x1`: the three extra stages
+/// `k₁₄ … k₁₆` (`xs` is their argument), then `F₀ … F₆` (HNW I, §II.6, Hairer's `DOP853`
+/// `CONTD8`).
+fn dense_coefficients<F: OdeRhs + ?Sized>(
+    f: &mut F,
+    (t, h): (f64, f64),
+    (x, x1): (&[f64], &[f64]),
+    xs: &mut [f64],
+    k: &mut [Vec<f64>],
+    fd: &mut [Vec<f64>],
+) {
+    for s in STAGES..STAGES_DENSE {
+        combine(xs, x, h, A[s], k);
+        f.rhs(t + C[s] * h, xs, &mut k[s]);
+    }
+    for i in 0..x.len() {
+        let d = x1[i] - x[i];
+        let bspl = h * k[0][i] - d;
+        fd[0][i] = d;
+        fd[1][i] = bspl;
+        fd[2][i] = d - h * k[12][i] - bspl;
+    }
+    for (row, out) in D.iter().zip(fd.iter_mut().skip(3)) {
+        out.fill(0.0);
+        for &(j, dj) in *row {
+            let hd = h * dj;
+            for (o, kj) in out.iter_mut().zip(&k[j]) {
+                *o += hd * kj;
+            }
+        }
     }
 }
 

@@ -35,10 +35,8 @@
 //! first step.
 
 use super::dense::{Step, finish_step};
-use super::{
-    OdeError, OdeRhs, Options, Solution, all_finite, check_accepted, check_problem, emit_outputs,
-    initial_step, norm2,
-};
+use super::explicit::{self, Start};
+use super::{OdeError, OdeRhs, Options, Solution, check_accepted, norm2};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -94,42 +92,33 @@ pub fn solve<F: OdeRhs + ?Sized>(
     t_eval: &[f64],
     opts: &Options,
 ) -> Result<Solution, OdeError> {
-    opts.validate()?;
-    let mut sol = check_problem(f, t0, x0, t_eval)?;
     let n = x0.len();
-    let t_end = *t_eval.last().expect("checked non-empty");
-    let uround = f64::EPSILON;
-    let (rtol, atol) = (opts.rtol, opts.atol);
+    let t_end = *t_eval.last().unwrap_or(&t0);
 
-    // Work storage, allocated once.
-    let mut work = vec![0.0; 16 * n];
-    let mut chunks = work.chunks_mut(n.max(1));
-    let mut next = || chunks.next().expect("16 chunks");
-    let (x, k1, k2, k3, k4) = (next(), next(), next(), next(), next());
-    let (k5, k6, k7, x1, ysti) = (next(), next(), next(), next(), next());
-    let (r1, r2, r3, r4, r5) = (next(), next(), next(), next(), next());
-    let errv = next();
+    // Work storage, allocated once: the state, the seven stages, the stage argument and the
+    // new state, the dense-output coefficients.
+    let mut x = x0.to_vec();
+    let mut k: [Vec<f64>; 7] = std::array::from_fn(|_| vec![0.0; n]);
+    let (mut x1, mut ysti, mut errv) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut r: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; n]);
     let mut out_buf = vec![0.0; n];
 
-    x.copy_from_slice(x0);
-    let mut t = t0;
-    let mut next_out = emit_outputs(&mut sol, 0, t, x, |_, _| {}, &mut out_buf);
-    if next_out == sol.t.len() {
-        return Ok(sol);
-    }
-
-    f.rhs(t, x, k1);
-    sol.stats.rhs_evals += 1;
-    if !all_finite(k1) {
-        return Err(OdeError::NonFinite {
-            t,
-            state_norm: norm2(x),
-        });
-    }
-    let mut h = match opts.h0 {
-        Some(h0) => h0.min(opts.h_max),
-        None => initial_step(f, t, x, k1, 5, opts, x1, k2, &mut sol.stats),
+    let (mut sol, mut next_out, mut h) = {
+        let [k1, k2, ..] = &mut k;
+        match explicit::start(
+            f,
+            (t0, x0, t_eval),
+            opts,
+            5,
+            k1,
+            (&mut x1, k2),
+            &mut out_buf,
+        )? {
+            Start::Done(sol) => return Ok(sol),
+            Start::Run { sol, next_out, h } => (sol, next_out, h),
+        }
     };
+    let mut t = t0;
     let mut facold: f64 = 1e-4;
     let mut reject = false;
     let mut last_nonfinite = false;
@@ -137,61 +126,23 @@ pub fn solve<F: OdeRhs + ?Sized>(
     let expo1 = 0.2 - BETA * 0.75;
 
     loop {
-        if nsteps >= opts.max_steps {
-            return Err(OdeError::MaxSteps { t, steps: nsteps });
-        }
-        if 0.1 * h.abs() <= t.abs() * uround || h <= 0.0 || !h.is_finite() {
-            return Err(if last_nonfinite {
-                OdeError::NonFinite {
-                    t,
-                    state_norm: norm2(x),
-                }
-            } else {
-                OdeError::StepSizeUnderflow { t, h }
-            });
-        }
-        let last = t + 1.01 * h >= t_end;
-        if last {
-            h = t_end - t;
-        }
-        nsteps += 1;
-
-        // The six new stages.
-        for i in 0..n {
-            x1[i] = x[i] + h * A21 * k1[i];
-        }
-        f.rhs(t + C2 * h, x1, k2);
-        for i in 0..n {
-            x1[i] = x[i] + h * (A31 * k1[i] + A32 * k2[i]);
-        }
-        f.rhs(t + C3 * h, x1, k3);
-        for i in 0..n {
-            x1[i] = x[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-        }
-        f.rhs(t + C4 * h, x1, k4);
-        for i in 0..n {
-            x1[i] = x[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-        }
-        f.rhs(t + C5 * h, x1, k5);
-        for i in 0..n {
-            ysti[i] =
-                x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-        }
+        let (hs, last) = explicit::next_step((t, &x, t_end), h, &mut nsteps, last_nonfinite, opts)?;
+        h = hs;
         let t_new = if last { t_end } else { t + h };
-        f.rhs(t_new, ysti, k6);
-        for i in 0..n {
-            x1[i] =
-                x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-        }
-        f.rhs(t_new, x1, k7);
+        stages(f, (t, t_new, h), &x, &mut k, (&mut x1, &mut ysti));
         sol.stats.rhs_evals += 6;
 
         // Error estimate.
         for i in 0..n {
-            errv[i] =
-                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            errv[i] = h
+                * (E1 * k[0][i]
+                    + E3 * k[2][i]
+                    + E4 * k[3][i]
+                    + E5 * k[4][i]
+                    + E6 * k[5][i]
+                    + E7 * k[6][i]);
         }
-        let err = super::error_norm(errv, x, x1, rtol, atol);
+        let err = super::error_norm(&errv, &x, &x1, opts.rtol, opts.atol);
 
         if !err.is_finite() {
             // Some stage was not finite: retry with a much smaller step.
@@ -209,31 +160,29 @@ pub fn solve<F: OdeRhs + ?Sized>(
         let fac = (fac / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
         let mut h_new = h / fac;
 
-        if err <= 1.0 {
-            // Accepted.
-            facold = err.max(1e-4);
-            sol.stats.steps += 1;
-            // Dense output coefficients.
+        if err > 1.0 {
+            // Rejected: shrink (no PI memory).
+            h /= (1.0 / FAC_MIN).min(fac11 / SAFE);
+            reject = true;
+            sol.stats.rejected += 1;
+            continue;
+        }
+        // Accepted.
+        facold = err.max(1e-4);
+        sol.stats.steps += 1;
+        dense_coefficients(h, &x, &x1, &k, &mut r);
+        let t_old = t;
+        t = t_new;
+        x.copy_from_slice(&x1);
+        let [k1, .., k7] = &mut k;
+        k1.copy_from_slice(k7);
+        {
+            let [r1, r2, r3, r4, r5] = &r;
             let h_inv = 1.0 / h;
-            for i in 0..n {
-                let ydiff = x1[i] - x[i];
-                let bspl = h * k1[i] - ydiff;
-                r1[i] = x[i];
-                r2[i] = ydiff;
-                r3[i] = bspl;
-                r4[i] = ydiff - h * k7[i] - bspl;
-                r5[i] = h
-                    * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-            }
-            let t_old = t;
-            t = t_new;
-            x.copy_from_slice(x1);
-            k1.copy_from_slice(k7);
-            let (r1, r2, r3, r4, r5) = (&*r1, &*r2, &*r3, &*r4, &*r5);
             let step = Step {
                 t_old,
                 t_new: t,
-                x_new: x,
+                x_new: &x,
                 interp: |ti: f64, out: &mut [f64]| {
                     let th = (ti - t_old) * h_inv;
                     let th1 = 1.0 - th;
@@ -246,27 +195,75 @@ pub fn solve<F: OdeRhs + ?Sized>(
                 return Ok(sol);
             };
             next_out = after;
-            check_accepted(f, t_old, t, x, sol.stats.steps, || norm2(r1))?;
-            if next_out == sol.t.len() {
-                return Ok(sol);
-            }
-            if f.project(t, x) {
-                // First same as last no more: the derivative at the projected state.
-                f.rhs(t, x, k1);
-                sol.stats.rhs_evals += 1;
-            }
-            h_new = h_new.min(opts.h_max);
-            if reject {
-                h_new = h_new.min(h);
-            }
-            reject = false;
-        } else {
-            // Rejected: shrink (no PI memory).
-            h_new = h / (1.0 / FAC_MIN).min(fac11 / SAFE);
-            reject = true;
-            sol.stats.rejected += 1;
         }
+        check_accepted(f, t_old, t, &x, sol.stats.steps, || norm2(&r[0]))?;
+        if next_out == sol.t.len() {
+            return Ok(sol);
+        }
+        if f.project(t, &mut x) {
+            // First same as last no more: the derivative at the projected state.
+            f.rhs(t, &x, &mut k[0]);
+            sol.stats.rhs_evals += 1;
+        }
+        h_new = h_new.min(opts.h_max);
+        if reject {
+            h_new = h_new.min(h);
+        }
+        reject = false;
         h = h_new;
+    }
+}
+
+/// The six new stages `k₂ … k₇` of a step `h` from `(t, x)` (`k₁ = f(t, x)` is held), and the
+/// order-5 solution `x₁` (the argument of `k₇`, FSAL). Stages 6 and 7 are evaluated at
+/// `t_new` (exactly `t_end` on the last step).
+fn stages<F: OdeRhs + ?Sized>(
+    f: &mut F,
+    (t, t_new, h): (f64, f64, f64),
+    x: &[f64],
+    k: &mut [Vec<f64>; 7],
+    (x1, ysti): (&mut [f64], &mut [f64]),
+) {
+    let n = x.len();
+    let [k1, k2, k3, k4, k5, k6, k7] = k;
+    for i in 0..n {
+        x1[i] = x[i] + h * A21 * k1[i];
+    }
+    f.rhs(t + C2 * h, x1, k2);
+    for i in 0..n {
+        x1[i] = x[i] + h * (A31 * k1[i] + A32 * k2[i]);
+    }
+    f.rhs(t + C3 * h, x1, k3);
+    for i in 0..n {
+        x1[i] = x[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+    }
+    f.rhs(t + C4 * h, x1, k4);
+    for i in 0..n {
+        x1[i] = x[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+    }
+    f.rhs(t + C5 * h, x1, k5);
+    for i in 0..n {
+        ysti[i] = x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+    }
+    f.rhs(t_new, ysti, k6);
+    for i in 0..n {
+        x1[i] = x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+    }
+    f.rhs(t_new, x1, k7);
+}
+
+/// The continuous extension's coefficients `r₁ … r₅` of an accepted step (module docs).
+fn dense_coefficients(h: f64, x: &[f64], x1: &[f64], k: &[Vec<f64>; 7], r: &mut [Vec<f64>; 5]) {
+    let [k1, _, k3, k4, k5, k6, k7] = k;
+    let [r1, r2, r3, r4, r5] = r;
+    for i in 0..x.len() {
+        let ydiff = x1[i] - x[i];
+        let bspl = h * k1[i] - ydiff;
+        r1[i] = x[i];
+        r2[i] = ydiff;
+        r3[i] = bspl;
+        r4[i] = ydiff - h * k7[i] - bspl;
+        r5[i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
     }
 }
 

@@ -32,6 +32,7 @@ pub mod dense;
 pub mod dop853;
 mod dop853_tableau;
 pub mod dopri5;
+mod explicit;
 pub(crate) mod lu;
 pub mod radau5;
 pub mod rk4;
