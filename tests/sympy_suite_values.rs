@@ -65,7 +65,7 @@ fn nonminimal_rolling_disc_is_sympys_exact_a() {
 
 /// `test_jointsmethod.py::test_four_bar_linkage_with_manual_constraints` prints SymPy's
 /// numeric M and f at a consistent state (q, u satisfy the loop and its derivative). With
-/// dependent speeds M and f are unique only up to row scaling (MODEL_FORMAT.md), so what
+/// dependent speeds M and f are unique only up to row scaling (`docs/model-format.md`, constraints), so what
 /// must agree is the motion `u̇ = M⁻¹ f`. SymPy's values carry 13–16 significant digits
 /// and M's condition number is 470, so 1e-9 relative.
 #[test]

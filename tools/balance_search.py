@@ -5,7 +5,7 @@ n-link cart pendulum (seed parameters: g = 9.81, masses 0.01/n, lengths 1/n).
 Self-contained: the equations of motion are written out in closed form with
 numpy (a point-mass chain on a cart, M = sum_k m_k J_k^T J_k), no SymPy
 derivation, so n = 10 costs microseconds per rhs call.  `--check` verifies
-them against ../shared/reference (SymPy 1.14 values of M, F for n = 1..8 and
+them against tests/data/reference_public.json and lqr_reference.json (SymPy 1.14 values of M, F for n = 1..8 and
 kane.linearize's A, B for n = 1..6).
 
 Usage (python3 with numpy + scipy):
@@ -304,7 +304,7 @@ def design(n, qspec, r):
 # --------------------------------------------------------------------------
 def cmd_check(a):
     here = os.path.dirname(os.path.abspath(__file__))
-    ref = a.ref or os.path.join(here, '..', '..', 'shared', 'reference')
+    ref = a.ref or os.path.join(here, '..', 'tests', 'data')
     pub = json.load(open(os.path.join(ref, 'reference_public.json')))
     worst = 0.0
     for c in pub['cases']:

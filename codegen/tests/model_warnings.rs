@@ -1,5 +1,5 @@
 //! A set `ang_vel` that is not the rate of its frame's orientation is reported, once, naming
-//! the frame and the place (MODEL_FORMAT.md, third version), and nothing else is: every other
+//! the frame and the place (`docs/model-format.md`), and nothing else is: every other
 //! shipped model sets its angular velocities consistently with its orientations (the
 //! rolling discs, the bicycle, the four-bar, the cart on the incline), so a warning there
 //! would be false. The test fails if the check misses the slip of `gimbal_rate_slip` or

@@ -7,7 +7,7 @@
 //!   differs by rounding times the condition of its sums), and ẋ_ref satisfies
 //!   `M_full ẋ_ref = F_full` to 1e-11 relative to max(1, |F_full|∞) (the reference README's
 //!   tolerance for ẋ, which the solve amplifies by cond(M_full)).
-//! * Constrained models: M and f are unique only up to row scaling (MODEL_FORMAT.md), so
+//! * Constrained models: M and f are unique only up to row scaling (`docs/model-format.md`), so
 //!   the check is the solution: `M_full ẋ_ref = F_full` to 1e-11, which covers both the
 //!   kinematic rows and `M u̇_ref = f`; and the configuration and velocity residuals (SymPy's
 //!   values at the same state, ~1e-30 there) are below 1e-12 in ours.

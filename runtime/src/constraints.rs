@@ -1,4 +1,4 @@
-//! Constrained systems (MODEL_FORMAT.md): consistent states, projection onto the
+//! Constrained systems (`docs/model-format.md`, constraints): consistent states, projection onto the
 //! constraint manifold, and linearization in the independent states.
 //!
 //! The last `NQD` coordinates and `NUD` speeds are dependent. A state is consistent when the

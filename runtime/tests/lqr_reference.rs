@@ -1,6 +1,6 @@
 //! LQR, Riccati solution, closed-loop poles and controllability of the n-link cart pendulum
 //! (n = 1..6, seed parameters) against python-control 0.10.2 / SciPy 1.17.1
-//! (`tests/data/lqr_reference.json`, made by `../shared/reference/tools/lqr_reference.py`).
+//! (`tests/data/lqr_reference.json`, made by `tools/lqr_reference.py`).
 //!
 //! Tolerances: relative 1e-8 for n = 1..4 and 1e-6 for n = 5, 6 (the acceptance criteria of
 //! issue 4). The Riccati equation gets badly conditioned as n grows (‖X‖ ≈ 2e6 at n = 5 and

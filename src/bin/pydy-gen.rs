@@ -1,5 +1,5 @@
 //! `pydy-gen`: derive, generate, evaluate and simulate multibody models from the command line.
-//! See `pydy-gen --help` and the CLI contract in DESIGN.md.
+//! See `pydy-gen --help` and the CLI section of README.md.
 #![forbid(unsafe_code)]
 
 #[path = "../cli/mod.rs"]

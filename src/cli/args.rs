@@ -1,4 +1,4 @@
-//! The command line (clap derive). The surface is the CLI contract of DESIGN.md.
+//! The command line (clap derive). The surface is the CLI documented in README.md.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use pydy_codegen::model::{DEFAULT_MAX_LINKS, MAX_POINTS};

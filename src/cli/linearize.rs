@@ -1,6 +1,6 @@
 //! `pydy-gen linearize`: the linearization in the independent states about the model's
 //! operating point (made consistent with the constraints first), and parameter sweeps of
-//! its eigenvalues with the stable ranges (DESIGN.md, second round).
+//! its eigenvalues with the stable ranges (README.md, `linearize`).
 
 use super::args::{Global, LinearizeArgs, Sweep};
 use super::output::{self, shown};

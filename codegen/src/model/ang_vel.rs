@@ -1,5 +1,5 @@
-//! Is each set `ang_vel` the rate of its frame's orientation? (MODEL_FORMAT.md, third
-//! version: the set angular velocity is the frame's angular velocity everywhere, the
+//! Is each set `ang_vel` the rate of its frame's orientation? (`docs/model-format.md`,
+//! `ang_vel`: the set angular velocity is the frame's angular velocity everywhere, the
 //! orientation gives only the direction cosines; where they differ, the tool says so.)
 //!
 //! For a frame `F` with `ang_vel = ω` relative to `R`, the difference

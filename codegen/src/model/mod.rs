@@ -1,7 +1,7 @@
-//! Model files: the general model language of MODEL_FORMAT.md (frames, points, particles,
+//! Model files: the general model language of `docs/model-format.md` (frames, points, particles,
 //! rigid bodies, loads, kinematic and constraint equations, written as expressions that
 //! [`parse`](self) reads with its own parser), and the first-version shorthand
-//! `[system] kind = "cart_pendulum"` (DESIGN.md), which stands for the general model
+//! `[system] kind = "cart_pendulum"` (`docs/model-format.md`), which stands for the general model
 //! [`crate::systems::cart_pendulum_document`] writes.
 //!
 //! Reading a file runs these stages, each with its own error kinds ([`ModelErrorKind`]),

@@ -1,4 +1,4 @@
-//! The expression language of model files (MODEL_FORMAT.md): a tokenizer and a
+//! The expression language of model files (`docs/model-format.md`): a tokenizer and a
 //! recursive-descent parser to an [`Ast`] with byte spans into the expression string.
 //! No evaluation happens here (see `model::lower` for the meaning).
 //!

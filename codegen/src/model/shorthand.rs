@@ -1,4 +1,4 @@
-//! The first-version file (`[system] kind = "cart_pendulum"`, DESIGN.md): checked against
+//! The first-version file (`[system] kind = "cart_pendulum"`, `docs/model-format.md`): checked against
 //! its own schema, then expanded into the general model it stands for
 //! ([`crate::systems::cart_pendulum_document`]).
 //!

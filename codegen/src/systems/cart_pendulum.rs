@@ -1,5 +1,5 @@
 //! The seed problem: an n-link pendulum on a sliding cart (PyDy's example), written as a
-//! general model file ([`document`], MODEL_FORMAT.md) with the SymPy script's names, and
+//! general model file ([`document`], `docs/model-format.md`) with the SymPy script's names, and
 //! derived through the model front end like any other model. This is the one place that
 //! knows the cart pendulum (the first-version `[system] kind = "cart_pendulum"` files are
 //! shorthand for [`document`]).
@@ -108,7 +108,7 @@ pub fn state_names(n: usize) -> (Vec<String>, Vec<String>) {
     )
 }
 
-/// The general model file (MODEL_FORMAT.md) of the cart pendulum `spec`: frames `Bi`
+/// The general model file (`docs/model-format.md`) of the cart pendulum `spec`: frames `Bi`
 /// (angle `q(i+1)` about `I.z`, angular velocity `u(i+1) I.z`), points `P0` (at `q0 I.x`,
 /// velocity `u0 I.x`) and `P(i+1) = Pi + li Bi.x` (two-point theorem in `Bi`), particles
 /// `Pai` of mass `mi` at `Pi`, the input force `f I.x` on the cart and gravity `−g I.y`.

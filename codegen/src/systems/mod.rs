@@ -1,4 +1,4 @@
-//! Ready-made systems, written as general models (MODEL_FORMAT.md).
+//! Ready-made systems, written as general models (`docs/model-format.md`).
 
 mod cart_pendulum;
 

@@ -13,7 +13,7 @@
 //! reduced rows are formed with `A_rs` itself; otherwise they are multiplied through by `D`,
 //! `D (Fr + Fr*)_ind − B_indᵀ adj(B_dep)ᵀ (Fr + Fr*)_dep = 0`, which has the same solutions
 //! and no division at all, so no configuration makes a spurious `0/0` (M and f of a
-//! constrained model are unique only up to such row scalings; MODEL_FORMAT.md).
+//! constrained model are unique only up to such row scalings; `docs/model-format.md`).
 
 use super::super::MechanicsError;
 use super::super::linsolve::{self, contains_any};

@@ -178,6 +178,17 @@ fn sign_function_solution(
             },
         });
     }
+    let xs = graph_solution(&w)?;
+    let x = symmetrize(&xs) * alpha;
+    Ok((x, iterations))
+}
+
+/// Step 3: with `W = J·sign(H)` converged, `X` from the graph subspace of the stable invariant
+/// subspace: `Z = −J W`, and `[Z₁₂; Z₂₂ + I] X = −[Z₁₁ + I; Z₂₁]` solved in the least-squares
+/// sense by QR (Byers 1987). Refuses a subspace that is not a graph (`R` numerically singular).
+fn graph_solution(w: &DMatrix<f64>) -> Result<DMatrix<f64>, CareError> {
+    let n2 = w.nrows();
+    let n = n2 / 2;
     // Z = -J W = [[-W21, -W22], [W11, W12]];
     // [Z12; Z22 + I] X = -[Z11 + I; Z21]  ⇔  [-W22; W12 + I] X = -[I - W21; W11]
     let mut lhs = DMatrix::<f64>::zeros(n2, n);
@@ -218,6 +229,5 @@ fn sign_function_solution(
         .ok_or(CareError::NoStabilizingSolution {
             reason: NoSolution::SingularSubspace,
         })?;
-    let x = symmetrize(&xs) * alpha;
-    Ok((x, iterations))
+    Ok(xs)
 }

@@ -48,8 +48,8 @@ mod stages;
 
 use super::dense::{Step, finish_step};
 use super::{
-    OdeError, OdeRhs, Options, Solution, Stats, all_finite, check_accepted, check_problem,
-    emit_outputs, initial_step, norm2,
+    OdeError, OdeRhs, Options, Solution, Stats, check_accepted, check_problem, emit_outputs,
+    initial_step, norm2,
 };
 use stages::{Consts, Contraction, NIT, Newton, THET, Work};
 
@@ -81,6 +81,67 @@ struct Control {
 }
 
 impl Control {
+    /// The state before the first step `h` from `x` (the whole remainder if it nearly
+    /// reaches `t_end`).
+    fn new(h: f64, x: f64, t_end: f64) -> Self {
+        let last = x + h * 1.0001 >= t_end;
+        Self {
+            h: if last { t_end - x } else { h },
+            hold: h,
+            reject: false,
+            first: true,
+            last,
+            caljac: false,
+            need_jac: true,
+            need_lu: true,
+            nonfinite: false,
+            hacc: 0.0,
+            erracc: 0.0,
+        }
+    }
+
+    /// The checks before an attempt at `x`: the step budget, and the step-size underflow
+    /// `0.1·|h| ≤ |x|·ε` (reported as non-finite values when those caused the rejections).
+    fn check(&self, x: f64, y: &[f64], attempts: usize, max_steps: usize) -> Result<(), OdeError> {
+        let h = self.h;
+        if attempts >= max_steps {
+            return Err(OdeError::MaxSteps {
+                t: x,
+                steps: attempts,
+            });
+        }
+        if 0.1 * h.abs() <= x.abs() * f64::EPSILON || h <= 0.0 || !h.is_finite() {
+            return Err(if self.nonfinite {
+                OdeError::NonFinite {
+                    t: x,
+                    state_norm: norm2(y),
+                }
+            } else {
+                OdeError::StepSizeUnderflow { t: x, h }
+            });
+        }
+        Ok(())
+    }
+
+    /// An accepted step (the `steps`-th) with error `err`: Gustafsson's predictive controller
+    /// `h_new = h / max(quot, (hₙ₋₁/h)(err²/errₙ₋₁)^(1/4)/SAFE)` from the second step on (HNW
+    /// II (8.25)), else `hnew`.
+    fn accepted(&mut self, err: f64, quot: f64, hnew: f64, steps: usize) -> f64 {
+        let h = self.h;
+        self.first = false;
+        let hnew = if steps > 1 {
+            let facgus =
+                ((self.hacc / h) * (err * err / self.erracc).powf(0.25) / SAFE).clamp(FACR, FACL);
+            h / quot.max(facgus)
+        } else {
+            hnew
+        };
+        self.hacc = h;
+        self.erracc = err.max(1e-2);
+        self.hold = h;
+        hnew
+    }
+
     /// An unexpected or error-test rejection: retry at the step `h`, with new factors (and a
     /// new Jacobian unless the present one is current).
     fn retry(&mut self, h: f64, stats: &mut Stats) {
@@ -130,14 +191,7 @@ pub fn solve<F: OdeRhs + ?Sized>(
         return Ok(sol);
     }
     w.rescale(atol, rtol);
-    f.rhs(x, &w.y, &mut w.y0);
-    sol.stats.rhs_evals += 1;
-    if !all_finite(&w.y0) {
-        return Err(OdeError::NonFinite {
-            t: x,
-            state_norm: norm2(&w.y),
-        });
-    }
+    w.derivative(f, x, &mut sol.stats)?;
 
     let hmaxn = opts.h_max.min(t_end - t0);
     let mut h = match opts.h0 {
@@ -158,23 +212,7 @@ pub fn solve<F: OdeRhs + ?Sized>(
         h = 1e-6;
     }
     h = h.min(hmaxn);
-    let mut c = Control {
-        h,
-        hold: h,
-        reject: false,
-        first: true,
-        last: false,
-        caljac: false,
-        need_jac: true,
-        need_lu: true,
-        nonfinite: false,
-        hacc: 0.0,
-        erracc: 0.0,
-    };
-    if x + c.h * 1.0001 >= t_end {
-        c.h = t_end - x;
-        c.last = true;
-    }
+    let mut c = Control::new(h, x, t_end);
     let cfac = SAFE * (1 + 2 * NIT) as f64;
     let mut newton = Contraction::new();
     let mut nsing = 0usize;
@@ -190,22 +228,7 @@ pub fn solve<F: OdeRhs + ?Sized>(
 
         // Step-size checks before any factorization at this h.
         let h = c.h;
-        if attempts >= opts.max_steps {
-            return Err(OdeError::MaxSteps {
-                t: x,
-                steps: attempts,
-            });
-        }
-        if 0.1 * h.abs() <= x.abs() * uround || h <= 0.0 || !h.is_finite() {
-            return Err(if c.nonfinite {
-                OdeError::NonFinite {
-                    t: x,
-                    state_norm: norm2(&w.y),
-                }
-            } else {
-                OdeError::StepSizeUnderflow { t: x, h }
-            });
-        }
+        c.check(x, &w.y, attempts, opts.max_steps)?;
         if c.need_lu {
             c.need_lu = false;
             if !w.factor(&k, h, &mut sol.stats) {
@@ -246,8 +269,8 @@ pub fn solve<F: OdeRhs + ?Sized>(
         c.nonfinite = false;
 
         let fac = SAFE.min(cfac / (newt + 2 * NIT) as f64);
-        let mut quot = (err.powf(0.25) / fac).clamp(FACR, FACL);
-        let mut hnew = h / quot;
+        let quot = (err.powf(0.25) / fac).clamp(FACR, FACL);
+        let hnew = h / quot;
         if err >= 1.0 {
             // Rejected by the error test.
             c.retry(if c.first { h * 0.1 } else { hnew }, &mut sol.stats);
@@ -255,39 +278,15 @@ pub fn solve<F: OdeRhs + ?Sized>(
         }
 
         // Accepted.
-        c.first = false;
         sol.stats.steps += 1;
-        if sol.stats.steps > 1 {
-            let facgus =
-                ((c.hacc / h) * (err * err / c.erracc).powf(0.25) / SAFE).clamp(FACR, FACL);
-            quot = quot.max(facgus);
-            hnew = h / quot;
-        }
-        c.hacc = h;
-        c.erracc = err.max(1e-2);
+        let hnew = c.accepted(err, quot, hnew, sol.stats.steps);
         let x_old = x;
-        c.hold = h;
         x = if c.last { t_end } else { x + h };
         w.advance(&k);
         w.rescale(atol, rtol);
-        {
-            let (y, [q1, q2, q3]) = (&w.y, &w.q);
-            let (c1m1, c2m1, n) = (k.c1m1, k.c2m1, y.len());
-            let step = Step {
-                t_old: x_old,
-                t_new: x,
-                x_new: y,
-                interp: |t: f64, out: &mut [f64]| {
-                    let s = (t - x) / h;
-                    for i in 0..n {
-                        out[i] = y[i] + s * (q1[i] + (s - c2m1) * (q2[i] + (s - c1m1) * q3[i]));
-                    }
-                },
-            };
-            match finish_step(f, &mut sol, next_out, step, &mut out_buf) {
-                Some(after) => next_out = after,
-                None => return Ok(sol),
-            }
+        match output(f, &mut sol, next_out, (&w, &k), (x_old, x, h), &mut out_buf) {
+            Some(after) => next_out = after,
+            None => return Ok(sol),
         }
         check_accepted(f, x_old, x, &w.y, sol.stats.steps, || norm2(&w.y))?;
         if next_out == sol.t.len() {
@@ -296,16 +295,35 @@ pub fn solve<F: OdeRhs + ?Sized>(
         // The derivative below is evaluated at the projected state.
         f.project(x, &mut w.y);
         c.caljac = false;
-        f.rhs(x, &w.y, &mut w.y0);
-        sol.stats.rhs_evals += 1;
-        if !all_finite(&w.y0) {
-            return Err(OdeError::NonFinite {
-                t: x,
-                state_norm: norm2(&w.y),
-            });
-        }
+        w.derivative(f, x, &mut sol.stats)?;
         next_step(&mut c, &newton, (x, t_end, hnew.min(hmaxn)));
     }
+}
+
+/// Shows the accepted step from `x_old` to `x` (step `h`) and its collocation polynomial to
+/// [`finish_step`]: `None` when the integration stops there.
+fn output<F: OdeRhs + ?Sized>(
+    f: &mut F,
+    sol: &mut Solution,
+    next_out: usize,
+    (w, k): (&Work, &Consts),
+    (x_old, x, h): (f64, f64, f64),
+    out_buf: &mut [f64],
+) -> Option<usize> {
+    let (y, [q1, q2, q3]) = (&w.y, &w.q);
+    let (c1m1, c2m1, n) = (k.c1m1, k.c2m1, y.len());
+    let step = Step {
+        t_old: x_old,
+        t_new: x,
+        x_new: y,
+        interp: |t: f64, out: &mut [f64]| {
+            let s = (t - x) / h;
+            for i in 0..n {
+                out[i] = y[i] + s * (q1[i] + (s - c2m1) * (q2[i] + (s - c1m1) * q3[i]));
+            }
+        },
+    };
+    finish_step(f, sol, next_out, step, out_buf)
 }
 
 /// Chooses the step after an accepted one: the remainder when `t_end` is near, else `hnew`

@@ -158,6 +158,25 @@ impl Work {
         }
     }
 
+    /// `y0 = f(x, y)`, which must be finite.
+    pub(super) fn derivative<F: OdeRhs + ?Sized>(
+        &mut self,
+        f: &mut F,
+        x: f64,
+        stats: &mut Stats,
+    ) -> Result<(), OdeError> {
+        f.rhs(x, &self.y, &mut self.y0);
+        stats.rhs_evals += 1;
+        if all_finite(&self.y0) {
+            Ok(())
+        } else {
+            Err(OdeError::NonFinite {
+                t: x,
+                state_norm: norm2(&self.y),
+            })
+        }
+    }
+
     /// `J = ∂f/∂x` at `(x, y)`: [`OdeRhs::jacobian`], or forward differences column by column
     /// with `δⱼ = √(ε·max(10⁻⁵, |yⱼ|))` against `y0 = f(x, y)`.
     pub(super) fn jacobian<F: OdeRhs + ?Sized>(
