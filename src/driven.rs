@@ -1,5 +1,5 @@
 //! Inputs driven by expressions during a simulation: the compiled
-//! [`InputLaw`](pydy_codegen::model::InputLaw) of `[simulation.inputs]` and `--input`, run
+//! [`InputLaw`] of `[simulation.inputs]` and `--input`, run
 //! through the IR interpreter behind the runtime's [`Controller`] trait (the runtime never
 //! depends on codegen; this facade joins the two).
 //!

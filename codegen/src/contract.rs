@@ -1,7 +1,7 @@
 //! The generated-code contract as one table: per function, its name, arguments, output
 //! shape, when it exists and its doc.
 //!
-//! The emitter writes signatures and docs from it, the interpreter ([`crate::compile`])
+//! The emitter writes signatures and docs from it, the interpreter ([`crate::compile`](mod@crate::compile))
 //! maps a function's inputs through it, and `InterpretedModel` and the Python target check
 //! lengths against it, so the contract is written down once (DESIGN.md, "Generated code").
 //!

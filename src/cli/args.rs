@@ -1,4 +1,6 @@
 //! The command line (clap derive). The surface is the CLI documented in README.md.
+// The doc comments below are clap's help text (JSON and TOML examples), not rustdoc links.
+#![allow(rustdoc::broken_intra_doc_links)]
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use pydy_codegen::model::{DEFAULT_MAX_LINKS, MAX_POINTS};

@@ -55,7 +55,7 @@ pub struct CompiledModel {
     /// `mass_matrix` and [`ir::ldlt_kernel::ldlt_solve`]).
     pub rhs_solve: RhsSolve,
     /// The functions with a program, in [`FnKind::ALL`] order (each present per
-    /// [`FnKind::presence`]; only the requested ones after [`compile_only`]).
+    /// [`FnKind::presence`]; only the requested ones after [`compile_only`](super::compile_only)).
     pub functions: Vec<Function>,
     /// `mass_matrix_full` and `forcing_full` lowered and optimized as one program (for the
     /// op-count report: what they cost together); empty, without statistics, after

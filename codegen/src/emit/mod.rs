@@ -16,9 +16,9 @@
 //! rustc compiles many medium functions fast in debug and release, while one huge function
 //! overflows its stack with debug info or takes minutes at `-O3`.
 //!
-//! The phases, one file each: [`plan`] (lets, statement order, chunks), [`expr`] (one value
-//! as an expression), [`chunk`] (a planned function, whole or in parts), [`module`]
-//! (constants, types, helpers, header) and [`runtime`] (the `System` impl), all reading
+//! The phases, one file each: `plan` (lets, statement order, chunks), `expr` (one value
+//! as an expression), `chunk` (a planned function, whole or in parts), `module`
+//! (constants, types, helpers, header) and `runtime` (the `System` impl), all reading
 //! the contract table [`crate::contract`].
 
 mod ast;

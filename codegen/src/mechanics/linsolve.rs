@@ -6,7 +6,7 @@
 //! triangular parts: an equation with one unknown left is solved for it (its coefficient is
 //! then a factor of `det K`, so it vanishes only where `K` is singular), and an unknown that
 //! appears in only one remaining equation is solved from it last. What is left is a coupled
-//! core, split into its independent blocks in triangular order ([`super::blocks`]: three
+//! core, split into its independent blocks in triangular order (`blocks.rs`: three
 //! Euler-angle triples make three 3 × 3 blocks, not one 9 × 9 core), each solved by Cramer's
 //! rule `x = adj(K_B) b_B / det K_B`, whose only denominator is the block's determinant,
 //! again a factor of `det K` (so no `0/0` wherever `K` is regular). Determinants and

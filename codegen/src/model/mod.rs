@@ -12,7 +12,7 @@
 //!    declaration), expressions (syntax, types), the system built with the mechanics layer,
 //!    and the numeric rules (masses, kinematics linear in q' and solvable, constraint counts
 //!    and forms), then the operating point, controller, simulation and visual sections.
-//!    One validator ([`lower::build`] + [`check::check`]) serves files and models built in
+//!    One validator (`lower::build` + `check::check`) serves files and models built in
 //!    code ([`Model::validate`] re-reads what [`Model::to_toml_string`] writes).
 //!
 //! A model file is untrusted input to a compiler: names are plain ASCII identifiers

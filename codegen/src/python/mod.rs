@@ -4,7 +4,7 @@
 //! from Python 3.11, the first whose stable ABI has the buffer protocol),
 //! `DIR/pyproject.toml` (maturin), `DIR/src/model.rs` (the generated
 //! module, exactly what `Build` writes for the model), `DIR/src/lib.rs` (the pyo3 wrappers,
-//! [`wrapper`]), `DIR/README.md` and the marker, through the same directory check and writer
+//! `wrapper`), `DIR/README.md` and the marker, through the same directory check and writer
 //! as [`crate::write_crate`]: a foreign non-empty directory is refused unless forced, and
 //! nothing is written then. `maturin build` or `pip install DIR` gives the module `NAME`.
 

@@ -6,10 +6,10 @@
 //!     [2] M(x, p) ẋ = F(x, t, r, p)                      (full mass matrix, nx × nx)
 //!     [3] M(q, p) u̇ = F(q, u, t, r, p),  q̇ = G(q, u, t, r, p)   (minimal mass matrix, nu × nu)
 //! ```
-//! with `x = [q; u]`. All three are `M_full ẋ = F_full` of the contract: [1] with
-//! `M_full = I`, [2] as given, [3] with `M_full = diag(I, M)` and `F_full = [G; F]`. The
+//! with `x = [q; u]`. All three are `M_full ẋ = F_full` of the contract: \[1\] with
+//! `M_full = I`, \[2\] as given, \[3\] with `M_full = diag(I, M)` and `F_full = [G; F]`. The
 //! contract's `mass_matrix` and `forcing` are the lower-right `nu × nu` block and the last
-//! `nu` rows of the full forms (in form [3] exactly `M` and `F`).
+//! `nu` rows of the full forms (in form \[3\] exactly `M` and `F`).
 //! The atoms are named by role (`q0…`, `u0…`, `r0…`, `p0…`): the SymPy names stay in Python,
 //! so any SymPy name (`m_{1}`, `θ`) works.
 
@@ -65,8 +65,8 @@ impl Atoms {
     }
 }
 
-/// The matrices of one of PyDy's forms (see the module docs): the form is [3] when `qdot` is
-/// given, else [2] when `mass` is, else [1].
+/// The matrices of one of PyDy's forms (see the module docs): the form is \[3\] when `qdot` is
+/// given, else \[2\] when `mass` is, else \[1\].
 #[derive(Clone, Debug)]
 pub struct Forms {
     /// PyDy's `right_hand_side`.

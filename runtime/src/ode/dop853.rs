@@ -6,7 +6,7 @@
 //!
 //! Twelve stages (`k₁ = f(tₙ, xₙ)` is the previous step's last evaluation, FSAL) give the
 //! order-8 solution `xₙ₊₁ = xₙ + h Σ bᵢ kᵢ`; the thirteenth, `f(tₙ₊₁, xₙ₊₁)`, is the next
-//! step's first (the tableau: [`super::dop853_tableau`]).
+//! step's first (the tableau: `dop853_tableau.rs`).
 //!
 //! # Error estimate and step-size control (HNW I, §II.10, "DOP853")
 //!

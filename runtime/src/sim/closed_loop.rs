@@ -86,7 +86,7 @@ impl<'a, S: System + ?Sized, C: Controller> ClosedLoop<'a, S, C> {
     }
 
     /// Locate `events` on every accepted step (and stop at a terminal one); the detector
-    /// starts at the state given to [`ClosedLoop::start_at`].
+    /// starts at the state given to `ClosedLoop::start_at`.
     pub fn with_events(mut self, events: Events<'a>) -> Self {
         self.events = Some(events);
         self

@@ -12,8 +12,8 @@
 //! the delays run 3, 4, 3, 3, 4, 3, … and the animation keeps simulated time exactly on average.
 //!
 //! Speed: the static picture (grid, axes, ground) is drawn once; each frame draws only the
-//! moving shapes over it (see [`raster`](super::raster)) and is quantized and compared only
-//! where it was drawn; compression runs on up to two threads (see [`encode`](super::encode)).
+//! moving shapes over it (see `raster.rs`) and is quantized and compared only
+//! where it was drawn; compression runs on up to two threads (see `encode.rs`).
 
 use super::encode::{self, Frames};
 use super::error::{VizError, write_atomically};
