@@ -1,6 +1,8 @@
 //! The waits a user notices, as whole `pydy-gen` processes (issue 13's targets):
 //! `simulate --links 5 --lqr --animate` (301 GIF frames), `report --links 5` and
-//! `report --links 20`, each writing into a fresh temporary directory.
+//! `report --links 20`, each writing into a fresh temporary directory; and issue 20's:
+//! `simulate --animate` of the Whipple bicycle drawn with shapes (10 s, 301 frames) and
+//! `report` of the bicycle (with its eigenvalue sweep).
 //!
 //! `PYDY_GEN_BASELINE=/path/to/an/older/pydy-gen` also times that binary on the same
 //! commands in the same run (criterion ids `baseline/…`), so that a before/after comparison
@@ -10,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The commands, by name, with `{out}` standing for a path in a fresh directory.
-const COMMANDS: [(&str, &[&str]); 3] = [
+const COMMANDS: [(&str, &[&str]); 5] = [
     (
         "simulate_links5_lqr_animate",
         &[
@@ -30,12 +32,31 @@ const COMMANDS: [(&str, &[&str]); 3] = [
         "report_links20",
         &["report", "--links", "20", "-o", "{out}/report"],
     ),
+    (
+        "simulate_bicycle_shapes_animate_301_frames",
+        &[
+            "simulate",
+            "{models}/whipple_bicycle.toml",
+            "--t-end",
+            "10",
+            "--animate",
+            "{out}/a.gif",
+        ],
+    ),
+    (
+        "report_bicycle",
+        &["report", "{models}/whipple_bicycle.toml", "-o", "{out}/report"],
+    ),
 ];
 
 /// Run one command in `dir`; `Err` with its stderr if it fails.
 fn run(bin: &Path, args: &[&str], dir: &Path) -> Result<(), String> {
     let out = dir.to_str().expect("a UTF-8 temporary path");
-    let args: Vec<String> = args.iter().map(|a| a.replace("{out}", out)).collect();
+    let models = concat!(env!("CARGO_MANIFEST_DIR"), "/models");
+    let args: Vec<String> = args
+        .iter()
+        .map(|a| a.replace("{out}", out).replace("{models}", models))
+        .collect();
     let done = Command::new(bin)
         .args(&args)
         .output()

@@ -111,6 +111,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 chains: vec![(0..=n).collect()],
                 boxes: vec![0],
                 view: Some(ViewPlane::Xy),
+                ..Visual::default()
             },
             nq: Some(n + 1),
             positions: |x: &[f64], out: &mut [[f64; 3]]| {

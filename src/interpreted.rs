@@ -230,4 +230,12 @@ impl System for InterpretedModel {
             self.run_qu(FnKind::PointPositions, q, None, (&[], 0.0), p, out);
         }
     }
+    fn visual_frames(&self) -> Vec<String> {
+        self.model.visual_frames.clone()
+    }
+    fn frame_orientations(&self, q: &[f64], p: &[f64], out: &mut [f64]) {
+        if self.model.has(FnKind::FrameOrientations) {
+            self.run_qu(FnKind::FrameOrientations, q, None, (&[], 0.0), p, out);
+        }
+    }
 }

@@ -1,7 +1,7 @@
 //! Every command works on every shipped general model, through the binary:
 //!
-//! * `simulate` (2 s, JSON) runs and every state is finite; models with a `[visual]`
-//!   section also animate (a GIF with the expected frame count) and write the viewer;
+//! * `simulate` (2 s, JSON) runs and every state is finite; every model also animates (a
+//!   GIF) and writes the viewer, from its `[visual]` section or the default drawing;
 //! * `lqr` designs a gain for every unconstrained model with inputs, with a closed-loop
 //!   spectrum in the open left half-plane, and refuses the others with exit code 2;
 //! * `report` writes a page for the rolling disc (no inputs) and for the 3D gimbal (Z-X-Y
@@ -49,7 +49,8 @@ fn every_general_model_simulates_and_draws() {
             "--json",
             js.to_str().unwrap(),
         ];
-        let drawn = text.contains("[visual]");
+        let _ = &text;
+        let drawn = true;
         if drawn {
             args.extend([
                 "--animate",

@@ -72,12 +72,16 @@ pub enum Dim {
     Np,
     /// `NVP`, drawn points.
     Nvp,
+    /// `NVF`, drawn frames (frames that shapes of `[visual]` are attached to).
+    Nvf,
     /// `NQD`, dependent coordinates (configuration constraints).
     Nqd,
     /// `NUD`, dependent speeds (velocity constraints).
     Nud,
     /// 3, the components of a position.
     Three,
+    /// 9, the entries of a rotation matrix.
+    Nine,
 }
 
 impl Dim {
@@ -90,28 +94,32 @@ impl Dim {
             Dim::Nr => "NR",
             Dim::Np => "NP",
             Dim::Nvp => "NVP",
+            Dim::Nvf => "NVF",
             Dim::Nqd => "NQD",
             Dim::Nud => "NUD",
-            Dim::Three => return None,
+            Dim::Three | Dim::Nine => return None,
         })
     }
 
     /// Every dimension with a generated constant, in the order the constants are declared.
-    pub const NAMED: [Dim; 8] = [
+    pub const NAMED: [Dim; 9] = [
         Dim::Nq,
         Dim::Nu,
         Dim::Nr,
         Dim::Np,
         Dim::Nx,
         Dim::Nvp,
+        Dim::Nvf,
         Dim::Nqd,
         Dim::Nud,
     ];
 
-    /// When the constant exists (`NVP` with drawn points, `NQD`/`NUD` with constraints).
+    /// When the constant exists (`NVP` with drawn points, `NVF` with drawn frames,
+    /// `NQD`/`NUD` with constraints).
     pub fn presence(self) -> Presence {
         match self {
             Dim::Nvp => Presence::Points,
+            Dim::Nvf => Presence::Frames,
             Dim::Nqd | Dim::Nud => Presence::Constraints,
             _ => Presence::Always,
         }
@@ -126,9 +134,11 @@ impl Dim {
             Dim::Nr => s.nr,
             Dim::Np => s.np,
             Dim::Nvp => s.nvp,
+            Dim::Nvf => s.nvf,
             Dim::Nqd => s.nqd,
             Dim::Nud => s.nud,
             Dim::Three => 3,
+            Dim::Nine => 9,
         }
     }
 }
@@ -146,6 +156,8 @@ pub struct Sizes {
     pub np: usize,
     /// Drawn points.
     pub nvp: usize,
+    /// Drawn frames.
+    pub nvf: usize,
     /// Dependent coordinates.
     pub nqd: usize,
     /// Dependent speeds.
@@ -194,6 +206,8 @@ pub enum Presence {
     Energy,
     /// When the model names points to draw (`[visual]`).
     Points,
+    /// When shapes of `[visual]` are attached to frames other than the inertial one.
+    Frames,
     /// When the model has dependent coordinates or speeds.
     Constraints,
 }
@@ -221,6 +235,8 @@ pub enum FnKind {
     TotalEnergy,
     /// `point_positions(q, p) -> [[f64; 3]; NVP]`
     PointPositions,
+    /// `frame_orientations(q, p) -> [[f64; 9]; NVF]`
+    FrameOrientations,
     /// `configuration_constraints(q, p) -> [f64; NQD]`
     ConfigurationConstraints,
     /// `configuration_constraints_jacobian_q(q, p) -> [[f64; NQ]; NQD]`
@@ -239,7 +255,7 @@ const XRTP: &[Arg] = &[Arg::X, Arg::R, Arg::T, Arg::P];
 
 impl FnKind {
     /// Every kind, in emission order.
-    pub const ALL: [FnKind; 15] = [
+    pub const ALL: [FnKind; 16] = [
         FnKind::MassMatrix,
         FnKind::Forcing,
         FnKind::MassMatrixFull,
@@ -250,6 +266,7 @@ impl FnKind {
         FnKind::Rhs,
         FnKind::TotalEnergy,
         FnKind::PointPositions,
+        FnKind::FrameOrientations,
         FnKind::ConfigurationConstraints,
         FnKind::ConfigurationConstraintsJacobianQ,
         FnKind::VelocityConstraints,
@@ -270,6 +287,7 @@ impl FnKind {
             FnKind::Rhs => "rhs",
             FnKind::TotalEnergy => "total_energy",
             FnKind::PointPositions => "point_positions",
+            FnKind::FrameOrientations => "frame_orientations",
             FnKind::ConfigurationConstraints => "configuration_constraints",
             FnKind::ConfigurationConstraintsJacobianQ => "configuration_constraints_jacobian_q",
             FnKind::VelocityConstraints => "velocity_constraints",
@@ -283,6 +301,7 @@ impl FnKind {
         match self {
             FnKind::MassMatrix
             | FnKind::PointPositions
+            | FnKind::FrameOrientations
             | FnKind::ConfigurationConstraints
             | FnKind::ConfigurationConstraintsJacobianQ => QP,
             FnKind::Forcing
@@ -311,6 +330,7 @@ impl FnKind {
             FnKind::ForcingFullJacobianR => Shape::Matrix(Nx, Nr),
             FnKind::TotalEnergy => Shape::Scalar,
             FnKind::PointPositions => Shape::Matrix(Nvp, Three),
+            FnKind::FrameOrientations => Shape::Matrix(Nvf, Nine),
             FnKind::ConfigurationConstraints => Shape::Vector(Nqd),
             FnKind::ConfigurationConstraintsJacobianQ => Shape::Matrix(Nqd, Nq),
             FnKind::VelocityConstraints => Shape::Vector(Nud),
@@ -324,6 +344,7 @@ impl FnKind {
         match self {
             FnKind::TotalEnergy => Presence::Energy,
             FnKind::PointPositions => Presence::Points,
+            FnKind::FrameOrientations => Presence::Frames,
             FnKind::ConfigurationConstraints
             | FnKind::ConfigurationConstraintsJacobianQ
             | FnKind::VelocityConstraints
@@ -412,6 +433,9 @@ impl FnKind {
             ),
             FnKind::PointPositions => format!(
                 "The positions of the drawn points of `{name}` (`NVP × 3`: row k is point [`VISUAL_POINTS`]`[k]`, its x, y, z in the inertial frame).\n\n{qp}"
+            ),
+            FnKind::FrameOrientations => format!(
+                "The orientations of the drawn frames of `{name}` (`NVF × 9`: row k is the direction cosine matrix `ᴺR_F` of frame [`VISUAL_FRAMES`]`[k]` row-major, so `[v]_N = ᴺR_F [v]_F`; its columns are F's unit vectors in the inertial frame N).\n\n{qp}"
             ),
             FnKind::ConfigurationConstraints => format!(
                 "The configuration constraints `f_c(q)` of `{name}` (length `NQD`; zero on consistent configurations; the last `NQD` coordinates are dependent).\n\n{qp}"

@@ -61,6 +61,10 @@ pub struct Outputs {
     pub point_names: Vec<String>,
     /// Their positions, `nvp × 3`, functions of `q` and `p`.
     pub point_positions: Matrix,
+    /// Names of the drawn frames (empty: no `frame_orientations`).
+    pub frame_names: Vec<String>,
+    /// Their direction cosine matrices `ᴺR_F`, `nvf × 9` (row-major per frame).
+    pub frame_orientations: Matrix,
     /// The constraint outputs, if the model has constraints.
     pub constraints: Option<ConstraintOutputs>,
 }
@@ -245,6 +249,12 @@ pub fn derive_outputs(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<Outp
         total_energy,
         point_names: eom.points.iter().map(|(n, _)| n.clone()).collect(),
         point_positions,
+        frame_names: eom.frames.iter().map(|(n, _)| n.clone()).collect(),
+        frame_orientations: Matrix {
+            rows: eom.frames.len(),
+            cols: 9,
+            data: eom.frames.iter().flat_map(|(_, r)| *r).collect(),
+        },
         constraints,
     })
 }

@@ -94,6 +94,7 @@ fn xy_pendulum(ctx: &mut Context, bad_point: bool) -> EquationsOfMotion {
             ("pivot".into(), [zero, zero, zero]),
             ("bob".into(), [x, bob_y, zero]),
         ],
+        frames: Vec::new(),
     }
 }
 

@@ -177,6 +177,7 @@ fn rhs_solves_general_mass_matrices() {
             energy: None,
             constraints: Default::default(),
             points: Vec::new(),
+            frames: Vec::new(),
         };
         let model = compile(&mut ctx, &eom).unwrap();
         assert!(model.function(FnKind::TotalEnergy).is_none());

@@ -46,6 +46,7 @@ fn geometry() -> PointGeometry<impl Fn(&[f64], &mut [[f64; 3]])> {
             chains: vec![(0..=LINKS).collect()],
             boxes: vec![0],
             view: Some(ViewPlane::Xy),
+            ..Visual::default()
         },
         nq: Some(LINKS + 1),
         positions: |x: &[f64], out: &mut [[f64; 3]]| {

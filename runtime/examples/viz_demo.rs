@@ -63,6 +63,7 @@ fn main() -> Result<(), VizError> {
             chains: vec![(0..=links).collect()],
             boxes: vec![0],
             view: Some(ViewPlane::Xy),
+            ..Visual::default()
         },
         nq: Some(links + 1),
         positions: |x: &[f64], out: &mut [[f64; 3]]| {

@@ -114,4 +114,12 @@ pub trait System {
     /// Positions of the drawn points in the inertial frame, `visual_points().len() × 3`
     /// row-major (x, y, z per point).
     fn point_positions(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
+    /// Names of the frames the model's shapes are attached to (its `[visual]` section);
+    /// empty by default.
+    fn visual_frames(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Orientations of the drawn frames, `visual_frames().len() × 9` row-major: per frame
+    /// `ᴺR_F` row-major, `[v]_N = ᴺR_F [v]_F`.
+    fn frame_orientations(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
 }

@@ -460,6 +460,7 @@ fn html_viewer_in_chromium() {
     for (name, page) in [
         ("cart", write_viewer(&out_dir("chromium"))),
         ("top", write_top_viewer(&out_dir("chromium-top"))),
+        ("torus wheel", write_wheel_viewer(&out_dir("chromium-wheel"))),
     ] {
         eprintln!("viewer of the {name}:");
         check_viewer_in_chromium(chromium, &page);
@@ -479,7 +480,24 @@ fn write_top_viewer(dir: &std::path::Path) -> PathBuf {
     path
 }
 
-/// Drives the viewer `page` in headless Chromium (see [`html_viewer_in_chromium`]).
+/// Writes the viewer page for a torus wheel turning about the vertical over 3 s (a shape on
+/// a moving frame) and returns its path.
+fn write_wheel_viewer(dir: &std::path::Path) -> PathBuf {
+    let path = dir.join("viewer.html");
+    let t: Vec<f64> = (0..301).map(|i| 3.0 * i as f64 / 300.0).collect();
+    let traj = Trajectory {
+        names: vec!["psi".into(), "u".into()],
+        nq: 1,
+        x: t.iter().map(|&s| vec![0.5 * s, 0.5]).collect(),
+        t,
+    };
+    html::write_html(&path, &traj, &models::torus_wheel(None), &HtmlOptions::default()).unwrap();
+    path
+}
+
+/// Drives the viewer `page` in headless Chromium (see [`html_viewer_in_chromium`]); for pages
+/// with shapes also that their triangles are drawn, that time moves them and that zooming
+/// redraws.
 fn check_viewer_in_chromium(chromium: &std::path::Path, page: &std::path::Path) {
     let dir = page.parent().unwrap();
     // A test harness appended to a copy of the page: it drives the viewer and writes the
@@ -526,6 +544,20 @@ fn check_viewer_in_chromium(chromium: &std::path::Path, page: &std::path::Path) 
   let ink = 0;
   for (let i = 0; i < img.length; i += 4) if (img[i] < 200 || img[i + 1] < 200) ink++;
   check(ink > 500, "scene drawn: " + ink + " dark pixels");
+  if (v.shapeCount() > 0) {
+    v.seek(0.5);
+    const tris = v.trianglesDrawn();
+    check(tris > 100, "shapes drawn: " + tris + " triangles of " + v.shapeCount() + " shape(s)");
+    const atHalf = pixels();
+    v.seek(2.5);
+    check(pixels() !== atHalf, "the shapes move with time");
+    const beforeZoom = pixels();
+    v.zoom(1.5);
+    check(Math.abs(v.zoomLevel() - 1.5) < 1e-12 && pixels() !== beforeZoom, "zoom redraws the scene");
+    canvas.dispatchEvent(new WheelEvent("wheel", { deltaY: 200, bubbles: true, cancelable: true }));
+    check(v.zoomLevel() < 1.5, "the wheel zooms out: " + v.zoomLevel());
+    v.zoom(1 / v.zoomLevel());
+  }
   // Dragging rotates the camera and redraws; a double click restores the initial view.
   const right0 = v.camera().right.slice();
   const beforeDrag = pixels();

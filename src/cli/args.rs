@@ -313,49 +313,14 @@ pub struct LinearizeArgs {
     pub plot: Option<PathBuf>,
 }
 
-/// `--sweep NAME=START:STOP:COUNT`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Sweep {
-    pub name: String,
-    pub start: f64,
-    pub stop: f64,
-    pub count: usize,
-}
+/// `--sweep NAME=START:STOP:COUNT` (the grammar of `[report] sweep`).
+pub type Sweep = pydy_codegen::model::SweepSpec;
 
 /// Most values a sweep takes.
-pub const MAX_SWEEP: usize = 1_000_000;
+pub const MAX_SWEEP: usize = pydy_codegen::model::MAX_SWEEP;
 
 fn parse_sweep(s: &str) -> Result<Sweep, String> {
-    let bad = || format!("`{s}` is not NAME=START:STOP:COUNT (e.g. v=0:10:1001)");
-    let (name, range) = s.split_once('=').ok_or_else(bad)?;
-    let parts: Vec<&str> = range.split(':').collect();
-    let [a, b, c] = parts[..] else {
-        return Err(bad());
-    };
-    let num = |x: &str| -> Result<f64, String> {
-        x.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("`{x}` in `{s}` is not a finite number"))
-    };
-    let count: usize = c
-        .trim()
-        .parse()
-        .map_err(|_| format!("COUNT `{c}` in `{s}` is not a whole number"))?;
-    if !(2..=MAX_SWEEP).contains(&count) {
-        return Err(format!("COUNT in `{s}` must be 2 to {MAX_SWEEP}"));
-    }
-    let (start, stop) = (num(a)?, num(b)?);
-    if stop.partial_cmp(&start) != Some(std::cmp::Ordering::Greater) {
-        return Err(format!("`{s}`: STOP must be greater than START"));
-    }
-    Ok(Sweep {
-        name: name.trim().to_string(),
-        start,
-        stop,
-        count,
-    })
+    pydy_codegen::model::parse_sweep(s)
 }
 
 #[derive(Args, Debug, Clone)]

@@ -14,6 +14,7 @@ mod generate;
 pub mod linearize;
 mod output;
 mod report;
+mod report_parts;
 mod simulate;
 mod source;
 mod stats;

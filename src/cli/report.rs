@@ -1,8 +1,9 @@
 //! `pydy-gen report -o DIR`: the seed notebook as one HTML page and its pictures.
 //!
-//! `DIR/index.html` shows the model, the equations of motion (readable text), the open-loop
+//! `DIR/index.html` shows the model, the equations of motion (readable text; folded when
+//! large, the full text in `DIR/equations.txt`), the open-loop
 //! fall (plot, GIF and interactive viewer), the linearization `A`, `B` about the model's
-//! operating point, and, for models with inputs and no constraints, the controllability
+//! operating point (with `[report] sweep`, the eigenvalues against a parameter), and, for models with inputs and no constraints, the controllability
 //! check, the LQR gain and closed-loop poles and the closed loop (plot, GIF, viewer). Everything is local to `DIR`: no network access
 //! is needed to view it. Each file is written atomically; `DIR` gets the marker
 //! `.pydy-gen-report` so that a later run may replace it without `--force`.
@@ -16,7 +17,7 @@ use super::source;
 use super::system::runnables;
 use super::ui::Ui;
 use anyhow::Context as _;
-use pydy_codegen::expr::{Context, Matrix, Style};
+use super::report_parts::{self, num};
 use pydy_codegen::model::Model;
 use pydy_runtime::viz::{html, plot};
 use std::fmt::Write as _;
@@ -46,7 +47,7 @@ fn matrix_table(m: &nalgebra::DMatrix<f64>, row_names: &[String], col_names: &[S
             esc(row_names.get(i).map_or("", |x| x))
         );
         for j in 0..m.ncols() {
-            let _ = write!(s, "<td>{:.6e}</td>", m[(i, j)]);
+            let _ = write!(s, "<td>{}</td>", num(m[(i, j)]));
         }
         s.push_str("</tr>");
     }
@@ -54,29 +55,10 @@ fn matrix_table(m: &nalgebra::DMatrix<f64>, row_names: &[String], col_names: &[S
     s
 }
 
-fn equations_text(ctx: &Context, name: &str, m: &Matrix) -> String {
-    let mut s = String::new();
-    for i in 0..m.rows {
-        for j in 0..m.cols {
-            let e = m.get(i, j);
-            if ctx.is_zero(e) {
-                continue;
-            }
-            let idx = if m.cols == 1 {
-                format!("[{i}]")
-            } else {
-                format!("[{i},{j}]")
-            };
-            let _ = writeln!(s, "{name}{idx} = {}", ctx.print(e, Style::Text));
-        }
-    }
-    s
-}
-
 fn run_section(title: &str, stem: &str, run: &Run, extra: &str) -> String {
     let s = &run.stats;
     let last = run.trajectory.x.last().cloned().unwrap_or_default();
-    let final_state: Vec<String> = last.iter().map(|v| format!("{v:.6}")).collect();
+    let final_state: Vec<String> = last.iter().map(|&v| num(v)).collect();
     format!(
         "<h2>{title}</h2>{extra}\
          <p>Integrator {method}: {steps} steps, {rej} rejected, {evals} right-hand-side \
@@ -200,14 +182,13 @@ pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         .zip(model.parameters())
         .map(|(n, v)| format!("{n} = {v}"))
         .collect();
-    let mut eqs = String::new();
-    eqs.push_str(&equations_text(&ctx, "M", &eom.mass_matrix));
-    eqs.push('\n');
-    eqs.push_str(&equations_text(&ctx, "f", &eom.forcing));
+    let eqs = report_parts::equations_section(dir, &ctx, &eom.mass_matrix, &eom.forcing, esc)?;
+    let sweep = report_parts::sweep_section(dir, &model, sys.as_ref(), ui, esc)?;
     let energy = match open.energy_drift {
         Some(d) => format!(
             "<p>Relative drift of the total energy T + V over the run (conserved when the \
-             loads are gravity alone): {d:.2e}.</p>"
+             loads are gravity alone): {}.</p>",
+            num(d)
         ),
         None => String::new(),
     };
@@ -218,12 +199,12 @@ pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let op_text: Vec<String> = names
         .iter()
         .zip(x0.iter())
-        .map(|(n, v)| format!("{n} = {v:.6}"))
+        .map(|(n, &v)| format!("{n} = {}", num(v)))
         .chain(
             inputs
                 .iter()
                 .zip(lin.full.r0.iter())
-                .map(|(n, v)| format!("{n} = {v:.6}")),
+                .map(|(n, &v)| format!("{n} = {}", num(v))),
         )
         .collect();
     let nqd = sys.n_dependent_q();
@@ -252,13 +233,14 @@ table.m {{ border-collapse: collapse; font-size: 11px; }} table.m td, table.m th
 <h2>Equations of motion</h2>
 <p>Kane's method gives M u̇ = f, with the kinematic equations solved for q̇ (the full form
 M_full ẋ = F_full over x = [q; u]). The nonzero entries:</p>
-<pre>{eqs}</pre>
+{eqs}
 {open_section}
 {energy}
 <h2>Linearization about the operating point</h2>
 <p>δṡ = A δs + B δr in the independent states s = [{states}], at {op}.</p>
 <div class="scroll"><h3>A</h3>{a}<h3>B</h3>{b}</div>
 <p>Eigenvalues of A: {eig}.</p>
+{sweep}
 {control_section}
 </body></html>
 "#,
@@ -273,7 +255,6 @@ M_full ẋ = F_full over x = [q; u]). The nonzero entries:</p>
             esc(&inputs.join(", "))
         },
         params = esc(&params.join(", ")),
-        eqs = esc(&eqs),
         open_section = run_section(
             "Open loop",
             "open_loop",
@@ -296,20 +277,7 @@ M_full ẋ = F_full over x = [q; u]). The nonzero entries:</p>
 }
 
 fn complex_text(v: &[nalgebra::Complex<f64>]) -> Vec<String> {
-    v.iter()
-        .map(|z| {
-            if z.im == 0.0 {
-                format!("{:.6}", z.re)
-            } else {
-                format!(
-                    "{:.6} {} {:.6}i",
-                    z.re,
-                    if z.im < 0.0 { "−" } else { "+" },
-                    z.im.abs()
-                )
-            }
-        })
-        .collect()
+    v.iter().map(|&z| report_parts::complex(z)).collect()
 }
 
 /// Controllability, LQR and the closed loop, for models with inputs and no constraints;
@@ -377,7 +345,7 @@ fn control_part(
         .gain_rows()
         .iter()
         .map(|row| {
-            let r: Vec<String> = row.iter().map(|v| format!("{v:.6}")).collect();
+            let r: Vec<String> = row.iter().map(|&v| num(v)).collect();
             format!("[{}]", r.join(", "))
         })
         .collect();

@@ -12,7 +12,9 @@ use pydy_codegen::model::{Model, View};
 use pydy_runtime::ode::{Method, Stats};
 use pydy_runtime::scenario::{self, LqrDesign};
 use pydy_runtime::sim::Simulation;
-use pydy_runtime::viz::{PointGeometry, SceneGeometry, ViewPlane, Visual, html, plot};
+use pydy_runtime::viz::{
+    FrameGeometry, SceneGeometry, Shape, ShapeKind, ViewPlane, Visual, html, plot,
+};
 use pydy_runtime::{System, Trajectory};
 use serde_json::json;
 use std::path::PathBuf;
@@ -122,16 +124,12 @@ pub fn run_json(run: &Run) -> serde_json::Value {
     v
 }
 
-/// The drawing of `model` from its `[visual]` section: the named points' positions come
-/// from the model's `point_positions` (generated code or the interpreter) at the current
-/// parameters. An input error if the model has no `[visual]` section.
+/// The drawing of `model` from its `[visual]` section (or the default drawing of a model
+/// without one): the drawn points' positions and frames' orientations come from the
+/// model's `point_positions` and `frame_orientations` (generated code or the interpreter)
+/// at the current parameters.
 pub fn scene_of<'a>(model: &Model, sys: &'a dyn System) -> anyhow::Result<impl SceneGeometry + 'a> {
-    let Some(v) = model.visual() else {
-        return Err(super::error::input(format!(
-            "{} has no [visual] section, so there is nothing to draw (add one: chains = [[\"O\", \"P\"]])",
-            model.name
-        )));
-    };
+    let v = model.visual();
     let view = v.view.map(|w| match w {
         View::Xy => ViewPlane::Xy,
         View::Xz => ViewPlane::Xz,
@@ -142,21 +140,65 @@ pub fn scene_of<'a>(model: &Model, sys: &'a dyn System) -> anyhow::Result<impl S
         chains: v.chains,
         boxes: v.boxes,
         view,
+        frames: sys.visual_frames(),
+        shapes: v.shapes.iter().map(shape).collect(),
     };
     let (nq, p) = (sys.nq(), model.parameters());
-    let len = 3 * visual.points.len();
-    Ok(PointGeometry {
+    let (np, nf) = (visual.points.len(), visual.frames.len());
+    Ok(FrameGeometry {
         visual,
         nq: Some(nq),
-        positions: move |x: &[f64], out: &mut [[f64; 3]]| {
+        state: move |x: &[f64], pos: &mut [[f64; 3]], rot: &mut [[f64; 9]]| {
             // Once per drawn frame, not per integration step: a small allocation is fine.
-            let mut buf = vec![0.0; len];
+            let mut buf = vec![0.0; 3 * np];
             sys.point_positions(&x[..nq], &p, &mut buf);
-            for (k, o) in out.iter_mut().enumerate() {
+            for (k, o) in pos.iter_mut().enumerate() {
                 *o = [buf[3 * k], buf[3 * k + 1], buf[3 * k + 2]];
+            }
+            if nf > 0 {
+                let mut buf = vec![0.0; 9 * nf];
+                sys.frame_orientations(&x[..nq], &p, &mut buf);
+                for (k, o) in rot.iter_mut().enumerate() {
+                    o.copy_from_slice(&buf[9 * k..9 * k + 9]);
+                }
             }
         },
     })
+}
+
+/// A model file's shape as the runtime draws it.
+fn shape(s: &pydy_codegen::model::Shape) -> Shape {
+    use pydy_codegen::model::ShapeKind as K;
+    let kind = match s.kind {
+        K::Sphere { radius } => ShapeKind::Sphere { radius },
+        K::Cylinder { radius, length } => ShapeKind::Cylinder { radius, length },
+        K::Cone { radius, length } => ShapeKind::Cone { radius, length },
+        K::Box {
+            width,
+            height,
+            depth,
+        } => ShapeKind::Box {
+            width,
+            height,
+            depth,
+        },
+        K::Torus {
+            radius,
+            tube_radius,
+        } => ShapeKind::Torus {
+            radius,
+            tube_radius,
+        },
+        K::Plane { length, width } => ShapeKind::Plane { length, width },
+    };
+    Shape {
+        kind,
+        point: s.point,
+        frame: s.frame,
+        color: s.color,
+        offset: s.offset,
+        rotation: s.rotation,
+    }
 }
 
 pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
@@ -176,7 +218,7 @@ pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let t_end = a.t_end.unwrap_or(model.simulation.t_end);
     let points = a.points.unwrap_or(model.simulation.points);
     let sys = runnable(&model, ui)?;
-    // Checked before the run: a model without a [visual] section cannot be drawn.
+    // The drawing is set up before the run (a model without [visual] gets the default).
     let scene = if a.animate.is_some() || a.html.is_some() {
         Some(scene_of(&model, sys.as_ref())?)
     } else {

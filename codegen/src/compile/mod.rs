@@ -211,6 +211,7 @@ fn sizes(o: &Outputs) -> Sizes {
         nr: o.r.len(),
         np: o.p.len(),
         nvp: o.point_names.len(),
+        nvf: o.frame_names.len(),
         nqd,
         nud,
     }
@@ -347,6 +348,8 @@ fn function(
         },
         FnKind::PointPositions if o.point_names.is_empty() => None,
         FnKind::PointPositions => one(&o.point_positions, obs)?,
+        FnKind::FrameOrientations if o.frame_names.is_empty() => None,
+        FnKind::FrameOrientations => one(&o.frame_orientations, obs)?,
         FnKind::ConfigurationConstraints => match c {
             Some(c) => one(&c.configuration, obs)?,
             None => None,
@@ -605,6 +608,7 @@ fn compile_with(
         inputs,
         default_parameters: o.default_params.clone(),
         visual_points: o.point_names.clone(),
+        visual_frames: o.frame_names.clone(),
         constraints: o.constraints.as_ref().map(|c| (c.nqd, c.nud)),
         rhs_solve,
         functions,

@@ -44,6 +44,8 @@ pub struct CompiledModel {
     pub default_parameters: Vec<f64>,
     /// Names of the drawn points (`VISUAL_POINTS`), empty without `point_positions`.
     pub visual_points: Vec<String>,
+    /// Names of the drawn frames (`VISUAL_FRAMES`), empty without `frame_orientations`.
+    pub visual_frames: Vec<String>,
     /// Dependent coordinates and speeds (`NQD`, `NUD`), if the model is constrained.
     pub constraints: Option<(usize, usize)>,
     /// How `rhs` solves: by [`RhsSolve::Ldlt`] its program is in `functions`; by
@@ -91,6 +93,7 @@ impl CompiledModel {
             nr: self.nr(),
             np: self.np(),
             nvp: self.visual_points.len(),
+            nvf: self.visual_frames.len(),
             nqd,
             nud,
         }
@@ -107,6 +110,7 @@ impl CompiledModel {
             Presence::Always => true,
             Presence::Energy => self.function(kind).is_some(),
             Presence::Points => !self.visual_points.is_empty(),
+            Presence::Frames => !self.visual_frames.is_empty(),
             Presence::Constraints => self.constraints.is_some(),
         }
     }

@@ -176,6 +176,16 @@ fn optional_constants(model: &CompiledModel) -> TokenStream {
             pub const VISUAL_POINTS: [&str; NVP] = #names;
         });
     }
+    if model.has(FnKind::FrameOrientations) {
+        let nvf = lit_usize(model.visual_frames.len());
+        let names = str_array(&model.visual_frames);
+        items.push(quote! {
+            /// Number of drawn frames.
+            pub const NVF: usize = #nvf;
+            /// Names of the drawn frames, the rows of [`frame_orientations`].
+            pub const VISUAL_FRAMES: [&str; NVF] = #names;
+        });
+    }
     if let Some((nqd, nud)) = model.constraints {
         let (nqd, nud) = (lit_usize(nqd), lit_usize(nud));
         items.push(quote! {

@@ -72,6 +72,13 @@ pub(super) fn runtime_impl(model: &CompiledModel, ty: &Ident, cfg: &TokenStream)
     } else {
         quote!()
     };
+    let frames = if model.has(FnKind::FrameOrientations) {
+        quote! {
+            fn visual_frames(&self) -> Vec<String> { VISUAL_FRAMES.iter().map(|s| (*s).to_string()).collect() }
+        }
+    } else {
+        quote!()
+    };
     let dependent = if model.constraints.is_some() {
         quote! {
             fn n_dependent_q(&self) -> usize { NQD }
@@ -110,6 +117,7 @@ pub(super) fn runtime_impl(model: &CompiledModel, ty: &Ident, cfg: &TokenStream)
             fn default_parameters(&self) -> Vec<f64> { DEFAULT_PARAMETERS.to_vec() }
             #dependent
             #points
+            #frames
             #(#methods)*
             #energy
         }

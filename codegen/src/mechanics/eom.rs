@@ -43,6 +43,9 @@ pub struct EquationsOfMotion {
     /// name with the components, in the inertial frame, of its position from the model's
     /// origin (or from the common root point of the drawn points), functions of `q` and `p`.
     pub points: Vec<(String, [ExprId; 3])>,
+    /// Named frames whose orientations the generated code reports (`frame_orientations`):
+    /// each name with `ᴺR_F` row-major (`[v]_N = ᴺR_F [v]_F`), functions of `q` and `p`.
+    pub frames: Vec<(String, [ExprId; 9])>,
 }
 
 /// The constraints of a model with dependent coordinates and speeds (MODEL_FORMAT.md): the

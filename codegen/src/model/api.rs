@@ -5,8 +5,10 @@ use super::error::{ModelError, ModelErrorKind, quote};
 use super::lower::{Names, build, declare_all};
 use super::raw::RawModel;
 use super::schema::{Doc, Ordered};
-use super::sections::{self, Constants, VisualParts};
+use super::sections::{self, Constants};
+use super::visual::VisualParts;
 use super::source::Src;
+use super::value::Sym;
 use super::values::{check_masses, operating_point, starts};
 use super::{
     Controller, Limits, MAX_FILE_BYTES, QWeight, RWeight, Simulation, System, Visual,
@@ -37,7 +39,9 @@ pub struct Model {
     pub(super) text: String,
     pub(super) values: Vec<f64>,
     pub(super) names: Names,
-    pub(super) visual: Option<VisualParts>,
+    pub(super) visual: VisualParts,
+    /// `[report] sweep`, checked.
+    pub(super) sweep: Option<super::SweepSpec>,
 }
 
 impl PartialEq for Model {
@@ -167,6 +171,7 @@ impl Model {
             p.get_ref().0.iter().map(|(_, v)| *v.get_ref()).collect()
         });
         let (names, controller, simulation, visual) = validate_doc(&src, &doc, &values)?;
+        let sweep = super::report::sweep(&src, &doc, &keys(&doc.parameters))?;
         Ok(Model {
             name: doc.name.get_ref().clone(),
             system: None,
@@ -178,6 +183,7 @@ impl Model {
             values,
             names,
             visual,
+            sweep,
         })
     }
 
@@ -233,6 +239,7 @@ impl Model {
         doc.operating_point = None;
         doc.controller = None;
         doc.simulation = None;
+        doc.report = None;
         toml::to_string(&doc).unwrap_or_else(|e| format!("# cannot write the model: {e}\n"))
     }
 
@@ -245,16 +252,23 @@ impl Model {
         };
         let b =
             build(ctx, src, &self.doc).map_err(|e| MechanicsError::Unsupported(e.to_string()))?;
-        let drawn = match &self.visual {
-            Some((names, ..)) => names
-                .iter()
-                .map(|n| {
-                    let id = b.point_names.iter().find(|p| p.0 == *n).map(|p| p.1);
-                    (n.clone(), id.unwrap_or(b.origin))
-                })
-                .collect(),
-            None => vec![],
-        };
+        let v = &self.visual;
+        let drawn = v
+            .points
+            .iter()
+            .map(|n| {
+                let id = b.point_names.iter().find(|p| p.0 == *n).map(|p| p.1);
+                (n.clone(), id.unwrap_or(b.origin))
+            })
+            .collect();
+        let frames = v
+            .frames
+            .iter()
+            .filter_map(|n| match self.names.get(n) {
+                Some((Sym::Frame(i), _)) => Some((n.clone(), b.frame_ids[*i])),
+                _ => None,
+            })
+            .collect();
         derive(
             ctx,
             b,
@@ -262,6 +276,7 @@ impl Model {
                 name: self.name.clone(),
                 defaults: self.values.clone(),
                 drawn,
+                frames,
             },
         )
     }
@@ -337,13 +352,25 @@ impl Model {
         self.nq() + self.nu()
     }
 
-    /// `[visual]`, as indices into the derived [`EquationsOfMotion::points`].
-    pub fn visual(&self) -> Option<Visual> {
-        self.visual.as_ref().map(|(_, chains, boxes, view)| Visual {
-            chains: chains.clone(),
-            boxes: boxes.clone(),
-            view: *view,
-        })
+    /// `[report] sweep`: the parameter sweep the report draws, if any.
+    pub fn report_sweep(&self) -> Option<&super::SweepSpec> {
+        self.sweep.as_ref()
+    }
+
+    /// `[visual]` at the current parameter values (the default drawing without one), as
+    /// indices into the derived [`EquationsOfMotion::points`] and `frames`. Shape sizes are
+    /// checked when the model is read and by [`Model::set_parameter`].
+    pub fn visual(&self) -> Visual {
+        let (src, names, values) = self.constants();
+        let c = Constants { src, names, values };
+        let v = &self.visual;
+        Visual {
+            chains: v.chains.clone(),
+            boxes: v.boxes.clone(),
+            view: v.view,
+            shapes: super::visual::shapes_at(&c, &self.doc, v).unwrap_or_default(),
+            default: v.default,
+        }
     }
 
     /// The LQR state weight as an NX × NX matrix (rows).
@@ -391,7 +418,7 @@ fn validate_doc(
     src: &Src<'_>,
     doc: &Doc,
     values: &[f64],
-) -> Result<(Names, Controller, Simulation, Option<VisualParts>), ModelError> {
+) -> Result<(Names, Controller, Simulation, VisualParts), ModelError> {
     let name = doc.name.get_ref();
     if let Some(p) = identifier_problem(name) {
         return Err(src.at(
@@ -435,9 +462,10 @@ fn validate_doc(
     let simulation = Simulation { t_end, points };
     let op = operating_point(&c, doc)?;
     starts(&c, doc, &op, &simulation)?;
-    let visual = sections::visual(src, doc, &names)?;
-    if let Some((drawn, ..)) = &visual {
-        let ids: Vec<PointId> = drawn
+    let visual = super::visual::resolve(src, doc, &names, &mut ctx, &mut b)?;
+    if !visual.default {
+        let ids: Vec<PointId> = visual
+            .points
             .iter()
             .filter_map(|n| b.point_names.iter().find(|p| p.0 == *n).map(|p| p.1))
             .collect();
@@ -451,6 +479,7 @@ fn validate_doc(
                  common point); give them origin + pos",
             ));
         }
+        super::visual::shapes_at(&c, doc, &visual)?;
     }
     Ok((names, controller, simulation, visual))
 }

@@ -60,6 +60,8 @@ pub(crate) struct Extras {
     pub name: String,
     pub defaults: Vec<f64>,
     pub drawn: Vec<(String, PointId)>,
+    /// Drawn frames (shapes of `[visual]`), each oriented from the inertial frame.
+    pub frames: Vec<(String, FrameId)>,
 }
 
 /// Run Kane's method on `b`.
@@ -100,6 +102,12 @@ pub(crate) fn derive(
         .zip(pos)
         .map(|((n, _), c)| (n, c))
         .collect();
+    let mut frames = Vec::with_capacity(extras.frames.len());
+    for (n, f) in extras.frames {
+        let r = b.world.dcm(ctx, b.inertial, f)?;
+        let [a, b, c] = r;
+        frames.push((n, [a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]]));
+    }
     ctx.check()?;
     Ok(EquationsOfMotion {
         name: extras.name,
@@ -117,5 +125,6 @@ pub(crate) fn derive(
         energy,
         constraints: eq.constraints,
         points,
+        frames,
     })
 }

@@ -37,6 +37,7 @@ mod ident;
 mod lower;
 mod parse;
 mod raw;
+mod report;
 mod schema;
 mod sections;
 mod shorthand;
@@ -49,6 +50,7 @@ mod tests_general;
 mod tests_values;
 mod value;
 mod values;
+mod visual;
 
 pub use api::Model;
 pub use error::{
@@ -56,6 +58,8 @@ pub use error::{
 };
 pub use ident::{MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier};
 pub use parse::{MAX_DEPTH, MAX_TREE_DEPTH};
+pub use report::{MAX_SWEEP, SweepSpec, parse_sweep};
+pub use visual::{Shape, ShapeKind, Visual};
 
 use crate::systems::MAX_LINKS;
 
@@ -228,14 +232,3 @@ pub enum View {
     Yz,
 }
 
-/// `[visual]`: what to draw, as indices into [`crate::mechanics::EquationsOfMotion::points`]
-/// (the chain points, then the box points, in first-appearance order).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Visual {
-    /// Polylines through points: segments with a dot at each point.
-    pub chains: Vec<Vec<usize>>,
-    /// Points drawn as a box (a cart).
-    pub boxes: Vec<usize>,
-    /// A plane of the inertial frame, or `None` for 3D.
-    pub view: Option<View>,
-}

@@ -171,6 +171,8 @@ pub(crate) struct Doc {
     pub simulation: Option<Spanned<SimulationDecl>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub visual: Option<Spanned<VisualDecl>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub report: Option<Spanned<ReportDecl>>,
 }
 
 /// `[coordinates]` / `[speeds]`.
@@ -342,4 +344,43 @@ pub(crate) struct VisualDecl {
     pub boxes: Vec<Spanned<String>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub view: Option<Spanned<String>>,
+    #[serde(default, skip_serializing_if = "is_empty")]
+    pub shapes: Vec<Spanned<ShapeDecl>>,
+}
+
+/// One `[[visual.shapes]]` entry: a pydy.viz shape attached to a frame at a point.
+#[derive(Deserialize, Serialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ShapeDecl {
+    pub shape: Spanned<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<Spanned<String>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point: Option<Spanned<String>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<Spanned<String>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<Spanned<NumOrExpr>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tube_radius: Option<Spanned<NumOrExpr>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<Spanned<NumOrExpr>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<Spanned<NumOrExpr>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height: Option<Spanned<NumOrExpr>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth: Option<Spanned<NumOrExpr>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset: Option<Spanned<Vec<Spanned<NumOrExpr>>>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<Spanned<Vec<Spanned<NumOrExpr>>>>,
+}
+
+/// `[report]`.
+#[derive(Deserialize, Serialize, Debug, Clone, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ReportDecl {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<Spanned<String>>,
 }

@@ -4,10 +4,10 @@
 use super::error::{ModelError, ModelErrorKind, quote};
 use super::lower::{Names, eval_str};
 use super::raw::{RawController, RawMatrix, RawQ, RawR};
-use super::schema::{Doc, NumOrExpr, Ordered, StateSpec};
+use super::schema::{NumOrExpr, Ordered, StateSpec};
 use super::source::Src;
 use super::value::{Allow, Scope, Sym};
-use super::{Controller, MAX_POINTS, QWeight, RWeight, View};
+use super::{Controller, MAX_POINTS, QWeight, RWeight};
 use crate::expr::{Context, Evaluator};
 use crate::mechanics::World;
 use std::ops::Range;
@@ -328,72 +328,3 @@ impl Constants<'_> {
     }
 }
 
-/// The drawn points of `[visual]` (chain points, then box points, first appearance
-/// order), the chains and boxes as indices into them, and the view.
-pub(crate) type VisualParts = (Vec<String>, Vec<Vec<usize>>, Vec<usize>, Option<View>);
-
-/// Resolve `[visual]` against the declared names.
-pub(crate) fn visual(
-    src: &Src<'_>,
-    doc: &Doc,
-    names: &Names,
-) -> Result<Option<VisualParts>, ModelError> {
-    let Some(v) = &doc.visual else {
-        return Ok(None);
-    };
-    let v = v.get_ref();
-    let mut drawn: Vec<String> = Vec::new();
-    let mut index = |n: &Spanned<String>| -> Result<usize, ModelError> {
-        match names.get(n.get_ref()) {
-            Some((Sym::Point(_), _)) => {}
-            _ => {
-                return Err(src.at(
-                    &n.span(),
-                    ModelErrorKind::Name,
-                    format!("visual: {} is not a declared point", quote(n.get_ref())),
-                ));
-            }
-        }
-        Ok(match drawn.iter().position(|d| d == n.get_ref()) {
-            Some(i) => i,
-            None => {
-                drawn.push(n.get_ref().clone());
-                drawn.len() - 1
-            }
-        })
-    };
-    let mut chains = Vec::new();
-    for c in &v.chains {
-        chains.push(
-            c.get_ref()
-                .iter()
-                .map(&mut index)
-                .collect::<Result<Vec<_>, _>>()?,
-        );
-    }
-    let boxes = v
-        .boxes
-        .iter()
-        .map(&mut index)
-        .collect::<Result<Vec<_>, _>>()?;
-    let view = match &v.view {
-        None => None,
-        Some(s) => Some(match s.get_ref().as_str() {
-            "xy" => View::Xy,
-            "xz" => View::Xz,
-            "yz" => View::Yz,
-            other => {
-                return Err(src.at(
-                    &s.span(),
-                    ModelErrorKind::Value,
-                    format!(
-                        "visual.view = {} is not a plane; use \"xy\", \"xz\" or \"yz\" \
-                         (or leave it out for 3D)",
-                        quote(other)
-                    ),
-                ));
-            }
-        }),
-    };
-    Ok(Some((drawn, chains, boxes, view)))
-}

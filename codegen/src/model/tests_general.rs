@@ -498,7 +498,7 @@ fn the_model_api() {
     assert_eq!(m.input_names(), ["T"]);
     assert_eq!(m.operating_point().q, [std::f64::consts::FRAC_PI_2]);
     assert_eq!(m.simulation().u0, [0.0]);
-    assert_eq!(m.visual().unwrap().chains, [vec![0, 1]]);
+    assert_eq!(m.visual().chains, [vec![0, 1]]);
     m.set_parameter("l", 3.0).unwrap();
     let mut ctx = Context::new();
     let eom = m.derive(&mut ctx).unwrap();
@@ -531,6 +531,6 @@ fn the_shorthand_expands_to_a_general_model() {
         assert_eq!(g.initial_state(false), m.initial_state(false));
     }
     let m = Model::cart_pendulum(3);
-    assert_eq!(m.visual().unwrap().boxes, [0]);
-    assert_eq!(m.visual().unwrap().view, Some(View::Xy));
+    assert_eq!(m.visual().boxes, [0]);
+    assert_eq!(m.visual().view, Some(View::Xy));
 }

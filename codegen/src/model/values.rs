@@ -177,6 +177,7 @@ impl Model {
         check_masses(&c, &self.doc).map_err(with)?;
         let op = operating_point(&c, &self.doc).map_err(with)?;
         starts(&c, &self.doc, &op, &self.simulation).map_err(with)?;
+        super::visual::shapes_at(&c, &self.doc, &self.visual).map_err(with)?;
         self.values = values;
         Ok(())
     }
@@ -187,7 +188,7 @@ impl Model {
     }
 
     /// The evaluator of constant expressions at the current values, in pieces.
-    fn constants(&self) -> (Src<'_>, &Names, &[f64]) {
+    pub(super) fn constants(&self) -> (Src<'_>, &Names, &[f64]) {
         (
             Src {
                 path: &self.path,

@@ -53,6 +53,7 @@ fn has_dim(model: &CompiledModel, d: Dim) -> bool {
     match d.presence() {
         Presence::Always | Presence::Energy => true,
         Presence::Points => model.has(FnKind::PointPositions),
+        Presence::Frames => model.has(FnKind::FrameOrientations),
         Presence::Constraints => model.constraints.is_some(),
     }
 }
@@ -367,6 +368,9 @@ fn module_init(model: &CompiledModel, kinds: &[FnKind]) -> TokenStream {
     ];
     if model.has(FnKind::PointPositions) {
         lists.push(quote!(m.add("VISUAL_POINTS", PyTuple::new(py, model::VISUAL_POINTS)?)?;));
+    }
+    if model.has(FnKind::FrameOrientations) {
+        lists.push(quote!(m.add("VISUAL_FRAMES", PyTuple::new(py, model::VISUAL_FRAMES)?)?;));
     }
     let fns = kinds.iter().map(|k| format_ident!("{}", k.name()));
     let names = kinds.iter().map(|k| Literal::string(k.name()));

@@ -130,6 +130,7 @@ pub fn hand_cart_pendulum(ctx: &mut Context, n: usize) -> EquationsOfMotion {
         energy: Some((tk, vp)),
         constraints: Default::default(),
         points: Vec::new(),
+        frames: Vec::new(),
     }
 }
 

@@ -138,6 +138,7 @@ pub fn write_gif_with_progress(
         background: renderer.background(),
         delays,
         colours: &super::render::COLOURS,
+        shades: &renderer.shape_colours(),
         draw: &draw,
     };
     write_atomically(path, |file| encode::write_frames(file, &frames, progress))

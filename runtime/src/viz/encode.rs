@@ -21,6 +21,9 @@ use std::sync::mpsc;
 /// Palette index of pixels that a delta frame leaves as they were.
 const TRANSPARENT: u8 = 255;
 
+/// Shades per shaded shape colour in the palette.
+const SHADE_STEPS: usize = 12;
+
 /// Most threads used for encoding.
 const MAX_THREADS: usize = 2;
 
@@ -37,6 +40,8 @@ pub(crate) struct Frames<'a> {
     pub delays: Vec<u16>,
     /// The palette's colours beyond greys and the cube (shapes, edges).
     pub colours: &'a [Rgb],
+    /// Shaded shape colours: each gets a ramp of its shades, as many as the palette holds.
+    pub shades: &'a [Rgb],
     pub draw: &'a DrawFrame<'a>,
 }
 
@@ -60,7 +65,7 @@ fn write_frames_on(
     threads: usize,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<(), VizError> {
-    let palette = palette(frames.colours);
+    let palette = palette(frames.colours, frames.shades);
     let n = frames.delays.len();
     let bg_idx = Quantizer::new(&palette).indices(frames.background);
     let threads = threads.clamp(1, n.div_ceil(8).max(1));
@@ -225,9 +230,10 @@ fn delta_frame(prev: &[u8], next: &[u8], w: usize, within: Rect) -> gif::Frame<'
 }
 
 /// The fixed global palette: 33 greys; each of `colours` blended with white (9 steps) and
-/// with black (3 steps); a 5 × 5 × 5 colour cube; white padding; the last entry reserved
-/// for transparent pixels.
-fn palette(colours: &[Rgb]) -> Vec<Rgb> {
+/// with black (3 steps); a 5 × 5 × 5 colour cube; for each of `shades` while room is left,
+/// [`SHADE_STEPS`] shades from the ambient level to full light; white padding; the last
+/// entry reserved for transparent pixels.
+fn palette(colours: &[Rgb], shades: &[Rgb]) -> Vec<Rgb> {
     let mut out: Vec<Rgb> = Vec::with_capacity(256);
     for i in 0..=32u32 {
         let v = (i * 255 / 32) as u8;
@@ -246,6 +252,15 @@ fn palette(colours: &[Rgb]) -> Vec<Rgb> {
             for b in 0..5u32 {
                 out.push([r, g, b].map(|v| (v * 255 / 4) as u8));
             }
+        }
+    }
+    for &c in shades {
+        if out.len() + SHADE_STEPS > TRANSPARENT as usize {
+            break;
+        }
+        for i in 0..SHADE_STEPS {
+            let n_dot_l = i as f64 / (SHADE_STEPS - 1) as f64;
+            out.push(super::render::shade(c, n_dot_l));
         }
     }
     out.truncate(TRANSPARENT as usize);
@@ -339,6 +354,7 @@ mod tests {
             background: &background,
             delays: vec![3; 40],
             colours: &[[0xd6, 0x27, 0x28]],
+            shades: &[],
             draw: &draw,
         };
         let encode = |threads| {

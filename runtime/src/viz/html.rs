@@ -12,7 +12,10 @@
 //! grid and ground, or the oblique 3D view); dragging on the canvas rotates the camera (about
 //! the picture's vertical axis for horizontal motion, its horizontal axis for vertical motion),
 //! and a double click returns to the initial view. Off the view plane the grid gives way to a
-//! triad of the inertial axes.
+//! triad of the inertial axes. The mouse wheel zooms (`pydyViewer.zoom(factor)` from
+//! scripts). Shapes are drawn as their meshes (see [`mesh`](super::mesh)), far to near with
+//! the back faces of closed meshes left out and the GIF's shading;
+//! `pydyViewer.trianglesDrawn()` counts the triangles of the last picture.
 
 use super::animate::frame_times;
 use super::error::{VizError, write_all, write_atomically};
@@ -91,6 +94,8 @@ pub fn html_page(
     let data = json!({
         "t": scene.frames.iter().map(|f| round(f.t)).collect::<Vec<_>>(),
         "points": scene.frames.iter().map(|f| f.points.iter().flat_map(|p| p.map(round)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+        "orientations": scene.frames.iter().map(|f| f.orientations.iter().flat_map(|r| r.map(round)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+        "shapes": shapes_json(&scene),
         "names": vis.points,
         "chains": vis.chains,
         "boxes": vis.boxes,
@@ -152,6 +157,32 @@ h1 {{ font-size: 1.4em; }}
 "#,
         frames = scene.frames.len(),
     ))
+}
+
+/// The shapes as meshes for the viewer: point and frame indices, colour, whether closed,
+/// vertices (frame axes, relative to the point) and triangles, flat.
+fn shapes_json(scene: &Scene) -> serde_json::Value {
+    let round = |v: f64| (v * 1e6).round() / 1e6;
+    let shapes: Vec<serde_json::Value> = scene
+        .visual
+        .shapes
+        .iter()
+        .zip(&scene.meshes)
+        .map(|(s, m)| {
+            let [r, g, b] = s.color;
+            json!({
+                "kind": s.kind.name(),
+                "point": s.point,
+                "frame": s.frame,
+                "color": [r, g, b],
+                "closed": m.closed,
+                "radius": m.radius(),
+                "vertices": m.vertices.iter().flat_map(|v| v.map(round)).collect::<Vec<_>>(),
+                "triangles": m.triangles.iter().flatten().collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    serde_json::Value::Array(shapes)
 }
 
 /// Escapes text for HTML element content and attribute values.

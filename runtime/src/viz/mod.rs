@@ -5,7 +5,8 @@
 //! | module | output |
 //! | --- | --- |
 //! | [`plot`] | generalized coordinates and speeds against time, two panels, SVG or PNG |
-//! | [`visual`] | what a model draws: named points, chains and boxes through them, a view plane |
+//! | [`visual`] | what a model draws: named points, chains and boxes through them, shapes on frames, a view plane |
+//! | [`mesh`] | the shapes as triangle meshes |
 //! | [`scene`] | the points' 3D positions per frame, and their projection onto the picture |
 //! | [`animate`] | the scene as an animated GIF at 30 frames per second of simulated time, or one PNG frame |
 //! | [`html`] | one HTML page (inline JS and data, no network) that plays the scene in 3D (drag to rotate) and shows the plots |
@@ -54,6 +55,7 @@
 
 mod error;
 pub mod io;
+pub mod mesh;
 pub mod scene;
 pub mod visual;
 
@@ -79,5 +81,7 @@ pub mod sweep_plot;
 pub use error::{VizError, write_atomically};
 #[cfg(feature = "viz")]
 pub use font::register_fonts;
-pub use scene::{Bounds, PointGeometry, Projection, Scene, SceneFrame, SceneGeometry, SceneStyle};
-pub use visual::{ViewPlane, Visual};
+pub use scene::{
+    Bounds, FrameGeometry, PointGeometry, Projection, Scene, SceneFrame, SceneGeometry, SceneStyle,
+};
+pub use visual::{Shape, ShapeKind, ViewPlane, Visual};

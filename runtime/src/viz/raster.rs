@@ -167,6 +167,48 @@ impl Canvas {
         });
     }
 
+    /// A filled triangle: every pixel whose centre is inside (or on the left/top edges, so
+    /// that triangles sharing an edge neither overlap nor leave a gap). No antialiasing:
+    /// meshes are drawn as many small triangles, whose blended edges would show seams.
+    pub fn triangle(&mut self, p: [[f64; 2]; 3], c: Rgb) {
+        let [a, b, d] = p;
+        let area = (b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]);
+        if area.abs() < 1e-12 || !area.is_finite() {
+            return;
+        }
+        // Counter-clockwise in pixel coordinates (y down) after this.
+        let (b, d) = if area < 0.0 { (d, b) } else { (b, d) };
+        let xs = [a[0], b[0], d[0]];
+        let ys = [a[1], b[1], d[1]];
+        let lo = |v: [f64; 3]| v[0].min(v[1]).min(v[2]);
+        let hi = |v: [f64; 3]| v[0].max(v[1]).max(v[2]);
+        let r = self.region(lo(xs) - 0.5, lo(ys) - 0.5, hi(xs) - 0.5, hi(ys) - 0.5);
+        let edge = |p: [f64; 2], q: [f64; 2], x: f64, y: f64| {
+            (q[0] - p[0]) * (y - p[1]) - (q[1] - p[1]) * (x - p[0])
+        };
+        // Top-left rule: an edge owns its pixels when it is a top or a left edge.
+        let owns = |p: [f64; 2], q: [f64; 2]| {
+            let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+            dy > 0.0 || (dy == 0.0 && dx < 0.0)
+        };
+        let edges = [(a, b), (b, d), (d, a)];
+        let own = edges.map(|(p, q)| owns(p, q));
+        for y in r.y0..r.y1 {
+            let py = y as f64 + 0.5;
+            for x in r.x0..r.x1 {
+                let px = x as f64 + 0.5;
+                let inside = edges.iter().zip(&own).all(|(&(p, q), &o)| {
+                    let e = edge(p, q, px, py);
+                    e > 0.0 || (e == 0.0 && o)
+                });
+                if inside {
+                    let i = 3 * (y * self.width + x);
+                    self.rgb[i..i + 3].copy_from_slice(&c);
+                }
+            }
+        }
+    }
+
     /// A filled axis-aligned rectangle `[x0, x1] × [y0, y1]`, coverage by area.
     pub fn rect(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, c: Rgb) {
         let r = self.region(x0, y0, x1, y1);

@@ -54,12 +54,27 @@ pub(crate) struct Renderer<'a> {
     label_at: (usize, usize),
 }
 
-/// Something painted in a frame, by point index.
+/// Something painted in a frame, by point index (a triangle by its index in the frame's
+/// list of shaded triangles).
 enum Item {
+    Tri(usize),
     Box(usize),
     Segment(usize, usize),
     Pivot(usize),
     Bob(usize),
+}
+
+/// Share of a shape's colour lit by ambient light; the rest follows `n·L` (Lambert).
+const AMBIENT: f64 = 0.35;
+
+/// The direction towards the light in camera axes (right, up, toward): above, a little to the
+/// left, in front.
+const LIGHT: [f64; 3] = [-0.35, 0.6, 0.72];
+
+/// A shape's colour at lighting `n·L` (`n` the unit normal towards the viewer).
+pub(crate) fn shade(c: Rgb, n_dot_l: f64) -> Rgb {
+    let k = AMBIENT + (1.0 - AMBIENT) * n_dot_l.clamp(0.0, 1.0);
+    c.map(|v| (v as f64 * k).round().clamp(0.0, 255.0) as u8)
 }
 
 impl<'a> Renderer<'a> {
@@ -148,11 +163,13 @@ impl<'a> Renderer<'a> {
         let frame = &self.scene.frames[k];
         let (vis, s) = (&self.scene.visual, self.scene.style);
         let depth = |i: usize| self.proj.depth(frame.points[i]);
-        let mut items: Vec<(f64, Item)> = vis
-            .boxes
+        let tris = self.shaded_triangles(k);
+        let mut items: Vec<(f64, Item)> = tris
             .iter()
-            .map(|&i| (depth(i), Item::Box(i)))
+            .enumerate()
+            .map(|(i, t)| (t.0, Item::Tri(i)))
             .collect();
+        items.extend(vis.boxes.iter().map(|&i| (depth(i), Item::Box(i))));
         for chain in &vis.chains {
             for w in chain.windows(2) {
                 items.push((depth(w[0]).min(depth(w[1])), Item::Segment(w[0], w[1])));
@@ -173,6 +190,7 @@ impl<'a> Renderer<'a> {
         let bob_r = px(s.bob_radius).max(3.0);
         for (_, item) in &items {
             match *item {
+                Item::Tri(i) => canvas.triangle(tris[i].1, tris[i].2),
                 Item::Box(i) => self.draw_box(canvas, at(i)),
                 Item::Segment(a, b) => canvas.segment(at(a), at(b), link_w, LINK),
                 Item::Pivot(i) => {
@@ -190,6 +208,66 @@ impl<'a> Renderer<'a> {
         let top = self.label_at.1.saturating_sub(LABEL_TOP as usize);
         canvas.mask(self.label_at.0, top, &mask, LABEL.0, TEXT);
         Ok(())
+    }
+
+    /// Frame `k`'s visible shape triangles: depth (of the centroid), pixels, shaded colour.
+    /// Closed meshes lose the faces turned away from the viewer; a plane shows both sides.
+    fn shaded_triangles(&self, k: usize) -> Vec<(f64, [[f64; 2]; 3], Rgb)> {
+        let frame = &self.scene.frames[k];
+        let p = self.proj;
+        let light = [0, 1, 2].map(|i| {
+            LIGHT[0] * p.right[i] + LIGHT[1] * p.up[i] + LIGHT[2] * p.toward[i]
+        });
+        let ln = (light.iter().map(|v| v * v).sum::<f64>()).sqrt();
+        let light = light.map(|v| v / ln);
+        let mut out = Vec::new();
+        let mut world: Vec<[f64; 3]> = Vec::new();
+        for (shape, mesh) in self.scene.visual.shapes.iter().zip(&self.scene.meshes) {
+            let o = frame.points[shape.point];
+            let r = shape
+                .frame
+                .map_or(super::scene::IDENTITY, |f| frame.orientations[f]);
+            world.clear();
+            world.extend(mesh.vertices.iter().map(|v| {
+                [0, 1, 2].map(|i| o[i] + r[3 * i] * v[0] + r[3 * i + 1] * v[1] + r[3 * i + 2] * v[2])
+            }));
+            for t in &mesh.triangles {
+                let [a, b, c] = t.map(|i| world[i as usize]);
+                let n = super::mesh::cross(
+                    [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+                    [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
+                );
+                let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+                if len == 0.0 {
+                    continue;
+                }
+                let mut n = n.map(|v| v / len);
+                let facing = p.depth(n);
+                if facing < 0.0 {
+                    if mesh.closed {
+                        continue;
+                    }
+                    n = n.map(|v| -v);
+                }
+                let nl = n[0] * light[0] + n[1] * light[1] + n[2] * light[2];
+                let centroid = [0, 1, 2].map(|i| (a[i] + b[i] + c[i]) / 3.0);
+                let px = [a, b, c].map(|v| self.pixel(p.project(v)));
+                out.push((p.depth(centroid), px, shade(shape.color, nl)));
+            }
+        }
+        out
+    }
+
+    /// The colours shapes are drawn in (for the palette).
+    pub fn shape_colours(&self) -> Vec<Rgb> {
+        let mut out: Vec<Rgb> = Vec::new();
+        for s in &self.scene.visual.shapes {
+            let grey = s.color[0] == s.color[1] && s.color[1] == s.color[2];
+            if !grey && !out.contains(&s.color) {
+                out.push(s.color);
+            }
+        }
+        out
     }
 
     /// A box centred at pixel `c`: on wheels in a plane view.

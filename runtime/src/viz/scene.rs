@@ -8,6 +8,7 @@
 //! fixed oblique view with `z` up.
 
 use super::VizError;
+use super::mesh::Mesh;
 use super::visual::{ViewPlane, Visual};
 use crate::Trajectory;
 
@@ -18,6 +19,12 @@ pub trait SceneGeometry {
     /// Writes the inertial-frame position of every point of [`Visual::points`] at state `x`
     /// into `out` (`out.len() == visual().points.len()`).
     fn positions(&self, x: &[f64], out: &mut [[f64; 3]]);
+    /// Writes the orientation `ᴺR_F` (row-major) of every frame of [`Visual::frames`] at
+    /// state `x` into `out` (`out.len() == visual().frames.len()`); the default writes
+    /// identities (a geometry without drawn frames).
+    fn orientations(&self, _x: &[f64], out: &mut [[f64; 9]]) {
+        out.fill(IDENTITY);
+    }
     /// Checks that the geometry fits the trajectory (e.g. the number of coordinates).
     fn check(&self, _traj: &Trajectory) -> Result<(), VizError> {
         Ok(())
@@ -41,6 +48,44 @@ impl<F: Fn(&[f64], &mut [[f64; 3]])> SceneGeometry for PointGeometry<F> {
     }
     fn positions(&self, x: &[f64], out: &mut [[f64; 3]]) {
         (self.positions)(x, out)
+    }
+    fn check(&self, traj: &Trajectory) -> Result<(), VizError> {
+        match self.nq {
+            Some(nq) if nq != traj.nq => Err(VizError::Scene(format!(
+                "the geometry needs nq = {nq} coordinates, the trajectory has nq = {}",
+                traj.nq
+            ))),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// The identity orientation, row-major.
+pub const IDENTITY: [f64; 9] = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+
+/// A geometry from a [`Visual`] and a closure `state(x, positions, orientations)` that
+/// writes the drawn points' positions and the drawn frames' orientations, e.g. one that
+/// calls a generated `point_positions(q, p)` and `frame_orientations(q, p)`.
+pub struct FrameGeometry<F> {
+    /// What is drawn.
+    pub visual: Visual,
+    /// The positions of `visual.points` and orientations of `visual.frames` at a state.
+    pub state: F,
+    /// Number of coordinates the trajectory must have (`None`: any).
+    pub nq: Option<usize>,
+}
+
+impl<F: Fn(&[f64], &mut [[f64; 3]], &mut [[f64; 9]])> SceneGeometry for FrameGeometry<F> {
+    fn visual(&self) -> &Visual {
+        &self.visual
+    }
+    fn positions(&self, x: &[f64], out: &mut [[f64; 3]]) {
+        let mut r = vec![IDENTITY; self.visual.frames.len()];
+        (self.state)(x, out, &mut r)
+    }
+    fn orientations(&self, x: &[f64], out: &mut [[f64; 9]]) {
+        let mut p = vec![[0.0; 3]; self.visual.points.len()];
+        (self.state)(x, &mut p, out)
     }
     fn check(&self, traj: &Trajectory) -> Result<(), VizError> {
         match self.nq {
@@ -83,6 +128,8 @@ pub struct SceneFrame {
     pub t: f64,
     /// `[x, y, z]` of every point of [`Visual::points`], inertial frame.
     pub points: Vec<[f64; 3]>,
+    /// `ᴺR_F` row-major of every frame of [`Visual::frames`].
+    pub orientations: Vec<[f64; 9]>,
 }
 
 /// An axis-aligned box in picture coordinates.
@@ -193,6 +240,9 @@ pub struct Scene {
     pub style: SceneStyle,
     /// Frames in increasing time.
     pub frames: Vec<SceneFrame>,
+    /// The mesh of every shape of [`Visual::shapes`], in its frame's axes relative to its
+    /// point.
+    pub meshes: Vec<Mesh>,
 }
 
 impl Scene {
@@ -219,19 +269,36 @@ impl Scene {
         let mut frames = Vec::with_capacity(times.len());
         for &t in times {
             let mut points = vec![[0.0; 3]; n];
-            geometry.positions(&traj.state_at(t), &mut points);
+            let x = traj.state_at(t);
+            geometry.positions(&x, &mut points);
             if let Some(i) = points.iter().position(|p| p.iter().any(|v| !v.is_finite())) {
                 return Err(VizError::Scene(format!(
                     "point {} is not finite at t = {t}",
                     visual.points[i]
                 )));
             }
-            frames.push(SceneFrame { t, points });
+            let mut orientations = vec![IDENTITY; visual.frames.len()];
+            if !orientations.is_empty() {
+                geometry.orientations(&x, &mut orientations);
+            }
+            if let Some(i) = orientations.iter().position(|r| r.iter().any(|v| !v.is_finite())) {
+                return Err(VizError::Scene(format!(
+                    "frame {} is not finite at t = {t}",
+                    visual.frames[i]
+                )));
+            }
+            frames.push(SceneFrame {
+                t,
+                points,
+                orientations,
+            });
         }
+        let meshes = visual.shapes.iter().map(Mesh::of_shape).collect();
         let mut scene = Scene {
             visual,
             style: SceneStyle::for_length(1.0),
             frames,
+            meshes,
         };
         scene.style = SceneStyle::for_length(scene.characteristic_length());
         Ok(scene)
@@ -267,6 +334,8 @@ impl Scene {
             }
         }
         let extent = (0..3).map(|c| hi[c] - lo[c]).fold(0.0, f64::max);
+        let shapes = self.meshes.iter().map(|m| 2.0 * m.radius()).fold(0.0, f64::max);
+        let extent = extent.max(shapes);
         if extent > 0.0 && extent.is_finite() {
             extent
         } else {
@@ -330,6 +399,10 @@ impl Scene {
                     let r = if k == 0 { 0.0 } else { s.bob_radius };
                     add(proj.project(f.points[i]), r, r);
                 }
+            }
+            for (shape, mesh) in self.visual.shapes.iter().zip(&self.meshes) {
+                let r = mesh.radius();
+                add(proj.project(f.points[shape.point]), r, r);
             }
         }
         if !b.x_min.is_finite() {

@@ -1,5 +1,5 @@
 // pydy-rs trajectory viewer: plays the 3D scene stored in #pydy-data on the #scene canvas,
-// orthographically projected; drag to rotate, double click to reset.
+// orthographically projected; drag to rotate, wheel to zoom, double click to reset.
 (function () {
   "use strict";
   const data = JSON.parse(document.getElementById("pydy-data").textContent);
@@ -29,6 +29,9 @@
   const initial = data.camera;
   let cam = { right: initial.right.slice(), up: initial.up.slice(), toward: initial.toward.slice() };
   let rotated = false;
+  let zoom = 1;
+  let trianglesDrawn = 0;
+  const shapes = data.shapes || [];
   const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
   // Rodrigues: v rotated by angle a about the unit axis k.
   function rotate(v, k, a) {
@@ -56,7 +59,9 @@
     }
     const centre = [0, 1, 2].map((c) => (lo[c] + hi[c]) / 2);
     const r = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2;
-    return { centre, r: r > 0 ? r + 2 * data.style.bob_radius : 1 };
+    const shapeR = shapes.reduce((m, s) => Math.max(m, s.radius), 0);
+    const total = r + Math.max(2 * data.style.bob_radius, shapeR);
+    return { centre, r: total > 0 ? total : 1 };
   })();
 
   // The points at time t, linear between stored frames: a flat [x, y, z, ...] array.
@@ -72,6 +77,70 @@
     const span = times[hi] - times[lo];
     const s = span > 0 ? Math.min(Math.max((t - times[lo]) / span, 0), 1) : 0;
     return data.points[lo].map((v, i) => v + s * (data.points[hi][i] - v));
+  }
+
+  // The orientations (row-major 3 × 3 per drawn frame) at time t, linear between frames:
+  // drawing only, so the small departure from a rotation between samples is harmless.
+  function orientationsAt(t) {
+    const all = data.orientations;
+    if (!all || all.length === 0 || all[0].length === 0) return [];
+    let lo = 0;
+    let hi = n - 1;
+    while (hi - lo > 1) {
+      const mid = (lo + hi) >> 1;
+      if (times[mid] < t) lo = mid;
+      else hi = mid;
+    }
+    const span = times[hi] - times[lo];
+    const s = span > 0 ? Math.min(Math.max((t - times[lo]) / span, 0), 1) : 0;
+    return all[lo].map((v, i) => v + s * (all[hi][i] - v));
+  }
+
+  // The light, in camera axes (right, up, toward), and the ambient share: as the GIF.
+  const LIGHT = [-0.35, 0.6, 0.72];
+  const AMBIENT = 0.35;
+  // Visible shape triangles at the current time: [depth, "tri", [[x, y] × 3], css colour].
+  function shapeTriangles(pts, rots, screenOf) {
+    const out = [];
+    let light = [0, 1, 2].map((i) => LIGHT[0] * cam.right[i] + LIGHT[1] * cam.up[i] + LIGHT[2] * cam.toward[i]);
+    light = normalize(light);
+    for (const s of shapes) {
+      const o = [pts[3 * s.point], pts[3 * s.point + 1], pts[3 * s.point + 2]];
+      const R = s.frame === null ? [1, 0, 0, 0, 1, 0, 0, 0, 1] : rots.slice(9 * s.frame, 9 * s.frame + 9);
+      const v = s.vertices;
+      const world = [];
+      for (let k = 0; k < v.length; k += 3) {
+        const a = v[k];
+        const b = v[k + 1];
+        const c = v[k + 2];
+        world.push([
+          o[0] + R[0] * a + R[1] * b + R[2] * c,
+          o[1] + R[3] * a + R[4] * b + R[5] * c,
+          o[2] + R[6] * a + R[7] * b + R[8] * c,
+        ]);
+      }
+      const tr = s.triangles;
+      for (let k = 0; k < tr.length; k += 3) {
+        const A = world[tr[k]];
+        const B = world[tr[k + 1]];
+        const C = world[tr[k + 2]];
+        const u = [B[0] - A[0], B[1] - A[1], B[2] - A[2]];
+        const w = [C[0] - A[0], C[1] - A[1], C[2] - A[2]];
+        let nrm = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+        const len = Math.hypot(nrm[0], nrm[1], nrm[2]);
+        if (len === 0) continue;
+        nrm = nrm.map((x) => x / len);
+        if (dot(nrm, cam.toward) < 0) {
+          if (s.closed) continue;
+          nrm = nrm.map((x) => -x);
+        }
+        const k2 = AMBIENT + (1 - AMBIENT) * Math.min(Math.max(dot(nrm, light), 0), 1);
+        const col = "rgb(" + s.color.map((x) => Math.round(x * k2)).join(",") + ")";
+        const centroid = [0, 1, 2].map((i) => (A[i] + B[i] + C[i]) / 3);
+        out.push([dot(cam.toward, centroid), "tri", [screenOf(A), screenOf(B), screenOf(C)], col]);
+      }
+    }
+    return out;
   }
 
   // A round grid step giving about `count` lines over `range`.
@@ -94,7 +163,7 @@
       const r = sphere.r * 1.06;
       b = { x_min: cu - r, x_max: cu + r, y_min: cv - r, y_max: cv + r };
     }
-    const scale = Math.min(w / (b.x_max - b.x_min), h / (b.y_max - b.y_min));
+    const scale = zoom * Math.min(w / (b.x_max - b.x_min), h / (b.y_max - b.y_min));
     const ox = (w - scale * (b.x_max - b.x_min)) / 2;
     const oy = (h - scale * (b.y_max - b.y_min)) / 2;
     const X = (x) => ox + (x - b.x_min) * scale;
@@ -133,8 +202,11 @@
     const P = (i) => [pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]];
     const screen = (i) => [X(dot(cam.right, P(i))), Y(dot(cam.up, P(i)))];
     const depth = (i) => dot(cam.toward, P(i));
-    // Far to near; ties in the order boxes, segments, pivots, bobs (as the GIF).
-    const items = [];
+    // Far to near; ties in the order shape triangles, boxes, segments, pivots, bobs (as the
+    // GIF).
+    const screenOf = (p) => [X(dot(cam.right, p)), Y(dot(cam.up, p))];
+    const items = shapeTriangles(pts, orientationsAt(time), screenOf);
+    trianglesDrawn = items.length;
     for (const i of data.boxes) items.push([depth(i), "box", i]);
     for (const c of data.chains) {
       for (let k = 1; k < c.length; k++) items.push([Math.min(depth(c[k - 1]), depth(c[k])), "seg", c[k - 1], c[k]]);
@@ -147,6 +219,20 @@
     items.sort((a, b) => a[0] - b[0] || a[a.length - 1] - b[b.length - 1]);
     const st = data.style;
     for (const it of items) {
+      if (it[1] === "tri") {
+        const [A, B, C] = it[2];
+        ctx.fillStyle = it[3];
+        ctx.strokeStyle = it[3];
+        ctx.lineWidth = 0.6;
+        ctx.beginPath();
+        ctx.moveTo(A[0], A[1]);
+        ctx.lineTo(B[0], B[1]);
+        ctx.lineTo(C[0], C[1]);
+        ctx.closePath();
+        ctx.fill();
+        ctx.stroke();
+        continue;
+      }
       const [px, py] = screen(it[2]);
       if (it[1] === "box") {
         const hw = (st.box_width / 2) * scale;
@@ -242,8 +328,18 @@
   canvas.addEventListener("dblclick", () => {
     cam = { right: initial.right.slice(), up: initial.up.slice(), toward: initial.toward.slice() };
     rotated = false;
+    zoom = 1;
     draw();
   });
+  // The wheel zooms about the picture's centre.
+  function setZoom(f) {
+    zoom = Math.min(Math.max(zoom * Number(f), 0.1), 50);
+    draw();
+  }
+  canvas.addEventListener("wheel", (e) => {
+    e.preventDefault();
+    setZoom(Math.exp(-e.deltaY * 0.0015));
+  }, { passive: false });
 
   // Vertical time cursors over the inline SVG state plot, one per panel.
   const svg = document.querySelector("#plots svg");
@@ -306,6 +402,16 @@
       else play();
     }
   });
-  window.pydyViewer = { play, pause, seek, currentTime: () => time, camera: () => cam };
+  window.pydyViewer = {
+    play,
+    pause,
+    seek,
+    currentTime: () => time,
+    camera: () => cam,
+    zoom: setZoom,
+    zoomLevel: () => zoom,
+    shapeCount: () => shapes.length,
+    trianglesDrawn: () => trianglesDrawn,
+  };
   draw();
 })();

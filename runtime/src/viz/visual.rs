@@ -8,6 +8,9 @@
 //! view = "xy"                    # optional: "xy" | "xz" | "yz"; default: an oblique 3D view
 //! ```
 //!
+//! Shapes (`[[visual.shapes]]`, see [`Shape`]) are attached to frames at points; the
+//! geometry also reports the drawn frames' orientations.
+//!
 //! The positions themselves come from a geometry (see [`SceneGeometry`](super::SceneGeometry)):
 //! per state, the inertial-frame components `[x, y, z]` of every point of [`Visual::points`].
 
@@ -47,6 +50,44 @@ impl ViewPlane {
     }
 }
 
+/// A shape's geometry in its own axes (three.js conventions, as pydy.viz).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ShapeKind {
+    /// A sphere about the centre.
+    Sphere { radius: f64 },
+    /// A cylinder along y, centred.
+    Cylinder { radius: f64, length: f64 },
+    /// A cone along y, centred, apex towards +y.
+    Cone { radius: f64, length: f64 },
+    /// A box, `width × height × depth` along x, y, z.
+    Box { width: f64, height: f64, depth: f64 },
+    /// A ring in the x–y plane about z, `radius` to the tube's centre line.
+    Torus { radius: f64, tube_radius: f64 },
+    /// A rectangle in the x–y plane, `length` along x and `width` along y.
+    Plane { length: f64, width: f64 },
+}
+
+/// A shape attached to a drawn frame at a drawn point (pydy.viz's `VisualizationFrame`).
+///
+/// A vertex `v` of the shape (its own axes) is drawn at `P + ᴺR_F (offset + R_s v)` with `P`
+/// the point, `ᴺR_F` the frame's orientation and `R_s = R_x(a) R_y(b) R_z(c)` from
+/// `rotation = [a, b, c]` (body-fixed x, y, z angles).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shape {
+    /// Geometry and sizes.
+    pub kind: ShapeKind,
+    /// Index into [`Visual::points`].
+    pub point: usize,
+    /// Index into [`Visual::frames`]; `None`: the inertial frame.
+    pub frame: Option<usize>,
+    /// sRGB colour.
+    pub color: [u8; 3],
+    /// Offset from the point, components in the frame.
+    pub offset: [f64; 3],
+    /// Body-fixed x, y, z angles from the frame's axes to the shape's, radians.
+    pub rotation: [f64; 3],
+}
+
 /// The drawing metadata of a model: point names, chains and boxes by index into `points`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Visual {
@@ -59,6 +100,11 @@ pub struct Visual {
     pub boxes: Vec<usize>,
     /// The plane to look at; `None`: an oblique 3D view.
     pub view: Option<ViewPlane>,
+    /// Names of the frames shapes are attached to, in the order the geometry reports their
+    /// orientations.
+    pub frames: Vec<String>,
+    /// Shapes attached to frames at points.
+    pub shapes: Vec<Shape>,
 }
 
 impl Visual {
@@ -90,6 +136,7 @@ impl Visual {
             chains,
             boxes,
             view,
+            ..Visual::default()
         };
         v.validate()?;
         Ok(v)
@@ -115,9 +162,58 @@ impl Visual {
         if let Some(i) = self.boxes.iter().find(|&&i| i >= n) {
             return bad(format!("box refers to point {i} of {n}"));
         }
-        if self.chains.is_empty() && self.boxes.is_empty() {
-            return bad("nothing to draw: no chains and no boxes".into());
+        for (k, sh) in self.shapes.iter().enumerate() {
+            if sh.point >= n {
+                return bad(format!("shape {k} refers to point {} of {n}", sh.point));
+            }
+            if let Some(f) = sh.frame.filter(|&f| f >= self.frames.len()) {
+                return bad(format!(
+                    "shape {k} refers to frame {f} of {}",
+                    self.frames.len()
+                ));
+            }
+            let finite = sh.offset.iter().chain(&sh.rotation).all(|v| v.is_finite());
+            if !finite || !sh.kind.sizes().iter().all(|&v| v.is_finite() && v > 0.0) {
+                return bad(format!("shape {k} has a size that is not positive and finite"));
+            }
+        }
+        if self.chains.is_empty() && self.boxes.is_empty() && self.shapes.is_empty() {
+            return bad("nothing to draw: no chains, no boxes and no shapes".into());
         }
         Ok(())
+    }
+}
+
+impl ShapeKind {
+    /// The sizes, in the order of the variant's fields.
+    pub fn sizes(&self) -> Vec<f64> {
+        match *self {
+            ShapeKind::Sphere { radius } => vec![radius],
+            ShapeKind::Cylinder { radius, length } | ShapeKind::Cone { radius, length } => {
+                vec![radius, length]
+            }
+            ShapeKind::Box {
+                width,
+                height,
+                depth,
+            } => vec![width, height, depth],
+            ShapeKind::Torus {
+                radius,
+                tube_radius,
+            } => vec![radius, tube_radius],
+            ShapeKind::Plane { length, width } => vec![length, width],
+        }
+    }
+
+    /// The name as written in a model file.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ShapeKind::Sphere { .. } => "sphere",
+            ShapeKind::Cylinder { .. } => "cylinder",
+            ShapeKind::Cone { .. } => "cone",
+            ShapeKind::Box { .. } => "box",
+            ShapeKind::Torus { .. } => "torus",
+            ShapeKind::Plane { .. } => "plane",
+        }
     }
 }

@@ -2,7 +2,7 @@
 //! (a box and a chain in the xy plane) and a hand-made 3D spinning top.
 
 use pydy_runtime::Trajectory;
-use pydy_runtime::viz::{PointGeometry, SceneGeometry, Visual};
+use pydy_runtime::viz::{PointGeometry, SceneGeometry, Visual, FrameGeometry, Shape, ShapeKind};
 use std::f64::consts::FRAC_PI_2;
 
 /// An analytically damped swing of a two-link cart pendulum over `[0, t_end]`, `k` samples:
@@ -106,5 +106,39 @@ pub fn top_trajectory(t_end: f64, k: usize) -> Trajectory {
         nq: 1,
         x: t.iter().map(|&s| vec![s, 1.0]).collect(),
         t,
+    }
+}
+
+/// Magenta: no other drawn element (grid, labels, triad, chains) has this hue, so the
+/// tests can find the shape's pixels.
+pub const WHEEL_COLOUR: [u8; 3] = [200, 40, 200];
+
+/// A wheel drawn as a torus (radius 0.3, tube 0.04) at W = (0, 0, 0.3), in a frame F that
+/// turns about the vertical by `x[0]`; the torus's axis is F's y (`rotation = [π/2, 0, 0]`),
+/// so at `x[0] = 0` the wheel faces a viewer looking along y (view "xz"). A chain O–W joins
+/// the ground point to the hub, and a box rides on the ground at the origin.
+pub fn torus_wheel(view: Option<&str>) -> impl SceneGeometry {
+    let mut visual = Visual::from_names(&["O", "W"], &[vec!["O", "W"]], &[], view).unwrap();
+    visual.frames = vec!["F".into()];
+    visual.shapes = vec![Shape {
+        kind: ShapeKind::Torus {
+            radius: 0.3,
+            tube_radius: 0.04,
+        },
+        point: 1,
+        frame: Some(0),
+        color: WHEEL_COLOUR,
+        offset: [0.0; 3],
+        rotation: [std::f64::consts::FRAC_PI_2, 0.0, 0.0],
+    }];
+    FrameGeometry {
+        visual,
+        nq: Some(1),
+        state: |x: &[f64], pos: &mut [[f64; 3]], rot: &mut [[f64; 9]]| {
+            let (s, c) = x[0].sin_cos();
+            pos[0] = [0.0; 3];
+            pos[1] = [0.0, 0.0, 0.3];
+            rot[0] = [c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0];
+        },
     }
 }

@@ -40,6 +40,8 @@ pub(crate) struct Built {
     pub velocity: Vec<ExprId>,
     /// Every declared point, by declaration order (0 = origin), with its name.
     pub point_names: Vec<(String, PointId)>,
+    /// Every frame, by `Sym::Frame` index (0 = inertial).
+    pub frame_ids: Vec<FrameId>,
 }
 
 /// The tables an expression is evaluated against, filled as the model is read.
@@ -484,6 +486,7 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
         inputs,
         q,
         u,
+        frames: frame_ids,
         ..
     } = l.tab;
     Ok(Built {
@@ -503,5 +506,6 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
         configuration,
         velocity,
         point_names,
+        frame_ids,
     })
 }

@@ -1,0 +1,269 @@
+//! Triangle meshes of the [`Shape`]s: each shape tessellated in its own axes, then placed
+//! in its frame (`offset + R_s v`, see [`Shape`]). Closed meshes have their triangles wound
+//! counter-clockwise seen from outside (outward normals `(b − a) × (c − a)`), so renderers
+//! may skip the faces turned away from the viewer; a plane is open and drawn from both
+//! sides.
+
+use super::visual::{Shape, ShapeKind};
+
+/// Segments around a round shape's axis.
+const AROUND: usize = 32;
+/// Segments along a sphere's meridian and around a torus's tube.
+const ALONG: usize = 12;
+/// Segments around a torus's ring.
+const RING: usize = 48;
+/// Cells along a plane's longer side.
+const PLANE_CELLS: usize = 12;
+
+/// A triangle mesh.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    /// Vertex positions.
+    pub vertices: Vec<[f64; 3]>,
+    /// Vertex indices, wound outward for closed meshes.
+    pub triangles: Vec<[u32; 3]>,
+    /// Whether the mesh encloses a volume (its back faces are hidden).
+    pub closed: bool,
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// `a × b`.
+pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// `R_x(a) R_y(b) R_z(c)` row-major.
+pub fn rotation_xyz([a, b, c]: [f64; 3]) -> [[f64; 3]; 3] {
+    let (sa, ca) = a.sin_cos();
+    let (sb, cb) = b.sin_cos();
+    let (sc, cc) = c.sin_cos();
+    let rx = [[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]];
+    let ry = [[cb, 0.0, sb], [0.0, 1.0, 0.0], [-sb, 0.0, cb]];
+    let rz = [[cc, -sc, 0.0], [sc, cc, 0.0], [0.0, 0.0, 1.0]];
+    mul(&mul(&rx, &ry), &rz)
+}
+
+fn mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let mut m = [[0.0; 3]; 3];
+    for (i, row) in m.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    m
+}
+
+/// A grid of `rows × cols` vertices (cols wrapping around) joined by two triangles per cell.
+fn grid(triangles: &mut Vec<[u32; 3]>, first: usize, rows: usize, cols: usize, wrap_rows: bool) {
+    let at = |r: usize, c: usize| (first + (r % rows) * cols + c % cols) as u32;
+    let last = if wrap_rows { rows } else { rows - 1 };
+    for r in 0..last {
+        for c in 0..cols {
+            triangles.push([at(r, c), at(r + 1, c), at(r + 1, c + 1)]);
+            triangles.push([at(r, c), at(r + 1, c + 1), at(r, c + 1)]);
+        }
+    }
+}
+
+/// Caps a ring of `n` vertices from `first` with a fan from the vertex `centre`.
+fn fan(triangles: &mut Vec<[u32; 3]>, centre: usize, first: usize, n: usize) {
+    for c in 0..n {
+        let (a, b) = (first + c, first + (c + 1) % n);
+        triangles.push([centre as u32, a as u32, b as u32]);
+    }
+}
+
+/// The mesh of `kind` in its own axes.
+pub fn shape_mesh(kind: &ShapeKind) -> Mesh {
+    let (mut v, mut t) = (Vec::new(), Vec::new());
+    let angle = |k: usize, n: usize| 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+    // The point that decides which way a triangle faces: outward is away from it.
+    let inside: Box<dyn Fn([f64; 3]) -> [f64; 3]>;
+    let mut closed = true;
+    match *kind {
+        ShapeKind::Sphere { radius } => {
+            v.push([0.0, radius, 0.0]);
+            for i in 1..ALONG {
+                let (s, c) = (std::f64::consts::PI * i as f64 / ALONG as f64).sin_cos();
+                for k in 0..AROUND {
+                    let (sk, ck) = angle(k, AROUND).sin_cos();
+                    v.push([radius * s * ck, radius * c, radius * s * sk]);
+                }
+            }
+            v.push([0.0, -radius, 0.0]);
+            fan(&mut t, 0, 1, AROUND);
+            grid(&mut t, 1, ALONG - 1, AROUND, false);
+            fan(&mut t, v.len() - 1, v.len() - 1 - AROUND, AROUND);
+            inside = Box::new(|_| [0.0; 3]);
+        }
+        ShapeKind::Cylinder { radius, length } | ShapeKind::Cone { radius, length } => {
+            let cone = matches!(kind, ShapeKind::Cone { .. });
+            let h = 0.5 * length;
+            let top = if cone { 0.0 } else { radius };
+            for (y, r) in [(-h, radius), (h, top)] {
+                for k in 0..AROUND {
+                    let (s, c) = angle(k, AROUND).sin_cos();
+                    v.push([r * c, y, r * s]);
+                }
+            }
+            grid(&mut t, 0, 2, AROUND, false);
+            v.push([0.0, -h, 0.0]);
+            fan(&mut t, v.len() - 1, 0, AROUND);
+            v.push([0.0, h, 0.0]);
+            if !cone {
+                fan(&mut t, v.len() - 1, AROUND, AROUND);
+            }
+            inside = Box::new(move |p| [0.0, p[1].clamp(-0.5 * h, 0.5 * h), 0.0]);
+        }
+        ShapeKind::Box {
+            width,
+            height,
+            depth,
+        } => {
+            let (a, b, c) = (0.5 * width, 0.5 * height, 0.5 * depth);
+            for k in 0..8 {
+                let s = |bit: usize| if k & bit == 0 { -1.0 } else { 1.0 };
+                v.push([a * s(1), b * s(2), c * s(4)]);
+            }
+            for q in [
+                [0, 1, 3, 2],
+                [4, 6, 7, 5],
+                [0, 4, 5, 1],
+                [2, 3, 7, 6],
+                [0, 2, 6, 4],
+                [1, 5, 7, 3],
+            ] {
+                t.push([q[0], q[1], q[2]]);
+                t.push([q[0], q[2], q[3]]);
+            }
+            inside = Box::new(|_| [0.0; 3]);
+        }
+        ShapeKind::Torus {
+            radius,
+            tube_radius,
+        } => {
+            for i in 0..RING {
+                let (su, cu) = angle(i, RING).sin_cos();
+                for k in 0..ALONG {
+                    let (sv, cv) = angle(k, ALONG).sin_cos();
+                    let r = radius + tube_radius * cv;
+                    v.push([r * cu, r * su, tube_radius * sv]);
+                }
+            }
+            grid(&mut t, 0, RING, ALONG, true);
+            inside = Box::new(move |p| {
+                let d = p[0].hypot(p[1]).max(f64::MIN_POSITIVE);
+                [radius * p[0] / d, radius * p[1] / d, 0.0]
+            });
+        }
+        ShapeKind::Plane { length, width } => {
+            // A grid of cells about as long as wide, so that painting far to near by each
+            // triangle's centre stays right next to small shapes standing on it.
+            let nx = PLANE_CELLS;
+            let ny = ((PLANE_CELLS as f64 * width / length).round() as usize).clamp(1, PLANE_CELLS);
+            for j in 0..=ny {
+                for i in 0..=nx {
+                    let x = length * (i as f64 / nx as f64 - 0.5);
+                    let y = width * (j as f64 / ny as f64 - 0.5);
+                    v.push([x, y, 0.0]);
+                }
+            }
+            let at = |i: usize, j: usize| (j * (nx + 1) + i) as u32;
+            for j in 0..ny {
+                for i in 0..nx {
+                    t.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+                    t.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+                }
+            }
+            closed = false;
+            inside = Box::new(|_| [0.0, 0.0, -1.0]);
+        }
+    }
+    // Orient every triangle outward (away from the inside reference point).
+    for tri in &mut t {
+        let [a, b, c] = tri.map(|i| v[i as usize]);
+        let centroid = [0, 1, 2].map(|k| (a[k] + b[k] + c[k]) / 3.0);
+        let n = cross(sub(b, a), sub(c, a));
+        if dot(n, sub(centroid, inside(centroid))) < 0.0 {
+            tri.swap(1, 2);
+        }
+    }
+    Mesh {
+        vertices: v,
+        triangles: t,
+        closed,
+    }
+}
+
+impl Mesh {
+    /// The mesh of `shape` in its frame's axes, relative to its point.
+    pub fn of_shape(shape: &Shape) -> Mesh {
+        let mut m = shape_mesh(&shape.kind);
+        let r = rotation_xyz(shape.rotation);
+        for p in &mut m.vertices {
+            let q = [0, 1, 2].map(|i| dot(r[i], *p) + shape.offset[i]);
+            *p = q;
+        }
+        m
+    }
+
+    /// The largest distance of a vertex from the origin of the mesh's axes.
+    pub fn radius(&self) -> f64 {
+        self.vertices
+            .iter()
+            .map(|p| dot(*p, *p).sqrt())
+            .fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every closed mesh is wound outward: the signed volume `Σ a·(b × c) / 6` is positive and
+    /// equals the shape's volume to within the tessellation's error (a few per cent).
+    #[test]
+    fn closed_meshes_are_wound_outward_with_the_right_volume() {
+        use std::f64::consts::PI;
+        let cases = [
+            (ShapeKind::Sphere { radius: 1.0 }, 4.0 / 3.0 * PI),
+            (ShapeKind::Cylinder { radius: 1.0, length: 2.0 }, 2.0 * PI),
+            (ShapeKind::Cone { radius: 1.0, length: 3.0 }, PI),
+            (ShapeKind::Box { width: 1.0, height: 2.0, depth: 3.0 }, 6.0),
+            (ShapeKind::Torus { radius: 2.0, tube_radius: 0.5 }, 2.0 * PI * PI * 2.0 * 0.25),
+        ];
+        for (kind, volume) in cases {
+            let m = shape_mesh(&kind);
+            assert!(m.closed);
+            let vol: f64 = m
+                .triangles
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = t.map(|i| m.vertices[i as usize]);
+                    dot(a, cross(b, c)) / 6.0
+                })
+                .sum();
+            assert!((vol / volume - 1.0).abs() < 0.05, "{kind:?}: {vol} vs {volume}");
+        }
+    }
+
+    /// `rotation_xyz` is a rotation (orthonormal, det 1) and `[π/2, 0, 0]` turns y into z.
+    #[test]
+    fn rotation_about_x_turns_y_into_z() {
+        let r = rotation_xyz([std::f64::consts::FRAC_PI_2, 0.0, 0.0]);
+        let y = [0.0, 1.0, 0.0];
+        let ry = [0, 1, 2].map(|i| dot(r[i], y));
+        assert!((ry[2] - 1.0).abs() < 1e-15 && ry[0].abs() < 1e-15 && ry[1].abs() < 1e-15);
+    }
+}
