@@ -142,6 +142,7 @@ pub fn scene_of<'a>(model: &Model, sys: &'a dyn System) -> anyhow::Result<impl S
         view,
         frames: sys.visual_frames(),
         shapes: v.shapes.iter().map(shape).collect(),
+        camera: v.camera,
     };
     let (nq, p) = (sys.nq(), model.parameters());
     let (np, nf) = (visual.points.len(), visual.frames.len());

@@ -21,7 +21,7 @@ use crate::ir::{Inst, Val};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
-/// A dimension as a type-level length (`NX`, or `3`).
+/// A dimension as a type-level length (`NX`, or a literal such as `3`).
 fn dim_tokens(d: Dim) -> TokenStream {
     match d.constant() {
         Some(c) => {
@@ -29,7 +29,8 @@ fn dim_tokens(d: Dim) -> TokenStream {
             quote!(#c)
         }
         None => {
-            let n = lit_usize(3);
+            // A literal dimension does not depend on the model's sizes.
+            let n = lit_usize(d.value(&crate::contract::Sizes::default()));
             quote!(#n)
         }
     }

@@ -370,6 +370,7 @@ impl Model {
             view: v.view,
             shapes: super::visual::shapes_at(&c, &self.doc, v).unwrap_or_default(),
             default: v.default,
+            camera: v.camera,
         }
     }
 

@@ -48,6 +48,8 @@ mod tests;
 mod tests_general;
 #[cfg(test)]
 mod tests_values;
+#[cfg(test)]
+mod tests_visual;
 mod value;
 mod values;
 mod visual;

@@ -346,6 +346,8 @@ pub(crate) struct VisualDecl {
     pub view: Option<Spanned<String>>,
     #[serde(default, skip_serializing_if = "is_empty")]
     pub shapes: Vec<Spanned<ShapeDecl>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camera: Option<Spanned<Vec<f64>>>,
 }
 
 /// One `[[visual.shapes]]` entry: a pydy.viz shape attached to a frame at a point.

@@ -42,6 +42,8 @@ pub struct Visual {
     pub shapes: Vec<Shape>,
     /// `true` for the default drawing of a model without `[visual]`.
     pub default: bool,
+    /// `camera = [azimuth, elevation]` (degrees) of the 3D view, if given.
+    pub camera: Option<[f64; 2]>,
 }
 
 /// One shape: its geometry in its own axes, placed at `offset` (components in the frame)
@@ -123,6 +125,7 @@ pub(crate) struct VisualParts {
     /// Per `[[visual.shapes]]` entry: kind index into `SHAPES`, point, frame, colour.
     pub shapes: Vec<(usize, usize, Option<usize>, [u8; 3])>,
     pub default: bool,
+    pub camera: Option<[f64; 2]>,
 }
 
 fn index_of(list: &mut Vec<String>, name: &str) -> usize {
@@ -155,6 +158,7 @@ pub(crate) fn resolve(
         view: view(src, v)?,
         shapes: Vec::new(),
         default: false,
+        camera: camera(src, v)?,
     };
     let point = |n: &Spanned<String>, what: &str| -> Result<(), ModelError> {
         match names.get(n.get_ref()) {
@@ -201,6 +205,20 @@ pub(crate) fn resolve(
         parts.shapes.push((kind, p, frame, color));
     }
     Ok(parts)
+}
+
+/// `camera = [azimuth, elevation]`: degrees, finite, elevation within ±90.
+fn camera(src: &Src<'_>, v: &VisualDecl) -> Result<Option<[f64; 2]>, ModelError> {
+    let Some(c) = &v.camera else { return Ok(None) };
+    match c.get_ref()[..] {
+        [a, e] if a.is_finite() && (-90.0..=90.0).contains(&e) => Ok(Some([a, e])),
+        _ => Err(src.at(
+            &c.span(),
+            ModelErrorKind::Value,
+            "visual.camera must be [azimuth, elevation] in degrees, the elevation from -90 \
+             to 90",
+        )),
+    }
 }
 
 fn view(src: &Src<'_>, v: &VisualDecl) -> Result<Option<View>, ModelError> {
@@ -420,6 +438,7 @@ fn default_drawing(ctx: &mut Context, doc: &Doc, b: &mut Built) -> VisualParts {
         view: None,
         shapes: Vec::new(),
         default: true,
+        camera: None,
     }
 }
 
@@ -435,8 +454,9 @@ pub(crate) fn shapes_at(
     for (d, &(k, point, frame, color)) in decls.iter().zip(&parts.shapes) {
         let d = d.get_ref();
         let size = |name: &str| -> Result<f64, ModelError> {
-            let (_, v) = sizes(d).into_iter().find(|s| s.0 == name).unwrap_or((name, None));
-            let Some(v) = v else { return Ok(0.0) };
+            let Some(v) = sizes(d).into_iter().find(|s| s.0 == name).and_then(|s| s.1) else {
+                return Ok(0.0);
+            };
             let x = c.value(v, &format!("visual.shapes.{name}"))?;
             if x > 0.0 {
                 Ok(x)

@@ -22,14 +22,17 @@ use crate::contract::{Arg, Dim, FnKind, Presence, Shape};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
-/// `model::NQ`, … for a dimension (the literal `3` for [`Dim::Three`]).
+/// `model::NQ`, … for a dimension (a literal for [`Dim::Three`] and [`Dim::Nine`]).
 fn dim_tokens(d: Dim) -> TokenStream {
     match d.constant() {
         Some(c) => {
             let c = format_ident!("{}", c);
             quote!(model::#c)
         }
-        None => quote!(3usize),
+        None => {
+            let n = Literal::usize_suffixed(d.value(&crate::contract::Sizes::default()));
+            quote!(#n)
+        }
     }
 }
 

@@ -121,7 +121,7 @@ impl<'a> Renderer<'a> {
             if plane {
                 draw_mesh(&mut chart, scene, view)?;
             } else {
-                draw_triad(&root, Projection::of(None), (px.start, py.end))?;
+                draw_triad(&root, scene.projection(), (px.start, py.end))?;
             }
             root.present().map_err(VizError::draw)?;
         }

@@ -202,17 +202,18 @@ impl Projection {
             Some(ViewPlane::Xy) => p([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]),
             Some(ViewPlane::Xz) => p([1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]),
             Some(ViewPlane::Yz) => p([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]),
-            None => {
-                let (a, e) = (
-                    OBLIQUE_VIEW_DEG.0.to_radians(),
-                    OBLIQUE_VIEW_DEG.1.to_radians(),
-                );
-                p(
-                    [-a.sin(), a.cos(), 0.0],
-                    [-e.sin() * a.cos(), -e.sin() * a.sin(), e.cos()],
-                    [e.cos() * a.cos(), e.cos() * a.sin(), e.sin()],
-                )
-            }
+            None => Projection::oblique(OBLIQUE_VIEW_DEG.0, OBLIQUE_VIEW_DEG.1),
+        }
+    }
+
+    /// The 3D view from azimuth `a` and elevation `e` (degrees): the viewer is at
+    /// `(cos e cos a, cos e sin a, sin e)`, `z` up.
+    pub fn oblique(azimuth_deg: f64, elevation_deg: f64) -> Projection {
+        let (a, e) = (azimuth_deg.to_radians(), elevation_deg.to_radians());
+        Projection {
+            right: [-a.sin(), a.cos(), 0.0],
+            up: [-e.sin() * a.cos(), -e.sin() * a.sin(), e.cos()],
+            toward: [e.cos() * a.cos(), e.cos() * a.sin(), e.sin()],
         }
     }
 
@@ -345,7 +346,10 @@ impl Scene {
 
     /// The projection this scene is drawn with.
     pub fn projection(&self) -> Projection {
-        Projection::of(self.visual.view)
+        match (self.visual.view, self.visual.camera) {
+            (None, Some([a, e])) => Projection::oblique(a, e),
+            (view, _) => Projection::of(view),
+        }
     }
 
     /// Whether boxes stand on a ground line (wheels and ground): boxes in a plane view.

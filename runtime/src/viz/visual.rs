@@ -105,6 +105,9 @@ pub struct Visual {
     pub frames: Vec<String>,
     /// Shapes attached to frames at points.
     pub shapes: Vec<Shape>,
+    /// Azimuth and elevation (degrees) of the 3D view when there is no view plane; `None`:
+    /// [`OBLIQUE_VIEW_DEG`](super::scene::OBLIQUE_VIEW_DEG).
+    pub camera: Option<[f64; 2]>,
 }
 
 impl Visual {
@@ -176,6 +179,11 @@ impl Visual {
             if !finite || !sh.kind.sizes().iter().all(|&v| v.is_finite() && v > 0.0) {
                 return bad(format!("shape {k} has a size that is not positive and finite"));
             }
+        }
+        if let Some([a, e]) = self.camera
+            && !(a.is_finite() && (-90.0..=90.0).contains(&e))
+        {
+            return bad(format!("camera azimuth {a}, elevation {e}: not a direction"));
         }
         if self.chains.is_empty() && self.boxes.is_empty() && self.shapes.is_empty() {
             return bad("nothing to draw: no chains, no boxes and no shapes".into());
