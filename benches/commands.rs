@@ -45,7 +45,12 @@ const COMMANDS: [(&str, &[&str]); 5] = [
     ),
     (
         "report_bicycle",
-        &["report", "{models}/whipple_bicycle.toml", "-o", "{out}/report"],
+        &[
+            "report",
+            "{models}/whipple_bicycle.toml",
+            "-o",
+            "{out}/report",
+        ],
     ),
 ];
 

@@ -38,8 +38,7 @@ fn every_general_model_simulates_and_draws() {
         let js = dir.path().join("run.json");
         let gif = dir.path().join("run.gif");
         let html = dir.path().join("run.html");
-        let text = std::fs::read_to_string(m).unwrap();
-        let mut args = vec![
+        let args = [
             "simulate",
             m.to_str().unwrap(),
             "--t-end",
@@ -48,17 +47,11 @@ fn every_general_model_simulates_and_draws() {
             "101",
             "--json",
             js.to_str().unwrap(),
+            "--animate",
+            gif.to_str().unwrap(),
+            "--html",
+            html.to_str().unwrap(),
         ];
-        let _ = &text;
-        let drawn = true;
-        if drawn {
-            args.extend([
-                "--animate",
-                gif.to_str().unwrap(),
-                "--html",
-                html.to_str().unwrap(),
-            ]);
-        }
         let r = common::run(&args, "");
         assert_eq!(r.code, 0, "{}: {}", m.display(), r.stderr);
         let out = common::json(&std::fs::read_to_string(&js).unwrap());
@@ -71,11 +64,9 @@ fn every_general_model_simulates_and_draws() {
             "{}: non-finite state",
             m.display()
         );
-        if drawn {
-            let bytes = std::fs::read(&gif).unwrap();
-            assert!(bytes.starts_with(b"GIF89a"), "{}", m.display());
-            assert!(std::fs::read_to_string(&html).unwrap().contains("<canvas"));
-        }
+        let bytes = std::fs::read(&gif).unwrap();
+        assert!(bytes.starts_with(b"GIF89a"), "{}", m.display());
+        assert!(std::fs::read_to_string(&html).unwrap().contains("<canvas"));
     }
 }
 

@@ -26,10 +26,13 @@ fn shipped() -> Vec<PathBuf> {
 
 fn without_visual() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/models");
-    ["no_visual_double_pendulum_3d.toml", "no_visual_free_flyer.toml"]
-        .iter()
-        .map(|f| dir.join(f))
-        .collect()
+    [
+        "no_visual_double_pendulum_3d.toml",
+        "no_visual_free_flyer.toml",
+    ]
+    .iter()
+    .map(|f| dir.join(f))
+    .collect()
 }
 
 /// Runs `report` on `m` into a fresh directory and checks the page; returns the page.
@@ -139,13 +142,22 @@ fn models_without_visual_animate_and_view() {
         let frames = gif_frames(&gif);
         assert_eq!(frames.len(), 91, "3 s at 30 frames/s, plus the last");
         let distinct: std::collections::HashSet<&Vec<u8>> = frames.iter().collect();
-        assert!(distinct.len() > 80, "{}: {} distinct frames", m.display(), distinct.len());
+        assert!(
+            distinct.len() > 80,
+            "{}: {} distinct frames",
+            m.display(),
+            distinct.len()
+        );
         let page = std::fs::read_to_string(&html).unwrap();
         let text = std::fs::read_to_string(&m).unwrap();
-        for line in text.lines().filter(|l| l.starts_with("name = \"") ) {
+        for line in text.lines().filter(|l| l.starts_with("name = \"")) {
             let name = &line[8..line.len() - 1];
             if !name.starts_with("no_visual") {
-                assert!(page.contains(&format!("\"{name}\"")), "{}: {name} not drawn", m.display());
+                assert!(
+                    page.contains(&format!("\"{name}\"")),
+                    "{}: {name} not drawn",
+                    m.display()
+                );
             }
         }
     }
@@ -160,7 +172,14 @@ fn bicycle_animation_is_deterministic() {
     let (a, b) = (dir.path().join("a.gif"), dir.path().join("b.gif"));
     for p in [&a, &b] {
         let r = common::run(
-            &["simulate", m.to_str().unwrap(), "--t-end", "10", "--animate", p.to_str().unwrap()],
+            &[
+                "simulate",
+                m.to_str().unwrap(),
+                "--t-end",
+                "10",
+                "--animate",
+                p.to_str().unwrap(),
+            ],
             "",
         );
         assert_eq!(r.code, 0, "{}", r.stderr);

@@ -460,7 +460,10 @@ fn html_viewer_in_chromium() {
     for (name, page) in [
         ("cart", write_viewer(&out_dir("chromium"))),
         ("top", write_top_viewer(&out_dir("chromium-top"))),
-        ("torus wheel", write_wheel_viewer(&out_dir("chromium-wheel"))),
+        (
+            "torus wheel",
+            write_wheel_viewer(&out_dir("chromium-wheel")),
+        ),
     ] {
         eprintln!("viewer of the {name}:");
         check_viewer_in_chromium(chromium, &page);
@@ -491,7 +494,13 @@ fn write_wheel_viewer(dir: &std::path::Path) -> PathBuf {
         x: t.iter().map(|&s| vec![0.5 * s, 0.5]).collect(),
         t,
     };
-    html::write_html(&path, &traj, &models::torus_wheel(None), &HtmlOptions::default()).unwrap();
+    html::write_html(
+        &path,
+        &traj,
+        &models::torus_wheel(None),
+        &HtmlOptions::default(),
+    )
+    .unwrap();
     path
 }
 

@@ -3,9 +3,9 @@
 #![cfg(feature = "viz")]
 
 use pydy_runtime::Trajectory;
+use pydy_runtime::viz::Scene;
 use pydy_runtime::viz::animate::{self, AnimationOptions};
 use pydy_runtime::viz::html::{self, HtmlOptions};
-use pydy_runtime::viz::Scene;
 use std::path::PathBuf;
 
 #[path = "viz_models/mod.rs"]
@@ -28,8 +28,7 @@ fn turning(t_end: f64, k: usize) -> Trajectory {
     Trajectory {
         names: vec!["psi".into(), "u".into()],
         nq: 1,
-        x: t
-            .iter()
+        x: t.iter()
             .map(|&s| vec![std::f64::consts::FRAC_PI_4 * s, 0.785])
             .collect(),
         t,
@@ -70,14 +69,20 @@ fn torus_wheel_is_a_ring_not_a_dot() {
     let (x0, y0, x1, y1, n) = wheel_pixels(&rgb, w);
     let (bw, bh) = (x1 - x0 + 1, y1 - y0 + 1);
     assert!(bw >= 80 && bh >= 80, "ring box {bw} × {bh}");
-    assert!((bw as f64 / bh as f64 - 1.0).abs() < 0.08, "round: {bw} × {bh}");
+    assert!(
+        (bw as f64 / bh as f64 - 1.0).abs() < 0.08,
+        "round: {bw} × {bh}"
+    );
     assert!(n < bw * bh / 3, "a band, not a disc: {n} of {}", bw * bh);
     let (cx, cy) = ((x0 + x1) / 2, (y0 + y1) / 2);
     let hole = bw / 4;
     for y in cy - hole..=cy + hole {
         for x in cx - hole..=cx + hole {
             let i = 3 * (y * w + x);
-            assert!(!is_wheel(&rgb[i..i + 3]), "wheel colour in the hole at ({x}, {y})");
+            assert!(
+                !is_wheel(&rgb[i..i + 3]),
+                "wheel colour in the hole at ({x}, {y})"
+            );
         }
     }
     // On the ring: the left- and rightmost columns of the box at mid height.
@@ -102,7 +107,12 @@ fn gif_frames(path: &std::path::Path) -> (usize, Vec<Vec<u8>>) {
             let (x, y) = (fl + k % fw, ft + k / fw);
             canvas[4 * (y * w + x)..][..4].copy_from_slice(px);
         }
-        out.push(canvas.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect());
+        out.push(
+            canvas
+                .chunks_exact(4)
+                .flat_map(|p| [p[0], p[1], p[2]])
+                .collect(),
+        );
     }
     (w, out)
 }
@@ -123,7 +133,10 @@ fn gif_of_a_turning_torus_changes_and_is_deterministic() {
     let (w, frames) = gif_frames(&a);
     assert_eq!(frames.len(), n);
     let (x0, y0, x1, y1, _) = wheel_pixels(&frames[0], w);
-    assert!(x1 - x0 >= 80 && y1 - y0 >= 80, "first frame ring {x0}..{x1} × {y0}..{y1}");
+    assert!(
+        x1 - x0 >= 80 && y1 - y0 >= 80,
+        "first frame ring {x0}..{x1} × {y0}..{y1}"
+    );
     let (cx, cy) = ((x0 + x1) / 2, (y0 + y1) / 2);
     assert!(!is_wheel(&frames[0][3 * (cy * w + cx)..][..3]), "hole");
     let (lx0, ly0, lx1, ly1, _) = wheel_pixels(frames.last().unwrap(), w);
@@ -134,7 +147,12 @@ fn gif_of_a_turning_torus_changes_and_is_deterministic() {
         ly1 - ly0
     );
     let distinct: std::collections::HashSet<&Vec<u8>> = frames.iter().collect();
-    assert!(distinct.len() > frames.len() / 2, "{} distinct of {}", distinct.len(), frames.len());
+    assert!(
+        distinct.len() > frames.len() / 2,
+        "{} distinct of {}",
+        distinct.len(),
+        frames.len()
+    );
 }
 
 /// In the oblique 3D view (no view plane) the torus is drawn too (as an ellipse seen from
@@ -158,7 +176,9 @@ fn torus_in_the_oblique_view() {
 fn html_page_has_the_shape_meshes() {
     let traj = turning(2.0, 21);
     let page = html::html_page(&traj, &torus_wheel(None), &HtmlOptions::default()).unwrap();
-    let start = page.find("<script id=\"pydy-data\" type=\"application/json\">").unwrap();
+    let start = page
+        .find("<script id=\"pydy-data\" type=\"application/json\">")
+        .unwrap();
     let json = &page[start..];
     let json = &json[json.find('>').unwrap() + 1..json.find("</script>").unwrap()];
     let data: serde_json::Value = serde_json::from_str(json).unwrap();

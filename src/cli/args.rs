@@ -316,9 +316,6 @@ pub struct LinearizeArgs {
 /// `--sweep NAME=START:STOP:COUNT` (the grammar of `[report] sweep`).
 pub type Sweep = pydy_codegen::model::SweepSpec;
 
-/// Most values a sweep takes.
-pub const MAX_SWEEP: usize = pydy_codegen::model::MAX_SWEEP;
-
 fn parse_sweep(s: &str) -> Result<Sweep, String> {
     pydy_codegen::model::parse_sweep(s)
 }

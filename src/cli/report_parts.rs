@@ -137,7 +137,11 @@ pub fn equations_section(
         let more = line.chars().count() > FOLD_ENTRY_CHARS;
         let _ = writeln!(shown_text, "{cut}{}", if more { " …" } else { "" });
         if k + 1 == FOLD_ENTRIES {
-            let _ = writeln!(shown_text, "… ({} more entries)", m.len() + f.len() - FOLD_ENTRIES);
+            let _ = writeln!(
+                shown_text,
+                "… ({} more entries)",
+                m.len() + f.len() - FOLD_ENTRIES
+            );
         }
     }
     Ok(format!(

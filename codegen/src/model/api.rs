@@ -6,10 +6,10 @@ use super::lower::{Names, build, declare_all};
 use super::raw::RawModel;
 use super::schema::{Doc, Ordered};
 use super::sections::{self, Constants};
-use super::visual::VisualParts;
 use super::source::Src;
 use super::value::Sym;
 use super::values::{check_masses, operating_point, starts};
+use super::visual::VisualParts;
 use super::{
     Controller, Limits, MAX_FILE_BYTES, QWeight, RWeight, Simulation, System, Visual,
     identifier_problem,
@@ -224,7 +224,8 @@ impl Model {
 
     /// What the generated code of this model depends on, as text: the general document
     /// without its name, description, parameter and input values, operating point,
-    /// controller and simulation (all passed to the code at run time, or not used by it).
+    /// controller, simulation, report and the look of `[visual]` (all passed to the code at
+    /// run time, or not used by it).
     /// Two models with the same key have the same generated functions up to their names
     /// and defaults, so compiled code of one serves the other (the CLI's bundled models).
     pub fn structure_key(&self) -> String {
@@ -240,6 +241,31 @@ impl Model {
         doc.controller = None;
         doc.simulation = None;
         doc.report = None;
+        // What is drawn decides the generated code (the drawn points and frames), how it
+        // looks does not: shape sizes, colours, offsets, angles, the view and the camera
+        // are read at run time.
+        if let Some(v) = &mut doc.visual {
+            let v = v.get_mut();
+            v.view = None;
+            v.camera = None;
+            for s in &mut v.shapes {
+                let s = s.get_mut();
+                s.shape = Spanned::new(0..0, String::new());
+                s.color = None;
+                s.offset = None;
+                s.rotation = None;
+                for v in [
+                    &mut s.radius,
+                    &mut s.tube_radius,
+                    &mut s.length,
+                    &mut s.width,
+                    &mut s.height,
+                    &mut s.depth,
+                ] {
+                    *v = None;
+                }
+            }
+        }
         toml::to_string(&doc).unwrap_or_else(|e| format!("# cannot write the model: {e}\n"))
     }
 

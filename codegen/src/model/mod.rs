@@ -233,4 +233,3 @@ pub enum View {
     /// The y–z plane.
     Yz,
 }
-

@@ -66,8 +66,13 @@ pub(crate) fn sweep(
     let Some(s) = doc.report.as_ref().and_then(|r| r.get_ref().sweep.as_ref()) else {
         return Ok(None);
     };
-    let spec = parse_sweep(s.get_ref())
-        .map_err(|e| src.at(&s.span(), ModelErrorKind::Value, format!("report.sweep: {e}")))?;
+    let spec = parse_sweep(s.get_ref()).map_err(|e| {
+        src.at(
+            &s.span(),
+            ModelErrorKind::Value,
+            format!("report.sweep: {e}"),
+        )
+    })?;
     if !parameters.contains(&spec.name) {
         return Err(src.at(
             &s.span(),

@@ -16,7 +16,10 @@ fn with_visual(visual: &str) -> String {
 fn bad(text: &str, kind: ModelErrorKind, at: &str, needle: &str) {
     let e = Model::from_str(text, "m.toml").expect_err("expected an error");
     let start = text.find("[visual]").or(text.find("[report]")).unwrap();
-    let off = start + text[start..].find(at).unwrap_or_else(|| panic!("{at} not in the text"));
+    let off = start
+        + text[start..]
+            .find(at)
+            .unwrap_or_else(|| panic!("{at} not in the text"));
     let (line, col) = line_column(text, off);
     assert_eq!(e.kind, kind, "{e}");
     assert_eq!((e.line, e.column), (line, col), "{e}");
@@ -24,7 +27,7 @@ fn bad(text: &str, kind: ModelErrorKind, at: &str, needle: &str) {
     assert!(!e.to_string().contains('\n'));
 }
 
-const WHEEL: &str = r#"[visual]
+const WHEEL: &str = r##"[visual]
 camera = [60, 20]
 [[visual.shapes]]
 shape = "torus"
@@ -38,7 +41,7 @@ color = "#102030"
 [[visual.shapes]]
 shape = "sphere"
 radius = "m/10"
-"#;
+"##;
 
 /// Shapes resolve to drawn points and frames (the inertial frame is not a drawn frame),
 /// their sizes, offsets and angles evaluate at the parameter values and follow
@@ -53,15 +56,30 @@ fn shapes_resolve_and_evaluate() {
     assert_eq!(v.camera, Some([60.0, 20.0]));
     assert_eq!(v.shapes.len(), 2);
     let s = &v.shapes[0];
-    assert_eq!(s.kind, ShapeKind::Torus { radius: 0.5, tube_radius: 0.05 });
-    assert_eq!((s.point, s.frame, s.color), (0, Some(0), [0x10, 0x20, 0x30]));
+    assert_eq!(
+        s.kind,
+        ShapeKind::Torus {
+            radius: 0.5,
+            tube_radius: 0.05
+        }
+    );
+    assert_eq!(
+        (s.point, s.frame, s.color),
+        (0, Some(0), [0x10, 0x20, 0x30])
+    );
     assert_eq!(s.offset, [0.0, 0.0, 0.2]);
     assert_eq!(s.rotation, [std::f64::consts::FRAC_PI_2, 0.0, 0.0]);
     let o = &v.shapes[1];
     assert_eq!((o.point, o.frame), (1, None));
     assert_eq!(o.kind, ShapeKind::Sphere { radius: 0.1 });
     m.set_parameter("l", 4.0).unwrap();
-    assert_eq!(m.visual().shapes[0].kind, ShapeKind::Torus { radius: 1.0, tube_radius: 0.05 });
+    assert_eq!(
+        m.visual().shapes[0].kind,
+        ShapeKind::Torus {
+            radius: 1.0,
+            tube_radius: 0.05
+        }
+    );
     let e = m.set_parameter("m", -1.0).unwrap_err();
     assert!(e.message.contains("mass"), "{e}");
     let mut ctx = Context::new();
@@ -96,16 +114,66 @@ fn set_parameter_rechecks_sizes() {
 #[test]
 fn shape_errors_are_located() {
     let one = |body: &str| with_visual(&format!("[visual]\n[[visual.shapes]]\n{body}\n"));
-    bad(&one("shape = \"donut\"\nradius = 1"), ModelErrorKind::Value, "\"donut\"", "not a shape");
-    bad(&one("shape = \"torus\"\nradius = 1"), ModelErrorKind::Schema, "\"torus\"", "needs tube_radius");
-    bad(&one("shape = \"sphere\"\nradius = 1\nlength = 2"), ModelErrorKind::Schema, "2", "has no length");
-    bad(&one("shape = \"sphere\"\nradius = \"l - 5\""), ModelErrorKind::Value, "\"l - 5\"", "positive");
-    bad(&one("shape = \"sphere\"\nradius = 1\npoint = \"Q\""), ModelErrorKind::Name, "\"Q\"", "not a declared point");
-    bad(&one("shape = \"sphere\"\nradius = 1\nframe = \"Z\""), ModelErrorKind::Name, "\"Z\"", "not a declared frame");
-    bad(&one("shape = \"sphere\"\nradius = 1\ncolor = \"mauve\""), ModelErrorKind::Value, "\"mauve\"", "not a colour");
-    bad(&one("shape = \"sphere\"\nradius = 1\noffset = [1, 2]"), ModelErrorKind::Shape, "[1, 2]", "three");
-    bad(&one("shape = \"sphere\"\nradius = 1\nrotation = [\"q\", 0, 0]"), ModelErrorKind::Type, "q\"", "state variable");
-    bad(&one("shape = \"box\"\nwidth = 1\nheight = 1\ndepth = 1\nsize = 3"), ModelErrorKind::Schema, "size", "");
+    bad(
+        &one("shape = \"donut\"\nradius = 1"),
+        ModelErrorKind::Value,
+        "\"donut\"",
+        "not a shape",
+    );
+    bad(
+        &one("shape = \"torus\"\nradius = 1"),
+        ModelErrorKind::Schema,
+        "\"torus\"",
+        "needs tube_radius",
+    );
+    bad(
+        &one("shape = \"sphere\"\nradius = 1\nlength = 2"),
+        ModelErrorKind::Schema,
+        "2",
+        "has no length",
+    );
+    bad(
+        &one("shape = \"sphere\"\nradius = \"l - 5\""),
+        ModelErrorKind::Value,
+        "\"l - 5\"",
+        "positive",
+    );
+    bad(
+        &one("shape = \"sphere\"\nradius = 1\npoint = \"Q\""),
+        ModelErrorKind::Name,
+        "\"Q\"",
+        "not a declared point",
+    );
+    bad(
+        &one("shape = \"sphere\"\nradius = 1\nframe = \"Z\""),
+        ModelErrorKind::Name,
+        "\"Z\"",
+        "not a declared frame",
+    );
+    bad(
+        &one("shape = \"sphere\"\nradius = 1\ncolor = \"mauve\""),
+        ModelErrorKind::Value,
+        "\"mauve\"",
+        "not a colour",
+    );
+    bad(
+        &one("shape = \"sphere\"\nradius = 1\noffset = [1, 2]"),
+        ModelErrorKind::Shape,
+        "[1, 2]",
+        "three",
+    );
+    bad(
+        &one("shape = \"sphere\"\nradius = 1\nrotation = [\"q\", 0, 0]"),
+        ModelErrorKind::Type,
+        "q\"",
+        "state variable",
+    );
+    bad(
+        &one("shape = \"box\"\nwidth = 1\nheight = 1\ndepth = 1\nsize = 3"),
+        ModelErrorKind::Schema,
+        "size",
+        "",
+    );
     let cam = with_visual("[visual]\ncamera = [10, 100]\nchains = [[\"O\", \"P\"]]\n");
     bad(&cam, ModelErrorKind::Value, "[10, 100]", "elevation");
 }
@@ -117,7 +185,10 @@ fn shape_on_an_unoriented_frame_is_refused() {
         "[[points]]",
         "[[frames]]\nname = \"S\"\nang_vel = \"u*N.z\"\nang_vel_in = \"N\"\n[[points]]",
     );
-    let text = with_visual_in(&text, "[visual]\n[[visual.shapes]]\nshape = \"sphere\"\nradius = 1\nframe = \"S\"\n");
+    let text = with_visual_in(
+        &text,
+        "[visual]\n[[visual.shapes]]\nshape = \"sphere\"\nradius = 1\nframe = \"S\"\n",
+    );
     bad(&text, ModelErrorKind::Value, "\"S\"", "no orientation");
 }
 
@@ -157,9 +228,17 @@ fn report_sweep() {
     let ok = format!("{PEND}[report]\nsweep = \"l=1:3:21\"\n");
     let m = Model::from_str(&ok, "m.toml").unwrap();
     let s = m.report_sweep().unwrap();
-    assert_eq!((s.name.as_str(), s.start, s.stop, s.count), ("l", 1.0, 3.0, 21));
+    assert_eq!(
+        (s.name.as_str(), s.start, s.stop, s.count),
+        ("l", 1.0, 3.0, 21)
+    );
     let e = format!("{PEND}[report]\nsweep = \"x=1:3:21\"\n");
     bad(&e, ModelErrorKind::Name, "\"x=1:3:21\"", "not a parameter");
     let e = format!("{PEND}[report]\nsweep = \"l=3:1:21\"\n");
-    bad(&e, ModelErrorKind::Value, "\"l=3:1:21\"", "STOP must be greater");
+    bad(
+        &e,
+        ModelErrorKind::Value,
+        "\"l=3:1:21\"",
+        "STOP must be greater",
+    );
 }

@@ -166,7 +166,10 @@ pub(crate) fn resolve(
             _ => Err(src.at(
                 &n.span(),
                 ModelErrorKind::Name,
-                format!("visual{what}: {} is not a declared point", quote(n.get_ref())),
+                format!(
+                    "visual{what}: {} is not a declared point",
+                    quote(n.get_ref())
+                ),
             )),
         }
     };
@@ -323,7 +326,10 @@ fn frame_index(
         return Err(src.at(
             &f.span(),
             ModelErrorKind::Name,
-            format!("visual.shapes.frame: {} is not a declared frame", quote(f.get_ref())),
+            format!(
+                "visual.shapes.frame: {} is not a declared frame",
+                quote(f.get_ref())
+            ),
         ));
     };
     let id = b.frame_ids[*i];
@@ -373,7 +379,12 @@ fn color(src: &Src<'_>, c: &Spanned<String>) -> Result<[u8; 3], ModelError> {
 fn default_drawing(ctx: &mut Context, doc: &Doc, b: &mut Built) -> VisualParts {
     let all: Vec<(String, PointId)> = b.point_names.clone();
     let origin_of = |i: usize| -> Option<usize> {
-        let o = doc.points.get(i.checked_sub(1)?)?.get_ref().origin.as_ref()?;
+        let o = doc
+            .points
+            .get(i.checked_sub(1)?)?
+            .get_ref()
+            .origin
+            .as_ref()?;
         all.iter().position(|p| p.0 == *o.get_ref())
     };
     // The top of each point's tree (origins are declared before use, so chains end).
@@ -405,7 +416,8 @@ fn default_drawing(ctx: &mut Context, doc: &Doc, b: &mut Built) -> VisualParts {
         .map(|&i| origin_of(i).and_then(pos_in))
         .collect();
     let mut chains: Vec<Vec<usize>> = Vec::new();
-    let children = |p: usize| -> Vec<usize> { (0..best.len()).filter(|&c| parent[c] == Some(p)).collect() };
+    let children =
+        |p: usize| -> Vec<usize> { (0..best.len()).filter(|&c| parent[c] == Some(p)).collect() };
     // Depth first: a chain follows the first child; every other child starts a chain at
     // its parent. Roots (points with no drawn parent) start chains of their own.
     let mut stack: Vec<(usize, usize)> = Vec::new();
@@ -449,7 +461,10 @@ pub(crate) fn shapes_at(
     doc: &Doc,
     parts: &VisualParts,
 ) -> Result<Vec<Shape>, ModelError> {
-    let decls = doc.visual.as_ref().map_or(&[][..], |v| &v.get_ref().shapes[..]);
+    let decls = doc
+        .visual
+        .as_ref()
+        .map_or(&[][..], |v| &v.get_ref().shapes[..]);
     let mut out = Vec::with_capacity(parts.shapes.len());
     for (d, &(k, point, frame, color)) in decls.iter().zip(&parts.shapes) {
         let d = d.get_ref();
@@ -469,9 +484,17 @@ pub(crate) fn shapes_at(
             }
         };
         let kind = match k {
-            0 => ShapeKind::Sphere { radius: size("radius")? },
-            1 => ShapeKind::Cylinder { radius: size("radius")?, length: size("length")? },
-            2 => ShapeKind::Cone { radius: size("radius")?, length: size("length")? },
+            0 => ShapeKind::Sphere {
+                radius: size("radius")?,
+            },
+            1 => ShapeKind::Cylinder {
+                radius: size("radius")?,
+                length: size("length")?,
+            },
+            2 => ShapeKind::Cone {
+                radius: size("radius")?,
+                length: size("length")?,
+            },
             3 => ShapeKind::Box {
                 width: size("width")?,
                 height: size("height")?,
@@ -481,7 +504,10 @@ pub(crate) fn shapes_at(
                 radius: size("radius")?,
                 tube_radius: size("tube_radius")?,
             },
-            _ => ShapeKind::Plane { length: size("length")?, width: size("width")? },
+            _ => ShapeKind::Plane {
+                length: size("length")?,
+                width: size("width")?,
+            },
         };
         let triple = |l: &Option<Spanned<Vec<Spanned<NumOrExpr>>>>, what: &str| {
             let mut v = [0.0; 3];

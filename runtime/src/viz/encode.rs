@@ -21,9 +21,6 @@ use std::sync::mpsc;
 /// Palette index of pixels that a delta frame leaves as they were.
 const TRANSPARENT: u8 = 255;
 
-/// Shades per shaded shape colour in the palette.
-const SHADE_STEPS: usize = 12;
-
 /// Most threads used for encoding.
 const MAX_THREADS: usize = 2;
 
@@ -231,7 +228,7 @@ fn delta_frame(prev: &[u8], next: &[u8], w: usize, within: Rect) -> gif::Frame<'
 
 /// The fixed global palette: 33 greys; each of `colours` blended with white (9 steps) and
 /// with black (3 steps); a 5 × 5 × 5 colour cube; for each of `shades` while room is left,
-/// [`SHADE_STEPS`] shades from the ambient level to full light; white padding; the last
+/// its shades (`render::SHADE_STEPS`, ambient to full light); white padding; the last
 /// entry reserved for transparent pixels.
 fn palette(colours: &[Rgb], shades: &[Rgb]) -> Vec<Rgb> {
     let mut out: Vec<Rgb> = Vec::with_capacity(256);
@@ -254,6 +251,7 @@ fn palette(colours: &[Rgb], shades: &[Rgb]) -> Vec<Rgb> {
             }
         }
     }
+    use super::render::SHADE_STEPS;
     for &c in shades {
         if out.len() + SHADE_STEPS > TRANSPARENT as usize {
             break;

@@ -218,6 +218,21 @@ impl Mesh {
         m
     }
 
+    /// The corners of the axis-aligned box around the vertices (what a picture's bounds
+    /// need: the box, turned and projected, holds the mesh's picture).
+    pub fn corners(&self) -> [[f64; 3]; 8] {
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for v in &self.vertices {
+            for k in 0..3 {
+                lo[k] = lo[k].min(v[k]);
+                hi[k] = hi[k].max(v[k]);
+            }
+        }
+        std::array::from_fn(|c| {
+            std::array::from_fn(|k| if c >> k & 1 == 0 { lo[k] } else { hi[k] })
+        })
+    }
+
     /// The largest distance of a vertex from the origin of the mesh's axes.
     pub fn radius(&self) -> f64 {
         self.vertices
@@ -238,10 +253,35 @@ mod tests {
         use std::f64::consts::PI;
         let cases = [
             (ShapeKind::Sphere { radius: 1.0 }, 4.0 / 3.0 * PI),
-            (ShapeKind::Cylinder { radius: 1.0, length: 2.0 }, 2.0 * PI),
-            (ShapeKind::Cone { radius: 1.0, length: 3.0 }, PI),
-            (ShapeKind::Box { width: 1.0, height: 2.0, depth: 3.0 }, 6.0),
-            (ShapeKind::Torus { radius: 2.0, tube_radius: 0.5 }, 2.0 * PI * PI * 2.0 * 0.25),
+            (
+                ShapeKind::Cylinder {
+                    radius: 1.0,
+                    length: 2.0,
+                },
+                2.0 * PI,
+            ),
+            (
+                ShapeKind::Cone {
+                    radius: 1.0,
+                    length: 3.0,
+                },
+                PI,
+            ),
+            (
+                ShapeKind::Box {
+                    width: 1.0,
+                    height: 2.0,
+                    depth: 3.0,
+                },
+                6.0,
+            ),
+            (
+                ShapeKind::Torus {
+                    radius: 2.0,
+                    tube_radius: 0.5,
+                },
+                2.0 * PI * PI * 2.0 * 0.25,
+            ),
         ];
         for (kind, volume) in cases {
             let m = shape_mesh(&kind);
@@ -254,7 +294,10 @@ mod tests {
                     dot(a, cross(b, c)) / 6.0
                 })
                 .sum();
-            assert!((vol / volume - 1.0).abs() < 0.05, "{kind:?}: {vol} vs {volume}");
+            assert!(
+                (vol / volume - 1.0).abs() < 0.05,
+                "{kind:?}: {vol} vs {volume}"
+            );
         }
     }
 

@@ -183,9 +183,6 @@ impl Canvas {
         let lo = |v: [f64; 3]| v[0].min(v[1]).min(v[2]);
         let hi = |v: [f64; 3]| v[0].max(v[1]).max(v[2]);
         let r = self.region(lo(xs) - 0.5, lo(ys) - 0.5, hi(xs) - 0.5, hi(ys) - 0.5);
-        let edge = |p: [f64; 2], q: [f64; 2], x: f64, y: f64| {
-            (q[0] - p[0]) * (y - p[1]) - (q[1] - p[1]) * (x - p[0])
-        };
         // Top-left rule: an edge owns its pixels when it is a top or a left edge.
         let owns = |p: [f64; 2], q: [f64; 2]| {
             let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
@@ -193,18 +190,36 @@ impl Canvas {
         };
         let edges = [(a, b), (b, d), (d, a)];
         let own = edges.map(|(p, q)| owns(p, q));
+        // Row by row, the span of pixel centres inside all three edges: the edge function
+        // `e(x) = dx (y − p_y) − dy (x − p_x)` is linear in x, positive inside.
         for y in r.y0..r.y1 {
             let py = y as f64 + 0.5;
-            for x in r.x0..r.x1 {
-                let px = x as f64 + 0.5;
-                let inside = edges.iter().zip(&own).all(|(&(p, q), &o)| {
-                    let e = edge(p, q, px, py);
-                    e > 0.0 || (e == 0.0 && o)
-                });
-                if inside {
-                    let i = 3 * (y * self.width + x);
-                    self.rgb[i..i + 3].copy_from_slice(&c);
+            let (mut lo, mut hi) = (r.x0 as i64, r.x1 as i64 - 1);
+            for (&(p, q), &o) in edges.iter().zip(&own) {
+                let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+                let k = dx * (py - p[1]) + dy * p[0];
+                if dy == 0.0 {
+                    if !(k > 0.0 || (k == 0.0 && o)) {
+                        hi = lo - 1;
+                    }
+                    continue;
                 }
+                // Pixel i's centre is i + 1/2; the edge passes through x = c / dy.
+                let xb = k / dy - 0.5;
+                if dy > 0.0 {
+                    let last = if o { xb.floor() } else { xb.ceil() - 1.0 };
+                    hi = hi.min(last.max(-1.0).min(i64::MAX as f64 / 2.0) as i64);
+                } else {
+                    let first = if o { xb.ceil() } else { xb.floor() + 1.0 };
+                    lo = lo.max(first.min(i64::MAX as f64 / 2.0).max(-1.0) as i64);
+                }
+            }
+            if lo > hi {
+                continue;
+            }
+            let row = 3 * y * self.width;
+            for x in lo as usize..=hi as usize {
+                self.rgb[row + 3 * x..row + 3 * x + 3].copy_from_slice(&c);
             }
         }
     }

@@ -65,15 +65,21 @@ enum Item {
 }
 
 /// Share of a shape's colour lit by ambient light; the rest follows `n·L` (Lambert).
-const AMBIENT: f64 = 0.35;
+const AMBIENT: f64 = 0.4;
 
 /// The direction towards the light in camera axes (right, up, toward): above, a little to the
 /// left, in front.
-const LIGHT: [f64; 3] = [-0.35, 0.6, 0.72];
+const LIGHT: [f64; 3] = [-0.3, 0.5, 0.81];
 
-/// A shape's colour at lighting `n·L` (`n` the unit normal towards the viewer).
+/// Levels of `n·L` a shape is shaded with (the GIF palette holds each shape colour at these).
+pub(crate) const SHADE_STEPS: usize = 12;
+
+/// A shape's colour at lighting `n·L` (`n` the unit normal towards the viewer), `n·L`
+/// rounded to one of [`SHADE_STEPS`] levels so that the GIF palette has the colour exactly.
 pub(crate) fn shade(c: Rgb, n_dot_l: f64) -> Rgb {
-    let k = AMBIENT + (1.0 - AMBIENT) * n_dot_l.clamp(0.0, 1.0);
+    let steps = (SHADE_STEPS - 1) as f64;
+    let level = (n_dot_l.clamp(0.0, 1.0) * steps).round() / steps;
+    let k = AMBIENT + (1.0 - AMBIENT) * level;
     c.map(|v| (v as f64 * k).round().clamp(0.0, 255.0) as u8)
 }
 
@@ -210,14 +216,14 @@ impl<'a> Renderer<'a> {
         Ok(())
     }
 
-    /// Frame `k`'s visible shape triangles: depth (of the centroid), pixels, shaded colour.
-    /// Closed meshes lose the faces turned away from the viewer; a plane shows both sides.
+    /// Frame `k`'s visible shape triangles: depth (of the centroid; a plane's first of all),
+    /// pixels, shaded colour. Closed meshes lose the faces turned away from the viewer; a
+    /// plane shows both sides.
     fn shaded_triangles(&self, k: usize) -> Vec<(f64, [[f64; 2]; 3], Rgb)> {
         let frame = &self.scene.frames[k];
         let p = self.proj;
-        let light = [0, 1, 2].map(|i| {
-            LIGHT[0] * p.right[i] + LIGHT[1] * p.up[i] + LIGHT[2] * p.toward[i]
-        });
+        let light =
+            [0, 1, 2].map(|i| LIGHT[0] * p.right[i] + LIGHT[1] * p.up[i] + LIGHT[2] * p.toward[i]);
         let ln = (light.iter().map(|v| v * v).sum::<f64>()).sqrt();
         let light = light.map(|v| v / ln);
         let mut out = Vec::new();
@@ -229,7 +235,8 @@ impl<'a> Renderer<'a> {
                 .map_or(super::scene::IDENTITY, |f| frame.orientations[f]);
             world.clear();
             world.extend(mesh.vertices.iter().map(|v| {
-                [0, 1, 2].map(|i| o[i] + r[3 * i] * v[0] + r[3 * i + 1] * v[1] + r[3 * i + 2] * v[2])
+                [0, 1, 2]
+                    .map(|i| o[i] + r[3 * i] * v[0] + r[3 * i + 1] * v[1] + r[3 * i + 2] * v[2])
             }));
             for t in &mesh.triangles {
                 let [a, b, c] = t.map(|i| world[i as usize]);
@@ -252,7 +259,14 @@ impl<'a> Renderer<'a> {
                 let nl = n[0] * light[0] + n[1] * light[1] + n[2] * light[2];
                 let centroid = [0, 1, 2].map(|i| (a[i] + b[i] + c[i]) / 3.0);
                 let px = [a, b, c].map(|v| self.pixel(p.project(v)));
-                out.push((p.depth(centroid), px, shade(shape.color, nl)));
+                // A plane (an open mesh: a ground, a wall) is painted before everything
+                // else, so that what stands on it is never cut by its large triangles.
+                let depth = if mesh.closed {
+                    p.depth(centroid)
+                } else {
+                    f64::NEG_INFINITY
+                };
+                out.push((depth, px, shade(shape.color, nl)));
             }
         }
         out

@@ -282,7 +282,10 @@ impl Scene {
             if !orientations.is_empty() {
                 geometry.orientations(&x, &mut orientations);
             }
-            if let Some(i) = orientations.iter().position(|r| r.iter().any(|v| !v.is_finite())) {
+            if let Some(i) = orientations
+                .iter()
+                .position(|r| r.iter().any(|v| !v.is_finite()))
+            {
                 return Err(VizError::Scene(format!(
                     "frame {} is not finite at t = {t}",
                     visual.frames[i]
@@ -335,7 +338,11 @@ impl Scene {
             }
         }
         let extent = (0..3).map(|c| hi[c] - lo[c]).fold(0.0, f64::max);
-        let shapes = self.meshes.iter().map(|m| 2.0 * m.radius()).fold(0.0, f64::max);
+        let shapes = self
+            .meshes
+            .iter()
+            .map(|m| 2.0 * m.radius())
+            .fold(0.0, f64::max);
         let extent = extent.max(shapes);
         if extent > 0.0 && extent.is_finite() {
             extent
@@ -390,6 +397,7 @@ impl Scene {
             b.y_max = b.y_max.max(y + ry);
         };
         let (s, proj) = (self.style, self.projection());
+        let corners: Vec<[[f64; 3]; 8]> = self.meshes.iter().map(Mesh::corners).collect();
         for f in &self.frames {
             for &i in &self.visual.boxes {
                 add(
@@ -404,9 +412,15 @@ impl Scene {
                     add(proj.project(f.points[i]), r, r);
                 }
             }
-            for (shape, mesh) in self.visual.shapes.iter().zip(&self.meshes) {
-                let r = mesh.radius();
-                add(proj.project(f.points[shape.point]), r, r);
+            for (shape, corners) in self.visual.shapes.iter().zip(&corners) {
+                let o = f.points[shape.point];
+                let r = shape.frame.map_or(IDENTITY, |k| f.orientations[k]);
+                for v in corners {
+                    let w = [0, 1, 2].map(|i| {
+                        o[i] + r[3 * i] * v[0] + r[3 * i + 1] * v[1] + r[3 * i + 2] * v[2]
+                    });
+                    add(proj.project(w), 0.0, 0.0);
+                }
             }
         }
         if !b.x_min.is_finite() {

@@ -97,8 +97,8 @@
   }
 
   // The light, in camera axes (right, up, toward), and the ambient share: as the GIF.
-  const LIGHT = [-0.35, 0.6, 0.72];
-  const AMBIENT = 0.35;
+  const LIGHT = [-0.3, 0.5, 0.81];
+  const AMBIENT = 0.4;
   // Visible shape triangles at the current time: [depth, "tri", [[x, y] × 3], css colour].
   function shapeTriangles(pts, rots, screenOf) {
     const out = [];
@@ -137,7 +137,9 @@
         const k2 = AMBIENT + (1 - AMBIENT) * Math.min(Math.max(dot(nrm, light), 0), 1);
         const col = "rgb(" + s.color.map((x) => Math.round(x * k2)).join(",") + ")";
         const centroid = [0, 1, 2].map((i) => (A[i] + B[i] + C[i]) / 3);
-        out.push([dot(cam.toward, centroid), "tri", [screenOf(A), screenOf(B), screenOf(C)], col]);
+        // A plane (a ground) is painted first, as the GIF does.
+        const depth = s.closed ? dot(cam.toward, centroid) : -Infinity;
+        out.push([depth, "tri", [screenOf(A), screenOf(B), screenOf(C)], col]);
       }
     }
     return out;

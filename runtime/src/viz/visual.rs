@@ -177,13 +177,17 @@ impl Visual {
             }
             let finite = sh.offset.iter().chain(&sh.rotation).all(|v| v.is_finite());
             if !finite || !sh.kind.sizes().iter().all(|&v| v.is_finite() && v > 0.0) {
-                return bad(format!("shape {k} has a size that is not positive and finite"));
+                return bad(format!(
+                    "shape {k} has a size that is not positive and finite"
+                ));
             }
         }
         if let Some([a, e]) = self.camera
             && !(a.is_finite() && (-90.0..=90.0).contains(&e))
         {
-            return bad(format!("camera azimuth {a}, elevation {e}: not a direction"));
+            return bad(format!(
+                "camera azimuth {a}, elevation {e}: not a direction"
+            ));
         }
         if self.chains.is_empty() && self.boxes.is_empty() && self.shapes.is_empty() {
             return bad("nothing to draw: no chains, no boxes and no shapes".into());

@@ -2,7 +2,7 @@
 //! (a box and a chain in the xy plane) and a hand-made 3D spinning top.
 
 use pydy_runtime::Trajectory;
-use pydy_runtime::viz::{PointGeometry, SceneGeometry, Visual, FrameGeometry, Shape, ShapeKind};
+use pydy_runtime::viz::{FrameGeometry, PointGeometry, SceneGeometry, Shape, ShapeKind, Visual};
 use std::f64::consts::FRAC_PI_2;
 
 /// An analytically damped swing of a two-link cart pendulum over `[0, t_end]`, `k` samples:
