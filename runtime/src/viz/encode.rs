@@ -299,15 +299,25 @@ impl<'a> Quantizer<'a> {
     }
 
     fn map_into(&mut self, rgb: &[u8], out: &mut [u8]) {
+        // Runs of one colour are common (background, flat shapes): the last pixel's answer
+        // serves the next when it is the same colour.
+        let mut last: Option<([u8; 3], u8)> = None;
         for (px, o) in rgb.chunks_exact(3).zip(out) {
-            let key = ((px[0] as usize >> 2) << 12)
-                | ((px[1] as usize >> 2) << 6)
-                | (px[2] as usize >> 2);
+            let c = [px[0], px[1], px[2]];
+            if let Some((lc, li)) = last
+                && lc == c
+            {
+                *o = li;
+                continue;
+            }
+            let key =
+                ((c[0] as usize >> 2) << 12) | ((c[1] as usize >> 2) << 6) | (c[2] as usize >> 2);
             let mut i = self.table[key];
             if i == TRANSPARENT {
-                i = self.nearest([px[0], px[1], px[2]].map(|v| (v & !3) | 2));
+                i = self.nearest(c.map(|v| (v & !3) | 2));
                 self.table[key] = i;
             }
+            last = Some((c, i));
             *o = i;
         }
     }
