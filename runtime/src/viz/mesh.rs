@@ -229,7 +229,7 @@ impl Mesh {
             }
         }
         std::array::from_fn(|c| {
-            std::array::from_fn(|k| if c >> k & 1 == 0 { lo[k] } else { hi[k] })
+            std::array::from_fn(|k| if (c >> k) & 1 == 0 { lo[k] } else { hi[k] })
         })
     }
 
