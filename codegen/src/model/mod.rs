@@ -29,6 +29,7 @@
 //! # Ok::<(), pydy_codegen::model::ModelError>(())
 //! ```
 
+mod ang_vel;
 mod api;
 mod check;
 mod derive;
@@ -54,6 +55,7 @@ mod value;
 mod values;
 mod visual;
 
+pub use ang_vel::ModelWarning;
 pub use api::Model;
 pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,

@@ -42,6 +42,18 @@ pub(crate) struct Built {
     pub point_names: Vec<(String, PointId)>,
     /// Every frame, by `Sym::Frame` index (0 = inertial).
     pub frame_ids: Vec<FrameId>,
+    /// Every set `ang_vel`, in file order.
+    pub set_ang_vels: Vec<SetAngVel>,
+}
+
+/// A frame's set `ang_vel` (`frames[index]`): `ᴿω_F = omega` with `R` = `reference`.
+pub(crate) struct SetAngVel {
+    pub index: usize,
+    pub frame: FrameId,
+    pub reference: FrameId,
+    pub omega: Vector,
+    /// The `ang_vel` string's span.
+    pub span: Range<usize>,
 }
 
 /// The tables an expression is evaluated against, filled as the model is read.
@@ -139,6 +151,7 @@ struct Lowering<'a, 'c> {
     ctx: &'c mut Context,
     world: World,
     tab: Tables,
+    set_ang_vels: Vec<SetAngVel>,
 }
 
 impl Lowering<'_, '_> {
@@ -305,8 +318,15 @@ pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError>
     Ok(names)
 }
 
-/// Build the whole system of `doc` in `ctx`.
-pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built, ModelError> {
+/// Build the whole system of `doc` in `ctx`. `rates_consistent`: every set `ang_vel` is
+/// known to be its orientation's rate ([`World::set_rates_consistent`]; `false` is always
+/// right, `true` saves operations).
+pub(crate) fn build(
+    ctx: &mut Context,
+    src: Src<'_>,
+    doc: &Doc,
+    rates_consistent: bool,
+) -> Result<Built, ModelError> {
     let names = declare_all(&src, doc)?;
     let sym_err = |e: crate::expr::ExprError| {
         src.at(
@@ -344,6 +364,7 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
     let u = symbols(s.independent.iter().chain(&s.dependent).collect(), true)?;
     let (frame_name, origin_name) = frame_and_origin(doc);
     let mut world = World::new();
+    world.set_rates_consistent(rates_consistent);
     let inertial = world.frame(frame_name.get_ref());
     let origin = world.point(origin_name.get_ref());
     world.set_vel(origin, inertial, Vector::zero());
@@ -361,6 +382,7 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
             points: vec![origin],
             inertial,
         },
+        set_ang_vels: Vec::new(),
     };
     for (i, f) in doc.frames.iter().enumerate() {
         l.frame(i, f)?;
@@ -507,5 +529,6 @@ pub(crate) fn build(ctx: &mut Context, src: Src<'_>, doc: &Doc) -> Result<Built,
         velocity,
         point_names,
         frame_ids,
+        set_ang_vels: l.set_ang_vels,
     })
 }
