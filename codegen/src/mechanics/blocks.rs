@@ -144,7 +144,7 @@ mod tests {
     /// that coupling, solved first-block-first, the dependent block last.
     #[test]
     fn blocks_come_dependencies_first() {
-        let mut ctx = Context::new();
+        let ctx = Context::new();
         let (z, o) = (ctx.zero(), ctx.one());
         // Unknowns 0..6; rows 0,1 on {4,5}; rows 2,3 on {0,1} and {4}; rows 4,5 on {2,3}.
         let mut data = vec![z; 36];
@@ -181,7 +181,7 @@ mod tests {
 
     #[test]
     fn structurally_singular_has_no_blocks() {
-        let mut ctx = Context::new();
+        let ctx = Context::new();
         let (z, o) = (ctx.zero(), ctx.one());
         // Two rows that only use column 0.
         let k = Matrix {

@@ -39,7 +39,7 @@ pub(super) fn check_masses(c: &Constants<'_>, doc: &Doc) -> Result<(), ModelErro
             &Spanned::new(e.span(), NumOrExpr::Expr(e.get_ref().clone())),
             &what,
         )?;
-        if !(v >= 0.0) || !v.is_finite() {
+        if v.is_nan() || v < 0.0 || !v.is_finite() {
             return Err(c.src.in_expr(
                 e,
                 0,
