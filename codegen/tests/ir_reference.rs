@@ -138,6 +138,7 @@ fn every_pass_preserves_values() {
                     // points are checked against the model in the viz and CLI tests).
                     FnKind::TotalEnergy
                     | FnKind::PointPositions
+                    | FnKind::FrameOrientations
                     | FnKind::ConfigurationConstraints
                     | FnKind::ConfigurationConstraintsJacobianQ
                     | FnKind::VelocityConstraints
