@@ -5,6 +5,8 @@
 #![forbid(unsafe_code)]
 
 pub mod analysis;
+pub mod driven;
+pub mod events;
 mod interpreted;
 
 pub use interpreted::InterpretedModel;

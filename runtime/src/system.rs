@@ -122,4 +122,23 @@ pub trait System {
     /// Orientations of the drawn frames, `visual_frames().len() × 9` row-major: per frame
     /// `ᴺR_F` row-major, `[v]_N = ᴺR_F [v]_F`.
     fn frame_orientations(&self, _q: &[f64], _p: &[f64], _out: &mut [f64]) {}
+    /// Names of the model's outputs (`[outputs]`, `[constraint_forces]`, the energies);
+    /// empty by default.
+    fn output_names(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// The outputs at `x` whose rate is `v` (`output_names().len()` values): accelerations
+    /// and constraint forces read `u̇` from `v`.
+    fn outputs_at(
+        &self,
+        _x: &[f64],
+        _v: &[f64],
+        _r: &[f64],
+        _t: f64,
+        _p: &[f64],
+        _out: &mut [f64],
+    ) {
+    }
+    /// The outputs along the motion: [`System::outputs_at`] at `v = rhs(t, x, r, p)`.
+    fn outputs(&self, _x: &[f64], _r: &[f64], _t: f64, _p: &[f64], _out: &mut [f64]) {}
 }

@@ -10,7 +10,7 @@
 //! needs none of them). The result, a [`CompiledModel`], is what the emitter
 //! writes and what the interpreter runs ([`CompiledModel::eval`]).
 
-use crate::emit::ident::{check_identifier, check_model_name};
+use crate::emit::ident::{check_model_name, check_name};
 use crate::error::CodegenError;
 use crate::expr::{Context, ExprId, Matrix, Node};
 use crate::ir::{self, Inst, Lowering, Observer, Output, PassStats, Program, Signature, Var};
@@ -214,6 +214,7 @@ fn sizes(o: &Outputs) -> Sizes {
         nvf: o.frame_names.len(),
         nqd,
         nud,
+        no: o.output_names.len(),
     }
 }
 
@@ -370,12 +371,15 @@ fn function(
             Some(c) => one(&c.velocity_jacobian_u, obs)?,
             None => None,
         },
+        FnKind::OutputsAt => one(&o.outputs, obs)?,
+        // `outputs_at` at the rate `rhs` gives ([`FnKind::rates_from`]).
+        FnKind::Outputs => None,
     })
 }
 
 fn check_names(what: &'static str, names: &[String]) -> Result<(), CodegenError> {
     for n in names {
-        check_identifier(what, n)?;
+        check_name(what, n)?;
     }
     Ok(())
 }
@@ -493,6 +497,14 @@ fn compile_with(
     let sig = Signature::of(&o);
     let ctx = &*ctx;
     let rhs_solve = rhs_solve(ctx, &o);
+    // A function evaluated at the rate `rhs` gives runs `rhs` and the other's program.
+    let rates: Vec<FnKind> = kinds
+        .iter()
+        .filter_map(|k| k.rates_from())
+        .flat_map(|k| [k, FnKind::Rhs])
+        .collect();
+    let kinds: Vec<FnKind> = kinds.iter().copied().chain(rates).collect();
+    let kinds = &kinds[..];
     // `rhs` by a numeric solve runs the programs of the matrices it solves with.
     let rhs_needs = rhs_solve
         .matrix()
@@ -609,6 +621,7 @@ fn compile_with(
         default_parameters: o.default_params.clone(),
         visual_points: o.point_names.clone(),
         visual_frames: o.frame_names.clone(),
+        output_names: o.output_names.clone(),
         constraints: o.constraints.as_ref().map(|c| (c.nqd, c.nud)),
         rhs_solve,
         functions,

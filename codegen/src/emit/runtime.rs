@@ -79,6 +79,9 @@ pub(super) fn runtime_impl(model: &CompiledModel, ty: &Ident, cfg: &TokenStream)
     } else {
         quote!()
     };
+    let outputs = quote! {
+        fn output_names(&self) -> Vec<String> { OUTPUTS.iter().map(|s| (*s).to_string()).collect() }
+    };
     let dependent = if model.constraints.is_some() {
         quote! {
             fn n_dependent_q(&self) -> usize { NQD }
@@ -118,6 +121,7 @@ pub(super) fn runtime_impl(model: &CompiledModel, ty: &Ident, cfg: &TokenStream)
             #dependent
             #points
             #frames
+            #outputs
             #(#methods)*
             #energy
         }

@@ -46,6 +46,11 @@ pub struct EquationsOfMotion {
     /// Named frames whose orientations the generated code reports (`frame_orientations`):
     /// each name with `ᴺR_F` row-major (`[v]_N = ᴺR_F [v]_F`), functions of `q` and `p`.
     pub frames: Vec<(String, [ExprId; 9])>,
+    /// Named scalar outputs (`outputs(x, r, t, p)`): functions of `q`, `u`, `r`, `t`, `p`
+    /// and the accelerations `u̇` (the speeds' first derivatives, which the generated code
+    /// takes from the solved dynamics); no coordinate rates (substitute `q̇(q, u)`). The
+    /// energies are appended by code generation when [`EquationsOfMotion::energy`] is known.
+    pub outputs: Vec<(String, ExprId)>,
 }
 
 /// The constraints of a model with dependent coordinates and speeds (MODEL_FORMAT.md): the

@@ -3,6 +3,7 @@
 use super::ang_vel::{ModelWarning, check_rates};
 use super::derive::{Extras, derive, drawn_positions};
 use super::error::{ModelError, ModelErrorKind, quote};
+use super::expressions::{Defs, read as read_expressions};
 use super::lower::{Names, build, declare_all};
 use super::raw::RawModel;
 use super::schema::{Doc, Ordered};
@@ -40,6 +41,7 @@ pub struct Model {
     pub(super) text: String,
     pub(super) values: Vec<f64>,
     pub(super) names: Names,
+    pub(super) defs: Defs,
     pub(super) visual: VisualParts,
     /// `[report] sweep`, checked.
     pub(super) sweep: Option<super::SweepSpec>,
@@ -173,12 +175,13 @@ impl Model {
     fn general(text: String, path: &str) -> Result<Model, ModelError> {
         let src = Src { path, text: &text };
         let doc: Doc = toml::from_str(&text).map_err(|e| schema_error(&src, &e))?;
+        let doc = super::joints::expand(&src, doc)?;
         let values: Vec<f64> = doc.parameters.as_ref().map_or(vec![], |p| {
             p.get_ref().0.iter().map(|(_, v)| *v.get_ref()).collect()
         });
         let v = validate_doc(&src, &doc, &values)?;
-        let (names, controller, simulation, visual) =
-            (v.names, v.controller, v.simulation, v.visual);
+        let (names, defs, controller, simulation, visual) =
+            (v.names, v.defs, v.controller, v.simulation, v.visual);
         let sweep = super::report::sweep(&src, &doc, &keys(&doc.parameters))?;
         Ok(Model {
             warnings: v.warnings,
@@ -192,6 +195,7 @@ impl Model {
             text: text.clone(),
             values,
             names,
+            defs,
             visual,
             sweep,
         })
@@ -223,7 +227,10 @@ impl Model {
         }
         doc.controller = Some(Spanned::new(
             0..0,
-            sections::raw_controller(&self.controller),
+            sections::raw_controller(
+                &self.controller,
+                &[self.coordinate_names(), self.speed_names()].concat(),
+            ),
         ));
         let mut sim = doc.simulation.map(|s| s.into_inner()).unwrap_or_default();
         sim.t_end = Some(Spanned::new(0..0, self.simulation.t_end));
@@ -276,6 +283,7 @@ impl Model {
                 }
             }
         }
+        doc.events.clear();
         toml::to_string(&doc).unwrap_or_else(|e| format!("# cannot write the model: {e}\n"))
     }
 
@@ -301,7 +309,7 @@ impl Model {
             .frames
             .iter()
             .filter_map(|n| match self.names.get(n) {
-                Some((Sym::Frame(i), _)) => Some((n.clone(), b.frame_ids[*i])),
+                Some((Sym::Frame(i), _)) => Some((n.clone(), b.frames[*i])),
                 _ => None,
             })
             .collect();
@@ -405,7 +413,13 @@ impl Model {
     /// checked when the model is read and by [`Model::set_parameter`].
     pub fn visual(&self) -> Visual {
         let (src, names, values) = self.constants();
-        let c = Constants { src, names, values };
+        let defs = &self.defs;
+        let c = Constants {
+            src,
+            names,
+            values,
+            defs,
+        };
         let v = &self.visual;
         Visual {
             chains: v.chains.clone(),
@@ -417,9 +431,23 @@ impl Model {
         }
     }
 
-    /// The LQR state weight as an NX × NX matrix (rows).
+    /// The LQR design states as indices into `x = [q; u]`: `[controller] states`, or every
+    /// independent state (`[q_ind; u_ind]`; all of `x` without constraints).
+    pub fn design_states(&self) -> Vec<usize> {
+        match &self.controller.states {
+            Some(s) => s.clone(),
+            None => {
+                let (nq, nu) = (self.nq(), self.nu());
+                (0..nq - self.n_dependent_q())
+                    .chain(nq..nq + nu - self.n_dependent_u())
+                    .collect()
+            }
+        }
+    }
+
+    /// The LQR state weight as a matrix (rows) over [`Model::design_states`].
     pub fn q_weight(&self) -> Vec<Vec<f64>> {
-        let nx = self.nx();
+        let nx = self.design_states().len();
         match &self.controller.q {
             QWeight::Ones => vec![vec![1.0; nx]; nx],
             QWeight::Identity => (0..nx)
@@ -447,6 +475,7 @@ impl Controller {
         Controller {
             q: QWeight::Ones,
             r: RWeight::Scalar(1.0),
+            states: None,
         }
     }
 }
@@ -459,6 +488,7 @@ fn schema_error(src: &Src<'_>, e: &toml::de::Error) -> ModelError {
 /// What [`validate_doc`] finds in a valid document.
 struct Validated {
     names: Names,
+    defs: Defs,
     controller: Controller,
     simulation: Simulation,
     visual: VisualParts,
@@ -492,10 +522,13 @@ fn validate_doc(src: &Src<'_>, doc: &Doc, values: &[f64]) -> Result<Validated, M
         }
     }
     let names = declare_all(src, doc)?;
+    super::events::check(src, doc)?;
+    let defs = read_expressions(src, doc, &names)?;
     let c = Constants {
         src: *src,
         names: &names,
         values,
+        defs: &defs,
     };
     check_masses(&c, doc)?;
     let mut ctx = Context::new();
@@ -507,8 +540,26 @@ fn validate_doc(src: &Src<'_>, doc: &Doc, values: &[f64]) -> Result<Validated, M
         .map(|f| f.get_ref().name.get_ref().clone())
         .collect();
     let (warnings, rates_consistent) = check_rates(&mut ctx, src, &mut b, &frame_names, values);
+    super::drive::check(&mut ctx, *src, doc, &b, &names)?;
     let nx = b.q.len() + b.u.len();
-    let controller = sections::controller(src, doc.controller.as_ref(), nx, b.inputs.len())?;
+    let state_names: Vec<(String, bool)> = {
+        let (c, s) = (doc.coordinates.get_ref(), doc.speeds.get_ref());
+        let ind = |l: &Vec<Spanned<String>>, yes: bool| {
+            l.iter()
+                .map(move |n| (n.get_ref().clone(), yes))
+                .collect::<Vec<_>>()
+        };
+        [
+            ind(&c.independent, true),
+            ind(&c.dependent, false),
+            ind(&s.independent, true),
+            ind(&s.dependent, false),
+        ]
+        .concat()
+    };
+    debug_assert_eq!(state_names.len(), nx);
+    let controller =
+        sections::controller(src, doc.controller.as_ref(), &state_names, b.inputs.len())?;
     let sim = doc.simulation.as_ref().map(|s| s.get_ref());
     let (t_end, points) = sections::simulation_times(
         src,
@@ -539,6 +590,7 @@ fn validate_doc(src: &Src<'_>, doc: &Doc, values: &[f64]) -> Result<Validated, M
     }
     Ok(Validated {
         names,
+        defs,
         controller,
         simulation,
         visual,

@@ -15,8 +15,9 @@
 //!    One validator ([`lower::build`] + [`check::check`]) serves files and models built in
 //!    code ([`Model::validate`] re-reads what [`Model::to_toml_string`] writes).
 //!
-//! A model file is untrusted input to a compiler: names become Rust identifiers, so only
-//! plain ASCII, non-keyword identifiers pass ([`identifier_problem`]); numbers are checked
+//! A model file is untrusted input to a compiler: names are plain ASCII identifiers
+//! ([`name_problem`]; Rust keywords are fine, they never become identifiers), and the
+//! model's name, which does, is also no keyword ([`identifier_problem`]); numbers are checked
 //! finite; expressions are parsed, never evaluated by a shell or `eval`, and nesting is
 //! bounded.
 //!
@@ -31,11 +32,16 @@
 
 mod ang_vel;
 mod api;
+pub mod builder;
 mod check;
 mod derive;
+mod drive;
 mod error;
-mod ident;
+mod events;
+mod expressions;
+mod joints;
 mod lower;
+mod nonsmooth_call;
 mod parse;
 mod raw;
 mod report;
@@ -46,6 +52,8 @@ mod source;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
+mod tests_expressions;
+#[cfg(test)]
 mod tests_general;
 #[cfg(test)]
 mod tests_values;
@@ -55,12 +63,16 @@ mod value;
 mod values;
 mod visual;
 
+pub use crate::ident::{
+    MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier, name_problem,
+};
 pub use ang_vel::ModelWarning;
 pub use api::Model;
+pub use drive::InputLaw;
 pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,
 };
-pub use ident::{MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier};
+pub use events::{EventDirection, EventSpec, ExtraEvent};
 pub use parse::{MAX_DEPTH, MAX_TREE_DEPTH};
 pub use report::{MAX_SWEEP, SweepSpec, parse_sweep};
 pub use visual::{Shape, ShapeKind, Visual};
@@ -176,13 +188,16 @@ pub enum RWeight {
     Matrix(Vec<Vec<f64>>),
 }
 
-/// `[controller]`: LQR weights.
+/// `[controller]`: LQR weights, and the states the design is in.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Controller {
-    /// `q`.
+    /// `q`, over the design states.
     pub q: QWeight,
     /// `r`.
     pub r: RWeight,
+    /// `states`: the design states as indices into `x = [q; u]`, all independent; `None`
+    /// designs in every independent state (all of `x` for an unconstrained model).
+    pub states: Option<Vec<usize>>,
 }
 
 /// `[simulation]`'s times: defaults for `pydy-gen simulate` (flags override them).

@@ -2,6 +2,7 @@
 //! and `[visual]`, checked against the model's sizes and names.
 
 use super::error::{ModelError, ModelErrorKind, quote};
+use super::expressions::{Def, Defs, values};
 use super::lower::{Names, eval_str};
 use super::raw::{RawController, RawMatrix, RawQ, RawR};
 use super::schema::{NumOrExpr, Ordered, StateSpec};
@@ -17,21 +18,69 @@ fn positive_finite(x: f64) -> bool {
     x.is_finite() && x > 0.0
 }
 
-/// `[controller]` for a state of `nx` and `nr` inputs.
+/// `[controller]` for a state `x = [q; u]` whose entries are `states` (name, independent?)
+/// and `nr` inputs. `states` (the design states) must name distinct independent entries;
+/// `q` is square over the design states (every independent state by default).
 pub(crate) fn controller(
     src: &Src<'_>,
     raw: Option<&Spanned<RawController>>,
-    nx: usize,
+    states: &[(String, bool)],
     nr: usize,
 ) -> Result<Controller, ModelError> {
     let mut c = Controller {
         q: QWeight::Ones,
         r: RWeight::Scalar(1.0),
+        states: None,
     };
     let Some(raw) = raw else {
         return Ok(c);
     };
     let raw = raw.get_ref();
+    let mut nx = states.iter().filter(|s| s.1).count();
+    if let Some(list) = &raw.states {
+        let mut idx = Vec::with_capacity(list.get_ref().len());
+        for n in list.get_ref() {
+            let at = &n.span();
+            let Some(i) = states.iter().position(|s| s.0 == *n.get_ref()) else {
+                return Err(src.at(
+                    at,
+                    ModelErrorKind::Name,
+                    format!(
+                        "controller.states: {} is not a coordinate or speed of this model",
+                        quote(n.get_ref())
+                    ),
+                ));
+            };
+            if !states[i].1 {
+                return Err(src.at(
+                    at,
+                    ModelErrorKind::Value,
+                    format!(
+                        "controller.states: {} is dependent; the design is in independent \
+                         states (the dependent ones follow from the constraints)",
+                        quote(n.get_ref())
+                    ),
+                ));
+            }
+            if idx.contains(&i) {
+                return Err(src.at(
+                    at,
+                    ModelErrorKind::Value,
+                    format!("controller.states: {} is named twice", quote(n.get_ref())),
+                ));
+            }
+            idx.push(i);
+        }
+        if idx.is_empty() {
+            return Err(src.at(
+                &list.span(),
+                ModelErrorKind::Value,
+                "controller.states is empty; name the states to feed back, or leave it out",
+            ));
+        }
+        nx = idx.len();
+        c.states = Some(idx);
+    }
     if let Some(q) = &raw.q {
         let span = q.span();
         c.q = match q.get_ref() {
@@ -68,8 +117,8 @@ pub(crate) fn controller(
     Ok(c)
 }
 
-/// The typed controller back as the file's section.
-pub(crate) fn raw_controller(c: &Controller) -> RawController {
+/// The typed controller back as the file's section (`names`: the entries of `x`).
+pub(crate) fn raw_controller(c: &Controller, names: &[String]) -> RawController {
     let mat = |m: &[Vec<f64>]| -> RawMatrix {
         m.iter()
             .map(|r| Spanned::new(0..0, r.iter().map(|x| Spanned::new(0..0, *x)).collect()))
@@ -91,6 +140,14 @@ pub(crate) fn raw_controller(c: &Controller) -> RawController {
                 RWeight::Matrix(m) => RawR::Matrix(mat(m)),
             },
         )),
+        states: c.states.as_ref().map(|s| {
+            Spanned::new(
+                0..0,
+                s.iter()
+                    .map(|&i| Spanned::new(0..0, names[i].clone()))
+                    .collect(),
+            )
+        }),
     }
 }
 
@@ -181,11 +238,13 @@ pub(crate) fn simulation_times(
     Ok(out)
 }
 
-/// Evaluates constant expressions (numbers, `pi`, parameters) at given parameter values.
+/// Evaluates constant expressions (numbers, `pi`, parameters and the constant
+/// `[expressions]`) at given parameter values.
 pub(crate) struct Constants<'a> {
     pub src: Src<'a>,
     pub names: &'a Names,
     pub values: &'a [f64],
+    pub defs: &'a Defs,
 }
 
 impl Constants<'_> {
@@ -206,6 +265,22 @@ impl Constants<'_> {
         let mut world = World::new();
         let mut params = Vec::new();
         let mut ev = Evaluator::new();
+        // The texts that can matter: this one and, transitively, the definitions of the
+        // expressions they may mention (a superset: by substring, as for parameters).
+        let defs = &self.defs.0;
+        let mut needed = vec![false; defs.len()];
+        for i in (0..defs.len()).rev() {
+            let n = defs[i].name.get_ref().as_str();
+            needed[i] = e.get_ref().contains(n)
+                || (i + 1..defs.len()).any(|j| needed[j] && defs[j].text.get_ref().contains(n));
+        }
+        let mentioned = |k: &str| {
+            e.get_ref().contains(k)
+                || defs
+                    .iter()
+                    .zip(&needed)
+                    .any(|(d, &n)| n && d.text.get_ref().contains(k))
+        };
         let mut keys: Vec<(&String, usize)> = self
             .names
             .iter()
@@ -219,7 +294,7 @@ impl Constants<'_> {
             // A parameter whose name is not in the text cannot be referred to: it needs no
             // symbol (the slot is never read). This keeps one value at O(its own size)
             // rather than O(number of parameters), for sweeps.
-            if !e.get_ref().contains(k.as_str()) {
+            if !mentioned(k.as_str()) {
                 params.push(ctx.zero());
                 continue;
             }
@@ -230,7 +305,7 @@ impl Constants<'_> {
             ev.set(&ctx, s, self.values[i]);
             params.push(s);
         }
-        let scope = Scope {
+        let mut scope = Scope {
             names: self.names,
             params: &params,
             inputs: &[],
@@ -242,7 +317,13 @@ impl Constants<'_> {
             frames_ready: 0,
             points_ready: 0,
             allow: Allow::Constants,
+            exprs: &[],
+            defs: self.defs,
         };
+        // Only the constant ones are built; a use of another is refused before it is read.
+        let only = |i: usize, d: &Def| needed[i] && d.uses.nonconstant.is_none();
+        let exprs = values(&mut ctx, &mut world, &scope, &self.src, &only)?;
+        scope.exprs = &exprs;
         let val = eval_str(&mut ctx, &mut world, &scope, &self.src, &e, what)?;
         let x = match val {
             super::value::Val::S(x) => ev.eval(&ctx, &[x]).map_or(f64::NAN, |v| v[0]),

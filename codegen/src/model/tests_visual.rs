@@ -206,7 +206,7 @@ fn the_default_drawing_follows_the_origins() {
         "[[particles]]",
         "[[points]]\nname = \"Q\"\norigin = \"P\"\npos = \"l*A.y\"\n\
          [[points]]\nname = \"S\"\norigin = \"O\"\npos = \"-l*A.x\"\n\
-         [[points]]\nname = \"T\"\norigin = \"Q\"\npos = \"l*A.x\"\n\
+         [[points]]\nname = \"W\"\norigin = \"Q\"\npos = \"l*A.x\"\n\
          [[points]]\nname = \"R\"\nvel = \"0\"\n[[particles]]",
     );
     let at = text.find("[visual]").unwrap();
@@ -214,12 +214,12 @@ fn the_default_drawing_follows_the_origins() {
     let v = m.visual();
     assert!(v.default);
     assert_eq!(v.view, None);
-    // Drawn points in declaration order: O, P, Q, S, T (indices 0..5).
+    // Drawn points in declaration order: O, P, Q, S, W (indices 0..5).
     assert_eq!(v.chains, [vec![0, 1, 2, 4], vec![0, 3]]);
     let mut ctx = Context::new();
     let eom = m.derive(&mut ctx).unwrap();
     let names: Vec<&str> = eom.points.iter().map(|p| p.0.as_str()).collect();
-    assert_eq!(names, ["O", "P", "Q", "S", "T"]);
+    assert_eq!(names, ["O", "P", "Q", "S", "W"]);
 }
 
 /// `[report] sweep` reads NAME=START:STOP:COUNT with a parameter NAME; errors are located.

@@ -4,9 +4,11 @@
 //! Types are checked as the tree is walked: `+ −` need two scalars or two vectors, `*` at
 //! most one vector, `/` and `**` a scalar on the right, functions scalars (see [`call`]).
 //! `a ** b`: an integer constant `b` is `pow`, `1/2` is `sqrt`, `−1/2` is `1/sqrt`, anything
-//! else `exp(b log a)`. `q'` is `d/dt q` (a coordinate only).
+//! else `exp(b log a)`. `q'` is `d/dt q` (a coordinate only); in `[outputs]` a speed's `u'`
+//! is its acceleration (from the solved dynamics).
 
 use super::error::{ModelError, ModelErrorKind, quote};
+use super::expressions::Defs;
 use super::parse::{Ast, AstKind, BinOp};
 use super::source::Src;
 use crate::expr::{Context, ExprId, Func, Rational};
@@ -26,6 +28,8 @@ pub(crate) enum Sym {
     Time,
     Frame(usize),
     Point(usize),
+    /// The `i`-th entry of `[expressions]`.
+    Expr(usize),
 }
 
 impl Sym {
@@ -38,6 +42,7 @@ impl Sym {
             Sym::Time => "the time",
             Sym::Frame(_) => "a frame",
             Sym::Point(_) => "a point",
+            Sym::Expr(_) => "an expression",
         }
     }
 }
@@ -58,6 +63,8 @@ pub(crate) enum Allow {
     Configuration,
     /// Parameters and numbers only (operating point, simulation, masses).
     Constants,
+    /// Everything, and the accelerations `u'` (`[outputs]`).
+    Outputs,
 }
 
 /// The names functions may not be declared as (and `pi`, `t`).
@@ -77,6 +84,11 @@ pub(crate) const RESERVED: &[&str] = &[
     "exp",
     "log",
     "sqrt",
+    "abs",
+    "sign",
+    "heaviside",
+    "min",
+    "max",
     "dot",
     "cross",
     "normalize",
@@ -102,6 +114,9 @@ pub(crate) struct Scope<'a> {
     pub frames_ready: usize,
     pub points_ready: usize,
     pub allow: Allow,
+    /// The values of `[expressions]` in this scope's context, and their definitions.
+    pub exprs: &'a [ExprId],
+    pub defs: &'a Defs,
 }
 
 /// One expression string being evaluated: for located messages.
@@ -171,6 +186,7 @@ impl Scope<'_> {
                     Val::S(self.u[i])
                 }
                 Sym::Time => Val::S(self.time(ctx, at, sp)?),
+                Sym::Expr(i) => self.expression(at, sp, i)?,
                 Sym::Frame(_) => {
                     return Err(at.err(
                         sp,
@@ -197,6 +213,15 @@ impl Scope<'_> {
                     }
                     self.state(at, sp, false)?;
                     Val::S(ctx.diff_t(self.q[i]))
+                }
+                Sym::Speed(i) if self.allow == Allow::Outputs => Val::S(ctx.diff_t(self.u[i])),
+                Sym::Speed(_) => {
+                    return Err(at.err(
+                        sp,
+                        ModelErrorKind::Type,
+                        "is an acceleration, available in [outputs] only (elsewhere only \
+                         coordinates have a time derivative, q')",
+                    ));
                 }
                 other => {
                     return Err(at.err(
@@ -272,6 +297,9 @@ impl Scope<'_> {
                         ))
                     }
                 };
+                if let Some(v) = self.nonsmooth_call(ctx, world, at, ast, name, args)? {
+                    return Ok(Val::S(v));
+                }
                 if let Some(f) = func(name) {
                     want(1)?;
                     let x = self.eval(ctx, world, at, &args[0])?;
@@ -354,8 +382,8 @@ impl Scope<'_> {
                             sp,
                             ModelErrorKind::Name,
                             "calls an unknown function (known: sin cos tan asin acos atan \
-                             atan2 sinh cosh tanh exp log sqrt dot cross normalize magnitude \
-                             pos vel ang_vel)",
+                             atan2 sinh cosh tanh exp log sqrt abs sign heaviside min max dot \
+                             cross normalize magnitude pos vel ang_vel)",
                         ));
                     }
                 }

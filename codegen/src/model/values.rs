@@ -39,7 +39,7 @@ pub(super) fn check_masses(c: &Constants<'_>, doc: &Doc) -> Result<(), ModelErro
             &Spanned::new(e.span(), NumOrExpr::Expr(e.get_ref().clone())),
             &what,
         )?;
-        if v.is_nan() || v < 0.0 || !v.is_finite() {
+        if !v.is_finite() || v < 0.0 {
             return Err(c.src.in_expr(
                 e,
                 0,
@@ -55,17 +55,24 @@ pub(super) fn check_masses(c: &Constants<'_>, doc: &Doc) -> Result<(), ModelErro
     Ok(())
 }
 
-/// The operating point's `q`, `u`, `r` at the values of `c` (zeros where not given).
+/// The `[inputs]` defaults, in file order: the inputs' values wherever none is given.
+pub(super) fn input_defaults(doc: &Doc) -> Vec<f64> {
+    doc.inputs.as_ref().map_or(vec![], |t| {
+        t.get_ref().0.iter().map(|(_, v)| *v.get_ref()).collect()
+    })
+}
+
+/// The operating point's `q`, `u`, `r` at the values of `c`: `q` and `u` are 0 where not
+/// given, `r` its `[inputs]` default.
 pub(super) fn operating_point(c: &Constants<'_>, doc: &Doc) -> Result<OperatingPoint, ModelError> {
     let c_n = doc.coordinates.get_ref();
     let s_n = doc.speeds.get_ref();
     let nq = c_n.independent.len() + c_n.dependent.len();
     let nu = s_n.independent.len() + s_n.dependent.len();
-    let nr = doc.inputs.as_ref().map_or(0, |t| t.get_ref().0.len());
     let mut op = OperatingPoint {
         q: vec![0.0; nq],
         u: vec![0.0; nu],
-        r: vec![0.0; nr],
+        r: input_defaults(doc),
     };
     if let Some(o) = &doc.operating_point {
         let o = o.get_ref();
@@ -172,6 +179,7 @@ impl Model {
             src,
             names,
             values: &values,
+            defs: &self.defs,
         };
         let with = |e: ModelError| {
             ModelError::whole_file(&self.path, e.kind, format!("with {name} = {value}: {e}"))
@@ -206,25 +214,51 @@ impl Model {
     pub(crate) fn constant(&self, e: &str) -> f64 {
         let (src, names, values) = self.constants();
         let v = Spanned::new(0..0, NumOrExpr::Expr(e.into()));
-        Constants { src, names, values }.value(&v, "test").unwrap()
+        let defs = &self.defs;
+        Constants {
+            src,
+            names,
+            values,
+            defs,
+        }
+        .value(&v, "test")
+        .unwrap()
     }
 
     /// The operating point at the current parameter values.
     pub fn operating_point(&self) -> OperatingPoint {
         let (src, names, values) = self.constants();
-        operating_point(&Constants { src, names, values }, &self.doc).unwrap_or_else(|_| {
-            OperatingPoint {
-                q: vec![0.0; self.nq()],
-                u: vec![0.0; self.nu()],
-                r: vec![0.0; self.nr()],
-            }
+        let defs = &self.defs;
+        let c = Constants {
+            src,
+            names,
+            values,
+            defs,
+        };
+        operating_point(&c, &self.doc).unwrap_or_else(|_| OperatingPoint {
+            q: vec![0.0; self.nq()],
+            u: vec![0.0; self.nu()],
+            r: input_defaults(&self.doc),
         })
+    }
+
+    /// The `[inputs]` defaults in `INPUTS` order: the inputs' values wherever none is given
+    /// (an `eval` case without `r`, an operating point that leaves an input out, the inputs
+    /// of a simulation that `[simulation.inputs]` does not drive).
+    pub fn input_defaults(&self) -> Vec<f64> {
+        input_defaults(&self.doc)
     }
 
     /// `[simulation]` with every default filled in, at the current parameter values.
     pub fn simulation(&self) -> SimulationSetup {
         let (src, names, values) = self.constants();
-        let c = Constants { src, names, values };
+        let defs = &self.defs;
+        let c = Constants {
+            src,
+            names,
+            values,
+            defs,
+        };
         let op = self.operating_point();
         starts(&c, &self.doc, &op, &self.simulation).unwrap_or_else(|_| SimulationSetup {
             t_end: self.simulation.t_end,

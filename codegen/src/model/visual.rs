@@ -332,7 +332,7 @@ fn frame_index(
             ),
         ));
     };
-    let id = b.frame_ids[*i];
+    let id = b.frames[*i];
     if id == b.inertial {
         return Ok(None);
     }

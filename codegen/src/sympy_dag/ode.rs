@@ -185,5 +185,6 @@ pub fn equations(
         constraints: Constraints::default(),
         points: Vec::new(),
         frames: Vec::new(),
+        outputs: Vec::new(),
     })
 }

@@ -4,18 +4,24 @@
 //! checked here (and in `check` for the numeric ones), with located messages.
 
 use super::error::{ModelError, ModelErrorKind, quote};
-use super::ident::identifier_problem;
+use super::expressions::{self, Defs};
 use super::parse::parse;
 use super::schema::{Doc, Expr, FrameDecl, PointDecl};
 use super::source::Src;
 use super::value::{Allow, At, RESERVED, Scope, Sym, Val};
 use crate::expr::{Context, ExprId};
+use crate::ident::name_problem;
 use crate::mechanics::{Body, FrameId, Inertia, Load, Particle, PointId, RigidBody, Vector, World};
 use std::collections::HashMap;
 use std::ops::Range;
 use toml::Spanned;
 
+mod auxiliary;
 mod geometry;
+mod outputs;
+
+pub(crate) use auxiliary::AuxWorld;
+pub(crate) use outputs::potential_energy;
 
 /// The declared names: what each denotes and where it is declared.
 pub(crate) type Names = HashMap<String, (Sym, Range<usize>)>;
@@ -40,10 +46,20 @@ pub(crate) struct Built {
     pub velocity: Vec<ExprId>,
     /// Every declared point, by declaration order (0 = origin), with its name.
     pub point_names: Vec<(String, PointId)>,
-    /// Every frame, by `Sym::Frame` index (0 = inertial).
-    pub frame_ids: Vec<FrameId>,
+    /// `[constraint_forces]`: the system built again with the auxiliary speeds.
+    pub aux: Option<AuxWorld>,
+    /// `[outputs]` as scalars (a vector's inertial components `name.x`, `.y`, `.z`), which
+    /// may contain `q̇` and `u̇`.
+    pub outputs: Vec<(String, ExprId)>,
     /// Every set `ang_vel`, in file order.
     pub set_ang_vels: Vec<SetAngVel>,
+    /// The `[[events]]` expressions, then those given to [`build_with`].
+    pub events: Vec<ExprId>,
+    /// Every frame, by declaration order (0 = the inertial frame).
+    pub frames: Vec<FrameId>,
+    /// The `[expressions]` values and definitions (for reading more expressions later).
+    pub exprs: Vec<ExprId>,
+    pub defs: Defs,
 }
 
 /// A frame's set `ang_vel` (`frames[index]`): `ᴿω_F = omega` with `R` = `reference`.
@@ -66,6 +82,8 @@ struct Tables {
     frames: Vec<FrameId>,
     points: Vec<PointId>,
     inertial: FrameId,
+    exprs: Vec<ExprId>,
+    defs: Defs,
 }
 
 impl Tables {
@@ -82,6 +100,8 @@ impl Tables {
             frames_ready: self.frames.len(),
             points_ready: self.points.len(),
             allow,
+            exprs: &self.exprs,
+            defs: &self.defs,
         }
     }
 }
@@ -161,6 +181,15 @@ impl Lowering<'_, '_> {
         to_scalar(&self.src, e, what, v)
     }
 
+    /// An event's expression (read against `src`): a scalar function of the state.
+    fn event(&mut self, src: &Src<'_>, e: &Expr, what: &str) -> Result<ExprId, ModelError> {
+        let scope = self.tab.scope(Allow::All);
+        let v = eval_str(self.ctx, &mut self.world, &scope, src, e, what)?;
+        let id = to_scalar(src, e, what, v)?;
+        super::events::check_state_function(self.ctx, src, e, what, id)?;
+        Ok(id)
+    }
+
     fn vector(&mut self, e: &Expr, what: &str) -> Result<Vector, ModelError> {
         let scope = self.tab.scope(Allow::All);
         let v = eval_str(self.ctx, &mut self.world, &scope, &self.src, e, what)?;
@@ -235,7 +264,7 @@ fn declare(
 ) -> Result<(), ModelError> {
     let n = name.get_ref();
     let span = name.span();
-    if let Some(p) = identifier_problem(n) {
+    if let Some(p) = name_problem(n) {
         return Err(src.at(
             &span,
             ModelErrorKind::Identifier,
@@ -306,6 +335,11 @@ pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError>
     for (i, k) in s.independent.iter().chain(&s.dependent).enumerate() {
         declare(src, &mut names, k, Sym::Speed(i))?;
     }
+    if let Some(e) = &doc.expressions {
+        for (i, (k, _)) in e.get_ref().0.iter().enumerate() {
+            declare(src, &mut names, k, Sym::Expr(i))?;
+        }
+    }
     let (frame, origin) = frame_and_origin(doc);
     declare(src, &mut names, &frame, Sym::Frame(0))?;
     for (i, f) in doc.frames.iter().enumerate() {
@@ -318,16 +352,66 @@ pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError>
     Ok(names)
 }
 
-/// Build the whole system of `doc` in `ctx`. `rates_consistent`: every set `ang_vel` is
-/// known to be its orientation's rate ([`World::set_rates_consistent`]; `false` is always
-/// right, `true` saves operations).
+/// A body's frame or point; [`super::joints::expand`] gives every body its own before
+/// lowering, so a missing one is a document that skipped the expansion.
+fn own<'d>(
+    v: &'d Option<Spanned<String>>,
+    body: &Spanned<String>,
+) -> Result<&'d Spanned<String>, ModelError> {
+    v.as_ref().ok_or_else(|| {
+        ModelError::whole_file(
+            body.get_ref(),
+            ModelErrorKind::Schema,
+            "a body without its frame or point reached the lowering unexpanded",
+        )
+    })
+}
+
+/// Build the whole system of `doc` in `ctx`, and with `[constraint_forces]` the same system
+/// again with their auxiliary speeds ([`auxiliary`]). `rates_consistent`: every set
+/// `ang_vel` is known to be its orientation's rate ([`World::set_rates_consistent`]; `false`
+/// is always right, `true` saves operations).
 pub(crate) fn build(
     ctx: &mut Context,
     src: Src<'_>,
     doc: &Doc,
     rates_consistent: bool,
 ) -> Result<Built, ModelError> {
+    build_with(ctx, src, doc, rates_consistent, &[])
+}
+
+/// [`build`], with more event expressions (each read against its own text, `what` naming
+/// it in messages) after the model's `[[events]]`.
+pub(crate) fn build_with(
+    ctx: &mut Context,
+    src: Src<'_>,
+    doc: &Doc,
+    rates_consistent: bool,
+    extra_events: &[(Src<'_>, Expr, String)],
+) -> Result<Built, ModelError> {
+    let mut b = build_pass(ctx, src, doc, rates_consistent, None, extra_events)?;
+    b.aux = auxiliary::build_aux(ctx, src, doc, rates_consistent)?;
+    Ok(b)
+}
+
+/// Auxiliary speeds to add to point velocities: per point index (0 = origin, `i + 1` =
+/// `points[i]`), the speeds and the direction expressions, and where the directions' vectors
+/// go.
+pub(crate) type AuxPlan<'d> = Vec<(usize, Vec<(ExprId, &'d Expr)>)>;
+
+/// One lowering of `doc`; with `aux`, each named point's velocity gets `Σ uaₖ dₖ` right after
+/// it is set (so every velocity derived from it has them), and the directions' vectors are
+/// returned in plan order. `extra_events` are read after the model's `[[events]]`.
+fn build_pass(
+    ctx: &mut Context,
+    src: Src<'_>,
+    doc: &Doc,
+    rates_consistent: bool,
+    aux: Option<(&AuxPlan<'_>, &mut Vec<Vector>)>,
+    extra_events: &[(Src<'_>, Expr, String)],
+) -> Result<Built, ModelError> {
     let names = declare_all(&src, doc)?;
+    let defs = expressions::read(&src, doc, &names)?;
     let sym_err = |e: crate::expr::ExprError| {
         src.at(
             &doc.name.span(),
@@ -381,20 +465,33 @@ pub(crate) fn build(
             frames: vec![inertial],
             points: vec![origin],
             inertial,
+            exprs: Vec::new(),
+            defs,
         },
         set_ang_vels: Vec::new(),
     };
+    let scope = l.tab.scope(Allow::All);
+    let exprs = expressions::values(l.ctx, &mut l.world, &scope, &l.src, &|_, _| true)?;
+    l.tab.exprs = exprs;
     for (i, f) in doc.frames.iter().enumerate() {
         l.frame(i, f)?;
     }
+    let plain = aux.is_none();
+    let (plan, dirs) = match aux {
+        Some((plan, dirs)) => (&plan[..], Some(dirs)),
+        None => (&[][..], None),
+    };
+    let mut dirs = dirs;
+    l.add_aux(plan, 0, &mut dirs)?;
     for (i, p) in doc.points.iter().enumerate() {
         l.point(i, p)?;
+        l.add_aux(plan, i + 1, &mut dirs)?;
     }
     let mut bodies = Vec::new();
     for (i, p) in doc.particles.iter().enumerate() {
         let p = p.get_ref();
         let what = format!("particles[{i}] {}", quote(p.name.get_ref()));
-        let point = l.point_ref(&p.point, &format!("{what} point"))?;
+        let point = l.point_ref(own(&p.point, &p.name)?, &format!("{what} point"))?;
         let mass = l.scalar(&p.mass, &format!("{what} mass"), Allow::Constants)?;
         bodies.push(Body::Particle(Particle {
             name: p.name.get_ref().clone(),
@@ -405,8 +502,9 @@ pub(crate) fn build(
     for (i, b) in doc.bodies.iter().enumerate() {
         let b = b.get_ref();
         let what = format!("bodies[{i}] {}", quote(b.name.get_ref()));
-        let masscenter = l.point_ref(&b.masscenter, &format!("{what} masscenter"))?;
-        let frame = l.frame_ref(&b.frame, &format!("{what} frame"))?;
+        let masscenter =
+            l.point_ref(own(&b.masscenter, &b.name)?, &format!("{what} masscenter"))?;
+        let frame = l.frame_ref(own(&b.frame, &b.name)?, &format!("{what} frame"))?;
         let mass = l.scalar(&b.mass, &format!("{what} mass"), Allow::Constants)?;
         let ine = b.inertia.get_ref();
         let iframe = match &ine.frame {
@@ -499,6 +597,20 @@ pub(crate) fn build(
             velocity.push(l.scalar(e, &format!("constraints.velocity[{i}]"), Allow::All)?);
         }
     }
+    let outputs = match plain {
+        true => l.outputs(doc, &bodies, gravity.as_ref(), origin)?,
+        false => Vec::new(),
+    };
+    let mut events = Vec::new();
+    for (i, ev) in doc.events.iter().enumerate() {
+        let ev = ev.get_ref();
+        let what = format!("events[{i}] {}", quote(ev.name.get_ref()));
+        let src = l.src;
+        events.push(l.event(&src, &ev.expression, &what)?);
+    }
+    for (src, e, what) in extra_events {
+        events.push(l.event(src, e, what)?);
+    }
     let mut point_names = vec![(origin_name.get_ref().clone(), origin)];
     for (p, id) in doc.points.iter().zip(&l.tab.points[1..]) {
         point_names.push((p.get_ref().name.get_ref().clone(), *id));
@@ -508,7 +620,9 @@ pub(crate) fn build(
         inputs,
         q,
         u,
-        frames: frame_ids,
+        frames,
+        exprs,
+        defs,
         ..
     } = l.tab;
     Ok(Built {
@@ -528,7 +642,12 @@ pub(crate) fn build(
         configuration,
         velocity,
         point_names,
-        frame_ids,
+        aux: None,
+        outputs,
         set_ang_vels: l.set_ang_vels,
+        events,
+        frames,
+        exprs,
+        defs,
     })
 }
