@@ -1,7 +1,7 @@
 //! Every command works on every shipped general model, through the binary:
 //!
-//! * `simulate` (2 s, JSON) runs and every state is finite; models with a `[visual]`
-//!   section also animate (a GIF with the expected frame count) and write the viewer;
+//! * `simulate` (2 s, JSON) runs and every state is finite; every model also animates (a
+//!   GIF) and writes the viewer, from its `[visual]` section or the default drawing;
 //! * `lqr` designs a gain for every model with inputs (constrained ones in their independent
 //!   states), with a closed-loop spectrum in the open left half-plane, or, where the
 //!   independent states have uncontrollable marginal modes (the Whipple bicycle's yaw and
@@ -42,8 +42,7 @@ fn every_general_model_simulates_and_draws() {
         let js = dir.path().join("run.json");
         let gif = dir.path().join("run.gif");
         let html = dir.path().join("run.html");
-        let text = std::fs::read_to_string(m).unwrap();
-        let mut args = vec![
+        let args = [
             "simulate",
             m.to_str().unwrap(),
             "--t-end",
@@ -52,16 +51,11 @@ fn every_general_model_simulates_and_draws() {
             "101",
             "--json",
             js.to_str().unwrap(),
+            "--animate",
+            gif.to_str().unwrap(),
+            "--html",
+            html.to_str().unwrap(),
         ];
-        let drawn = text.contains("[visual]");
-        if drawn {
-            args.extend([
-                "--animate",
-                gif.to_str().unwrap(),
-                "--html",
-                html.to_str().unwrap(),
-            ]);
-        }
         let r = common::run(&args, "");
         assert_eq!(r.code, 0, "{}: {}", m.display(), r.stderr);
         let out = common::json(&std::fs::read_to_string(&js).unwrap());
@@ -74,11 +68,9 @@ fn every_general_model_simulates_and_draws() {
             "{}: non-finite state",
             m.display()
         );
-        if drawn {
-            let bytes = std::fs::read(&gif).unwrap();
-            assert!(bytes.starts_with(b"GIF89a"), "{}", m.display());
-            assert!(std::fs::read_to_string(&html).unwrap().contains("<canvas"));
-        }
+        let bytes = std::fs::read(&gif).unwrap();
+        assert!(bytes.starts_with(b"GIF89a"), "{}", m.display());
+        assert!(std::fs::read_to_string(&html).unwrap().contains("<canvas"));
     }
 }
 

@@ -94,6 +94,7 @@ fn xy_pendulum(ctx: &mut Context, bad_point: bool) -> EquationsOfMotion {
             ("pivot".into(), [zero, zero, zero]),
             ("bob".into(), [x, bob_y, zero]),
         ],
+        frames: Vec::new(),
         outputs: Vec::new(),
     }
 }
@@ -130,8 +131,10 @@ fn the_contract_has_the_constraint_and_point_functions() {
     assert_eq!(m.rhs_solve, RhsSolve::Lu);
     assert_eq!(m.constraints, Some((1, 1)));
     assert_eq!(m.visual_points, ["pivot", "bob"]);
+    // No energy (no potential given) and no drawn frames (no shapes): every other function.
     for k in FnKind::ALL {
-        assert_eq!(m.has(k), k != FnKind::TotalEnergy, "{}", k.name());
+        let absent = [FnKind::TotalEnergy, FnKind::FrameOrientations].contains(&k);
+        assert_eq!(m.has(k), !absent, "{}", k.name());
     }
     let s = m.sizes();
     assert_eq!(

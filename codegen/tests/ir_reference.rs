@@ -141,6 +141,7 @@ fn every_pass_preserves_values() {
                     | FnKind::OutputsAt
                     | FnKind::TotalEnergy
                     | FnKind::PointPositions
+                    | FnKind::FrameOrientations
                     | FnKind::ConfigurationConstraints
                     | FnKind::ConfigurationConstraintsJacobianQ
                     | FnKind::VelocityConstraints

@@ -16,6 +16,7 @@ pub mod linearize;
 mod output;
 mod outputs;
 mod report;
+mod report_parts;
 mod simulate;
 mod source;
 mod stats;

@@ -45,6 +45,8 @@ pub struct CompiledModel {
     pub default_parameters: Vec<f64>,
     /// Names of the drawn points (`VISUAL_POINTS`), empty without `point_positions`.
     pub visual_points: Vec<String>,
+    /// Names of the drawn frames (`VISUAL_FRAMES`), empty without `frame_orientations`.
+    pub visual_frames: Vec<String>,
     /// Names of the outputs (`OUTPUTS`), in the order of `outputs`.
     pub output_names: Vec<String>,
     /// Dependent coordinates and speeds (`NQD`, `NUD`), if the model is constrained.
@@ -94,6 +96,7 @@ impl CompiledModel {
             nr: self.nr(),
             np: self.np(),
             nvp: self.visual_points.len(),
+            nvf: self.visual_frames.len(),
             nqd,
             nud,
             no: self.output_names.len(),
@@ -111,6 +114,7 @@ impl CompiledModel {
             Presence::Always => true,
             Presence::Energy => self.function(kind).is_some(),
             Presence::Points => !self.visual_points.is_empty(),
+            Presence::Frames => !self.visual_frames.is_empty(),
             Presence::Constraints => self.constraints.is_some(),
         }
     }

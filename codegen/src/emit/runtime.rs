@@ -72,6 +72,13 @@ pub(super) fn runtime_impl(model: &CompiledModel, ty: &Ident, cfg: &TokenStream)
     } else {
         quote!()
     };
+    let frames = if model.has(FnKind::FrameOrientations) {
+        quote! {
+            fn visual_frames(&self) -> Vec<String> { VISUAL_FRAMES.iter().map(|s| (*s).to_string()).collect() }
+        }
+    } else {
+        quote!()
+    };
     let outputs = quote! {
         fn output_names(&self) -> Vec<String> { OUTPUTS.iter().map(|s| (*s).to_string()).collect() }
     };
@@ -113,6 +120,7 @@ pub(super) fn runtime_impl(model: &CompiledModel, ty: &Ident, cfg: &TokenStream)
             fn default_parameters(&self) -> Vec<f64> { DEFAULT_PARAMETERS.to_vec() }
             #dependent
             #points
+            #frames
             #outputs
             #(#methods)*
             #energy

@@ -7,9 +7,11 @@ use super::expressions::{Defs, read as read_expressions};
 use super::lower::{Names, build, declare_all};
 use super::raw::RawModel;
 use super::schema::{Doc, Ordered};
-use super::sections::{self, Constants, VisualParts};
+use super::sections::{self, Constants};
 use super::source::Src;
+use super::value::Sym;
 use super::values::{check_masses, operating_point, starts};
+use super::visual::VisualParts;
 use super::{
     Controller, Limits, MAX_FILE_BYTES, QWeight, RWeight, Simulation, System, Visual,
     identifier_problem,
@@ -40,7 +42,9 @@ pub struct Model {
     pub(super) values: Vec<f64>,
     pub(super) names: Names,
     pub(super) defs: Defs,
-    pub(super) visual: Option<VisualParts>,
+    pub(super) visual: VisualParts,
+    /// `[report] sweep`, checked.
+    pub(super) sweep: Option<super::SweepSpec>,
     /// What the file says that is valid but probably not meant (see [`Model::warnings`]).
     pub(super) warnings: Vec<ModelWarning>,
     /// Every set `ang_vel` is its orientation's rate (the derivation may then save
@@ -178,6 +182,7 @@ impl Model {
         let v = validate_doc(&src, &doc, &values)?;
         let (names, defs, controller, simulation, visual) =
             (v.names, v.defs, v.controller, v.simulation, v.visual);
+        let sweep = super::report::sweep(&src, &doc, &keys(&doc.parameters))?;
         Ok(Model {
             warnings: v.warnings,
             rates_consistent: v.rates_consistent,
@@ -192,6 +197,7 @@ impl Model {
             names,
             defs,
             visual,
+            sweep,
         })
     }
 
@@ -235,7 +241,8 @@ impl Model {
 
     /// What the generated code of this model depends on, as text: the general document
     /// without its name, description, parameter and input values, operating point,
-    /// controller and simulation (all passed to the code at run time, or not used by it).
+    /// controller, simulation, report and the look of `[visual]` (all passed to the code at
+    /// run time, or not used by it).
     /// Two models with the same key have the same generated functions up to their names
     /// and defaults, so compiled code of one serves the other (the CLI's bundled models).
     pub fn structure_key(&self) -> String {
@@ -250,6 +257,32 @@ impl Model {
         doc.operating_point = None;
         doc.controller = None;
         doc.simulation = None;
+        doc.report = None;
+        // What is drawn decides the generated code (the drawn points and frames), how it
+        // looks does not: shape sizes, colours, offsets, angles, the view and the camera
+        // are read at run time.
+        if let Some(v) = &mut doc.visual {
+            let v = v.get_mut();
+            v.view = None;
+            v.camera = None;
+            for s in &mut v.shapes {
+                let s = s.get_mut();
+                s.shape = Spanned::new(0..0, String::new());
+                s.color = None;
+                s.offset = None;
+                s.rotation = None;
+                for v in [
+                    &mut s.radius,
+                    &mut s.tube_radius,
+                    &mut s.length,
+                    &mut s.width,
+                    &mut s.height,
+                    &mut s.depth,
+                ] {
+                    *v = None;
+                }
+            }
+        }
         doc.events.clear();
         toml::to_string(&doc).unwrap_or_else(|e| format!("# cannot write the model: {e}\n"))
     }
@@ -263,16 +296,23 @@ impl Model {
         };
         let b = build(ctx, src, &self.doc, self.rates_consistent)
             .map_err(|e| MechanicsError::Unsupported(e.to_string()))?;
-        let drawn = match &self.visual {
-            Some((names, ..)) => names
-                .iter()
-                .map(|n| {
-                    let id = b.point_names.iter().find(|p| p.0 == *n).map(|p| p.1);
-                    (n.clone(), id.unwrap_or(b.origin))
-                })
-                .collect(),
-            None => vec![],
-        };
+        let v = &self.visual;
+        let drawn = v
+            .points
+            .iter()
+            .map(|n| {
+                let id = b.point_names.iter().find(|p| p.0 == *n).map(|p| p.1);
+                (n.clone(), id.unwrap_or(b.origin))
+            })
+            .collect();
+        let frames = v
+            .frames
+            .iter()
+            .filter_map(|n| match self.names.get(n) {
+                Some((Sym::Frame(i), _)) => Some((n.clone(), b.frames[*i])),
+                _ => None,
+            })
+            .collect();
         derive(
             ctx,
             b,
@@ -280,6 +320,7 @@ impl Model {
                 name: self.name.clone(),
                 defaults: self.values.clone(),
                 drawn,
+                frames,
             },
         )
     }
@@ -362,13 +403,32 @@ impl Model {
         self.nq() + self.nu()
     }
 
-    /// `[visual]`, as indices into the derived [`EquationsOfMotion::points`].
-    pub fn visual(&self) -> Option<Visual> {
-        self.visual.as_ref().map(|(_, chains, boxes, view)| Visual {
-            chains: chains.clone(),
-            boxes: boxes.clone(),
-            view: *view,
-        })
+    /// `[report] sweep`: the parameter sweep the report draws, if any.
+    pub fn report_sweep(&self) -> Option<&super::SweepSpec> {
+        self.sweep.as_ref()
+    }
+
+    /// `[visual]` at the current parameter values (the default drawing without one), as
+    /// indices into the derived [`EquationsOfMotion::points`] and `frames`. Shape sizes are
+    /// checked when the model is read and by [`Model::set_parameter`].
+    pub fn visual(&self) -> Visual {
+        let (src, names, values) = self.constants();
+        let defs = &self.defs;
+        let c = Constants {
+            src,
+            names,
+            values,
+            defs,
+        };
+        let v = &self.visual;
+        Visual {
+            chains: v.chains.clone(),
+            boxes: v.boxes.clone(),
+            view: v.view,
+            shapes: super::visual::shapes_at(&c, &self.doc, v).unwrap_or_default(),
+            default: v.default,
+            camera: v.camera,
+        }
     }
 
     /// The LQR design states as indices into `x = [q; u]`: `[controller] states`, or every
@@ -431,7 +491,7 @@ struct Validated {
     defs: Defs,
     controller: Controller,
     simulation: Simulation,
-    visual: Option<VisualParts>,
+    visual: VisualParts,
     warnings: Vec<ModelWarning>,
     rates_consistent: bool,
 }
@@ -509,9 +569,10 @@ fn validate_doc(src: &Src<'_>, doc: &Doc, values: &[f64]) -> Result<Validated, M
     let simulation = Simulation { t_end, points };
     let op = operating_point(&c, doc)?;
     starts(&c, doc, &op, &simulation)?;
-    let visual = sections::visual(src, doc, &names)?;
-    if let Some((drawn, ..)) = &visual {
-        let ids: Vec<PointId> = drawn
+    let visual = super::visual::resolve(src, doc, &names, &mut ctx, &mut b)?;
+    if !visual.default {
+        let ids: Vec<PointId> = visual
+            .points
             .iter()
             .filter_map(|n| b.point_names.iter().find(|p| p.0 == *n).map(|p| p.1))
             .collect();
@@ -525,6 +586,7 @@ fn validate_doc(src: &Src<'_>, doc: &Doc, values: &[f64]) -> Result<Validated, M
                  common point); give them origin + pos",
             ));
         }
+        super::visual::shapes_at(&c, doc, &visual)?;
     }
     Ok(Validated {
         names,

@@ -44,6 +44,7 @@ mod lower;
 mod nonsmooth_call;
 mod parse;
 mod raw;
+mod report;
 mod schema;
 mod sections;
 mod shorthand;
@@ -56,8 +57,11 @@ mod tests_expressions;
 mod tests_general;
 #[cfg(test)]
 mod tests_values;
+#[cfg(test)]
+mod tests_visual;
 mod value;
 mod values;
+mod visual;
 
 pub use crate::ident::{
     MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier, name_problem,
@@ -70,6 +74,8 @@ pub use error::{
 };
 pub use events::{EventDirection, EventSpec, ExtraEvent};
 pub use parse::{MAX_DEPTH, MAX_TREE_DEPTH};
+pub use report::{MAX_SWEEP, SweepSpec, parse_sweep};
+pub use visual::{Shape, ShapeKind, Visual};
 
 use crate::systems::MAX_LINKS;
 
@@ -243,16 +249,4 @@ pub enum View {
     Xz,
     /// The y–z plane.
     Yz,
-}
-
-/// `[visual]`: what to draw, as indices into [`crate::mechanics::EquationsOfMotion::points`]
-/// (the chain points, then the box points, in first-appearance order).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Visual {
-    /// Polylines through points: segments with a dot at each point.
-    pub chains: Vec<Vec<usize>>,
-    /// Points drawn as a box (a cart).
-    pub boxes: Vec<usize>,
-    /// A plane of the inertial frame, or `None` for 3D.
-    pub view: Option<View>,
 }

@@ -22,14 +22,17 @@ use crate::contract::{Arg, Dim, FnKind, Presence, Shape};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
-/// `model::NQ`, … for a dimension (the literal `3` for [`Dim::Three`]).
+/// `model::NQ`, … for a dimension (a literal for [`Dim::Three`] and [`Dim::Nine`]).
 fn dim_tokens(d: Dim) -> TokenStream {
     match d.constant() {
         Some(c) => {
             let c = format_ident!("{}", c);
             quote!(model::#c)
         }
-        None => quote!(3usize),
+        None => {
+            let n = Literal::usize_suffixed(d.value(&crate::contract::Sizes::default()));
+            quote!(#n)
+        }
     }
 }
 
@@ -53,6 +56,7 @@ fn has_dim(model: &CompiledModel, d: Dim) -> bool {
     match d.presence() {
         Presence::Always | Presence::Energy => true,
         Presence::Points => model.has(FnKind::PointPositions),
+        Presence::Frames => model.has(FnKind::FrameOrientations),
         Presence::Constraints => model.constraints.is_some(),
     }
 }
@@ -367,6 +371,9 @@ fn module_init(model: &CompiledModel, kinds: &[FnKind]) -> TokenStream {
     ];
     if model.has(FnKind::PointPositions) {
         lists.push(quote!(m.add("VISUAL_POINTS", PyTuple::new(py, model::VISUAL_POINTS)?)?;));
+    }
+    if model.has(FnKind::FrameOrientations) {
+        lists.push(quote!(m.add("VISUAL_FRAMES", PyTuple::new(py, model::VISUAL_FRAMES)?)?;));
     }
     let fns = kinds.iter().map(|k| format_ident!("{}", k.name()));
     let names = kinds.iter().map(|k| Literal::string(k.name()));

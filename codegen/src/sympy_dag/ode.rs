@@ -184,6 +184,7 @@ pub fn equations(
         energy: None,
         constraints: Constraints::default(),
         points: Vec::new(),
+        frames: Vec::new(),
         outputs: Vec::new(),
     })
 }
