@@ -16,7 +16,7 @@
 //! changed ([`crate::write::write_if_changed`]); for model files `cargo:rerun-if-changed`
 //! lines are printed when running under cargo.
 
-use crate::compile::{FnKind, compile_only};
+use crate::compile::{FnKind, compile_only, compile_subset};
 use crate::emit::{EmitOptions, RuntimeImpl, emit};
 use crate::error::CodegenError;
 use crate::expr::Context;
@@ -38,6 +38,7 @@ pub struct Build {
     options: EmitOptions,
     cargo: Option<bool>,
     index: Option<String>,
+    functions: Option<Vec<String>>,
 }
 
 /// Whether [`from_model_file`] reads model files in this build (build scripts may check it
@@ -118,6 +119,17 @@ impl Build {
         self
     }
 
+    /// Generate only these contract functions (by name, as in generated code: `"rhs"`,
+    /// `"forcing_full_jacobian_x"`, …) and those they call ([`crate::subset`]), for every
+    /// model; the module's header says which. The default is the whole contract. An unknown
+    /// name is an error of [`Build::write`] that names it and lists the valid ones; so is
+    /// a function a model does not have, and a runtime impl without the `System` methods
+    /// (`rhs`, `mass_matrix_full`, `forcing_full` and the three Jacobians).
+    pub fn functions<S: AsRef<str>>(mut self, names: &[S]) -> Build {
+        self.functions = Some(names.iter().map(|s| s.as_ref().to_string()).collect());
+        self
+    }
+
     /// Generate every model; returns the written (or unchanged) paths, one per model (and
     /// the index last, if asked for).
     pub fn write(self) -> Result<Vec<PathBuf>, CodegenError> {
@@ -132,6 +144,11 @@ impl Build {
                 })?,
         };
         let cargo = self.cargo.unwrap_or(std::env::var_os("OUT_DIR").is_some());
+        let subset = self
+            .functions
+            .as_deref()
+            .map(crate::subset::functions_named)
+            .transpose()?;
         // Everything is derived and emitted before anything is written: an error in any
         // model writes nothing.
         let mut files: Vec<(PathBuf, String)> = Vec::new();
@@ -151,7 +168,10 @@ impl Build {
                 }
                 Source::Equations(b) => *b,
             };
-            let model = compile_only(&mut ctx, &eom, &FnKind::ALL)?;
+            let model = match &subset {
+                Some(kinds) => compile_subset(&mut ctx, &eom, kinds)?,
+                None => compile_only(&mut ctx, &eom, &FnKind::ALL)?,
+            };
             if names.iter().any(|(n, _)| *n == model.name) {
                 return Err(CodegenError::Model(format!(
                     "two models are named `{}`",

@@ -50,6 +50,19 @@ pub enum CodegenError {
     /// A model file could not be read or understood.
     #[error("{0}")]
     Model(String),
+    /// A function subset (`--functions`, [`crate::Build::functions`]) names a function the
+    /// contract does not have.
+    #[error("unknown function `{name}` in the function list; the contract's functions are: {valid}")]
+    UnknownFunction {
+        /// The name as given.
+        name: String,
+        /// Every function of the contract, comma-separated.
+        valid: String,
+    },
+    /// A function subset that cannot be generated as asked (a function the model does not
+    /// have, an empty list, a runtime impl without the methods it needs).
+    #[error("{0}")]
+    Subset(String),
     /// An output directory exists and was not written by pydy-codegen.
     #[error("refusing to overwrite `{0}`: it exists and was not written by pydy-gen (use --force)")]
     NotOurs(PathBuf),

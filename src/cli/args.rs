@@ -127,6 +127,27 @@ pub struct GenerateArgs {
     /// Example: `pydy-gen --links 2 --python -o cp2py`.
     #[arg(long, conflicts_with = "no_std")]
     pub python: bool,
+    /// Generate only these contract functions (comma-separated names, e.g.
+    /// `rhs,forcing_full_jacobian_x`) and those they call; the crate's docs say which.
+    /// Default: every function. Example: `pydy-gen --links 100 --functions rhs -o cp100`.
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_parser = parse_function_list,
+        conflicts_with = "python"
+    )]
+    pub functions: Option<FunctionList>,
+}
+
+/// The functions of `--functions LIST`, in contract order.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FunctionList(pub Vec<pydy_codegen::FnKind>);
+
+/// `--functions LIST`: contract function names ([`pydy_codegen::subset::parse_functions`]).
+fn parse_function_list(s: &str) -> Result<FunctionList, String> {
+    pydy_codegen::subset::parse_functions(s)
+        .map(FunctionList)
+        .map_err(|e| e.to_string())
 }
 
 #[derive(Subcommand, Debug, Clone)]

@@ -10,7 +10,7 @@ use super::source;
 use super::ui::Ui;
 use pydy_codegen::crate_writer::{MARKER, is_generated_crate};
 use pydy_codegen::{
-    CodegenError, CrateOptions, FnKind, PythonOptions, compile_only, write_crate,
+    CodegenError, CrateOptions, FnKind, PythonOptions, compile_only, compile_subset, write_crate,
     write_python_crate,
 };
 use std::path::PathBuf;
@@ -50,9 +50,16 @@ pub fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         }
     }
     let (mut ctx, eom) = source::derive(&model, ui)?;
-    // Every function of the crate, without the op-count report's joint program.
-    let compiled = compile_only(&mut ctx, &eom, &FnKind::ALL)
-        .map_err(|e| anyhow::anyhow!("cannot generate code for {}: {e}", model.name))?;
+    // Every function of the crate (or the subset asked for), without the op-count
+    // report's joint program.
+    let compiled = match &a.functions {
+        Some(list) => compile_subset(&mut ctx, &eom, &list.0).map_err(|e| match e {
+            CodegenError::Subset(_) => input(format!("--functions: {e}")),
+            e => anyhow::anyhow!("cannot generate code for {}: {e}", model.name),
+        })?,
+        None => compile_only(&mut ctx, &eom, &FnKind::ALL)
+            .map_err(|e| anyhow::anyhow!("cannot generate code for {}: {e}", model.name))?,
+    };
     ui.detail("compiled to IR");
     let written = if a.python {
         let options = PythonOptions { force: a.force };

@@ -19,9 +19,9 @@ use crate::outputs::{Outputs, derive_outputs};
 
 mod model;
 
-use crate::contract::Sizes;
+use crate::contract::{Presence, Sizes};
 pub use crate::contract::{Arg, EMBED_MIN_SPEEDS, FnKind, LDLT_KERNEL_MIN_SPEEDS, RhsSolve};
-pub use model::{CompiledModel, Function, Scratch};
+pub use model::{CompiledModel, Function, Scratch, Subset};
 
 fn atom_name(ctx: &Context, e: ExprId) -> String {
     match ctx.node(e) {
@@ -419,7 +419,7 @@ fn check_inputs(kind: FnKind, p: &Program, names: &InputNames<'_>) -> Result<(),
 /// With the joint `M_full + F_full` program of the op-count report
 /// ([`CompiledModel::joint_full`]).
 pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledModel, CodegenError> {
-    compile_with(ctx, eom, &FnKind::ALL, None, true)
+    compile_with(ctx, eom, &FnKind::ALL, None, true, false)
 }
 
 /// Compile only the functions in `kinds`; [`CompiledModel::function`] is `None` for the
@@ -431,7 +431,43 @@ pub fn compile_only(
     eom: &EquationsOfMotion,
     kinds: &[FnKind],
 ) -> Result<CompiledModel, CodegenError> {
-    compile_with(ctx, eom, kinds, None, false)
+    compile_with(ctx, eom, kinds, None, false, false)
+}
+
+/// Compile the subset `kinds` of the contract for a crate or module that has only these
+/// functions ([`crate::subset`]): [`compile_only`], closed over the functions they call,
+/// with [`CompiledModel::subset`] set, so that the emitter writes only the closed list
+/// ([`CompiledModel::has`]). A function asked for that the model does not have (drawn
+/// points without `[visual]`, constraints of an unconstrained model, an energy the
+/// mechanics layer does not give) is an error.
+pub fn compile_subset(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    kinds: &[FnKind],
+) -> Result<CompiledModel, CodegenError> {
+    if kinds.is_empty() {
+        return Err(CodegenError::Subset(format!(
+            "the function list is empty; name one or more of: {}",
+            crate::subset::all_names()
+        )));
+    }
+    let model = compile_with(ctx, eom, kinds, None, false, true)?;
+    for &k in kinds {
+        if !model.has(k) {
+            let why = match k.presence() {
+                Presence::Energy => "the mechanics layer gives no energy for it",
+                Presence::Points => "it draws no points (no `[visual]` points)",
+                Presence::Constraints => "it has no constraints",
+                Presence::Always => "internal error: a function of every model is missing",
+            };
+            return Err(CodegenError::Subset(format!(
+                "the model `{}` has no function `{}`: {why}",
+                model.name,
+                k.name()
+            )));
+        }
+    }
+    Ok(model)
 }
 
 /// [`compile_only`] with the joint report program (as [`compile`]), showing every
@@ -444,7 +480,7 @@ pub fn compile_observed(
     kinds: &[FnKind],
     observe: &mut dyn FnMut(FnKind, &'static str, &Program),
 ) -> Result<CompiledModel, CodegenError> {
-    compile_with(ctx, eom, kinds, Some(observe), true)
+    compile_with(ctx, eom, kinds, Some(observe), true, false)
 }
 
 /// Sees every intermediate program of every function ([`compile_observed`]).
@@ -459,6 +495,7 @@ fn compile_with(
     kinds: &[FnKind],
     observe: Option<FnObserver<'_>>,
     with_joint: bool,
+    as_subset: bool,
 ) -> Result<CompiledModel, CodegenError> {
     check_model_name(&eom.name)?;
     let o = derive_outputs(ctx, eom)?;
@@ -494,13 +531,14 @@ fn compile_with(
     let sig = Signature::of(&o);
     let ctx = &*ctx;
     let rhs_solve = rhs_solve(ctx, &o);
-    // A function evaluated at the rate `rhs` gives runs `rhs` and the other's program.
-    let rates: Vec<FnKind> = kinds
+    let asked = kinds;
+    // A function evaluated at the rate `rhs` gives runs `rhs` and the other's program
+    // (the calls every model's code makes, [`crate::subset::calls`]).
+    let calls: Vec<FnKind> = kinds
         .iter()
-        .filter_map(|k| k.rates_from())
-        .flat_map(|k| [k, FnKind::Rhs])
+        .flat_map(|&k| crate::subset::calls(k))
         .collect();
-    let kinds: Vec<FnKind> = kinds.iter().copied().chain(rates).collect();
+    let kinds: Vec<FnKind> = kinds.iter().copied().chain(calls).collect();
     let kinds = &kinds[..];
     // `rhs` by a numeric solve runs the programs of the matrices it solves with.
     let rhs_needs = rhs_solve
@@ -520,6 +558,16 @@ fn compile_with(
         .filter_map(|k| k.embeddable().map(|(inner, ..)| inner))
         .collect();
     kinds.extend(embedded);
+    let subset = as_subset.then(|| Subset {
+        asked: FnKind::ALL
+            .into_iter()
+            .filter(|k| asked.contains(k))
+            .collect(),
+        closed: FnKind::ALL
+            .into_iter()
+            .filter(|k| kinds.contains(k))
+            .collect(),
+    });
     let names = InputNames {
         q: &coordinates,
         u: &speeds,
@@ -622,5 +670,6 @@ fn compile_with(
         rhs_solve,
         functions,
         joint_full,
+        subset,
     })
 }

@@ -61,6 +61,19 @@ pub struct CompiledModel {
     /// op-count report: what they cost together); empty, without statistics, after
     /// [`compile_only`](crate::compile::compile_only).
     pub joint_full: Function,
+    /// The subset of the contract this model was compiled for
+    /// ([`crate::compile::compile_subset`]); `None`: the whole contract.
+    pub subset: Option<Subset>,
+}
+
+/// A subset of the contract ([`crate::subset`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Subset {
+    /// The functions asked for, in contract order.
+    pub asked: Vec<FnKind>,
+    /// Those and the functions they call (a superset of `asked`), in contract order: what
+    /// is generated.
+    pub closed: Vec<FnKind>,
 }
 
 impl CompiledModel {
@@ -105,8 +118,12 @@ impl CompiledModel {
         self.functions.iter().find(|f| f.kind == kind)
     }
 
-    /// Is the function generated for this model (per [`FnKind::presence`])?
+    /// Is the function generated for this model (per [`FnKind::presence`], and in its
+    /// [`Self::subset`] if it has one)?
     pub fn has(&self, kind: FnKind) -> bool {
+        if self.subset.as_ref().is_some_and(|s| !s.closed.contains(&kind)) {
+            return false;
+        }
         match kind.presence() {
             Presence::Always => true,
             Presence::Energy => self.function(kind).is_some(),

@@ -63,7 +63,9 @@ pub(super) fn kernel(source: &str, name: &str) -> Result<TokenStream, CodegenErr
 fn solvers(model: &CompiledModel, math: Math) -> Result<TokenStream, CodegenError> {
     let mut items = Vec::new();
     let doc = doc_of(model, FnKind::Rhs);
+    let has_rhs = model.has(FnKind::Rhs);
     match model.rhs_solve {
+        _ if !has_rhs => {}
         RhsSolve::Ldlt => {}
         RhsSolve::Lu => {
             let kernel = kernel(crate::ir::lu::SOURCE, "lu_solve")?;
@@ -95,7 +97,7 @@ fn solvers(model: &CompiledModel, math: Math) -> Result<TokenStream, CodegenErro
             });
         }
     }
-    if let Some(inner) = FnKind::Outputs.rates_from() {
+    if let Some(inner) = FnKind::Outputs.rates_from().filter(|_| model.has(FnKind::Outputs)) {
         let doc = doc_of(model, FnKind::Outputs);
         let at = format_ident!("{}", inner.name());
         items.push(quote! {
@@ -108,7 +110,7 @@ fn solvers(model: &CompiledModel, math: Math) -> Result<TokenStream, CodegenErro
     let rk4_doc = doc_lines(
         "One classical Runge–Kutta (RK4) step of `ẋ = rhs(t, x, r, p)` from `t` to `t + dt`, with the input `r` held over the step; `x` is updated in place (no allocation):\n\n`x ← x + dt/6 · (k1 + 2 k2 + 2 k3 + k4)`, `k1 = rhs(t, x)`, `k2 = rhs(t + dt/2, x + dt/2 · k1)`, `k3 = rhs(t + dt/2, x + dt/2 · k2)`, `k4 = rhs(t + dt, x + dt · k3)`.",
     );
-    items.push(quote! {
+    items.push(if has_rhs { quote! {
         #rk4_doc
         pub fn step_rk4(t: f64, x: &mut [f64; NX], r: &[f64; NR], dt: f64, p: &[f64; NP]) {
             let h = 0.5 * dt;
@@ -123,7 +125,7 @@ fn solvers(model: &CompiledModel, math: Math) -> Result<TokenStream, CodegenErro
                 *xi += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
             }
         }
-    });
+    } } else { quote!() });
     let uses_powi = model
         .functions
         .iter()
@@ -162,6 +164,13 @@ fn crate_root(model: &CompiledModel, no_std: bool) -> TokenStream {
             ""
         }
     );
+    let d = match &model.subset {
+        Some(s) => format!(
+            "{d}\n\n{}",
+            crate::subset::describe(&s.asked, &s.closed)
+        ),
+        None => d,
+    };
     let lines = d.split('\n').map(|l| {
         let l = doc_line(l);
         quote!(#![doc = #l])
@@ -207,6 +216,9 @@ pub(super) fn emit(model: &CompiledModel, opts: &EmitOptions) -> Result<String, 
             "no_std code cannot implement pydy_runtime::System (the runtime needs std): drop the runtime impl or no_std".into(),
         ));
     }
+    if opts.runtime != RuntimeImpl::None {
+        super::runtime::check_subset(model)?;
+    }
     let math = if opts.no_std { Math::Libm } else { Math::Std };
     let (nq, nu, nr, np) = (
         lit_usize(model.nq()),
@@ -232,6 +244,11 @@ pub(super) fn emit(model: &CompiledModel, opts: &EmitOptions) -> Result<String, 
         })
         .collect::<Result<Vec<_>, _>>()?;
     let optional = optional_constants(model);
+    let outputs_doc = if model.has(FnKind::Outputs) {
+        " Output names, in the order of [`outputs`]."
+    } else {
+        " Output names, in the order of `outputs`."
+    };
     let ty_name = ident::type_name(&model.name);
     let ty = format_ident!("{}", ty_name);
     let alias = if ty_name == "Model" {
@@ -260,6 +277,14 @@ pub(super) fn emit(model: &CompiledModel, opts: &EmitOptions) -> Result<String, 
         model.nr(),
         model.np()
     );
+    let header = match &model.subset {
+        Some(s) => format!(
+            "{}\n// {}\n\n",
+            header.trim_end(),
+            crate::subset::describe(&s.asked, &s.closed)
+        ),
+        None => header,
+    };
     let mut fmt = Formatter::new(header);
     fmt.tokens(quote! {
         #inner
@@ -286,7 +311,7 @@ pub(super) fn emit(model: &CompiledModel, opts: &EmitOptions) -> Result<String, 
         pub const SPEEDS: [&str; NU] = #speeds;
         /// Input names, in the order of `r`.
         pub const INPUTS: [&str; NR] = #inputs;
-        /// Output names, in the order of [`outputs`].
+        #[doc = #outputs_doc]
         pub const OUTPUTS: [&str; NO] = #outputs;
         /// Default parameter values, in the order of [`PARAMETERS`].
         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]

@@ -9,8 +9,36 @@
 
 use crate::compile::CompiledModel;
 use crate::contract::{Arg, FnKind, Shape};
+use crate::error::CodegenError;
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
+
+/// The contract functions that are required `System` methods (no default in the trait):
+/// a model compiled for a subset of the contract implements `System` only if it has them.
+const REQUIRED: [FnKind; 6] = [
+    FnKind::MassMatrixFull,
+    FnKind::ForcingFull,
+    FnKind::ForcingFullJacobianX,
+    FnKind::ForcingFullJacobianR,
+    FnKind::MassMatrixFullTimesJacobianX,
+    FnKind::Rhs,
+];
+
+/// Refuse a runtime impl for a subset without every required `System` method.
+pub(super) fn check_subset(model: &CompiledModel) -> Result<(), CodegenError> {
+    let missing: Vec<&str> = REQUIRED
+        .into_iter()
+        .filter(|&k| !model.has(k))
+        .map(FnKind::name)
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    Err(CodegenError::Subset(format!(
+        "the runtime's System impl needs {}, which the function list leaves out: add them or drop the runtime impl",
+        missing.join(", ")
+    )))
+}
 
 /// Is the contract function a `System` method of the same name and arguments?
 fn is_system_method(kind: FnKind) -> bool {
