@@ -80,9 +80,7 @@ fn our_cases(n: usize, rng: &mut u64) -> Vec<serde_json::Value> {
             let f = 2.0 * uniform(rng) - 1.0;
             let r = [f];
             let xdot = m.eval(FnKind::Rhs, &x, &r, 0.0, &p, &v0).unwrap();
-            let mass = m
-                .eval(FnKind::MassMatrix, &x, &r, 0.0, &p, &v0)
-                .unwrap();
+            let mass = m.eval(FnKind::MassMatrix, &x, &r, 0.0, &p, &v0).unwrap();
             let lin = pydy::runtime::linearize::linearize(&model, &x, &r, 0.0, &p).unwrap();
             let rows = |v: &[f64], k: usize| v.chunks(k).map(<[f64]>::to_vec).collect::<Vec<_>>();
             let jac: Vec<Vec<f64>> = (0..nx)

@@ -155,10 +155,7 @@ pub fn write_crate(
         String::new()
     };
     let subset_note = match &model.subset {
-        Some(s) => format!(
-            "{}\n\n",
-            crate::subset::describe(&s.asked, &s.closed)
-        ),
+        Some(s) => format!("{}\n\n", crate::subset::describe(&s.asked, &s.closed)),
         None => String::new(),
     };
     let example = if model.has(FnKind::Rhs) {

@@ -52,7 +52,9 @@ pub enum CodegenError {
     Model(String),
     /// A function subset (`--functions`, [`crate::Build::functions`]) names a function the
     /// contract does not have.
-    #[error("unknown function `{name}` in the function list; the contract's functions are: {valid}")]
+    #[error(
+        "unknown function `{name}` in the function list; the contract's functions are: {valid}"
+    )]
     UnknownFunction {
         /// The name as given.
         name: String,

@@ -29,9 +29,7 @@ pub mod systems;
 pub mod write;
 
 pub use build::{Build, from_model_file};
-pub use compile::{
-    CompiledModel, FnKind, compile, compile_observed, compile_only, compile_subset,
-};
+pub use compile::{CompiledModel, FnKind, compile, compile_observed, compile_only, compile_subset};
 pub use crate_writer::{CrateOptions, RuntimeDependency, write_crate, write_crate_from_equations};
 pub use emit::{EmitOptions, RuntimeImpl, Target, emit};
 pub use error::CodegenError;

@@ -114,7 +114,9 @@ mod tests {
     /// entries are refused.
     #[test]
     fn refuses_bad_lists() {
-        let e = parse_functions("rhs,rhs_jacobean_x").unwrap_err().to_string();
+        let e = parse_functions("rhs,rhs_jacobean_x")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`rhs_jacobean_x`"), "{e}");
         for k in FnKind::ALL {
             assert!(e.contains(k.name()), "{e}");

@@ -83,7 +83,10 @@ fn subset_crate_builds_and_matches_the_interpreter() {
     let lines: Vec<&str> = text.lines().collect();
     let p = m.default_parameters.clone();
     let v = [0.0; 8];
-    for (line, kind) in lines.iter().zip([FnKind::Rhs, FnKind::ForcingFullJacobianX]) {
+    for (line, kind) in lines
+        .iter()
+        .zip([FnKind::Rhs, FnKind::ForcingFullJacobianX])
+    {
         let want = m.eval(kind, &x, &r, 0.0, &p, &v).unwrap();
         assert_eq!(*line, format!("{want:?}"), "{}", kind.name());
     }
@@ -129,7 +132,9 @@ fn bad_subsets_are_clear_errors() {
     let e = seed(2, "rhs,rhs_jacobain_x").unwrap_err().to_string();
     assert!(e.contains("unknown function `rhs_jacobain_x`"), "{e}");
     assert!(e.contains("mass_matrix_full_times_jacobian_x"), "{e}");
-    let e = seed(2, "configuration_constraints").unwrap_err().to_string();
+    let e = seed(2, "configuration_constraints")
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("has no function `configuration_constraints`"),
         "{e}"

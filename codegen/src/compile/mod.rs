@@ -19,8 +19,8 @@ use crate::outputs::{Outputs, derive_outputs};
 
 mod model;
 
-use crate::contract::{Presence, Sizes};
 pub use crate::contract::{Arg, EMBED_MIN_SPEEDS, FnKind, LDLT_KERNEL_MIN_SPEEDS, RhsSolve};
+use crate::contract::{Presence, Sizes};
 pub use model::{CompiledModel, Function, Scratch, Subset};
 
 fn atom_name(ctx: &Context, e: ExprId) -> String {

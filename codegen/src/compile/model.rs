@@ -121,7 +121,11 @@ impl CompiledModel {
     /// Is the function generated for this model (per [`FnKind::presence`], and in its
     /// [`Self::subset`] if it has one)?
     pub fn has(&self, kind: FnKind) -> bool {
-        if self.subset.as_ref().is_some_and(|s| !s.closed.contains(&kind)) {
+        if self
+            .subset
+            .as_ref()
+            .is_some_and(|s| !s.closed.contains(&kind))
+        {
             return false;
         }
         match kind.presence() {
