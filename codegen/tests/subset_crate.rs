@@ -94,18 +94,23 @@ fn subset_crate_builds_and_matches_the_interpreter() {
 }
 
 /// The closure follows the generated code's calls: from 31 speeds `rhs` is the `LDLᵀ` loop
-/// over `mass_matrix` and `forcing_full`, which come along (and are named as brought
-/// along); `outputs` brings `outputs_at` and `rhs`; a subset without `rhs` has no
+/// over `mass_matrix` and `forcing_full`, which come along, and `forcing_full` calls
+/// `forcing` for its block (all named as brought along); `outputs` brings `outputs_at` and `rhs`; a subset without `rhs` has no
 /// `step_rk4`.
 #[test]
 fn subsets_close_over_the_calls() {
     let m = seed(40, "rhs").unwrap();
     assert_eq!(
         generated(&m),
-        vec![FnKind::MassMatrix, FnKind::ForcingFull, FnKind::Rhs]
+        vec![
+            FnKind::MassMatrix,
+            FnKind::Forcing,
+            FnKind::ForcingFull,
+            FnKind::Rhs
+        ]
     );
     let src = pydy_codegen::emit(&m, &Default::default()).unwrap();
-    assert!(src.contains("with `mass_matrix`, `forcing_full` that they call"));
+    assert!(src.contains("with `mass_matrix`, `forcing`, `forcing_full` that they call"));
     assert!(defines(&src, "rhs") && defines(&src, "mass_matrix"));
     assert!(!defines(&src, "forcing_full_jacobian_x"));
 
