@@ -19,7 +19,11 @@ fn writes_the_subset_crate() {
     let lib = std::fs::read_to_string(dir.path().join("cp2/src/lib.rs")).unwrap();
     assert!(lib.contains("//! A subset of the contract (`--functions rhs`): `rhs`;"));
     assert!(lib.contains("pub fn rhs(") && lib.contains("pub fn step_rk4("));
-    for absent in ["mass_matrix_full", "forcing_full_jacobian_x", "total_energy"] {
+    for absent in [
+        "mass_matrix_full",
+        "forcing_full_jacobian_x",
+        "total_energy",
+    ] {
         assert!(!lib.contains(&format!("pub fn {absent}(")), "{absent}");
     }
 }
