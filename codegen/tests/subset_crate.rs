@@ -163,9 +163,7 @@ fn bad_subsets_are_clear_errors() {
         .to_string();
     assert!(e.contains("unknown function `nope`"), "{e}");
     assert!(std::fs::read_dir(tmp.path()).unwrap().next().is_none());
-    for e in [&e] {
-        assert!(!e.contains('\n'));
-    }
+    assert!(!e.contains('\n'), "{e}");
 }
 
 /// `Build::functions` writes the subset module, whose header names the subset.
