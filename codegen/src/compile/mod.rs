@@ -460,6 +460,7 @@ pub fn compile_subset(
             let why = match k.presence() {
                 Presence::Energy => "the mechanics layer gives no energy for it",
                 Presence::Points => "it draws no points (no `[visual]` points)",
+                Presence::Frames => "it draws no shapes on moving frames (no `[[visual.shapes]]`)",
                 Presence::Constraints => "it has no constraints",
                 Presence::Always => "internal error: a function of every model is missing",
             };
