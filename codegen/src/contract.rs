@@ -203,6 +203,9 @@ pub enum Presence {
     Points,
     /// When the model has dependent coordinates or speeds.
     Constraints,
+    /// When `rhs` is a straight-line program ([`RhsSolve::OrderN`] or [`RhsSolve::Ldlt`]),
+    /// which its Jacobians differentiate.
+    RhsProgram,
 }
 
 /// The generated functions of the contract.
@@ -224,6 +227,10 @@ pub enum FnKind {
     MassMatrixFullTimesJacobianX,
     /// `rhs(t, x, r, p) -> [f64; NX]`
     Rhs,
+    /// `rhs_jacobian_x(t, x, r, p) -> [[f64; NX]; NX]`: `∂ẋ/∂x`.
+    RhsJacobianX,
+    /// `rhs_jacobian_r(t, x, r, p) -> [[f64; NR]; NX]`: `∂ẋ/∂r`.
+    RhsJacobianR,
     /// `total_energy(x, p) -> f64`
     TotalEnergy,
     /// `point_positions(q, p) -> [[f64; 3]; NVP]`
@@ -251,7 +258,7 @@ const XRTP: &[Arg] = &[Arg::X, Arg::R, Arg::T, Arg::P];
 
 impl FnKind {
     /// Every kind, in emission order.
-    pub const ALL: [FnKind; 17] = [
+    pub const ALL: [FnKind; 19] = [
         FnKind::MassMatrix,
         FnKind::Forcing,
         FnKind::MassMatrixFull,
@@ -260,6 +267,8 @@ impl FnKind {
         FnKind::ForcingFullJacobianR,
         FnKind::MassMatrixFullTimesJacobianX,
         FnKind::Rhs,
+        FnKind::RhsJacobianX,
+        FnKind::RhsJacobianR,
         FnKind::TotalEnergy,
         FnKind::PointPositions,
         FnKind::ConfigurationConstraints,
@@ -282,6 +291,8 @@ impl FnKind {
             FnKind::ForcingFullJacobianR => "forcing_full_jacobian_r",
             FnKind::MassMatrixFullTimesJacobianX => "mass_matrix_full_times_jacobian_x",
             FnKind::Rhs => "rhs",
+            FnKind::RhsJacobianX => "rhs_jacobian_x",
+            FnKind::RhsJacobianR => "rhs_jacobian_r",
             FnKind::TotalEnergy => "total_energy",
             FnKind::PointPositions => "point_positions",
             FnKind::ConfigurationConstraints => "configuration_constraints",
@@ -312,7 +323,9 @@ impl FnKind {
             | FnKind::Outputs => XRTP,
             FnKind::OutputsAt => &[Arg::X, Arg::V, Arg::R, Arg::T, Arg::P],
             FnKind::MassMatrixFullTimesJacobianX => &[Arg::X, Arg::V, Arg::P],
-            FnKind::Rhs => &[Arg::T, Arg::X, Arg::R, Arg::P],
+            FnKind::Rhs | FnKind::RhsJacobianX | FnKind::RhsJacobianR => {
+                &[Arg::T, Arg::X, Arg::R, Arg::P]
+            }
         }
     }
 
@@ -324,9 +337,10 @@ impl FnKind {
             FnKind::Forcing => Shape::Vector(Nu),
             FnKind::MassMatrixFull
             | FnKind::ForcingFullJacobianX
-            | FnKind::MassMatrixFullTimesJacobianX => Shape::Matrix(Nx, Nx),
+            | FnKind::MassMatrixFullTimesJacobianX
+            | FnKind::RhsJacobianX => Shape::Matrix(Nx, Nx),
             FnKind::ForcingFull | FnKind::Rhs => Shape::Vector(Nx),
-            FnKind::ForcingFullJacobianR => Shape::Matrix(Nx, Nr),
+            FnKind::ForcingFullJacobianR | FnKind::RhsJacobianR => Shape::Matrix(Nx, Nr),
             FnKind::TotalEnergy => Shape::Scalar,
             FnKind::PointPositions => Shape::Matrix(Nvp, Three),
             FnKind::ConfigurationConstraints => Shape::Vector(Nqd),
@@ -348,6 +362,7 @@ impl FnKind {
             | FnKind::VelocityConstraints
             | FnKind::VelocityConstraintsJacobianQ
             | FnKind::VelocityConstraintsJacobianU => Presence::Constraints,
+            FnKind::RhsJacobianX | FnKind::RhsJacobianR => Presence::RhsProgram,
             _ => Presence::Always,
         }
     }
@@ -437,6 +452,12 @@ impl FnKind {
             FnKind::Rhs => format!(
                 "The state derivative `ẋ` of `{name}` (length `NX`): solves `M_full(x) ẋ = F_full(x, r, t)`.\n\nArguments: time `t`, `x` (`[q; u]`), `r` ([`INPUTS`]), `p` ([`PARAMETERS`])."
             ),
+            FnKind::RhsJacobianX => format!(
+                "The Jacobian `∂ẋ/∂x` of `{name}`'s `rhs` (`NX × NX`, row-major: `out[i][j] = ∂rhs[i]/∂x[j]`), by forward-mode differentiation of the `rhs` program (exact, no finite differences); equal to `M_full⁻¹ (∂F_full/∂x − ∂(M_full v)/∂x)` at `v = ẋ`.\n\nArguments: time `t`, `x` (`[q; u]`), `r` ([`INPUTS`]), `p` ([`PARAMETERS`])."
+            ),
+            FnKind::RhsJacobianR => format!(
+                "The Jacobian `∂ẋ/∂r` of `{name}`'s `rhs` (`NX × NR`, row-major: `out[i][j] = ∂rhs[i]/∂r[j]`), by forward-mode differentiation of the `rhs` program; equal to `M_full⁻¹ ∂F_full/∂r`.\n\nArguments: time `t`, `x` (`[q; u]`), `r` ([`INPUTS`]), `p` ([`PARAMETERS`])."
+            ),
             FnKind::TotalEnergy => format!(
                 "The total mechanical energy `T + V` of `{name}` at `x = [q; u]`.\n\nArguments: `x` (`[q; u]`), `p` ([`PARAMETERS`])."
             ),
@@ -484,6 +505,11 @@ pub enum RhsSolve {
     /// `M` of at least [`LDLT_KERNEL_MIN_SPEEDS`] speeds, where the written-out
     /// factorization would be most of the generated code.
     LdltKernel,
+    /// No mass matrix: `u̇` by the articulated-body algorithm, expanded per body into
+    /// straight-line code ([`crate::mechanics::EquationsOfMotion::order_n`]): a kinematic
+    /// tree whose speeds are joint rates, unconstrained, with at least
+    /// [`ORDER_N_MIN_SPEEDS`] speeds.
+    OrderN,
 }
 
 /// From this many speeds on, `rhs` of a model with `M_full = diag(I, M)` factors `M` by the
@@ -492,6 +518,11 @@ pub enum RhsSolve {
 /// written-out form is 2× faster at 11 speeds, 6 % faster at 31, and 25 % slower at 51,
 /// where the loop also halves the crate's build time.
 pub const LDLT_KERNEL_MIN_SPEEDS: usize = 31;
+
+/// From this many speeds on, a model with an order-n `u̇` (a kinematic tree whose speeds
+/// are joint rates) gets the order-n `rhs` ([`RhsSolve::OrderN`]); below, the dense path.
+/// Measured on the seed (`benches/order_n.rs`, README "The rhs solve").
+pub const ORDER_N_MIN_SPEEDS: usize = 1;
 
 /// From this many speeds on, `mass_matrix_full` and `forcing_full` call `mass_matrix` and
 /// `forcing` for the blocks that are those outputs node for node ([`FnKind::embeddable`]),
@@ -506,9 +537,19 @@ impl RhsSolve {
     /// part of `rhs`'s own program.
     pub fn matrix(self) -> Option<FnKind> {
         match self {
-            RhsSolve::Ldlt => None,
+            RhsSolve::Ldlt | RhsSolve::OrderN => None,
             RhsSolve::Lu => Some(FnKind::MassMatrixFull),
             RhsSolve::LdltKernel => Some(FnKind::MassMatrix),
+        }
+    }
+
+    /// The name `pydy-gen stats` shows.
+    pub fn name(self) -> &'static str {
+        match self {
+            RhsSolve::Ldlt => "dense, LDLT written out",
+            RhsSolve::Lu => "dense, LU with partial pivoting",
+            RhsSolve::LdltKernel => "dense, LDLT loop",
+            RhsSolve::OrderN => "order-n (articulated-body algorithm)",
         }
     }
 
@@ -520,6 +561,9 @@ impl RhsSolve {
             }
             RhsSolve::Lu => {
                 "The solve is an LU factorization with partial pivoting (no allocation); a singular `M_full` (a zero pivot column) gives NaN in every entry instead of dividing by zero."
+            }
+            RhsSolve::OrderN => {
+                "The system is a kinematic tree whose speeds are joint rates: `u̇` is computed in `O(n)` by the articulated-body algorithm (Featherstone 2008, ch. 7) on Kane's per-body quantities, unrolled into straight-line code (no mass matrix, no allocation, no loops); it equals `M⁻¹ f`."
             }
             RhsSolve::LdltKernel => {
                 "`M_full = diag(I, M)`: the first `NQ` entries are those of `forcing_full`, the last `NU` solve `M u̇ = f` by a square-root-free Cholesky (`L D Lᵀ`) loop over `mass_matrix` (no allocation); a pivot that is not positive (an `M` that is not positive definite) gives NaN in every entry."

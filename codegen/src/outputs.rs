@@ -70,6 +70,10 @@ pub struct Outputs {
     /// `outputs_at(x, v, r, t, p)`, `no × 1`: the model's outputs with every acceleration
     /// `u̇ᵢ` replaced by `v[nq + i]`, then `T` and `V` when the energy is known.
     pub outputs: Matrix,
+    /// `ẋ = [q̇(q, u); u̇]` with `u̇` by the articulated-body algorithm
+    /// ([`EquationsOfMotion::order_n`]), `nx × 1`, when the model has it and
+    /// `M_full = diag(I, M)`; the order-n `rhs` ([`crate::contract::RhsSolve::OrderN`]).
+    pub order_n_rhs: Option<Matrix>,
 }
 
 /// The constraint outputs of a constrained model (the last `nqd` coordinates and `nud`
@@ -234,6 +238,7 @@ pub fn derive_outputs(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<Outp
         cols: 3,
         data: eom.points.iter().flat_map(|(_, p)| *p).collect(),
     };
+    let order_n_rhs = order_n_rhs(ctx, eom);
     ctx.check()?;
     Ok(Outputs {
         name: eom.name.clone(),
@@ -256,7 +261,26 @@ pub fn derive_outputs(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<Outp
         constraints,
         output_names,
         outputs,
+        order_n_rhs,
     })
+}
+
+/// `[F_full[..nq]; u̇]` when `M_full = diag(I, M)` (the kinematic rows are then `q̇`) and
+/// the model has an order-n `u̇` and no constraints.
+fn order_n_rhs(ctx: &Context, eom: &EquationsOfMotion) -> Option<Matrix> {
+    let udot = eom.order_n.as_ref()?;
+    let (nq, nu) = (eom.q.len(), eom.u.len());
+    let m = &eom.mass_matrix_full;
+    let upper_identity = (0..nq).all(|i| {
+        (0..nq + nu).all(|j| m.get(i, j) == if i == j { ctx.one() } else { ctx.zero() })
+    });
+    let lower_free = (nq..nq + nu).all(|i| (0..nq).all(|j| ctx.is_zero(m.get(i, j))));
+    if !eom.constraints.is_empty() || !upper_identity || !lower_free || udot.rows != nu {
+        return None;
+    }
+    let mut data: Vec<ExprId> = eom.forcing_full.data[..nq].to_vec();
+    data.extend_from_slice(&udot.data);
+    Some(Matrix::column(data))
 }
 
 /// The energies' output names: appended to the model's outputs when the energy is known.

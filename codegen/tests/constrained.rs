@@ -95,6 +95,7 @@ fn xy_pendulum(ctx: &mut Context, bad_point: bool) -> EquationsOfMotion {
             ("bob".into(), [x, bob_y, zero]),
         ],
         outputs: Vec::new(),
+        order_n: None,
     }
 }
 

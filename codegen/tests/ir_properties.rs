@@ -178,6 +178,7 @@ fn rhs_solves_general_mass_matrices() {
             constraints: Default::default(),
             points: Vec::new(),
             outputs: Vec::new(),
+            order_n: None,
         };
         let model = compile(&mut ctx, &eom).unwrap();
         assert!(model.function(FnKind::TotalEnergy).is_none());

@@ -20,7 +20,9 @@ use crate::outputs::{Outputs, derive_outputs};
 mod model;
 
 use crate::contract::Sizes;
-pub use crate::contract::{Arg, EMBED_MIN_SPEEDS, FnKind, LDLT_KERNEL_MIN_SPEEDS, RhsSolve};
+pub use crate::contract::{
+    Arg, EMBED_MIN_SPEEDS, FnKind, LDLT_KERNEL_MIN_SPEEDS, ORDER_N_MIN_SPEEDS, RhsSolve,
+};
 pub use model::{CompiledModel, Function, Scratch};
 
 fn atom_name(ctx: &Context, e: ExprId) -> String {
@@ -129,14 +131,21 @@ fn symmetric(m: &Matrix) -> bool {
     (0..m.rows).all(|i| (0..i).all(|j| m.get(i, j) == m.get(j, i)))
 }
 
-/// The `rhs` program: `M_full ẋ = F_full` solved by blocks when `M_full` is block diagonal
-/// (an identity block is a copy), otherwise by one `LDLᵀ` of the whole `M_full`.
+/// The `rhs` program through the n-ary stage: by [`RhsSolve::OrderN`] the order-n `ẋ`
+/// lowered like any output; by [`RhsSolve::Ldlt`] `M_full ẋ = F_full` solved by blocks
+/// when `M_full` is block diagonal (an identity block is a copy), otherwise by one `LDLᵀ`
+/// of the whole `M_full`. Its Jacobians continue from it.
 fn lower_rhs(
     ctx: &Context,
     sig: &Signature,
     o: &Outputs,
+    solve: RhsSolve,
     obs: Observer<'_>,
-) -> Result<(Program, Vec<PassStats>), CodegenError> {
+) -> Result<Staged, CodegenError> {
+    if solve == RhsSolve::OrderN {
+        let m = o.order_n_rhs.as_ref().expect("the order-n rhs");
+        return lower_nary(ctx, sig, m, FnKind::Rhs.name(), obs);
+    }
     let nq = o.q.len();
     let nx = nq + o.u.len();
     let m = &o.mass_matrix_full;
@@ -176,7 +185,7 @@ fn lower_rhs(
         cols: 1,
         data: xdot,
     };
-    Ok(ir::optimize_observed(l.finish(vec![out]), obs))
+    Ok(ir::optimize_nary(l.finish(vec![out]), "lower", obs))
 }
 
 /// How `rhs` solves ([`RhsSolve`]): by LU unless `M_full` is symmetric; by the `L D Lᵀ`
@@ -186,20 +195,28 @@ fn rhs_solve(ctx: &Context, o: &Outputs) -> RhsSolve {
     if o.constraints.is_some() || !symmetric(&o.mass_matrix_full) {
         return RhsSolve::Lu;
     }
+    let nu = o.u.len();
+    if o.order_n_rhs.is_some() && nu >= ORDER_N_MIN_SPEEDS {
+        return RhsSolve::OrderN;
+    }
+    if diag_i_m(ctx, o) && nu >= LDLT_KERNEL_MIN_SPEEDS {
+        RhsSolve::LdltKernel
+    } else {
+        RhsSolve::Ldlt
+    }
+}
+
+/// Is `M_full = diag(I, M)` with `M` the mass matrix's entries, node for node?
+fn diag_i_m(ctx: &Context, o: &Outputs) -> bool {
     let (nq, nu) = (o.q.len(), o.u.len());
     let m = &o.mass_matrix_full;
-    let diag_i_m = (0..nq + nu).all(|i| {
+    (0..nq + nu).all(|i| {
         (0..nq + nu).all(|j| match (i < nq, j < nq) {
             (true, true) => m.get(i, j) == if i == j { ctx.one() } else { ctx.zero() },
             (false, false) => m.get(i, j) == o.mass_matrix.get(i - nq, j - nq),
             _ => ctx.is_zero(m.get(i, j)),
         })
-    });
-    if diag_i_m && nu >= LDLT_KERNEL_MIN_SPEEDS {
-        RhsSolve::LdltKernel
-    } else {
-        RhsSolve::Ldlt
-    }
+    })
 }
 
 /// The sizes of the derived outputs.
@@ -278,7 +295,8 @@ struct Env<'a> {
     x: Vec<Var>,
     r: Vec<Var>,
     staged_f: Option<Staged>,
-    rhs_solve: RhsSolve,
+    /// `rhs` through the n-ary stage, when it is a program and a function needs it.
+    staged_rhs: Option<Staged>,
     /// The functions that call another for a block ([`embedding`]).
     embeds: Vec<FnKind>,
 }
@@ -338,10 +356,18 @@ fn function(
             let mv = lower_mass_times_v(ctx, sig, o, obs)?;
             Some(jacobian(&mv, &env.x, kind.name(), obs))
         }
-        FnKind::Rhs => match env.rhs_solve {
-            RhsSolve::Ldlt => Some(lower_rhs(ctx, sig, o, obs)?),
-            RhsSolve::Lu | RhsSolve::LdltKernel => None,
-        },
+        FnKind::Rhs => env.staged_rhs.as_ref().map(|(p, s)| {
+            let (p, s) = (p.clone(), s.clone());
+            ir::optimize_binary(p, s, obs)
+        }),
+        FnKind::RhsJacobianX => env
+            .staged_rhs
+            .as_ref()
+            .map(|st| jacobian(st, &env.x, kind.name(), obs)),
+        FnKind::RhsJacobianR => env
+            .staged_rhs
+            .as_ref()
+            .map(|st| jacobian(st, &env.r, kind.name(), obs)),
         FnKind::TotalEnergy => match &o.total_energy {
             Some(e) => one(e, obs)?,
             None => None,
@@ -419,7 +445,7 @@ fn check_inputs(kind: FnKind, p: &Program, names: &InputNames<'_>) -> Result<(),
 /// With the joint `M_full + F_full` program of the op-count report
 /// ([`CompiledModel::joint_full`]).
 pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledModel, CodegenError> {
-    compile_with(ctx, eom, &FnKind::ALL, None, true)
+    compile_with(ctx, eom, &FnKind::ALL, None, true, None)
 }
 
 /// Compile only the functions in `kinds`; [`CompiledModel::function`] is `None` for the
@@ -431,7 +457,38 @@ pub fn compile_only(
     eom: &EquationsOfMotion,
     kinds: &[FnKind],
 ) -> Result<CompiledModel, CodegenError> {
-    compile_with(ctx, eom, kinds, None, false)
+    compile_with(ctx, eom, kinds, None, false, None)
+}
+
+/// [`compile_only`] with `rhs` solved by `solve` instead of the size rule of
+/// [`RhsSolve`] (tests compare the order-n and the dense `rhs` of one model). An error if
+/// the model cannot be solved so: [`RhsSolve::OrderN`] without an order-n `u̇`, a symmetric
+/// solve of an unsymmetric or constrained `M_full`, the loop without `M_full = diag(I, M)`.
+pub fn compile_only_with_rhs(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    kinds: &[FnKind],
+    solve: RhsSolve,
+) -> Result<CompiledModel, CodegenError> {
+    let o = derive_outputs(ctx, eom)?;
+    let natural = rhs_solve(ctx, &o);
+    let ok = match solve {
+        RhsSolve::OrderN => o.order_n_rhs.is_some() && natural != RhsSolve::Lu,
+        RhsSolve::Lu => true,
+        RhsSolve::Ldlt => natural != RhsSolve::Lu,
+        RhsSolve::LdltKernel => {
+            natural == RhsSolve::LdltKernel
+                || (natural != RhsSolve::Lu && diag_i_m(ctx, &o))
+        }
+    };
+    if !ok {
+        return Err(CodegenError::Invalid(format!(
+            "`rhs` of `{}` cannot be solved as {}",
+            eom.name,
+            solve.name()
+        )));
+    }
+    compile_with(ctx, eom, kinds, None, false, Some(solve))
 }
 
 /// [`compile_only`] with the joint report program (as [`compile`]), showing every
@@ -444,7 +501,7 @@ pub fn compile_observed(
     kinds: &[FnKind],
     observe: &mut dyn FnMut(FnKind, &'static str, &Program),
 ) -> Result<CompiledModel, CodegenError> {
-    compile_with(ctx, eom, kinds, Some(observe), true)
+    compile_with(ctx, eom, kinds, Some(observe), true, None)
 }
 
 /// Sees every intermediate program of every function ([`compile_observed`]).
@@ -459,6 +516,7 @@ fn compile_with(
     kinds: &[FnKind],
     observe: Option<FnObserver<'_>>,
     with_joint: bool,
+    solve: Option<RhsSolve>,
 ) -> Result<CompiledModel, CodegenError> {
     check_model_name(&eom.name)?;
     let o = derive_outputs(ctx, eom)?;
@@ -493,7 +551,7 @@ fn compile_with(
     }
     let sig = Signature::of(&o);
     let ctx = &*ctx;
-    let rhs_solve = rhs_solve(ctx, &o);
+    let rhs_solve = solve.unwrap_or_else(|| rhs_solve(ctx, &o));
     // A function evaluated at the rate `rhs` gives runs `rhs` and the other's program.
     let rates: Vec<FnKind> = kinds
         .iter()
@@ -546,17 +604,27 @@ fn compile_with(
         )?),
         false => None,
     };
+    let rhs_program = matches!(rhs_solve, RhsSolve::Ldlt | RhsSolve::OrderN);
+    let needs_rhs = [FnKind::Rhs, FnKind::RhsJacobianX, FnKind::RhsJacobianR]
+        .iter()
+        .any(|k| kinds.contains(k));
+    let staged_rhs = match rhs_program && needs_rhs {
+        true => Some(lower_rhs(ctx, &sig, &o, rhs_solve, &mut |s, p| {
+            observe(FnKind::Rhs, s, p)
+        })?),
+        false => None,
+    };
     let env = Env {
         ctx,
         sig: &sig,
         o: &o,
+        staged_rhs,
         x: (0..o.q.len())
             .map(Var::Q)
             .chain((0..o.u.len()).map(Var::U))
             .collect(),
         r: (0..o.r.len()).map(Var::R).collect(),
         staged_f,
-        rhs_solve,
         embeds,
     };
     let wanted: Vec<FnKind> = FnKind::ALL

@@ -112,6 +112,7 @@ impl CompiledModel {
             Presence::Energy => self.function(kind).is_some(),
             Presence::Points => !self.visual_points.is_empty(),
             Presence::Constraints => self.constraints.is_some(),
+            Presence::RhsProgram => self.function(kind).is_some(),
         }
     }
 
@@ -241,6 +242,7 @@ impl CompiledModel {
         use std::fmt::Write as _;
         let mut s = String::new();
         let _ = writeln!(s, "model {}", self.name);
+        let _ = writeln!(s, "rhs solve: {}", self.rhs_solve.name());
         let all = self
             .functions
             .iter()

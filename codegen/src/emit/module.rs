@@ -64,7 +64,7 @@ fn solvers(model: &CompiledModel, math: Math) -> Result<TokenStream, CodegenErro
     let mut items = Vec::new();
     let doc = doc_of(model, FnKind::Rhs);
     match model.rhs_solve {
-        RhsSolve::Ldlt => {}
+        RhsSolve::Ldlt | RhsSolve::OrderN => {}
         RhsSolve::Lu => {
             let kernel = kernel(crate::ir::lu::SOURCE, "lu_solve")?;
             items.push(quote! {

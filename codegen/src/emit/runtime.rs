@@ -16,7 +16,11 @@ use quote::{format_ident, quote};
 fn is_system_method(kind: FnKind) -> bool {
     !matches!(
         kind,
-        FnKind::MassMatrix | FnKind::Forcing | FnKind::TotalEnergy
+        FnKind::MassMatrix
+            | FnKind::Forcing
+            | FnKind::TotalEnergy
+            | FnKind::RhsJacobianX
+            | FnKind::RhsJacobianR
     )
 }
 

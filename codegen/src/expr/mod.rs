@@ -262,6 +262,12 @@ impl Context {
         id
     }
 
+    /// Forget the first error (after a speculative construction whose result is dropped,
+    /// e.g. the order-n recursion of a model it does not apply to).
+    pub(crate) fn clear_error(&mut self) {
+        self.error = None;
+    }
+
     fn poison(&mut self, err: ExprError) -> ExprId {
         if self.error.is_none() {
             self.error = Some(err);

@@ -27,12 +27,27 @@ struct Term {
     factors: Vec<(Val, i32)>,
 }
 
+/// The term `c · t`, its factors merged by base: a rebuilt program can map two distinct
+/// old operands of one product to the same new value, and dividing a base out must then
+/// take its exponent once, not from each copy.
 fn term_of(b: &Builder, t: Val, c: f64) -> Term {
     match b.inst(t) {
-        Inst::Prod { coeff, factors } => Term {
-            coeff: c * coeff.0,
-            factors: factors.clone(),
-        },
+        Inst::Prod { coeff, factors } => {
+            let mut fs = factors.clone();
+            fs.sort_unstable_by_key(|f| f.0);
+            let mut merged: Vec<(Val, i32)> = Vec::with_capacity(fs.len());
+            for (v, k) in fs {
+                match merged.last_mut() {
+                    Some(last) if last.0 == v => last.1 += k,
+                    _ => merged.push((v, k)),
+                }
+            }
+            merged.retain(|f| f.1 != 0);
+            Term {
+                coeff: c * coeff.0,
+                factors: merged,
+            }
+        }
         _ => Term {
             coeff: c,
             factors: vec![(t, 1)],

@@ -48,6 +48,10 @@ pub struct EquationsOfMotion {
     /// takes from the solved dynamics); no coordinate rates (substitute `q̇(q, u)`). The
     /// energies are appended by code generation when [`EquationsOfMotion::energy`] is known.
     pub outputs: Vec<(String, ExprId)>,
+    /// `u̇(q, u, r, t)` by the articulated-body algorithm (column, length `nu`), when the
+    /// model is a kinematic tree whose speeds are joint rates and has no constraints:
+    /// equal to `M⁻¹ f`, in `O(n)` operations. `None`: only the dense path.
+    pub order_n: Option<Matrix>,
 }
 
 /// The constraints of a model with dependent coordinates and speeds (MODEL_FORMAT.md): the

@@ -22,6 +22,7 @@ mod eom;
 mod error;
 mod ids;
 mod kane;
+mod order_n;
 pub mod linsolve;
 pub mod mat3;
 mod orient;

@@ -8,7 +8,7 @@
 //!   point from which every drawn point has a position).
 
 use super::lower::Built;
-use crate::expr::{Context, ExprId};
+use crate::expr::{Context, ExprId, Matrix};
 use crate::mechanics::{
     EquationsOfMotion, FrameId, KanesMethod, MechanicsError, PointId, World, constraint_forces,
     kinetic_energy,
@@ -108,6 +108,7 @@ pub(crate) fn derive(
         constraints: eq.constraints,
         points,
         outputs,
+        order_n: eq.order_n.map(Matrix::column),
     })
 }
 

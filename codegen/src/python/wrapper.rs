@@ -54,6 +54,7 @@ fn has_dim(model: &CompiledModel, d: Dim) -> bool {
         Presence::Always | Presence::Energy => true,
         Presence::Points => model.has(FnKind::PointPositions),
         Presence::Constraints => model.constraints.is_some(),
+        Presence::RhsProgram => true,
     }
 }
 

@@ -185,5 +185,6 @@ pub fn equations(
         constraints: Constraints::default(),
         points: Vec::new(),
         outputs: Vec::new(),
+        order_n: None,
     })
 }

@@ -131,6 +131,7 @@ pub fn hand_cart_pendulum(ctx: &mut Context, n: usize) -> EquationsOfMotion {
         constraints: Default::default(),
         points: Vec::new(),
         outputs: Vec::new(),
+        order_n: None,
     }
 }
 

@@ -21,24 +21,24 @@ use crate::expr::hash::FxHashMap;
 use crate::expr::{Context, ExprId};
 
 /// Velocity-level data of one body after the kinematic substitution.
-pub(super) struct BodyKinematics {
-    pub mass: ExprId,
+pub(in crate::mechanics) struct BodyKinematics {
+    pub(in crate::mechanics) mass: ExprId,
     /// Partial velocities of the mass centre, one per speed.
-    pub partial_v: Vec<Vector>,
+    pub(in crate::mechanics) partial_v: Vec<Vector>,
     /// Acceleration of the mass centre with `u̇ = 0`.
-    pub acc0: Vector,
+    pub(in crate::mechanics) acc0: Vector,
     /// Rigid bodies: the rotational part.
-    pub rot: Option<Rotational>,
+    pub(in crate::mechanics) rot: Option<Rotational>,
 }
 
 /// The rotational part of a rigid body, in the inertia's frame.
-pub(super) struct Rotational {
+pub(in crate::mechanics) struct Rotational {
     /// The central inertia matrix.
-    pub inertia: Mat3,
+    pub(in crate::mechanics) inertia: Mat3,
     /// Partial angular velocities, one per speed.
-    pub partial_w: Vec<Vec3>,
+    pub(in crate::mechanics) partial_w: Vec<Vec3>,
     /// `(ᴮd/dt I)·ω + I·α⁰ + ω × (I·ω)`.
-    pub torque0: Vec3,
+    pub(in crate::mechanics) torque0: Vec3,
 }
 
 /// The central inertia of `rb` as a matrix in `rb.inertia.frame`: the parallel-axis theorem

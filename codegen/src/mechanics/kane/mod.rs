@@ -33,6 +33,7 @@ mod energy;
 mod kinematics;
 
 pub use auxiliary::constraint_forces;
+pub(in crate::mechanics) use bodies::BodyKinematics;
 pub use bodies::central_inertia;
 pub use collect::collect_linear;
 pub use energy::kinetic_energy;
@@ -47,7 +48,7 @@ use super::vector::Vector;
 use super::world::World;
 use crate::expr::hash::{FxHashMap, FxHashSet};
 use crate::expr::{Context, ExprId, Matrix, Node};
-use bodies::{BodyKinematics, body_kinematics};
+use bodies::body_kinematics;
 use collect::{collect_pairs, push_weighted};
 use kinematics::{dot_of, solve_kinematics};
 
@@ -85,6 +86,9 @@ pub struct KaneEquations {
     pub kindiff: Vec<(ExprId, ExprId)>,
     /// The configuration and velocity-level constraints.
     pub constraints: Constraints,
+    /// `u̇` by the articulated-body algorithm when the system is a tree of joint rates
+    /// without constraints ([`super::order_n`]), else `None`.
+    pub order_n: Option<Vec<ExprId>>,
 }
 
 impl KanesMethod {
@@ -184,6 +188,10 @@ impl KanesMethod {
             .collect();
         let fr = active_forces(ctx, world, n, loads, &u, kd_map, &masses)?;
         let (mm, nonmm) = inertia_forces(ctx, world, &kins, nu, &masses)?;
+        let order_n = match self.u_dep.is_empty() && self.q_dep.is_empty() {
+            true => order_n_guarded(ctx, world, n, bodies, &kins, &fr),
+            false => None,
+        };
 
         // ---- assemble M u̇ = f ----
         let p = self.u_ind.len();
@@ -273,8 +281,30 @@ impl KanesMethod {
                 configuration: self.f_c.clone(),
                 velocity: f_v,
             },
+            order_n,
         })
     }
+}
+
+/// [`super::order_n::accelerations`], which never fails the derivation: an expression
+/// error inside it (a division by a structural zero) gives `None` and is forgotten.
+fn order_n_guarded(
+    ctx: &mut Context,
+    world: &mut World,
+    n: FrameId,
+    bodies: &[Body],
+    kins: &[BodyKinematics],
+    fr: &[ExprId],
+) -> Option<Vec<ExprId>> {
+    if ctx.check().is_err() {
+        return None;
+    }
+    let out = super::order_n::accelerations(ctx, world, n, bodies, kins, fr);
+    if ctx.check().is_err() {
+        ctx.clear_error();
+        return None;
+    }
+    out
 }
 
 /// `Fᵣ = Σ_loads vᵣ·F + ωᵣ·T` for every speed, collected in the masses.
