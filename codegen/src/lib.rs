@@ -28,7 +28,10 @@ pub mod systems;
 pub mod write;
 
 pub use build::{Build, from_model_file};
-pub use compile::{CompiledModel, FnKind, compile, compile_observed, compile_only};
+pub use compile::{
+    CompiledModel, FnKind, RhsChoice, compile, compile_observed, compile_only,
+    compile_only_choosing,
+};
 pub use crate_writer::{CrateOptions, RuntimeDependency, write_crate, write_crate_from_equations};
 pub use emit::{EmitOptions, RuntimeImpl, Target, emit};
 pub use error::CodegenError;

@@ -271,9 +271,8 @@ fn order_n_rhs(ctx: &Context, eom: &EquationsOfMotion) -> Option<Matrix> {
     let udot = eom.order_n.as_ref()?;
     let (nq, nu) = (eom.q.len(), eom.u.len());
     let m = &eom.mass_matrix_full;
-    let upper_identity = (0..nq).all(|i| {
-        (0..nq + nu).all(|j| m.get(i, j) == if i == j { ctx.one() } else { ctx.zero() })
-    });
+    let upper_identity = (0..nq)
+        .all(|i| (0..nq + nu).all(|j| m.get(i, j) == if i == j { ctx.one() } else { ctx.zero() }));
     let lower_free = (nq..nq + nu).all(|i| (0..nq).all(|j| ctx.is_zero(m.get(i, j))));
     if !eom.constraints.is_empty() || !upper_identity || !lower_free || udot.rows != nu {
         return None;

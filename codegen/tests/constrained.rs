@@ -132,7 +132,12 @@ fn the_contract_has_the_constraint_and_point_functions() {
     assert_eq!(m.constraints, Some((1, 1)));
     assert_eq!(m.visual_points, ["pivot", "bob"]);
     for k in FnKind::ALL {
-        assert_eq!(m.has(k), k != FnKind::TotalEnergy, "{}", k.name());
+        // `rhs` by LU is a numeric solve, not a program: no `rhs` Jacobians.
+        let absent = matches!(
+            k,
+            FnKind::TotalEnergy | FnKind::RhsJacobianX | FnKind::RhsJacobianR
+        );
+        assert_eq!(m.has(k), !absent, "{}", k.name());
     }
     let s = m.sizes();
     assert_eq!(

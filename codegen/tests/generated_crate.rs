@@ -93,6 +93,8 @@ macro_rules! dump {{
         println!("forcing_full_jacobian_r {{:?}}", m::forcing_full_jacobian_r(&X, &R, 0.0, &p).concat());
         println!("mass_matrix_full_times_jacobian_x {{:?}}", m::mass_matrix_full_times_jacobian_x(&X, &V, &p).concat());
         println!("rhs {{:?}}", m::rhs(0.0, &X, &R, &p));
+        println!("rhs_jacobian_x {{:?}}", m::rhs_jacobian_x(0.0, &X, &R, &p).concat());
+        println!("rhs_jacobian_r {{:?}}", m::rhs_jacobian_r(0.0, &X, &R, &p).concat());
         println!("total_energy {{:?}}", [m::total_energy(&X, &p)]);
     }}}};
 }}
@@ -114,16 +116,17 @@ fn main() {{
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines.len(), 18);
+    assert_eq!(lines.len(), 22);
     let p = plain.default_parameters.clone();
     for (k, m) in [(0, &plain), (1, &chunked)] {
-        // The nine functions the client dumps, in its order (the cart pendulum has no
-        // constraints and no drawn points).
-        for (i, kind) in FnKind::ALL[..9].iter().enumerate() {
+        // The eleven functions the client dumps, in its order (the cart pendulum has no
+        // constraints and no drawn points): `rhs` and its Jacobians by the order-n path.
+        assert_eq!(m.rhs_solve, pydy_codegen::compile::RhsSolve::OrderN);
+        for (i, kind) in FnKind::ALL[..11].iter().enumerate() {
             let want = m.eval(*kind, &X, &R, 0.0, &p, &V).unwrap();
             let want = format!("{} {:?}", kind.name(), want);
             assert_eq!(
-                lines[k * 9 + i],
+                lines[k * 11 + i],
                 want,
                 "compiled vs interpreted {}",
                 kind.name()
@@ -332,7 +335,16 @@ fn build_from_model_files() {
 fn large_model_rhs_by_the_ldlt_loop_matches_the_interpreter() {
     use pydy_codegen::compile::RhsSolve;
     let n = 30;
-    let m = model(n, "cart_pendulum_30");
+    let mut ctx = Context::new();
+    let mut eom = pydy_codegen::systems::cart_pendulum(&mut ctx, n).unwrap();
+    eom.name = "cart_pendulum_30".to_string();
+    let m = pydy_codegen::compile::compile_only_with_rhs(
+        &mut ctx,
+        &eom,
+        &FnKind::ALL,
+        RhsSolve::LdltKernel,
+    )
+    .unwrap();
     assert_eq!(m.rhs_solve, RhsSolve::LdltKernel);
     assert!(
         m.function(FnKind::Rhs).is_none(),

@@ -145,7 +145,10 @@ fn every_pass_preserves_values() {
                     | FnKind::ConfigurationConstraintsJacobianQ
                     | FnKind::VelocityConstraints
                     | FnKind::VelocityConstraintsJacobianQ
-                    | FnKind::VelocityConstraintsJacobianU => continue,
+                    | FnKind::VelocityConstraintsJacobianU
+                    // Checked against differences and the dense identity in order_n.rs.
+                    | FnKind::RhsJacobianX
+                    | FnKind::RhsJacobianR => continue,
                 };
                 // The first stages of `mass_matrix_full_times_jacobian_x` are `M_full v`,
                 // before it is differentiated: checked against `M_full · v`.

@@ -122,7 +122,10 @@ fn shipped_tree_models_order_n_equals_dense() {
         "double_pendulum_spring_damper",
         "joints_double_pendulum",
     ] {
-        assert!(trees.iter().any(|t| t == must), "{must} is a tree: {trees:?}");
+        assert!(
+            trees.iter().any(|t| t == must),
+            "{must} is a tree: {trees:?}"
+        );
     }
 }
 
@@ -200,9 +203,15 @@ fn check_jacobians(m: &CompiledModel, what: &str) {
                 .fold(0.0f64, |e, (x, y)| e.max((x - y).abs() / scale))
         };
         let e = fd_err(&jx, &fd_x);
-        assert!(e < 1e-7, "{what}: rhs_jacobian_x vs central differences {e:e}");
+        assert!(
+            e < 1e-7,
+            "{what}: rhs_jacobian_x vs central differences {e:e}"
+        );
         let e = fd_err(&jr, &fd_r);
-        assert!(e < 1e-7, "{what}: rhs_jacobian_r vs central differences {e:e}");
+        assert!(
+            e < 1e-7,
+            "{what}: rhs_jacobian_r vs central differences {e:e}"
+        );
         // The dense identity.
         let mfull = ev(FnKind::MassMatrixFull, &x, &r, &[]);
         let dfx = ev(FnKind::ForcingFullJacobianX, &x, &r, &[]);
@@ -212,7 +221,10 @@ fn check_jacobians(m: &CompiledModel, what: &str) {
         let want_x = solve(nx, mfull.clone(), rhs_x, nx);
         let want_r = solve(nx, mfull, dfr, nr);
         let e = fd_err(&jx, &want_x);
-        assert!(e < 1e-10, "{what}: rhs_jacobian_x vs M_full⁻¹(∂F − ∂(Mv)) {e:e}");
+        assert!(
+            e < 1e-10,
+            "{what}: rhs_jacobian_x vs M_full⁻¹(∂F − ∂(Mv)) {e:e}"
+        );
         let e = fd_err(&jr, &want_r);
         assert!(e < 1e-10, "{what}: rhs_jacobian_r vs M_full⁻¹ ∂F/∂r {e:e}");
     }
@@ -243,13 +255,21 @@ fn rhs_jacobians_match_differences_and_the_dense_identity() {
         assert_eq!(m.rhs_solve, solve);
         check_jacobians(&m, &format!("seed n = {n}, {}", solve.name()));
     }
-    for stem in ["joints_double_pendulum", "double_pendulum_spring_damper", "joints_chaos_pendulum"] {
+    for stem in [
+        "joints_double_pendulum",
+        "double_pendulum_spring_damper",
+        "joints_chaos_pendulum",
+    ] {
         let model = Model::from_file(root().join(format!("models/{stem}.toml"))).unwrap();
         let mut ctx = Context::new();
         let eom = model.derive(&mut ctx).unwrap();
         for solve in [RhsSolve::OrderN, RhsSolve::Ldlt] {
             let Ok(m) = compile_only_with_rhs(&mut ctx, &eom, JACOBIAN_CHECK, solve) else {
-                assert_eq!(solve, RhsSolve::OrderN, "{stem}: the dense rhs always compiles");
+                assert_eq!(
+                    solve,
+                    RhsSolve::OrderN,
+                    "{stem}: the dense rhs always compiles"
+                );
                 continue;
             };
             check_jacobians(&m, &format!("{stem}, {}", solve.name()));

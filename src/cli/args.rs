@@ -127,6 +127,23 @@ pub struct GenerateArgs {
     /// Example: `pydy-gen --links 2 --python -o cp2py`.
     #[arg(long, conflicts_with = "no_std")]
     pub python: bool,
+    /// How `rhs` computes `ẋ`: `order-n` (the articulated-body algorithm, for kinematic
+    /// trees whose speeds are joint rates), `dense` (solve `M_full ẋ = F_full`), or `auto`
+    /// (order-n for trees, the default). Example: `pydy-gen --links 50 --rhs dense`.
+    #[arg(long, value_enum, default_value_t = RhsArg::Auto)]
+    pub rhs: RhsArg,
+}
+
+/// `--rhs`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RhsArg {
+    /// Order-n for trees above the measured crossover, else dense.
+    Auto,
+    /// Always solve `M_full ẋ = F_full`.
+    Dense,
+    /// The articulated-body algorithm (an error if the model is not a tree).
+    #[value(name = "order-n")]
+    OrderN,
 }
 
 #[derive(Subcommand, Debug, Clone)]

@@ -3,15 +3,15 @@
 //! [`pydy_codegen::write_crate`]; with `--python`, a Python extension crate (also
 //! pyproject.toml and src/model.rs) with [`pydy_codegen::write_python_crate`].
 
-use super::args::{GenerateArgs, Global, Source};
+use super::args::{GenerateArgs, Global, RhsArg, Source};
 use super::error::input;
 use super::output::shown;
 use super::source;
 use super::ui::Ui;
 use pydy_codegen::crate_writer::{MARKER, is_generated_crate};
 use pydy_codegen::{
-    CodegenError, CrateOptions, FnKind, PythonOptions, compile_only, write_crate,
-    write_python_crate,
+    CodegenError, CrateOptions, FnKind, PythonOptions, RhsChoice, compile_only_choosing,
+    write_crate, write_python_crate,
 };
 use std::path::PathBuf;
 
@@ -51,8 +51,20 @@ pub fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     }
     let (mut ctx, eom) = source::derive(&model, ui)?;
     // Every function of the crate, without the op-count report's joint program.
-    let compiled = compile_only(&mut ctx, &eom, &FnKind::ALL)
-        .map_err(|e| anyhow::anyhow!("cannot generate code for {}: {e}", model.name))?;
+    let choice = match a.rhs {
+        RhsArg::Auto => RhsChoice::Auto,
+        RhsArg::Dense => RhsChoice::Dense,
+        RhsArg::OrderN => RhsChoice::OrderN,
+    };
+    let compiled =
+        compile_only_choosing(&mut ctx, &eom, &FnKind::ALL, choice).map_err(|e| {
+            match (choice, e) {
+                (RhsChoice::OrderN, CodegenError::Invalid(why)) => {
+                    input(format!("--rhs order-n: {why}"))
+                }
+                (_, e) => anyhow::anyhow!("cannot generate code for {}: {e}", model.name),
+            }
+        })?;
     ui.detail("compiled to IR");
     let written = if a.python {
         let options = PythonOptions { force: a.force };

@@ -195,11 +195,19 @@ fn rhs_solve(ctx: &Context, o: &Outputs) -> RhsSolve {
     if o.constraints.is_some() || !symmetric(&o.mass_matrix_full) {
         return RhsSolve::Lu;
     }
-    let nu = o.u.len();
-    if o.order_n_rhs.is_some() && nu >= ORDER_N_MIN_SPEEDS {
+    if o.order_n_rhs.is_some() && o.u.len() >= ORDER_N_MIN_SPEEDS {
         return RhsSolve::OrderN;
     }
-    if diag_i_m(ctx, o) && nu >= LDLT_KERNEL_MIN_SPEEDS {
+    dense_solve(ctx, o)
+}
+
+/// The dense solve: LU unless `M_full` is symmetric, the loop from
+/// [`LDLT_KERNEL_MIN_SPEEDS`] speeds when `M_full = diag(I, M)`, else written out.
+fn dense_solve(ctx: &Context, o: &Outputs) -> RhsSolve {
+    if o.constraints.is_some() || !symmetric(&o.mass_matrix_full) {
+        return RhsSolve::Lu;
+    }
+    if diag_i_m(ctx, o) && o.u.len() >= LDLT_KERNEL_MIN_SPEEDS {
         RhsSolve::LdltKernel
     } else {
         RhsSolve::Ldlt
@@ -460,6 +468,36 @@ pub fn compile_only(
     compile_with(ctx, eom, kinds, None, false, None)
 }
 
+/// Which `rhs` a caller asks for (`pydy-gen --rhs`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum RhsChoice {
+    /// By the size rule ([`ORDER_N_MIN_SPEEDS`]).
+    #[default]
+    Auto,
+    /// The dense path, whatever the size.
+    Dense,
+    /// The order-n path (an error if the model is not a tree of joint rates).
+    OrderN,
+}
+
+/// [`compile_only`] with the `rhs` of `choice`.
+pub fn compile_only_choosing(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    kinds: &[FnKind],
+    choice: RhsChoice,
+) -> Result<CompiledModel, CodegenError> {
+    let solve = match choice {
+        RhsChoice::Auto => return compile_only(ctx, eom, kinds),
+        RhsChoice::OrderN => RhsSolve::OrderN,
+        RhsChoice::Dense => {
+            let o = derive_outputs(ctx, eom)?;
+            dense_solve(ctx, &o)
+        }
+    };
+    compile_only_with_rhs(ctx, eom, kinds, solve)
+}
+
 /// [`compile_only`] with `rhs` solved by `solve` instead of the size rule of
 /// [`RhsSolve`] (tests compare the order-n and the dense `rhs` of one model). An error if
 /// the model cannot be solved so: [`RhsSolve::OrderN`] without an order-n `u̇`, a symmetric
@@ -473,12 +511,18 @@ pub fn compile_only_with_rhs(
     let o = derive_outputs(ctx, eom)?;
     let natural = rhs_solve(ctx, &o);
     let ok = match solve {
-        RhsSolve::OrderN => o.order_n_rhs.is_some() && natural != RhsSolve::Lu,
+        RhsSolve::OrderN if o.order_n_rhs.is_none() => {
+            return Err(CodegenError::Invalid(format!(
+                "`{}` is not a kinematic tree whose speeds are joint rates (or it has \
+                 constraints): no order-n rhs",
+                eom.name
+            )));
+        }
+        RhsSolve::OrderN => natural != RhsSolve::Lu,
         RhsSolve::Lu => true,
         RhsSolve::Ldlt => natural != RhsSolve::Lu,
         RhsSolve::LdltKernel => {
-            natural == RhsSolve::LdltKernel
-                || (natural != RhsSolve::Lu && diag_i_m(ctx, &o))
+            natural == RhsSolve::LdltKernel || (natural != RhsSolve::Lu && diag_i_m(ctx, &o))
         }
     };
     if !ok {

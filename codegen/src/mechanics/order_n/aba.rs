@@ -151,13 +151,7 @@ fn articulate(
     for (ui, &gi) in u.iter().zip(&g) {
         pa_out = axpy(ctx, &pa_out, gi, ui);
     }
-    let joint = Joint {
-        s,
-        u,
-        l,
-        diag,
-        rhs,
-    };
+    let joint = Joint { s, u, l, diag, rhs };
     Some((joint, ia_out, pa_out))
 }
 

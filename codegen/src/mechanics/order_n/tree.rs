@@ -98,7 +98,8 @@ pub fn detect(
             }
             for &j in parent_set {
                 let moved = motion(ctx, shift[b], &bodies[p].partial[j]);
-                let d: SVec = [0, 1, 2, 3, 4, 5].map(|i| ctx.sub(bodies[b].partial[j][i], moved[i]));
+                let d: SVec =
+                    [0, 1, 2, 3, 4, 5].map(|i| ctx.sub(bodies[b].partial[j][i], moved[i]));
                 if is_zero_vec(ctx, &d) {
                     continue;
                 }
