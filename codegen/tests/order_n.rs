@@ -276,3 +276,41 @@ fn rhs_jacobians_match_differences_and_the_dense_identity() {
         }
     }
 }
+
+/// The held-back collar (`tests/data/known_issues`): its `forcing_full_jacobian_x` was
+/// wrong because `factor` divided a base out of both copies of a product's repeated factor
+/// (two operands a rebuild had mapped to one value). Now it matches central differences of
+/// `forcing_full` (tolerance as for the `rhs` Jacobians above), and `rhs_jacobian_x` too.
+#[test]
+fn collar_jacobian_matches_differences() {
+    let path = root().join("tests/data/known_issues/joints_cylindrical_collar.toml");
+    let model = Model::from_file(path).unwrap();
+    let mut ctx = Context::new();
+    let eom = model.derive(&mut ctx).unwrap();
+    let kinds = [FnKind::ForcingFull, FnKind::ForcingFullJacobianX];
+    let m = pydy_codegen::compile_only(&mut ctx, &eom, &kinds).unwrap();
+    let p = m.default_parameters.clone();
+    let nx = m.nx();
+    let mut g = Lcg(5);
+    for _ in 0..3 {
+        let (x, r) = state(&m, &mut g);
+        let ev = |k: FnKind, x: &[f64]| m.eval(k, x, &r, 0.0, &p, &[]).unwrap();
+        let j = ev(FnKind::ForcingFullJacobianX, &x);
+        let mut worst = 0.0f64;
+        let scale = j.iter().fold(1.0f64, |s, v| s.max(v.abs()));
+        for c in 0..nx {
+            let h = 1e-6 * x[c].abs().max(1.0);
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[c] += h;
+            xm[c] -= h;
+            let (fp, fm) = (ev(FnKind::ForcingFull, &xp), ev(FnKind::ForcingFull, &xm));
+            for i in 0..nx {
+                let fd = (fp[i] - fm[i]) / (2.0 * h);
+                worst = worst.max((j[i * nx + c] - fd).abs() / scale);
+            }
+        }
+        assert!(worst < 1e-7, "collar: forcing_full_jacobian_x vs differences {worst:e}");
+    }
+    let m = compile_only_with_rhs(&mut ctx, &eom, JACOBIAN_CHECK, RhsSolve::Ldlt).unwrap();
+    check_jacobians(&m, "collar, dense");
+}
