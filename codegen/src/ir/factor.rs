@@ -27,27 +27,12 @@ struct Term {
     factors: Vec<(Val, i32)>,
 }
 
-/// The term `c · t`, its factors merged by base: a rebuilt program can map two distinct
-/// old operands of one product to the same new value, and dividing a base out must then
-/// take its exponent once, not from each copy.
 fn term_of(b: &Builder, t: Val, c: f64) -> Term {
     match b.inst(t) {
-        Inst::Prod { coeff, factors } => {
-            let mut fs = factors.clone();
-            fs.sort_unstable_by_key(|f| f.0);
-            let mut merged: Vec<(Val, i32)> = Vec::with_capacity(fs.len());
-            for (v, k) in fs {
-                match merged.last_mut() {
-                    Some(last) if last.0 == v => last.1 += k,
-                    _ => merged.push((v, k)),
-                }
-            }
-            merged.retain(|f| f.1 != 0);
-            Term {
-                coeff: c * coeff.0,
-                factors: merged,
-            }
-        }
+        Inst::Prod { coeff, factors } => Term {
+            coeff: c * coeff.0,
+            factors: factors.clone(),
+        },
         _ => Term {
             coeff: c,
             factors: vec![(t, 1)],
@@ -156,10 +141,10 @@ fn factor(b: &mut Builder, constant: f64, mut terms: Vec<Term>, depth: usize) ->
     let quotients: Vec<Term> = with
         .into_iter()
         .map(|mut t| {
-            for f in t.factors.iter_mut() {
-                if f.0 == base {
-                    f.1 -= e;
-                }
+            // A rebuilt product can hold one base twice (two old operands mapped to one
+            // value): `e` was read from the first copy, so only that copy is divided.
+            if let Some(f) = t.factors.iter_mut().find(|f| f.0 == base) {
+                f.1 -= e;
             }
             t.factors.retain(|f| f.1 != 0);
             t
