@@ -87,7 +87,7 @@ pub struct KaneEquations {
     /// The configuration and velocity-level constraints.
     pub constraints: Constraints,
     /// `u̇` by the articulated-body algorithm when the system is a tree of joint rates
-    /// without constraints ([`super::order_n`]), else `None`.
+    /// without constraints (`mechanics::order_n`), else `None`.
     pub order_n: Option<Vec<ExprId>>,
 }
 
