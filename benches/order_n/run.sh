@@ -10,8 +10,12 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$here/../.."
 cd "$root"
-cargo build --release -q --bin pydy-gen
-gen="$root/target/release/pydy-gen"
+# PYDY_GEN=/path/to/pydy-gen uses that binary instead of building one.
+if [ -z "${PYDY_GEN:-}" ]; then
+  cargo build --release -q --bin pydy-gen
+  PYDY_GEN="$root/target/release/pydy-gen"
+fi
+gen="$PYDY_GEN"
 ns=("$@"); [ ${#ns[@]} -gt 0 ] || ns=(5 10 20 50 100)
 dense_max=${DENSE_MAX:-100}
 dir=${BENCH_DIR:-/tmp/pydy_order_n_bench}
@@ -54,7 +58,7 @@ harness = false
 [profile.release]
 codegen-units = 16
 TOML
-printf '%s' "$cases" > "$dir/bench/cases.rs"
+printf '{\n%s}\n' "$cases" > "$dir/bench/cases.rs"
 cat > "$dir/bench/build.rs" <<'RS'
 fn main() {
     let out = std::env::var("OUT_DIR").unwrap();

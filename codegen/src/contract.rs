@@ -521,7 +521,8 @@ pub const LDLT_KERNEL_MIN_SPEEDS: usize = 31;
 
 /// From this many speeds on, a model with an order-n `u̇` (a kinematic tree whose speeds
 /// are joint rates) gets the order-n `rhs` ([`RhsSolve::OrderN`]); below, the dense path.
-/// Measured on the seed (`benches/order_n.rs`, README "The rhs solve").
+/// Measured on the seed (`benches/order_n/run.sh`, README "The rhs solve"): equal within
+/// noise at 6 speeds, order-n faster from 11 on (2× at 21, 7.7× at 51), so always.
 pub const ORDER_N_MIN_SPEEDS: usize = 1;
 
 /// From this many speeds on, `mass_matrix_full` and `forcing_full` call `mass_matrix` and
