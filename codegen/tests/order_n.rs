@@ -309,7 +309,10 @@ fn collar_jacobian_matches_differences() {
                 worst = worst.max((j[i * nx + c] - fd).abs() / scale);
             }
         }
-        assert!(worst < 1e-7, "collar: forcing_full_jacobian_x vs differences {worst:e}");
+        assert!(
+            worst < 1e-7,
+            "collar: forcing_full_jacobian_x vs differences {worst:e}"
+        );
     }
     let m = compile_only_with_rhs(&mut ctx, &eom, JACOBIAN_CHECK, RhsSolve::Ldlt).unwrap();
     check_jacobians(&m, "collar, dense");
