@@ -96,6 +96,7 @@ fn xy_pendulum(ctx: &mut Context, bad_point: bool) -> EquationsOfMotion {
         ],
         frames: Vec::new(),
         outputs: Vec::new(),
+        order_n: None,
     }
 }
 
@@ -133,7 +134,15 @@ fn the_contract_has_the_constraint_and_point_functions() {
     assert_eq!(m.visual_points, ["pivot", "bob"]);
     // No energy (no potential given) and no drawn frames (no shapes): every other function.
     for k in FnKind::ALL {
-        let absent = [FnKind::TotalEnergy, FnKind::FrameOrientations].contains(&k);
+        // `rhs` by LU is a numeric solve, not a program: no `rhs` Jacobians; no energy (no
+        // potential given) and no drawn frames (no shapes).
+        let absent = matches!(
+            k,
+            FnKind::TotalEnergy
+                | FnKind::RhsJacobianX
+                | FnKind::RhsJacobianR
+                | FnKind::FrameOrientations
+        );
         assert_eq!(m.has(k), !absent, "{}", k.name());
     }
     let s = m.sizes();

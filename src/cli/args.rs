@@ -139,6 +139,11 @@ pub struct GenerateArgs {
         conflicts_with = "python"
     )]
     pub functions: Option<FunctionList>,
+    /// How `rhs` computes `ẋ`: `order-n` (the articulated-body algorithm, for kinematic
+    /// trees whose speeds are joint rates), `dense` (solve `M_full ẋ = F_full`), or `auto`
+    /// (order-n for trees, the default). Example: `pydy-gen --links 50 --rhs dense`.
+    #[arg(long, value_enum, default_value_t = RhsArg::Auto)]
+    pub rhs: RhsArg,
 }
 
 /// The functions of `--functions LIST`, in contract order.
@@ -150,6 +155,18 @@ fn parse_function_list(s: &str) -> Result<FunctionList, String> {
     pydy_codegen::subset::parse_functions(s)
         .map(FunctionList)
         .map_err(|e| e.to_string())
+}
+
+/// `--rhs`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RhsArg {
+    /// Order-n for trees above the measured crossover, else dense.
+    Auto,
+    /// Always solve `M_full ẋ = F_full`.
+    Dense,
+    /// The articulated-body algorithm (an error if the model is not a tree).
+    #[value(name = "order-n")]
+    OrderN,
 }
 
 #[derive(Subcommand, Debug, Clone)]

@@ -19,7 +19,9 @@ use crate::outputs::{Outputs, derive_outputs};
 
 mod model;
 
-pub use crate::contract::{Arg, EMBED_MIN_SPEEDS, FnKind, LDLT_KERNEL_MIN_SPEEDS, RhsSolve};
+pub use crate::contract::{
+    Arg, EMBED_MIN_SPEEDS, FnKind, LDLT_KERNEL_MIN_SPEEDS, ORDER_N_MIN_SPEEDS, RhsSolve,
+};
 use crate::contract::{Presence, Sizes};
 pub use model::{CompiledModel, Function, Scratch, Subset};
 
@@ -129,14 +131,21 @@ fn symmetric(m: &Matrix) -> bool {
     (0..m.rows).all(|i| (0..i).all(|j| m.get(i, j) == m.get(j, i)))
 }
 
-/// The `rhs` program: `M_full ẋ = F_full` solved by blocks when `M_full` is block diagonal
-/// (an identity block is a copy), otherwise by one `LDLᵀ` of the whole `M_full`.
+/// The `rhs` program through the n-ary stage: by [`RhsSolve::OrderN`] the order-n `ẋ`
+/// lowered like any output; by [`RhsSolve::Ldlt`] `M_full ẋ = F_full` solved by blocks
+/// when `M_full` is block diagonal (an identity block is a copy), otherwise by one `LDLᵀ`
+/// of the whole `M_full`. Its Jacobians continue from it.
 fn lower_rhs(
     ctx: &Context,
     sig: &Signature,
     o: &Outputs,
+    solve: RhsSolve,
     obs: Observer<'_>,
-) -> Result<(Program, Vec<PassStats>), CodegenError> {
+) -> Result<Staged, CodegenError> {
+    if solve == RhsSolve::OrderN {
+        let m = o.order_n_rhs.as_ref().expect("the order-n rhs");
+        return lower_nary(ctx, sig, m, FnKind::Rhs.name(), obs);
+    }
     let nq = o.q.len();
     let nx = nq + o.u.len();
     let m = &o.mass_matrix_full;
@@ -176,7 +185,7 @@ fn lower_rhs(
         cols: 1,
         data: xdot,
     };
-    Ok(ir::optimize_observed(l.finish(vec![out]), obs))
+    Ok(ir::optimize_nary(l.finish(vec![out]), "lower", obs))
 }
 
 /// How `rhs` solves ([`RhsSolve`]): by LU unless `M_full` is symmetric; by the `L D Lᵀ`
@@ -186,20 +195,36 @@ fn rhs_solve(ctx: &Context, o: &Outputs) -> RhsSolve {
     if o.constraints.is_some() || !symmetric(&o.mass_matrix_full) {
         return RhsSolve::Lu;
     }
+    if o.order_n_rhs.is_some() && o.u.len() >= ORDER_N_MIN_SPEEDS {
+        return RhsSolve::OrderN;
+    }
+    dense_solve(ctx, o)
+}
+
+/// The dense solve: LU unless `M_full` is symmetric, the loop from
+/// [`LDLT_KERNEL_MIN_SPEEDS`] speeds when `M_full = diag(I, M)`, else written out.
+fn dense_solve(ctx: &Context, o: &Outputs) -> RhsSolve {
+    if o.constraints.is_some() || !symmetric(&o.mass_matrix_full) {
+        return RhsSolve::Lu;
+    }
+    if diag_i_m(ctx, o) && o.u.len() >= LDLT_KERNEL_MIN_SPEEDS {
+        RhsSolve::LdltKernel
+    } else {
+        RhsSolve::Ldlt
+    }
+}
+
+/// Is `M_full = diag(I, M)` with `M` the mass matrix's entries, node for node?
+fn diag_i_m(ctx: &Context, o: &Outputs) -> bool {
     let (nq, nu) = (o.q.len(), o.u.len());
     let m = &o.mass_matrix_full;
-    let diag_i_m = (0..nq + nu).all(|i| {
+    (0..nq + nu).all(|i| {
         (0..nq + nu).all(|j| match (i < nq, j < nq) {
             (true, true) => m.get(i, j) == if i == j { ctx.one() } else { ctx.zero() },
             (false, false) => m.get(i, j) == o.mass_matrix.get(i - nq, j - nq),
             _ => ctx.is_zero(m.get(i, j)),
         })
-    });
-    if diag_i_m && nu >= LDLT_KERNEL_MIN_SPEEDS {
-        RhsSolve::LdltKernel
-    } else {
-        RhsSolve::Ldlt
-    }
+    })
 }
 
 /// The sizes of the derived outputs.
@@ -279,7 +304,8 @@ struct Env<'a> {
     x: Vec<Var>,
     r: Vec<Var>,
     staged_f: Option<Staged>,
-    rhs_solve: RhsSolve,
+    /// `rhs` through the n-ary stage, when it is a program and a function needs it.
+    staged_rhs: Option<Staged>,
     /// The functions that call another for a block ([`embedding`]).
     embeds: Vec<FnKind>,
 }
@@ -339,10 +365,18 @@ fn function(
             let mv = lower_mass_times_v(ctx, sig, o, obs)?;
             Some(jacobian(&mv, &env.x, kind.name(), obs))
         }
-        FnKind::Rhs => match env.rhs_solve {
-            RhsSolve::Ldlt => Some(lower_rhs(ctx, sig, o, obs)?),
-            RhsSolve::Lu | RhsSolve::LdltKernel => None,
-        },
+        FnKind::Rhs => env.staged_rhs.as_ref().map(|(p, s)| {
+            let (p, s) = (p.clone(), s.clone());
+            ir::optimize_binary(p, s, obs)
+        }),
+        FnKind::RhsJacobianX => env
+            .staged_rhs
+            .as_ref()
+            .map(|st| jacobian(st, &env.x, kind.name(), obs)),
+        FnKind::RhsJacobianR => env
+            .staged_rhs
+            .as_ref()
+            .map(|st| jacobian(st, &env.r, kind.name(), obs)),
         FnKind::TotalEnergy => match &o.total_energy {
             Some(e) => one(e, obs)?,
             None => None,
@@ -422,7 +456,7 @@ fn check_inputs(kind: FnKind, p: &Program, names: &InputNames<'_>) -> Result<(),
 /// With the joint `M_full + F_full` program of the op-count report
 /// ([`CompiledModel::joint_full`]).
 pub fn compile(ctx: &mut Context, eom: &EquationsOfMotion) -> Result<CompiledModel, CodegenError> {
-    compile_with(ctx, eom, &FnKind::ALL, None, true, false)
+    compile_with(ctx, eom, &FnKind::ALL, None, true, false, None)
 }
 
 /// Compile only the functions in `kinds`; [`CompiledModel::function`] is `None` for the
@@ -434,7 +468,7 @@ pub fn compile_only(
     eom: &EquationsOfMotion,
     kinds: &[FnKind],
 ) -> Result<CompiledModel, CodegenError> {
-    compile_with(ctx, eom, kinds, None, false, false)
+    compile_with(ctx, eom, kinds, None, false, false, None)
 }
 
 /// Compile the subset `kinds` of the contract for a crate or module that has only these
@@ -448,13 +482,31 @@ pub fn compile_subset(
     eom: &EquationsOfMotion,
     kinds: &[FnKind],
 ) -> Result<CompiledModel, CodegenError> {
+    compile_subset_choosing(ctx, eom, kinds, RhsChoice::Auto)
+}
+
+/// [`compile_subset`] with the `rhs` of `choice` (as [`compile_only_choosing`]).
+pub fn compile_subset_choosing(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    kinds: &[FnKind],
+    choice: RhsChoice,
+) -> Result<CompiledModel, CodegenError> {
     if kinds.is_empty() {
         return Err(CodegenError::Subset(format!(
             "the function list is empty; name one or more of: {}",
             crate::subset::all_names()
         )));
     }
-    let model = compile_with(ctx, eom, kinds, None, false, true)?;
+    let solve = match choice {
+        RhsChoice::Auto => None,
+        RhsChoice::OrderN => Some(checked_solve(ctx, eom, RhsSolve::OrderN)?),
+        RhsChoice::Dense => {
+            let o = derive_outputs(ctx, eom)?;
+            Some(dense_solve(ctx, &o))
+        }
+    };
+    let model = compile_with(ctx, eom, kinds, None, false, true, solve)?;
     for &k in kinds {
         if !model.has(k) {
             let why = match k.presence() {
@@ -462,6 +514,10 @@ pub fn compile_subset(
                 Presence::Points => "it draws no points (no `[visual]` points)",
                 Presence::Frames => "it draws no shapes on moving frames (no `[[visual.shapes]]`)",
                 Presence::Constraints => "it has no constraints",
+                Presence::RhsProgram => {
+                    "its `rhs` is a numeric solve (LU or the LDLᵀ loop), not a program to \
+                     differentiate"
+                }
                 Presence::Always => "internal error: a function of every model is missing",
             };
             return Err(CodegenError::Subset(format!(
@@ -474,6 +530,83 @@ pub fn compile_subset(
     Ok(model)
 }
 
+/// Which `rhs` a caller asks for (`pydy-gen --rhs`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum RhsChoice {
+    /// By the size rule ([`ORDER_N_MIN_SPEEDS`]).
+    #[default]
+    Auto,
+    /// The dense path, whatever the size.
+    Dense,
+    /// The order-n path (an error if the model is not a tree of joint rates).
+    OrderN,
+}
+
+/// [`compile_only`] with the `rhs` of `choice`.
+pub fn compile_only_choosing(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    kinds: &[FnKind],
+    choice: RhsChoice,
+) -> Result<CompiledModel, CodegenError> {
+    let solve = match choice {
+        RhsChoice::Auto => return compile_only(ctx, eom, kinds),
+        RhsChoice::OrderN => RhsSolve::OrderN,
+        RhsChoice::Dense => {
+            let o = derive_outputs(ctx, eom)?;
+            dense_solve(ctx, &o)
+        }
+    };
+    compile_only_with_rhs(ctx, eom, kinds, solve)
+}
+
+/// [`compile_only`] with `rhs` solved by `solve` instead of the size rule of
+/// [`RhsSolve`] (tests compare the order-n and the dense `rhs` of one model). An error if
+/// the model cannot be solved so: [`RhsSolve::OrderN`] without an order-n `u̇`, a symmetric
+/// solve of an unsymmetric or constrained `M_full`, the loop without `M_full = diag(I, M)`.
+pub fn compile_only_with_rhs(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    kinds: &[FnKind],
+    solve: RhsSolve,
+) -> Result<CompiledModel, CodegenError> {
+    let solve = checked_solve(ctx, eom, solve)?;
+    compile_with(ctx, eom, kinds, None, false, false, Some(solve))
+}
+
+/// `solve` if the model's `rhs` can be solved so (see [`compile_only_with_rhs`]).
+fn checked_solve(
+    ctx: &mut Context,
+    eom: &EquationsOfMotion,
+    solve: RhsSolve,
+) -> Result<RhsSolve, CodegenError> {
+    let o = derive_outputs(ctx, eom)?;
+    let natural = rhs_solve(ctx, &o);
+    let ok = match solve {
+        RhsSolve::OrderN if o.order_n_rhs.is_none() => {
+            return Err(CodegenError::Invalid(format!(
+                "`{}` is not a kinematic tree whose speeds are joint rates (or it has \
+                 constraints): no order-n rhs",
+                eom.name
+            )));
+        }
+        RhsSolve::OrderN => natural != RhsSolve::Lu,
+        RhsSolve::Lu => true,
+        RhsSolve::Ldlt => natural != RhsSolve::Lu,
+        RhsSolve::LdltKernel => {
+            natural == RhsSolve::LdltKernel || (natural != RhsSolve::Lu && diag_i_m(ctx, &o))
+        }
+    };
+    if !ok {
+        return Err(CodegenError::Invalid(format!(
+            "`rhs` of `{}` cannot be solved as {}",
+            eom.name,
+            solve.name()
+        )));
+    }
+    Ok(solve)
+}
+
 /// [`compile_only`] with the joint report program (as [`compile`]), showing every
 /// intermediate program of every function to `observe` (the function, the stage and the
 /// program after it). The staged `forcing_full` that its
@@ -484,7 +617,7 @@ pub fn compile_observed(
     kinds: &[FnKind],
     observe: &mut dyn FnMut(FnKind, &'static str, &Program),
 ) -> Result<CompiledModel, CodegenError> {
-    compile_with(ctx, eom, kinds, Some(observe), true, false)
+    compile_with(ctx, eom, kinds, Some(observe), true, false, None)
 }
 
 /// Sees every intermediate program of every function ([`compile_observed`]).
@@ -500,6 +633,7 @@ fn compile_with(
     observe: Option<FnObserver<'_>>,
     with_joint: bool,
     as_subset: bool,
+    solve: Option<RhsSolve>,
 ) -> Result<CompiledModel, CodegenError> {
     check_model_name(&eom.name)?;
     let o = derive_outputs(ctx, eom)?;
@@ -534,7 +668,7 @@ fn compile_with(
     }
     let sig = Signature::of(&o);
     let ctx = &*ctx;
-    let rhs_solve = rhs_solve(ctx, &o);
+    let rhs_solve = solve.unwrap_or_else(|| rhs_solve(ctx, &o));
     let asked = kinds;
     // A function evaluated at the rate `rhs` gives runs `rhs` and the other's program
     // (the calls every model's code makes, [`crate::subset::calls`]).
@@ -598,17 +732,27 @@ fn compile_with(
         )?),
         false => None,
     };
+    let rhs_program = matches!(rhs_solve, RhsSolve::Ldlt | RhsSolve::OrderN);
+    let needs_rhs = [FnKind::Rhs, FnKind::RhsJacobianX, FnKind::RhsJacobianR]
+        .iter()
+        .any(|k| kinds.contains(k));
+    let staged_rhs = match rhs_program && needs_rhs {
+        true => Some(lower_rhs(ctx, &sig, &o, rhs_solve, &mut |s, p| {
+            observe(FnKind::Rhs, s, p)
+        })?),
+        false => None,
+    };
     let env = Env {
         ctx,
         sig: &sig,
         o: &o,
+        staged_rhs,
         x: (0..o.q.len())
             .map(Var::Q)
             .chain((0..o.u.len()).map(Var::U))
             .collect(),
         r: (0..o.r.len()).map(Var::R).collect(),
         staged_f,
-        rhs_solve,
         embeds,
     };
     let wanted: Vec<FnKind> = FnKind::ALL

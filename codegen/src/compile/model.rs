@@ -137,6 +137,7 @@ impl CompiledModel {
             Presence::Points => !self.visual_points.is_empty(),
             Presence::Frames => !self.visual_frames.is_empty(),
             Presence::Constraints => self.constraints.is_some(),
+            Presence::RhsProgram => self.function(kind).is_some(),
         }
     }
 
@@ -266,6 +267,7 @@ impl CompiledModel {
         use std::fmt::Write as _;
         let mut s = String::new();
         let _ = writeln!(s, "model {}", self.name);
+        let _ = writeln!(s, "rhs solve: {}", self.rhs_solve.name());
         let all = self
             .functions
             .iter()

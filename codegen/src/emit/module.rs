@@ -66,7 +66,7 @@ fn solvers(model: &CompiledModel, math: Math) -> Result<TokenStream, CodegenErro
     let has_rhs = model.has(FnKind::Rhs);
     match model.rhs_solve {
         _ if !has_rhs => {}
-        RhsSolve::Ldlt => {}
+        RhsSolve::Ldlt | RhsSolve::OrderN => {}
         RhsSolve::Lu => {
             let kernel = kernel(crate::ir::lu::SOURCE, "lu_solve")?;
             items.push(quote! {

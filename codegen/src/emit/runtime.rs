@@ -44,7 +44,11 @@ pub(super) fn check_subset(model: &CompiledModel) -> Result<(), CodegenError> {
 fn is_system_method(kind: FnKind) -> bool {
     !matches!(
         kind,
-        FnKind::MassMatrix | FnKind::Forcing | FnKind::TotalEnergy
+        FnKind::MassMatrix
+            | FnKind::Forcing
+            | FnKind::TotalEnergy
+            | FnKind::RhsJacobianX
+            | FnKind::RhsJacobianR
     )
 }
 

@@ -141,10 +141,10 @@ fn factor(b: &mut Builder, constant: f64, mut terms: Vec<Term>, depth: usize) ->
     let quotients: Vec<Term> = with
         .into_iter()
         .map(|mut t| {
-            for f in t.factors.iter_mut() {
-                if f.0 == base {
-                    f.1 -= e;
-                }
+            // A rebuilt product can hold one base twice (two old operands mapped to one
+            // value): `e` was read from the first copy, so only that copy is divided.
+            if let Some(f) = t.factors.iter_mut().find(|f| f.0 == base) {
+                f.1 -= e;
             }
             t.factors.retain(|f| f.1 != 0);
             t

@@ -24,6 +24,7 @@ mod ids;
 mod kane;
 pub mod linsolve;
 pub mod mat3;
+mod order_n;
 mod orient;
 mod points;
 mod rates;

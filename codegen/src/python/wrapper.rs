@@ -58,6 +58,7 @@ fn has_dim(model: &CompiledModel, d: Dim) -> bool {
         Presence::Points => model.has(FnKind::PointPositions),
         Presence::Frames => model.has(FnKind::FrameOrientations),
         Presence::Constraints => model.constraints.is_some(),
+        Presence::RhsProgram => true,
     }
 }
 

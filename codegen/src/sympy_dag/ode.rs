@@ -186,5 +186,6 @@ pub fn equations(
         points: Vec::new(),
         frames: Vec::new(),
         outputs: Vec::new(),
+        order_n: None,
     })
 }

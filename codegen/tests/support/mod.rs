@@ -132,6 +132,7 @@ pub fn hand_cart_pendulum(ctx: &mut Context, n: usize) -> EquationsOfMotion {
         points: Vec::new(),
         frames: Vec::new(),
         outputs: Vec::new(),
+        order_n: None,
     }
 }
 
