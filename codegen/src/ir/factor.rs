@@ -17,6 +17,7 @@
 //! the constant `c` (the diagonal of the cart pendulum's mass matrix is `lᵢ² Sᵢ (sin² + cos²)`);
 //! in `f64` that differs from the unsimplified value by rounding only.
 
+use super::repeated::merge_factors;
 use super::{Builder, F64, Inst, Program, Val, rebuild};
 use crate::expr::Func;
 
@@ -27,11 +28,17 @@ struct Term {
     factors: Vec<(Val, i32)>,
 }
 
+/// `t` as a term; a base named twice in a product is merged first (the invariant of
+/// [`super::repeated`]: dividing `b` out of `b·x·b` must leave `b·x`).
 fn term_of(b: &Builder, t: Val, c: f64) -> Term {
     match b.inst(t) {
         Inst::Prod { coeff, factors } => Term {
             coeff: c * coeff.0,
-            factors: factors.clone(),
+            factors: {
+                let mut fs = factors.clone();
+                merge_factors(&mut fs);
+                fs
+            },
         },
         _ => Term {
             coeff: c,

@@ -46,6 +46,7 @@ pub mod partial_sums;
 #[cfg(test)]
 mod pass_tests;
 pub mod powers;
+pub mod repeated;
 pub mod sin_cos;
 mod stats;
 pub mod text;

@@ -15,8 +15,11 @@
 //! terms hold every candidate, and each is checked against `A`'s term set. The scan is capped
 //! per instruction so the pass stays near-linear.
 //! A `B` defined after `A` is moved before it (its terms are `A`'s, so they are defined
-//! earlier), which keeps the program a valid schedule.
+//! earlier), which keeps the program a valid schedule. A reused part can equal one of the
+//! operands left over; they are merged ([`super::repeated`]), so every instruction still
+//! names each operand once.
 
+use super::repeated::{merge_factors, merge_terms};
 use super::{Builder, F64, Inst, Program, Val, remap_outputs};
 use crate::expr::hash::{FxHashMap, FxHashSet};
 
@@ -127,12 +130,24 @@ impl Rewriter<'_> {
                 for (t, bits) in rest {
                     terms.push((self.emit(t), F64(f64::from_bits(bits))));
                 }
+                // A reused sum can be one of the terms left over (`x + y + B` with
+                // `B = x + y` is `B + B`): merged, so the sum names each term once.
+                merge_terms(&mut terms);
+                if terms.is_empty() {
+                    return self.b.constant(constant.0);
+                }
                 self.b.push(Inst::Sum { constant, terms })
             }
             Inst::Prod { coeff, .. } => {
                 let mut factors: Vec<(Val, i32)> = parts.iter().map(|&v| (v, 1)).collect();
                 for (f, bits) in rest {
                     factors.push((self.emit(f), bits as i64 as i32));
+                }
+                // A reused product can be one of the factors left over (`a·b·P` with
+                // `P = a·b` is `P·P`): merged to `P²`, so the product names each base once.
+                merge_factors(&mut factors);
+                if factors.is_empty() {
+                    return self.b.constant(coeff.0);
                 }
                 self.b.push(Inst::Prod { coeff, factors })
             }

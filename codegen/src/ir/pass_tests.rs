@@ -210,3 +210,67 @@ fn diff_is_the_forward_derivative() {
         }
     }
 }
+
+/// `partial_sums` reuses a product that is also one of the factors left over
+/// (`q0·q1·q2⁻¹·P` with `P = q1·q2⁻¹` is `P·q0·P`): the result names `P` once, squared,
+/// so the passes after it (which treat a product's bases as a set) see its true value.
+#[test]
+fn partial_sums_merge_a_part_equal_to_a_factor_left_over() {
+    check(
+        super::partial_sums::run,
+        "%0 = input q0\n%1 = input q1\n%2 = input q2\n%3 = prod 1.0 %1^1 %2^-1\n\
+         %4 = prod 1.0 %0^1 %1^1 %2^-1 %3^1\nout m 1x2: %3 %4\n",
+        "%0 = input q0\n%1 = input q1\n%2 = input q2\n%3 = prod 1.0 %1^1 %2^-1\n\
+         %4 = prod 1.0 %3^2 %0^1\nout m 1x2: %3 %4\n",
+        Stage::Nary,
+        false,
+    );
+}
+
+/// `factor` divides a base out of a product that names it twice by its exponent there
+/// once: `q0·q1·q0 + q0·q2 = q0·(q0·q1 + q2)`, not `q0·(q1 + q2)` (the wrong Jacobian of
+/// `joints_cylindrical_collar`, whose product `P·k·P` came from `partial_sums`). The input
+/// breaks the verifier's once-only rule on purpose: the pass must not change the value.
+#[test]
+fn factor_keeps_the_value_of_a_product_with_a_repeated_base() {
+    let before = parse(
+        "%0 = input q0\n%1 = input q1\n%2 = input q2\n%3 = prod 1.0 %0^1 %1^1 %0^1\n\
+         %4 = prod 1.0 %0^1 %2^1\n%5 = sum 0.0 1.0*%3 1.0*%4\nout m 1x1: %5\n",
+    )
+    .unwrap();
+    let after = super::factor::run(&before);
+    for x in &POINTS {
+        let (a, b) = (run_at(&before, x)[0][0], run_at(&after, x)[0][0]);
+        assert!((a - b).abs() <= 1e-14 * a.abs().max(1.0), "at {x:?}: {a} vs {b}");
+    }
+}
+
+/// The collar's spring force along z, `f = k z (L0 − L)/L` with `L = √(z² + r²)` (`q0 = z`,
+/// `p0 = k`, `p1 = r`, `p2 = L0`), through the n-ary stage, `diff` and the n-ary stage
+/// again, as `compile` takes `∂F_full/∂x`: the result is `k (L0 r²/L³ − 1)`. Before repeated
+/// operands were merged, `partial_sums` wrote a term of the derivative as `P·k·P` and
+/// `factor` divided `P` out twice: −29.336 instead of −28.934 at the collar's state.
+#[test]
+fn the_collar_spring_derivative_survives_the_passes() {
+    let f = parse(
+        "%0 = input p0\n%1 = input q0\n%2 = prod 1.0 %1^2\n%3 = input p1\n%4 = prod 1.0 %3^2\n\
+         %5 = sum 0.0 1.0*%2 1.0*%4\n%6 = sqrt %5\n%7 = input p2\n%8 = sum 0.0 1.0*%7 -1.0*%6\n\
+         %9 = prod 1.0 %0^1 %1^1 %6^-1 %8^1\nout f 1x1: %9\n",
+    )
+    .unwrap();
+    let none = &mut |_: &'static str, _: &Program| {};
+    let (f, _) = super::optimize_nary(f, "lower", none);
+    let j = super::diff::jacobian(&f, &[super::Var::Q(0)], "j");
+    let (j, _) = super::optimize_nary(j, "diff", none);
+    verify(&j, Stage::Nary).expect("verifies");
+    for x in &POINTS {
+        let (z, k, r, l0) = (x[0], x[0], x[1], x[2]);
+        let l = (z * z + r * r).sqrt();
+        let want = k * (l0 * r * r / l.powi(3) - 1.0);
+        let got = run_at(&j, x)[0][0];
+        assert!(
+            (got - want).abs() <= 1e-14 * want.abs().max(1.0),
+            "at {x:?}: {got} vs {want}"
+        );
+    }
+}

@@ -6,14 +6,17 @@
 //! * Constants are finite (the IR never holds NaN or ±∞).
 //! * Outputs have `rows · cols` entries, each a defined value.
 //! * Stage: after [`super::linearize`] (the binary stage) no n-ary `Sum`/`Prod` is left.
+//! * An n-ary `Sum`/`Prod` names each operand once ([`super::repeated`]: `factor` and
+//!   `partial_sums` rely on it).
 //!
 //! [`verify`] checks a program and says what is broken, where; [`verify_if`] runs it after a
 //! pass when [`enabled`] (as cranelift's `verify_if` does with its `enable_verifier` flag): in
 //! debug builds, and with the crate feature `verify-ir`, which the workspace's tests turn on
 //! through their dev-dependencies, so the release-built test suite verifies every
 //! intermediate program of every model it compiles. The checks are one linear scan, with no
-//! hashing, so they cost little next to any pass.
+//! hashing (long operand lists are sorted), so they cost little next to any pass.
 
+use super::repeated::has_repeats;
 use super::{Inst, Program};
 use thiserror::Error;
 
@@ -54,6 +57,9 @@ pub enum VerifyError {
     /// An n-ary instruction in a binary-stage program.
     #[error("instruction {0} is an n-ary Sum/Prod after linearize")]
     NaryAfterLinearize(usize),
+    /// An n-ary instruction that names an operand twice.
+    #[error("instruction {0} names an operand twice")]
+    RepeatedOperand(usize),
     /// An output whose entry count is not `rows · cols`.
     #[error("output {0} has the wrong size")]
     OutputSize(String),
@@ -94,6 +100,12 @@ pub fn verify(p: &Program, stage: Stage) -> Result<(), VerifyError> {
             }
             Inst::Sum { .. } | Inst::Prod { .. } if stage == Stage::Binary => {
                 return Err(VerifyError::NaryAfterLinearize(i));
+            }
+            Inst::Sum { terms, .. } if has_repeats(terms) => {
+                return Err(VerifyError::RepeatedOperand(i));
+            }
+            Inst::Prod { factors, .. } if has_repeats(factors) => {
+                return Err(VerifyError::RepeatedOperand(i));
             }
             _ => {}
         }
@@ -161,6 +173,16 @@ mod tests {
             verify(&p, Stage::Binary),
             Err(VerifyError::NotFinite { at: 0, .. })
         ));
+        let twice = "%0 = input q0\n%1 = input q1\n%2 = prod 1.0 %0^1 %1^1 %0^1\nout m 1x1: %2\n";
+        assert_eq!(
+            check(twice, Stage::Nary),
+            Err(VerifyError::RepeatedOperand(2))
+        );
+        let twice = "%0 = input q0\n%1 = sum 0.0 1.0*%0 2.0*%0\nout m 1x1: %1\n";
+        assert_eq!(
+            check(twice, Stage::Nary),
+            Err(VerifyError::RepeatedOperand(1))
+        );
         let mut p = parse(good).unwrap();
         p.outputs[0].cols = 2;
         assert_eq!(
