@@ -11,7 +11,7 @@ use pydy::codegen::model::Model;
 use std::hint::black_box;
 use std::time::Duration;
 
-const JOINT_MODELS: [&str; 9] = [
+const JOINT_MODELS: [&str; 10] = [
     "cart_pendulum_joints",
     "system_cart_pendulum",
     "joints_double_pendulum",
@@ -21,6 +21,7 @@ const JOINT_MODELS: [&str; 9] = [
     "joints_planar_puck",
     "joints_welded_pendulum",
     "joints_spring_damper",
+    "joints_cylindrical_collar",
 ];
 
 const BASELINES: [&str; 2] = ["cart_pendulum_2_general", "four_bar"];

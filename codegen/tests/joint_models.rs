@@ -129,9 +129,8 @@ fn joint_models() -> Vec<String> {
 #[test]
 fn expansion_rereads_to_the_same_equations() {
     let stems = joint_models();
-    // Nine shipped joint models (the cylindrical collar is held back in
-    // tests/data/known_issues until its Jacobian is fixed).
-    assert!(stems.len() >= 9, "{stems:?}");
+    // Ten shipped joint models, one per joint type at least.
+    assert!(stems.len() >= 10, "{stems:?}");
     for stem in stems {
         let m = load(&stem);
         let text = m.to_toml_string();
