@@ -264,3 +264,60 @@ fn bad_input_expressions_are_located_errors() {
         fails_with(&args, "", &[("m.toml", &ok)], 2, needle);
     }
 }
+
+/// The forced oscillator with outputs that read the input: the force itself, the
+/// acceleration `u'` and the spring force.
+fn with_outputs(text: &str) -> String {
+    format!("{text}\n[outputs]\nforce = \"F\"\nacc = \"u'\"\nspring = \"-k*q\"\n")
+}
+
+/// `simulate`'s outputs see the inputs the integration used: the driven force
+/// `F0 sin(w t)` (not the feedback's zero), the `--input` replacement, the `[inputs]`
+/// default 0.4 when nothing drives F, and under `--lqr` the drive plus `K (x_eq − x)`.
+/// `force` equals that closed form at every output time and `acc` equals
+/// `(F − k q − c u)/m` at the run's own states: the same `f64` operations up to
+/// reassociation, so 1e-12 (an output with `F = 0` would be off by up to 0.5).
+#[test]
+fn outputs_see_the_inputs_the_run_used() {
+    let dir = Scratch::new("inputs-outputs");
+    let text = std::fs::read_to_string(MODEL).unwrap();
+    let driven = dir.path().join("driven.toml");
+    std::fs::write(&driven, with_outputs(&text)).unwrap();
+    let held = dir.path().join("held.toml");
+    let undriven = text.replace("[simulation.inputs]\nF = \"F0*sin(w*t)\"\n", "");
+    assert_ne!(undriven, text, "the drive is still in the file");
+    std::fs::write(&held, with_outputs(&undriven)).unwrap();
+    let (m, c, k) = (1.0, 0.4, 4.0);
+    let drive = |t: f64| 0.5 * (1.5 * t).sin();
+    type Law<'a> = &'a dyn Fn(f64, &[f64], &[f64]) -> f64;
+    let check = |args: &[&str], law: Law<'_>| {
+        let run = simulate(args);
+        let t = common::flat(&run["t"]);
+        let x = rows(&run["x"]);
+        let names: Vec<String> = run["outputs"]["names"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| n.as_str().unwrap().to_string())
+            .collect();
+        assert_eq!(&names[..3], ["force", "acc", "spring"], "{args:?}");
+        let gain = run.get("gain").map(common::flat).unwrap_or_default();
+        let out = rows(&run["outputs"]["values"]);
+        assert_eq!(out.len(), t.len());
+        for ((&t, x), o) in t.iter().zip(&x).zip(&out) {
+            let f = law(t, x, &gain);
+            let acc = (f - k * x[0] - c * x[1]) / m;
+            assert!((o[0] - f).abs() < 1e-12, "{args:?} t = {t}: F {} vs {f}", o[0]);
+            assert!((o[1] - acc).abs() < 1e-12, "{args:?} t = {t}: u' {} vs {acc}", o[1]);
+            assert!((o[2] + k * x[0]).abs() < 1e-12, "{args:?} t = {t}: spring");
+        }
+    };
+    let (driven, held) = (driven.to_str().unwrap(), held.to_str().unwrap());
+    check(&[driven], &|t, _, _| drive(t));
+    check(&[driven, "--input", "F=0.3*cos(2*t)"], &|t, _, _| 0.3 * (2.0 * t).cos());
+    check(&[held], &|_, _, _| 0.4);
+    // The operating point is q = 0.1, u = 0.
+    check(&[driven, "--lqr"], &|t, x, g| {
+        drive(t) + g[0] * (0.1 - x[0]) + g[1] * (0.0 - x[1])
+    });
+}

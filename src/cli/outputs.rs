@@ -1,7 +1,8 @@
 //! The model's outputs along a run (`[outputs]`, `[constraint_forces]`, the energies):
 //! `outputs(x, r, t, p)` of the generated code (or the interpreter) at every output time,
-//! with the run's inputs (zero in the open loop, the LQR law in the closed loop), so that
-//! accelerations and constraint forces are those of the simulated motion.
+//! with the inputs the integration used (the same controller: driven inputs, `[inputs]`
+//! defaults, the LQR feedback added in the closed loop), so that accelerations and
+//! constraint forces are those of the simulated motion.
 
 use pydy_runtime::sim::Controller;
 use pydy_runtime::{System, Trajectory};
@@ -37,20 +38,14 @@ impl Track {
         Track { names, values }
     }
 
-    /// The inputs of a run: `design`'s law, or zero.
+    /// The outputs of a run under its controller (a copy of the one the integration ran).
     pub fn of_run(
         sys: &dyn System,
         p: &[f64],
         traj: &Trajectory,
-        design: Option<&pydy_runtime::scenario::LqrDesign>,
+        mut controller: impl Controller,
     ) -> Track {
-        match design {
-            Some(d) => {
-                let mut fb = d.feedback();
-                Track::along(sys, p, traj, &mut |t, x, r| fb.control(t, x, r))
-            }
-            None => Track::along(sys, p, traj, &mut |_, _, r| r.fill(0.0)),
-        }
+        Track::along(sys, p, traj, &mut |t, x, r| controller.control(t, x, r))
     }
 
     /// `traj` with the outputs as more columns after the state (for CSV).

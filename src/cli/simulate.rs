@@ -121,9 +121,9 @@ pub fn run_with(
         let base = fb.r_ref.clone();
         let inputs = DrivenInputs::new(law.clone(), base, p.clone(), nq).with_feedback(fb);
         let (trajectory, stats, events) = sim
-            .run_with_events(sys, &p, &x0, inputs, detector())
+            .run_with_events(sys, &p, &x0, inputs.clone(), detector())
             .with_context(|| format!("closed-loop simulation of {}", model.name))?;
-        let outputs = Track::of_run(sys, &p, &trajectory, Some(&d));
+        let outputs = Track::of_run(sys, &p, &trajectory, inputs);
         Ok(Run {
             trajectory,
             stats,
@@ -141,9 +141,9 @@ pub fn run_with(
             .tolerances(rtol, atol);
         let inputs = DrivenInputs::new(law.clone(), model.input_defaults(), p.clone(), nq);
         let (trajectory, stats, events) = sim
-            .run_with_events(sys, &p, &x0, inputs, detector())
+            .run_with_events(sys, &p, &x0, inputs.clone(), detector())
             .with_context(|| format!("open-loop simulation of {}", model.name))?;
-        let outputs = Track::of_run(sys, &p, &trajectory, None);
+        let outputs = Track::of_run(sys, &p, &trajectory, inputs);
         let energy_drift = energy_drift(sys, &p, &trajectory);
         Ok(Run {
             trajectory,
