@@ -307,14 +307,24 @@ fn outputs_see_the_inputs_the_run_used() {
         for ((&t, x), o) in t.iter().zip(&x).zip(&out) {
             let f = law(t, x, &gain);
             let acc = (f - k * x[0] - c * x[1]) / m;
-            assert!((o[0] - f).abs() < 1e-12, "{args:?} t = {t}: F {} vs {f}", o[0]);
-            assert!((o[1] - acc).abs() < 1e-12, "{args:?} t = {t}: u' {} vs {acc}", o[1]);
+            assert!(
+                (o[0] - f).abs() < 1e-12,
+                "{args:?} t = {t}: F {} vs {f}",
+                o[0]
+            );
+            assert!(
+                (o[1] - acc).abs() < 1e-12,
+                "{args:?} t = {t}: u' {} vs {acc}",
+                o[1]
+            );
             assert!((o[2] + k * x[0]).abs() < 1e-12, "{args:?} t = {t}: spring");
         }
     };
     let (driven, held) = (driven.to_str().unwrap(), held.to_str().unwrap());
     check(&[driven], &|t, _, _| drive(t));
-    check(&[driven, "--input", "F=0.3*cos(2*t)"], &|t, _, _| 0.3 * (2.0 * t).cos());
+    check(&[driven, "--input", "F=0.3*cos(2*t)"], &|t, _, _| {
+        0.3 * (2.0 * t).cos()
+    });
     check(&[held], &|_, _, _| 0.4);
     // The operating point is q = 0.1, u = 0.
     check(&[driven, "--lqr"], &|t, x, g| {

@@ -68,10 +68,7 @@ const KINDS: [FnKind; 5] = [
 fn worst(jac: &[f64], z: &[f64], f: &dyn Fn(&[f64]) -> Vec<f64>) -> f64 {
     let n = z.len();
     let f0 = f(z);
-    let scale = f0
-        .iter()
-        .chain(jac)
-        .fold(1.0f64, |m, x| m.max(x.abs()));
+    let scale = f0.iter().chain(jac).fold(1.0f64, |m, x| m.max(x.abs()));
     let mut err = 0.0f64;
     let central = |j: usize, h: f64| -> Vec<f64> {
         let (mut zp, mut zm) = (z.to_vec(), z.to_vec());
@@ -169,6 +166,9 @@ fn every_models_jacobians_match_central_differences() {
             }
         }
     }
-    println!("{} models, worst relative error {worst_seen:e}", models.len());
+    println!(
+        "{} models, worst relative error {worst_seen:e}",
+        models.len()
+    );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

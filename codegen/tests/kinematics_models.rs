@@ -75,7 +75,11 @@ fn check(stem: &str) {
             .iter()
             .zip(&theirs)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs() / scale));
-        assert!(err < 1e-12, "{stem} case {}: qdot rel err {err:e}", c["index"]);
+        assert!(
+            err < 1e-12,
+            "{stem} case {}: qdot rel err {err:e}",
+            c["index"]
+        );
     }
 }
 

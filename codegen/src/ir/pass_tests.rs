@@ -241,7 +241,10 @@ fn factor_keeps_the_value_of_a_product_with_a_repeated_base() {
     let after = super::factor::run(&before);
     for x in &POINTS {
         let (a, b) = (run_at(&before, x)[0][0], run_at(&after, x)[0][0]);
-        assert!((a - b).abs() <= 1e-14 * a.abs().max(1.0), "at {x:?}: {a} vs {b}");
+        assert!(
+            (a - b).abs() <= 1e-14 * a.abs().max(1.0),
+            "at {x:?}: {a} vs {b}"
+        );
     }
 }
 
