@@ -593,6 +593,7 @@ fn compile_with(
     let joint_full = Function {
         kind: FnKind::MassMatrixFull,
         embeds: false,
+        tape: ir::Tape::default(),
         program,
         stats,
     };
@@ -605,6 +606,7 @@ fn compile_with(
         functions.push(Function {
             kind,
             embeds: env.embeds.contains(&kind),
+            tape: ir::Tape::new(&program),
             program,
             stats,
         });

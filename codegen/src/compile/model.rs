@@ -1,8 +1,8 @@
 //! The compiled model: every generated function's optimized program, and an interpreter
-//! that runs them exactly as the generated code computes.
+//! that runs them exactly as the generated code computes (each program's [`ir::Tape`]).
 
 use crate::contract::{FnKind, Presence, RhsSolve, Sizes};
-use crate::ir::{self, Args, PassStats, Program, interpret_into};
+use crate::ir::{self, Args, PassStats, Program};
 
 /// One generated function: its optimized program (one output) and the pass statistics.
 #[derive(Clone, Debug)]
@@ -15,6 +15,8 @@ pub struct Function {
     pub embeds: bool,
     /// The optimized program.
     pub program: Program,
+    /// The program scheduled for the interpreter ([`ir::Tape`]; built from `program`).
+    pub tape: ir::Tape,
     /// Operation counts after lowering and after each pass.
     pub stats: Vec<PassStats>,
 }
@@ -215,7 +217,7 @@ impl CompiledModel {
         block: &mut Vec<f64>,
         out: &mut [f64],
     ) {
-        interpret_into(&f.program, args, values, out);
+        f.tape.run_into(&f.program, args, values, out);
         if !f.embeds {
             return;
         }
@@ -228,7 +230,7 @@ impl CompiledModel {
             .expect("compiled with the function it embeds");
         let (rows, cols) = (g.program.outputs[0].rows, g.program.outputs[0].cols);
         block.resize(rows * cols, 0.0);
-        interpret_into(&g.program, args, values, block);
+        g.tape.run_into(&g.program, args, values, block);
         let host_cols = f.program.outputs[0].cols;
         for (i, row) in block.chunks_exact(cols.max(1)).enumerate().take(rows) {
             let at = (r0 + i) * host_cols + c0;

@@ -40,7 +40,8 @@ pub fn eval_binary(inst: &Inst, a: f64, b: f64) -> f64 {
     }
 }
 
-fn input(args: &Args<'_>, v: Var) -> f64 {
+/// The value of input `v` (panics naming it if `args` lacks it).
+pub(super) fn input(args: &Args<'_>, v: Var) -> f64 {
     let get = |s: &[f64], i: usize, what: &str| -> f64 {
         *s.get(i)
             .unwrap_or_else(|| panic!("interpreter: missing input {what}[{i}]"))

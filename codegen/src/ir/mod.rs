@@ -48,10 +48,12 @@ mod pass_tests;
 pub mod powers;
 pub mod sin_cos;
 mod stats;
+pub mod tape;
 pub mod text;
 pub mod verify;
 
 pub use interp::{Args, interpret, interpret_into};
+pub use tape::Tape;
 pub use lower::{Lowering, Signature};
 pub use stats::{OpCounts, PassStats};
 pub use verify::{Stage, VerifyError};
