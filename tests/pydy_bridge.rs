@@ -15,9 +15,12 @@
 //! * `pydy_rs.compile(kane)`: `M_full`, `F_full`, `∂F/∂x`, `∂F/∂r`, `∂(M v)/∂x` against
 //!   lambdified SymPy Jacobians (≤ 1e-12), `rhs_batch` equal to `rhs` bit for bit;
 //! * every class of bad input raises ValueError naming the problem;
+//! * the rhs's fast path (numpy arrays straight to the compiled rhs) and its checked path
+//!   (lists, a float `r`, an int array, `p` a dict) give the same numbers bit for bit;
 //! * `backend="native"`: the cargo-built module equals the interpreter (≤ 1e-13: the same
 //!   programs; the native `rhs` uses the emitted solve) and a second compile of the same model
-//!   loads from the cache without running cargo (`CARGO=/bin/false`);
+//!   loads from the cache without running cargo (`CARGO=/bin/false`); the generator's rhs on
+//!   the native backend, by both paths, equals lambdify (≤ 1e-12, as above);
 //! * the Whipple bicycle as SymPy's test_kane3 builds it (unsimplified `M_full`, `F_full`
 //!   from `KanesMethod`), compiled by `pydy_rs.compile`, against `models/whipple_bicycle.toml`
 //!   through the project's own derivation and interpreter, at states made consistent with the
@@ -230,6 +233,11 @@ fn pydy_rs_package_agrees_with_pydy_and_the_shipped_bicycle() {
         assert_small(k, v, 1e-12);
     }
     assert_eq!(got["batch_bitwise"], json!(true));
+    // The rhs's fast path (numpy float64 arrays) and its checked path (lists, a float r, an
+    // int array, p a dict) compute the same numbers, bit for bit.
+    for (k, v) in got["paths_bitwise"].as_object().unwrap() {
+        assert_eq!(v, &json!(true), "fast and checked paths differ for {k}");
+    }
     let errors = &got["errors"];
     for (k, want) in [
         (
@@ -258,6 +266,12 @@ fn pydy_rs_package_agrees_with_pydy_and_the_shipped_bicycle() {
     assert_eq!(got["native_backend"], json!("native"));
     assert_small("native vs interpreter", &got["native_worst"], 1e-13);
     assert_small("cached native", &got["native_cached_worst"], 1e-13);
+    // The generator's rhs on the native backend, both paths, against lambdify (as n-link).
+    assert_small(
+        "native generator vs lambdify",
+        &got["native_generator_worst"],
+        1e-12,
+    );
 
     // The bicycle: the same names, then rhs at each consistent state.
     let b = &got["bicycle"];

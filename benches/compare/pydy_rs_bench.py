@@ -14,7 +14,9 @@ cargo. Prints one JSON object per measurement and a table of medians:
   SymPy's caches do not carry over, and cython can be stopped at --cython-timeout).
   --build-reps processes each (default 1: SymPy's derivation of n = 20 alone takes minutes).
 * per_call: the rhs(x, t, r, p) each returns, at one random state, median over --reps
-  repetitions of a timeit loop (the same PyDy argument parsing wraps all of them).
+  repetitions of a timeit loop: PyDy's generators through PyDy's argument parsing,
+  pydy_rs's through its own (the same meaning, with a fast path for numpy arrays); and the
+  floor of a call, a pyo3 function taking the same arguments and returning a new array.
 Models: SymPy's n_link_pendulum_on_cart(n, cart_force=True) and, with --bicycle, the Whipple
 bicycle as sympy/physics/mechanics/tests/test_kane3.py builds it (unsimplified).
 """
@@ -75,11 +77,21 @@ def child(model, how, reps, cache):
     rng = np.random.default_rng(1)
     nx = len(k.q) + len(k.u)
     x, p = rng.uniform(-0.3, 0.3, nx), rng.uniform(0.5, 1.5, len(consts))
-    call = (lambda: rhs(x, 0.0, np.zeros(len(spec)), p)) if spec else (lambda: rhs(x, 0.0, p))
+    r = np.zeros(len(spec))
+    call = (lambda: rhs(x, 0.0, r, p)) if spec else (lambda: rhs(x, 0.0, p))
+    out = {"to_callable_s": build, "per_call_s": per_call(call, reps)}
+    if how == "pydy_rs":
+        # The floor: a pyo3 function taking the same arguments, returning a new array.
+        from pydy_rs import _core
+        out["floor_s"] = per_call(lambda: _core.call_floor(x, 0.0, r, p), reps)
+    print(json.dumps(out))
+
+
+def per_call(call, reps):
+    """The median over `reps` timeit loops (of about 0.2 s each) of one call."""
     call()
     number = max(1, int(0.2 / max(1e-7, timeit.timeit(call, number=3) / 3)))
-    per = [timeit.timeit(call, number=number) / number for _ in range(reps)]
-    print(json.dumps({"to_callable_s": build, "per_call_s": statistics.median(per)}))
+    return statistics.median(timeit.timeit(call, number=number) / number for _ in range(reps))
 
 
 def run(model, how, reps, cache, timeout):
@@ -125,8 +137,9 @@ def main():
             ok = [r for r in res if "error" not in r]
             row = {"model": model, "how": how}
             if ok:
-                row["to_callable_s"] = statistics.median(r["to_callable_s"] for r in ok)
-                row["per_call_s"] = statistics.median(r["per_call_s"] for r in ok)
+                for key in ("to_callable_s", "per_call_s", "floor_s"):
+                    if key in ok[0]:
+                        row[key] = statistics.median(r[key] for r in ok)
             else:
                 row["error"] = res[0]["error"]
             print(json.dumps(row), flush=True)
@@ -138,6 +151,9 @@ def main():
         else:
             print(f"{r['model']:<9} {r['how']:<16} {r['to_callable_s']:10.3f} s  "
                   f"{r['per_call_s'] * 1e6:10.2f} us")
+            if "floor_s" in r:
+                print(f"{r['model']:<9} {'(call floor)':<16} {'':12}  "
+                      f"{r['floor_s'] * 1e6:10.2f} us")
 
 
 if __name__ == "__main__":

@@ -2,8 +2,8 @@
 content hash.
 
 The crate is written into ``CACHE/<module>/crate`` (``<module>`` is ``pydy_rs_<hash>``, the
-hash of the exported DAG and the pydy-rs version) and built with ``cargo build --release``
-into the shared ``CACHE/target``; the library is copied to ``CACHE/<module>/<module>.so``
+hash of the exported DAG, the pydy-rs version and the pydy-codegen sources) and built with
+``cargo build --release`` into the shared ``CACHE/target``; the library is copied to ``CACHE/<module>/<module>.so``
 (atomically), which is what later runs load: the same model is never built twice. ``CACHE``
 is ``cache_dir``, else ``$PYDY_RS_CACHE``, else ``~/.cache/pydy_rs``; the cargo target
 directory is ``$PYDY_RS_CARGO_TARGET_DIR`` if set (so several caches can share compiled

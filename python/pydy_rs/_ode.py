@@ -79,26 +79,12 @@ class Generator(_pydy.ODEFunctionGenerator):
         self.eval_arrays = self._eval_arrays(["mass_matrix", "forcing", "forcing_full"])
 
     def _create_base_rhs_function(self):
-        # PyDy's base rhs gets q and u, slices of the x that rhs was called with; the
-        # wrapper below keeps x (and t, which PyDy's generated functions do not take) so
-        # the compiled rhs reads the state once, without joining q and u again.
-        s = self.system
-        if self.specifieds is None:
-            self._base_rhs = lambda q, u, p: s._base_x(self._x, self._t, s._empty, p)
-        else:
-            self._base_rhs = lambda q, u, r, p: s._base_x(self._x, self._t, r, p)
+        # PyDy's base rhs (q, u, [r,] p) is not used: the rhs below calls the compiled rhs
+        # with the state as it was given.
+        self._base_rhs = None
 
     def _create_rhs_function(self):
-        inner = super()._create_rhs_function()
-        x_idx = 1 if self.time_first else 0
-        t_idx = 1 - x_idx
-
-        def rhs(*args):
-            self._x, self._t = args[x_idx], args[t_idx]
-            return inner(*args)
-
-        rhs.__doc__ = inner.__doc__
-        return rhs
+        return self.system._rhs_function(self.time_first, self._generate_rhs_docstring())
 
 
 def generate_ode_function(*args, **kwargs):

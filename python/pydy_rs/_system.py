@@ -91,7 +91,10 @@ class CompiledSystem:
         self.nx = self.nq + self.nu
         self.uses_time = self._model.uses_time()
         self._empty = np.zeros(0)
+        # The fast rhs (see _rhs_function) shadows the method, which documents it.
+        self.rhs = self._rhs_function()
         self._native = None
+        self._native_rhs = None
         self._native_error = None
         self._native_thread = None
         self.backend = "interpreted"
@@ -110,6 +113,7 @@ class CompiledSystem:
                 # A model of its own: the interpreter's stays free for calls meanwhile.
                 model = _core.build(*self._build_args)
                 self._native = _native.load(model, cache_dir)
+                self._native_rhs = self._native.rhs
                 self.backend = "native"
             except BaseException as e:  # reported by wait_native
                 self._native_error = e
@@ -163,16 +167,55 @@ class CompiledSystem:
 
     def rhs(self, x, t, *rp):
         """``ẋ`` at ``rhs(x, t, p)`` or ``rhs(x, t, r, p)`` (see the class docs)."""
-        r, p = self._split(x, t, rp)
-        if self._native is not None:
-            return self._native.rhs(t, _f64(x), _f64(r), _f64(p))
-        return self._model.rhs(x, t, r, p)
+        return self._checked(x, t, rp)
 
-    def _base_x(self, x, t, r, p):
-        """PyDy's base rhs: ``r`` and ``p`` parsed already (arrays or sequences)."""
-        if self._native is not None:
-            return self._native.rhs(t, _f64(x), _f64(r), _f64(p))
-        return self._model.rhs(x, t, r, p)
+    def _checked(self, x, t, rp):
+        """``rhs`` for any arguments PyDy accepts: ``p`` a dict, ``r`` a function or a dict,
+        sequences; a ``ValueError`` names what is wrong."""
+        r, p = self._split(x, t, rp)
+        if self._native_rhs is not None:
+            return self._native_rhs(t, _f64(x), _vector(r), _f64(p))
+        return self._model.rhs(x, t, _vector(r), p)
+
+    def _rhs_function(self, time_first=False, doc=None):
+        """PyDy's ``rhs(x, t, p)`` / ``rhs(x, t, r, p)`` (``t`` first if ``time_first``).
+
+        The common case, every array argument a numpy array (``p`` not a dict, ``r`` not a
+        function or a dict), goes straight to the compiled ``rhs`` (``_core.Model.rhs`` or the
+        native module's), with no parsing, copy or lookup by name in Python; anything else
+        (and an array the native module refuses, e.g. of another dtype) takes the checked
+        path, which parses as PyDy does."""
+        nd, empty, model_rhs, checked = np.ndarray, self._empty, self._model.rhs, self._checked
+        xi, ti = (1, 0) if time_first else (0, 1)
+        system = self
+        if self.nr == 0:
+            def rhs(*args):
+                if len(args) == 3:
+                    x, p = args[xi], args[2]
+                    if type(x) is nd and type(p) is nd:
+                        native = system._native_rhs
+                        if native is None:
+                            return model_rhs(x, args[ti], empty, p)
+                        try:
+                            return native(args[ti], x, empty, p)
+                        except ValueError:
+                            pass  # the checked path converts, or says what is wrong
+                return checked(args[xi], args[ti], args[2:])
+        else:
+            def rhs(*args):
+                if len(args) == 4:
+                    x, r, p = args[xi], args[2], args[3]
+                    if type(x) is nd and type(p) is nd and type(r) is nd:
+                        native = system._native_rhs
+                        if native is None:
+                            return model_rhs(x, args[ti], r, p)
+                        try:
+                            return native(args[ti], x, r, p)
+                        except ValueError:
+                            pass
+                return checked(args[xi], args[ti], args[2:])
+        rhs.__doc__ = doc or CompiledSystem.rhs.__doc__
+        return rhs
 
     def _eval(self, name, x, t, rp, v=None):
         r, p = self._split(x, t, rp)
@@ -210,6 +253,11 @@ class CompiledSystem:
     def stats(self):
         """Operation counts of the compiled functions, per pass."""
         return self._model.stats()
+
+
+def _vector(r):
+    """A float (one specified) as PyDy takes it, or a sequence, as a 1-D float64 array."""
+    return np.ascontiguousarray(r, dtype=float).reshape(-1)
 
 
 def _f64(a):

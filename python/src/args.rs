@@ -19,11 +19,12 @@ fn type_name(a: &Bound<'_, PyAny>) -> String {
 /// Read `a` (a float64 numpy array, or any sequence of numbers) of length `n` into `out`.
 pub fn vector(name: &str, a: &Bound<'_, PyAny>, n: usize, out: &mut Vec<f64>) -> PyResult<()> {
     out.clear();
+    // A contiguous float64 array is copied as it is (`to_vec` does without the borrow
+    // tracking of `readonly`, which costs more than copying a state vector).
     if let Ok(arr) = a.cast::<PyArray1<f64>>()
-        && let Ok(view) = arr.try_readonly()
-        && let Ok(s) = view.as_slice()
+        && let Ok(v) = arr.to_vec()
     {
-        out.extend_from_slice(s);
+        *out = v;
     } else {
         match a.extract::<Vec<f64>>() {
             Ok(v) => *out = v,

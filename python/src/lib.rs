@@ -43,8 +43,8 @@ impl Fnv {
     }
 }
 
-/// The hash of everything that decides the compiled code: the pydy-codegen version, the
-/// DAG, the bindings, the sizes and the matrices.
+/// The hash of everything that decides the compiled code: this crate's version, the
+/// pydy-codegen sources, the DAG, the bindings, the sizes and the matrices.
 fn content_hash(
     dag: &Dag<'_>,
     bindings: &[(u32, u32)],
@@ -82,8 +82,9 @@ fn content_hash(
 }
 
 fn pydy_codegen_version() -> &'static str {
-    // The codegen crate is a path dependency of the same repository and version.
-    env!("CARGO_PKG_VERSION")
+    // The codegen crate is a path dependency of the same repository: its sources' hash
+    // (build.rs), so any change of the emitter or the pipeline makes new module names.
+    env!("PYDY_CODEGEN_SOURCE")
 }
 
 fn matrix(ids: &[ExprId], m: &Entries, what: &str) -> PyResult<Matrix> {
@@ -438,11 +439,27 @@ fn build(
     Ok(model)
 }
 
+/// The floor of a call's cost, for `benches/compare/pydy_rs_bench.py`: a pyo3 function
+/// taking `rhs`'s arguments that reads none of them and returns a new float64 array of
+/// `len(x)` zeros (what every `rhs` returns).
+#[pyfunction]
+fn call_floor<'py>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    t: f64,
+    r: &Bound<'py, PyAny>,
+    p: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let _ = (t, r, p);
+    Ok(PyArray1::zeros(py, x.len()?, false))
+}
+
 /// The native half of `pydy_rs`.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Model>()?;
     m.add_function(wrap_pyfunction!(build, m)?)?;
+    m.add_function(wrap_pyfunction!(call_floor, m)?)?;
     m.add("VERSION", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -101,6 +101,18 @@ rf_first = lambda t_, x_: rf(x_, t_)  # with time_first, PyDy calls r(t, x)
 for label, rr in (("r_function", rf_first), ("r_dict", {spec[0]: rf_first}),
                   ("r_dict_float", {spec[0]: 0.25})):
     forms_worst[label] = rel(ours(t, x, rr, pdict), ref(t, x, rr, pdict))
+# The fast path (numpy arrays) and the checked path (anything else PyDy takes) agree: x and
+# p as lists, x of another dtype, r as a float (one specified), bit for bit.
+ours = pydy_rs.generate_ode_function(k.forcing_full, q, u, consts,
+                                     mass_matrix=k.mass_matrix_full, specifieds=spec)
+fast = ours(x, t, r, p)
+report["paths_bitwise"] = {
+    "lists": bool(np.array_equal(ours(list(x), t, list(r), list(p)), fast)),
+    "float_r": bool(np.array_equal(ours(x, t, float(r[0]), p), fast)),
+    "int_x": bool(np.array_equal(ours(np.array([1, 0, -1, 2]), t, r, p),
+                                 ours(np.array([1.0, 0.0, -1.0, 2.0]), t, r, p))),
+    "p_dict": bool(np.array_equal(ours(x, t, r, pdict), fast)),
+}
 # The generator class through PyDy's own generate_ode_function.
 ours = pydy_generate(*a, generator=pydy_rs.Generator, **kw)
 forms_worst["pydy_generate_ode_function"] = rel(ours(x, t, r, p), ref(t, x, r, p))
@@ -209,7 +221,20 @@ if spec_in.get("native_cache"):
     again = pydy_rs.compile(k, backend="native", cache_dir=cache)
     report["timings"]["native_cached"] = time.perf_counter() - t0
     report["native_cached_worst"] = rel(again.rhs(x, t, r, p), cs.rhs(x, t, r, p))
+    # The generator's rhs on the native backend (the same model, so the cache has it): its
+    # fast path and its checked path (p a dict, r a function, x a list or of int dtype).
+    gen_native = pydy_rs.generate_ode_function(
+        k.forcing_full, q, u, consts, mass_matrix=k.mass_matrix_full, specifieds=spec,
+        backend="native", cache_dir=cache)
     os.environ.pop("CARGO")
+    ref = pydy_generate(k.forcing_full, q, u, consts, mass_matrix=k.mass_matrix_full,
+                        specifieds=spec, generator="lambdify")
+    xi = np.array([1, 0, -1, 2])
+    report["native_generator_worst"] = max(
+        rel(gen_native(x, t, r, p), ref(x, t, r, p)),
+        rel(gen_native(x, t, rf, pdict), ref(x, t, rf, pdict)),
+        rel(gen_native(list(x), t, list(r), list(p)), ref(x, t, r, p)),
+        rel(gen_native(xi, t, r, p), ref(xi.astype(float), t, r, p)))
 
 # ----- the Whipple bicycle of SymPy's test_kane3 -------------------------------------------
 if spec_in.get("bicycle_states"):

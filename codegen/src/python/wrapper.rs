@@ -3,8 +3,9 @@
 //!
 //! Every contract function the model has becomes a Python function of the same name and
 //! arguments ([`FnKind::args`]): arrays are numpy `float64` arrays (or any float64 buffer)
-//! of the contract's lengths, read through the buffer protocol (any strides: they are
-//! copied into the fixed-size arrays the generated function takes),
+//! of the contract's lengths, copied into the fixed-size arrays the generated function takes
+//! (a contiguous numpy array directly, anything else of any strides through the buffer
+//! protocol),
 //! `t` is a float; the output is a new `float64` array of the contract's [`Shape`] (a vector
 //! is 1-D, a matrix 2-D row-major, a scalar a float). Anything else raises `ValueError`
 //! naming the argument and the expected shape; nothing in the wrappers panics. The model's
@@ -190,9 +191,18 @@ fn helpers() -> TokenStream {
             }
         }
 
-        /// A vector argument of length `N`, copied into an array.
+        /// A vector argument of length `N`, copied into an array: a contiguous float64 numpy
+        /// array directly (the common case, several times cheaper than exporting a buffer),
+        /// anything else through the buffer protocol.
         fn vector<const N: usize>(name: &str, a: &Bound<'_, PyAny>) -> PyResult<[f64; N]> {
             let mut out = [0.0; N];
+            if let Ok(arr) = a.cast::<PyArray1<f64>>()
+                && let Ok(v) = arr.to_vec()
+                && v.len() == N
+            {
+                out.copy_from_slice(&v);
+                return Ok(out);
+            }
             float64(name, a, &[N])?.copy_to_slice(a.py(), &mut out)?;
             Ok(out)
         }
