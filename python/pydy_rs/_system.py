@@ -2,6 +2,7 @@
 evaluated by its IR interpreter, or natively once ``backend="native"`` has built it."""
 
 import threading
+import weakref
 
 import numpy as np
 from sympy import Derivative, Matrix
@@ -91,12 +92,14 @@ class CompiledSystem:
         self.nx = self.nq + self.nu
         self.uses_time = self._model.uses_time()
         self._empty = np.zeros(0)
-        # The fast rhs (see _rhs_function) shadows the method, which documents it.
-        self.rhs = self._rhs_function()
         self._native = None
         self._native_rhs = None
         self._native_error = None
         self._native_thread = None
+        self._native_lock = threading.Lock()
+        self._rhs_objects = weakref.WeakSet()  # the rhs functions to tell of the native build
+        # The fast rhs (see _rhs_function) shadows the method, which documents it.
+        self.rhs = self._rhs_function()
         self.backend = "interpreted"
         if backend == "native":
             self._start_native(cache_dir)
@@ -112,8 +115,12 @@ class CompiledSystem:
             try:
                 # A model of its own: the interpreter's stays free for calls meanwhile.
                 model = _core.build(*self._build_args)
-                self._native = _native.load(model, cache_dir)
-                self._native_rhs = self._native.rhs
+                native = _native.load(model, cache_dir)
+                with self._native_lock:
+                    self._native = native
+                    self._native_rhs = native.rhs
+                    for rhs in self._rhs_objects:
+                        rhs.set_native(native.rhs)
                 self.backend = "native"
             except BaseException as e:  # reported by wait_native
                 self._native_error = e
@@ -178,43 +185,17 @@ class CompiledSystem:
         return self._model.rhs(x, t, _vector(r), p)
 
     def _rhs_function(self, time_first=False, doc=None):
-        """PyDy's ``rhs(x, t, p)`` / ``rhs(x, t, r, p)`` (``t`` first if ``time_first``).
-
-        The common case, every array argument a numpy array (``p`` not a dict, ``r`` not a
-        function or a dict), goes straight to the compiled ``rhs`` (``_core.Model.rhs`` or the
-        native module's), with no parsing, copy or lookup by name in Python; anything else
-        (and an array the native module refuses, e.g. of another dtype) takes the checked
-        path, which parses as PyDy does."""
-        nd, empty, model_rhs, checked = np.ndarray, self._empty, self._model.rhs, self._checked
-        xi, ti = (1, 0) if time_first else (0, 1)
-        system = self
-        if self.nr == 0:
-            def rhs(*args):
-                if len(args) == 3:
-                    x, p = args[xi], args[2]
-                    if type(x) is nd and type(p) is nd:
-                        native = system._native_rhs
-                        if native is None:
-                            return model_rhs(x, args[ti], empty, p)
-                        try:
-                            return native(args[ti], x, empty, p)
-                        except ValueError:
-                            pass  # the checked path converts, or says what is wrong
-                return checked(args[xi], args[ti], args[2:])
-        else:
-            def rhs(*args):
-                if len(args) == 4:
-                    x, r, p = args[xi], args[2], args[3]
-                    if type(x) is nd and type(p) is nd and type(r) is nd:
-                        native = system._native_rhs
-                        if native is None:
-                            return model_rhs(x, args[ti], r, p)
-                        try:
-                            return native(args[ti], x, r, p)
-                        except ValueError:
-                            pass
-                return checked(args[xi], args[ti], args[2:])
+        """PyDy's ``rhs(x, t, p)`` / ``rhs(x, t, r, p)`` (``t`` first if ``time_first``), a
+        ``_core.Rhs``: numpy float64 arrays (``p`` not a dict, ``r`` not a function or a
+        dict) go straight to the compiled rhs (the interpreter's or, once built, the native
+        module's), with no Python code of ours on the way; anything else takes
+        ``_checked``, which parses as PyDy does."""
+        rhs = _core.Rhs(self._model, self._checked, self.nr > 0, time_first)
         rhs.__doc__ = doc or CompiledSystem.rhs.__doc__
+        with self._native_lock:
+            if self._native_rhs is not None:
+                rhs.set_native(self._native_rhs)
+            self._rhs_objects.add(rhs)
         return rhs
 
     def _eval(self, name, x, t, rp, v=None):

@@ -7,6 +7,7 @@
 #![forbid(unsafe_code)]
 
 mod args;
+mod call;
 
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pydy_codegen::compile::{CompiledModel, FnKind, Scratch, compile_only};
@@ -458,6 +459,7 @@ fn call_floor<'py>(
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Model>()?;
+    m.add_class::<call::Rhs>()?;
     m.add_function(wrap_pyfunction!(build, m)?)?;
     m.add_function(wrap_pyfunction!(call_floor, m)?)?;
     m.add("VERSION", env!("CARGO_PKG_VERSION"))?;

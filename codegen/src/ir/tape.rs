@@ -5,8 +5,9 @@
 //! branch per operation. A [`Tape`] is built once per program: constants and inputs get the
 //! first registers, then a list scheduler repeatedly takes *every* ready instruction of the
 //! operation class (`+`, `×`, `sin_cos`, `powi`, one elementary function, …) that has the
-//! most ready ones, and gives them consecutive registers. Evaluation is one tight loop per
-//! run (`dst[k] = src[a[k]] ⊙ src[b[k]]`), whose operands all lie in earlier runs.
+//! most ready ones, adds each instruction of that class that becomes ready meanwhile (so a
+//! chain of additions is one run), and gives them consecutive registers. Evaluation is one
+//! tight loop per run (`v[base + k] = v[a[k]] ⊙ v[b[k]]`, in order).
 //!
 //! Only the order of independent instructions changes: every value is still computed by the
 //! same IEEE operation on the same operands (`a + b`, `a.powi(k)`, `a.sin_cos()`, …) as the
@@ -194,31 +195,43 @@ fn schedule(p: &Program) -> Option<Schedule> {
         let code = ready[k].0;
         let mut batch = std::mem::take(&mut ready[k].1);
         batch.sort_unstable();
-        let len = batch.len();
-        for (m, &i) in batch.iter().enumerate() {
-            let i = i as usize;
+        // The run grows by every instruction of its code that becomes ready inside it (a
+        // chain `((a + b) + c) + d` is one run): run order is dependency order. Not for
+        // `sin_cos`, whose cosines follow all sines of the run.
+        let chains = code != Code::SinCos;
+        let mut m = 0;
+        while m < batch.len() {
+            let i = batch[m] as usize;
             slot[i] = (next + m) as u32;
-            if code == Code::SinCos && matches!(roles.get(i + 1), Some(Role::Cos(c)) if *c == i)
-            {
-                slot[i + 1] = (next + len + m) as u32;
-            }
             s.ops.push(operands(&p.insts[i], &slot));
+            for &u in &users[first_user[i] as usize..first_user[i + 1] as usize] {
+                pending[u as usize] -= 1;
+                if pending[u as usize] == 0
+                    && let Role::Op(c) = roles[u as usize]
+                {
+                    if chains && c == code {
+                        batch.push(u);
+                    } else {
+                        push(&mut ready, c, u);
+                    }
+                }
+            }
+            m += 1;
+        }
+        let len = batch.len();
+        if code == Code::SinCos {
+            for (m, &i) in batch.iter().enumerate() {
+                let i = i as usize;
+                if matches!(roles.get(i + 1), Some(Role::Cos(c)) if *c == i) {
+                    slot[i + 1] = (next + len + m) as u32;
+                }
+            }
         }
         next += if code == Code::SinCos { 2 * len } else { len };
         s.runs.push(Run {
             code,
             len: len as u32,
         });
-        for &i in &batch {
-            for &u in &users[first_user[i as usize] as usize..first_user[i as usize + 1] as usize] {
-                pending[u as usize] -= 1;
-                if pending[u as usize] == 0
-                    && let Role::Op(c) = roles[u as usize]
-                {
-                    push(&mut ready, c, u);
-                }
-            }
-        }
     }
     s.slots = next;
     s.out = p
@@ -248,19 +261,20 @@ fn operands(inst: &Inst, slot: &[u32]) -> [u32; 2] {
     }
 }
 
-/// `dst[k] = f(src[a[k]], src[b[k]])`.
+/// `val[base + k] = f(val[a[k]], val[b[k]])`, in order (an operand may be an earlier
+/// result of the same run).
 #[inline(always)]
-fn map2(dst: &mut [f64], ops: &[[u32; 2]], src: &[f64], f: impl Fn(f64, f64) -> f64) {
-    for (d, &[a, b]) in dst.iter_mut().zip(ops) {
-        *d = f(src[a as usize], src[b as usize]);
+fn map2(val: &mut [f64], base: usize, ops: &[[u32; 2]], f: impl Fn(f64, f64) -> f64) {
+    for (k, &[a, b]) in ops.iter().enumerate() {
+        val[base + k] = f(val[a as usize], val[b as usize]);
     }
 }
 
-/// `dst[k] = f(src[a[k]], b[k])`.
+/// `val[base + k] = f(val[a[k]], b[k])`, in order.
 #[inline(always)]
-fn map1(dst: &mut [f64], ops: &[[u32; 2]], src: &[f64], f: impl Fn(f64, u32) -> f64) {
-    for (d, &[a, b]) in dst.iter_mut().zip(ops) {
-        *d = f(src[a as usize], b);
+fn map1(val: &mut [f64], base: usize, ops: &[[u32; 2]], f: impl Fn(f64, u32) -> f64) {
+    for (k, &[a, b]) in ops.iter().enumerate() {
+        val[base + k] = f(val[a as usize], b);
     }
 }
 
@@ -279,17 +293,18 @@ impl Schedule {
             let n = run.len as usize;
             let (these, rest) = ops.split_at(n);
             ops = rest;
-            let (src, dst) = val.split_at_mut(base);
             match run.code {
-                Code::Add => map2(&mut dst[..n], these, src, |a, b| a + b),
-                Code::Sub => map2(&mut dst[..n], these, src, |a, b| a - b),
-                Code::Mul => map2(&mut dst[..n], these, src, |a, b| a * b),
-                Code::Div => map2(&mut dst[..n], these, src, |a, b| a / b),
-                Code::Call2(f) => map2(&mut dst[..n], these, src, |a, b| f.eval(a, b)),
-                Code::Neg => map1(&mut dst[..n], these, src, |a, _| -a),
-                Code::Powi => map1(&mut dst[..n], these, src, |a, k| a.powi(k as i32)),
-                Code::Call(f) => map1(&mut dst[..n], these, src, |a, _| call(f, a)),
+                Code::Add => map2(val, base, these, |a, b| a + b),
+                Code::Sub => map2(val, base, these, |a, b| a - b),
+                Code::Mul => map2(val, base, these, |a, b| a * b),
+                Code::Div => map2(val, base, these, |a, b| a / b),
+                Code::Call2(f) => map2(val, base, these, |a, b| f.eval(a, b)),
+                Code::Neg => map1(val, base, these, |a, _| -a),
+                Code::Powi => map1(val, base, these, |a, k| a.powi(k as i32)),
+                Code::Call(f) => map1(val, base, these, |a, _| call(f, a)),
                 Code::SinCos => {
+                    // The operands lie in earlier runs (a run of sines does not chain).
+                    let (src, dst) = val.split_at_mut(base);
                     let (sin, cos) = dst[..2 * n].split_at_mut(n);
                     for ((s, c), &[a, _]) in sin.iter_mut().zip(cos.iter_mut()).zip(these) {
                         (*s, *c) = src[a as usize].sin_cos();
