@@ -5,11 +5,11 @@
 //! one IEEE operation on the same operands, so any difference (even one ulp) is a bug, and
 //! the check is exact. Programs with n-ary instructions are not scheduled and still run.
 
+use pydy_codegen::compile;
 use pydy_codegen::compile::CompiledModel;
 use pydy_codegen::expr::{Context, Matrix};
 use pydy_codegen::ir::{Args, Lowering, Signature, Tape, interpret_into};
 use pydy_codegen::model::Model;
-use pydy_codegen::compile;
 use std::path::Path;
 
 /// xorshift64*: deterministic, dependency-free.
@@ -119,5 +119,9 @@ fn an_nary_program_runs_unscheduled() {
     assert_eq!(got[0].to_bits(), want[0].to_bits());
     // And it is the value (a few roundings apart in whatever order the sum is taken).
     let exact = 0.3f64.sin() * 1.7 * 0.3 + 1.7 + 0.3;
-    assert!((got[0] - exact).abs() < 1e-15 * exact, "{} vs {exact}", got[0]);
+    assert!(
+        (got[0] - exact).abs() < 1e-15 * exact,
+        "{} vs {exact}",
+        got[0]
+    );
 }

@@ -28,7 +28,8 @@
 //! structurally equal instructions are merged everywhere (CSE is also an invariant of every
 //! pass). The [`interp`]reter runs any program, before or after any pass; the emitter writes
 //! exactly the optimized program, so what the tests check through the interpreter is what
-//! gets compiled.
+//! gets compiled. A [`Tape`] is a finished program scheduled for fast interpretation (the
+//! same values bit for bit), which `CompiledModel` evaluates with.
 
 pub mod cse;
 pub mod dce;
@@ -53,9 +54,9 @@ pub mod text;
 pub mod verify;
 
 pub use interp::{Args, interpret, interpret_into};
-pub use tape::Tape;
 pub use lower::{Lowering, Signature};
 pub use stats::{OpCounts, PassStats};
+pub use tape::Tape;
 pub use verify::{Stage, VerifyError};
 
 use crate::expr::hash::FxHashMap;
