@@ -22,12 +22,14 @@ class Generator(_pydy.ODEFunctionGenerator):
     """An ``ODEFunctionGenerator`` whose numerics are pydy-rs's: PyDy's three forms
     (``ẋ = F``; ``M_full ẋ = F``; ``M u̇ = F, q̇ = G``) are compiled as ``M_full ẋ = F_full``
     and solved inside the compiled ``rhs`` (the ``linear_sys_solver`` is not used). The rhs it
-    generates is PyDy's own, so arguments mean what PyDy documents: ``p`` an array or a dict,
-    ``r`` an array, a function or a dict, ``time_first``, ``constants_arg_type`` and
-    ``specifieds_arg_type``. Extra keyword arguments: ``backend`` (``"interpreted"`` or
-    ``"native"``), ``cache_dir`` (native builds), ``wait`` (``False``: return at once, with
-    the interpreter until the native build is done); ``force_c_contiguous`` is accepted and
-    ignored (any strides work).
+    generates (``CompiledSystem._rhs_function``) takes what PyDy documents: ``p`` an array or
+    a dict, ``r`` an array, a function or a dict, ``time_first``; numpy float64 arrays go
+    straight to the compiled rhs, anything else is parsed as PyDy parses it
+    (``constants_arg_type`` and ``specifieds_arg_type`` are accepted; the type of each
+    argument is recognized on every call, as PyDy does without them). Extra keyword
+    arguments: ``backend`` (``"interpreted"`` or ``"native"``), ``cache_dir`` (native
+    builds), ``wait`` (``False``: return at once, with the interpreter until the native build
+    is done); ``force_c_contiguous`` is accepted and ignored (any strides work).
 
     Inconsistent input raises ``ValueError`` naming the problem: a symbol that is none of the
     coordinates, speeds, constants or specifieds, a non-square mass matrix, mismatched
