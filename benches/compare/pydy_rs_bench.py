@@ -17,6 +17,9 @@ cargo. Prints one JSON object per measurement and a table of medians:
   repetitions of a timeit loop: PyDy's generators through PyDy's argument parsing,
   pydy_rs's through its own (the same meaning, with a fast path for numpy arrays); and the
   floor of a call, a pyo3 function taking the same arguments and returning a new array.
+  The two sides of each target (interpreted vs native, native vs cython; and native vs
+  lambdify) are also timed in one process, their loops alternating ("same process"), which
+  keeps the ratio honest on a loaded machine.
 Models: SymPy's n_link_pendulum_on_cart(n, cart_force=True) and, with --bicycle, the Whipple
 bicycle as sympy/physics/mechanics/tests/test_kane3.py builds it (unsimplified).
 """
@@ -58,40 +61,65 @@ def kane(model):
 
 
 def child(model, how, reps, cache):
-    """One measurement in this process: prints {"to_callable_s", "per_call_s"}."""
+    """One measurement in this process: prints {"to_callable_s", "per_call_s"} and, for
+    pydy_rs native, cython and lambdify, "vs": the per-call time of the generator they are
+    compared with (interpreted, native, native), measured here interleaved with their own."""
     import numpy as np
-    from pydy.codegen.ode_function_generators import generate_ode_function as pydy_gen
 
     k, M, F, consts, spec = kane(model)
-    # Lists: PyDy adds coordinates + speeds, which for Matrix q, u of different lengths fails.
-    args = (F, list(k.q), list(k.u), consts)
-    kw = dict(mass_matrix=M, specifieds=spec or None)
     t0 = time.perf_counter()
-    if how.startswith("pydy_rs"):
-        import pydy_rs
-        backend = "native" if how == "pydy_rs_native" else "interpreted"
-        rhs = pydy_rs.generate_ode_function(*args, backend=backend, cache_dir=cache, **kw)
-    else:
-        rhs = pydy_gen(*args, generator=how, **kw)
+    rhs = generate(k, M, F, consts, spec, how, cache)
     build = time.perf_counter() - t0
     rng = np.random.default_rng(1)
     nx = len(k.q) + len(k.u)
     x, p = rng.uniform(-0.3, 0.3, nx), rng.uniform(0.5, 1.5, len(consts))
     r = np.zeros(len(spec))
-    call = (lambda: rhs(x, 0.0, r, p)) if spec else (lambda: rhs(x, 0.0, p))
-    out = {"to_callable_s": build, "per_call_s": per_call(call, reps)}
+    calls = {how: rhs}
+    # The other side of each target's ratio, in this process (the native module from the
+    # cache the native child has just filled: no build).
+    other = {"pydy_rs_native": "pydy_rs", "cython": "pydy_rs_native",
+             "lambdify": "pydy_rs_native"}.get(how)
+    if other:
+        calls[other] = generate(k, M, F, consts, spec, other, cache)
     if how == "pydy_rs":
         # The floor: a pyo3 function taking the same arguments, returning a new array.
         from pydy_rs import _core
-        out["floor_s"] = per_call(lambda: _core.call_floor(x, 0.0, r, p), reps)
+        calls["floor"] = lambda x_, t_, *rp: _core.call_floor(x_, t_, r, p)
+    times = per_calls({name: (lambda f=f: f(x, 0.0, r, p)) if spec else
+                       (lambda f=f: f(x, 0.0, p)) for name, f in calls.items()}, reps)
+    out = {"to_callable_s": build, "per_call_s": times[how]}
+    if other:
+        out["vs"] = {other: times[other]}
+    if "floor" in times:
+        out["floor_s"] = times["floor"]
     print(json.dumps(out))
 
 
-def per_call(call, reps):
-    """The median over `reps` timeit loops (of about 0.2 s each) of one call."""
-    call()
-    number = max(1, int(0.2 / max(1e-7, timeit.timeit(call, number=3) / 3)))
-    return statistics.median(timeit.timeit(call, number=number) / number for _ in range(reps))
+def generate(k, M, F, consts, spec, how, cache):
+    """The rhs of generator `how` for the formed KanesMethod."""
+    from pydy.codegen.ode_function_generators import generate_ode_function as pydy_gen
+    # Lists: PyDy adds coordinates + speeds, which for Matrix q, u of different lengths fails.
+    args = (F, list(k.q), list(k.u), consts)
+    kw = dict(mass_matrix=M, specifieds=spec or None)
+    if how.startswith("pydy_rs"):
+        import pydy_rs
+        backend = "native" if how == "pydy_rs_native" else "interpreted"
+        return pydy_rs.generate_ode_function(*args, backend=backend, cache_dir=cache, **kw)
+    return pydy_gen(*args, generator=how, **kw)
+
+
+def per_calls(calls, reps):
+    """For each named call, the median over `reps` timeit loops (of about 0.2 s each) of
+    one call; the loops of the different calls alternate, so load changes hit all alike."""
+    numbers = {}
+    for name, call in calls.items():
+        call()
+        numbers[name] = max(1, int(0.2 / max(1e-7, timeit.timeit(call, number=3) / 3)))
+    per = {name: [] for name in calls}
+    for _ in range(reps):
+        for name, call in calls.items():
+            per[name].append(timeit.timeit(call, number=numbers[name]) / numbers[name])
+    return {name: statistics.median(v) for name, v in per.items()}
 
 
 def run(model, how, reps, cache, timeout):
@@ -140,6 +168,9 @@ def main():
                 for key in ("to_callable_s", "per_call_s", "floor_s"):
                     if key in ok[0]:
                         row[key] = statistics.median(r[key] for r in ok)
+                if "vs" in ok[0]:
+                    row["vs"] = {o: statistics.median(r["vs"][o] for r in ok)
+                                 for o in ok[0]["vs"]}
             else:
                 row["error"] = res[0]["error"]
             print(json.dumps(row), flush=True)
@@ -154,6 +185,9 @@ def main():
             if "floor_s" in r:
                 print(f"{r['model']:<9} {'(call floor)':<16} {'':12}  "
                       f"{r['floor_s'] * 1e6:10.2f} us")
+            for other, t in r.get("vs", {}).items():
+                print(f"{r['model']:<9}   same process: {other} {t * 1e6:.2f} us, "
+                      f"{other} / {r['how']} = {t / r['per_call_s']:.3f}")
 
 
 if __name__ == "__main__":
