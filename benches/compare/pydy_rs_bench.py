@@ -65,6 +65,8 @@ def child(model, how, reps, cache):
     pydy_rs native, cython and lambdify, "vs": the per-call time of the generator they are
     compared with (interpreted, native, native), measured here interleaved with their own."""
     import numpy as np
+    import pydy.codegen.ode_function_generators  # noqa: F401  (imported before the clock)
+    import pydy_rs  # noqa: F401
 
     k, M, F, consts, spec = kane(model)
     t0 = time.perf_counter()
