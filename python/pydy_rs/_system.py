@@ -146,7 +146,10 @@ class CompiledSystem:
                 raise ValueError(f"p: no value for the constant {e.args[0]}") from None
         return p
 
-    def _specifieds(self, x, t, r):
+    def _specifieds(self, x, t, r, args=None):
+        # PyDy calls r and the dict's functions with rhs's first two arguments as given:
+        # r(t, x) with time_first.
+        args = (x, t) if args is None else args
         if self.nr == 0:
             return self._empty
         if isinstance(r, dict):
@@ -157,29 +160,30 @@ class CompiledSystem:
                     idx = [self.specifieds.index(s) for s in keys]
                 except ValueError:
                     raise ValueError(f"r: {k} is not a specified") from None
-                out[idx] = v(x, t) if callable(v) else v
+                out[idx] = v(*args) if callable(v) else v
             return out
         if callable(r):
-            return r(x, t)
+            return r(*args)
         return r
 
-    def _split(self, x, t, rp):
+    def _split(self, x, t, rp, args=None):
         if self.nr == 0:
             if len(rp) != 1:
                 raise ValueError("rhs(x, t, p) takes p only: the system has no specifieds")
             return self._empty, self._constants(rp[0])
         if len(rp) != 2:
             raise ValueError("rhs(x, t, r, p) needs r and p: the system has specifieds")
-        return self._specifieds(x, t, rp[0]), self._constants(rp[1])
+        return self._specifieds(x, t, rp[0], args), self._constants(rp[1])
 
     def rhs(self, x, t, *rp):
         """``ẋ`` at ``rhs(x, t, p)`` or ``rhs(x, t, r, p)`` (see the class docs)."""
         return self._checked(x, t, rp)
 
-    def _checked(self, x, t, rp):
+    def _checked(self, x, t, rp, args=None):
         """``rhs`` for any arguments PyDy accepts: ``p`` a dict, ``r`` a function or a dict,
-        sequences; a ``ValueError`` names what is wrong."""
-        r, p = self._split(x, t, rp)
+        sequences; a ``ValueError`` names what is wrong. ``args``: what functions in ``r``
+        are called with (default ``(x, t)``)."""
+        r, p = self._split(x, t, rp, args)
         if self._native_rhs is not None:
             return self._native_rhs(t, _f64(x), _vector(r), _f64(p))
         return self._model.rhs(x, t, _vector(r), p)
@@ -190,7 +194,11 @@ class CompiledSystem:
         dict) go straight to the compiled rhs (the interpreter's or, once built, the native
         module's), with no Python code of ours on the way; anything else takes
         ``_checked``, which parses as PyDy does."""
-        rhs = _core.Rhs(self._model, self._checked, self.nr > 0, time_first)
+        checked = self._checked
+        if time_first:
+            def checked(x, t, rp):
+                return self._checked(x, t, rp, (t, x))
+        rhs = _core.Rhs(self._model, checked, self.nr > 0, time_first)
         rhs.__doc__ = doc or CompiledSystem.rhs.__doc__
         with self._native_lock:
             if self._native_rhs is not None:

@@ -109,8 +109,8 @@ fast = ours(x, t, r, p)
 report["paths_bitwise"] = {
     "lists": bool(np.array_equal(ours(list(x), t, list(r), list(p)), fast)),
     "float_r": bool(np.array_equal(ours(x, t, float(r[0]), p), fast)),
-    "int_x": bool(np.array_equal(ours(np.array([1, 0, -1, 2]), t, r, p),
-                                 ours(np.array([1.0, 0.0, -1.0, 2.0]), t, r, p))),
+    "int_x": bool(np.array_equal(ours(np.arange(len(x)) - 2, t, r, p),
+                                 ours(np.arange(len(x)) - 2.0, t, r, p))),
     "p_dict": bool(np.array_equal(ours(x, t, r, pdict), fast)),
 }
 # The generator class through PyDy's own generate_ode_function.
@@ -229,7 +229,7 @@ if spec_in.get("native_cache"):
     os.environ.pop("CARGO")
     ref = pydy_generate(k.forcing_full, q, u, consts, mass_matrix=k.mass_matrix_full,
                         specifieds=spec, generator="lambdify")
-    xi = np.array([1, 0, -1, 2])
+    xi = np.arange(len(x)) - 2
     report["native_generator_worst"] = max(
         rel(gen_native(x, t, r, p), ref(x, t, r, p)),
         rel(gen_native(x, t, rf, pdict), ref(x, t, rf, pdict)),
