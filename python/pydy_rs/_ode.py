@@ -22,12 +22,14 @@ class Generator(_pydy.ODEFunctionGenerator):
     """An ``ODEFunctionGenerator`` whose numerics are pydy-rs's: PyDy's three forms
     (``ẋ = F``; ``M_full ẋ = F``; ``M u̇ = F, q̇ = G``) are compiled as ``M_full ẋ = F_full``
     and solved inside the compiled ``rhs`` (the ``linear_sys_solver`` is not used). The rhs it
-    generates is PyDy's own, so arguments mean what PyDy documents: ``p`` an array or a dict,
-    ``r`` an array, a function or a dict, ``time_first``, ``constants_arg_type`` and
-    ``specifieds_arg_type``. Extra keyword arguments: ``backend`` (``"interpreted"`` or
-    ``"native"``), ``cache_dir`` (native builds), ``wait`` (``False``: return at once, with
-    the interpreter until the native build is done); ``force_c_contiguous`` is accepted and
-    ignored (any strides work).
+    generates (``CompiledSystem._rhs_function``) takes what PyDy documents: ``p`` an array or
+    a dict, ``r`` an array, a function or a dict, ``time_first``; numpy float64 arrays go
+    straight to the compiled rhs, anything else is parsed as PyDy parses it
+    (``constants_arg_type`` and ``specifieds_arg_type`` are accepted; the type of each
+    argument is recognized on every call, as PyDy does without them). Extra keyword
+    arguments: ``backend`` (``"interpreted"`` or ``"native"``), ``cache_dir`` (native
+    builds), ``wait`` (``False``: return at once, with the interpreter until the native build
+    is done); ``force_c_contiguous`` is accepted and ignored (any strides work).
 
     Inconsistent input raises ``ValueError`` naming the problem: a symbol that is none of the
     coordinates, speeds, constants or specifieds, a non-square mass matrix, mismatched
@@ -79,26 +81,12 @@ class Generator(_pydy.ODEFunctionGenerator):
         self.eval_arrays = self._eval_arrays(["mass_matrix", "forcing", "forcing_full"])
 
     def _create_base_rhs_function(self):
-        # PyDy's base rhs gets q and u, slices of the x that rhs was called with; the
-        # wrapper below keeps x (and t, which PyDy's generated functions do not take) so
-        # the compiled rhs reads the state once, without joining q and u again.
-        s = self.system
-        if self.specifieds is None:
-            self._base_rhs = lambda q, u, p: s._base_x(self._x, self._t, s._empty, p)
-        else:
-            self._base_rhs = lambda q, u, r, p: s._base_x(self._x, self._t, r, p)
+        # PyDy's base rhs (q, u, [r,] p) is not used: the rhs below calls the compiled rhs
+        # with the state as it was given.
+        self._base_rhs = None
 
     def _create_rhs_function(self):
-        inner = super()._create_rhs_function()
-        x_idx = 1 if self.time_first else 0
-        t_idx = 1 - x_idx
-
-        def rhs(*args):
-            self._x, self._t = args[x_idx], args[t_idx]
-            return inner(*args)
-
-        rhs.__doc__ = inner.__doc__
-        return rhs
+        return self.system._rhs_function(self.time_first, self._generate_rhs_docstring())
 
 
 def generate_ode_function(*args, **kwargs):

@@ -2,6 +2,7 @@
 evaluated by its IR interpreter, or natively once ``backend="native"`` has built it."""
 
 import threading
+import weakref
 
 import numpy as np
 from sympy import Derivative, Matrix
@@ -92,8 +93,13 @@ class CompiledSystem:
         self.uses_time = self._model.uses_time()
         self._empty = np.zeros(0)
         self._native = None
+        self._native_rhs = None
         self._native_error = None
         self._native_thread = None
+        self._native_lock = threading.Lock()
+        self._rhs_objects = weakref.WeakSet()  # the rhs functions to tell of the native build
+        # The fast rhs (see _rhs_function) shadows the method, which documents it.
+        self.rhs = self._rhs_function()
         self.backend = "interpreted"
         if backend == "native":
             self._start_native(cache_dir)
@@ -109,7 +115,12 @@ class CompiledSystem:
             try:
                 # A model of its own: the interpreter's stays free for calls meanwhile.
                 model = _core.build(*self._build_args)
-                self._native = _native.load(model, cache_dir)
+                native = _native.load(model, cache_dir)
+                with self._native_lock:
+                    self._native = native
+                    self._native_rhs = native.rhs
+                    for rhs in self._rhs_objects:
+                        rhs.set_native(native.rhs)
                 self.backend = "native"
             except BaseException as e:  # reported by wait_native
                 self._native_error = e
@@ -135,7 +146,10 @@ class CompiledSystem:
                 raise ValueError(f"p: no value for the constant {e.args[0]}") from None
         return p
 
-    def _specifieds(self, x, t, r):
+    def _specifieds(self, x, t, r, args=None):
+        # PyDy calls r and the dict's functions with rhs's first two arguments as given:
+        # r(t, x) with time_first.
+        args = (x, t) if args is None else args
         if self.nr == 0:
             return self._empty
         if isinstance(r, dict):
@@ -146,33 +160,51 @@ class CompiledSystem:
                     idx = [self.specifieds.index(s) for s in keys]
                 except ValueError:
                     raise ValueError(f"r: {k} is not a specified") from None
-                out[idx] = v(x, t) if callable(v) else v
+                out[idx] = v(*args) if callable(v) else v
             return out
         if callable(r):
-            return r(x, t)
+            return r(*args)
         return r
 
-    def _split(self, x, t, rp):
+    def _split(self, x, t, rp, args=None):
         if self.nr == 0:
             if len(rp) != 1:
                 raise ValueError("rhs(x, t, p) takes p only: the system has no specifieds")
             return self._empty, self._constants(rp[0])
         if len(rp) != 2:
             raise ValueError("rhs(x, t, r, p) needs r and p: the system has specifieds")
-        return self._specifieds(x, t, rp[0]), self._constants(rp[1])
+        return self._specifieds(x, t, rp[0], args), self._constants(rp[1])
 
     def rhs(self, x, t, *rp):
         """``ẋ`` at ``rhs(x, t, p)`` or ``rhs(x, t, r, p)`` (see the class docs)."""
-        r, p = self._split(x, t, rp)
-        if self._native is not None:
-            return self._native.rhs(t, _f64(x), _f64(r), _f64(p))
-        return self._model.rhs(x, t, r, p)
+        return self._checked(x, t, rp)
 
-    def _base_x(self, x, t, r, p):
-        """PyDy's base rhs: ``r`` and ``p`` parsed already (arrays or sequences)."""
-        if self._native is not None:
-            return self._native.rhs(t, _f64(x), _f64(r), _f64(p))
-        return self._model.rhs(x, t, r, p)
+    def _checked(self, x, t, rp, args=None):
+        """``rhs`` for any arguments PyDy accepts: ``p`` a dict, ``r`` a function or a dict,
+        sequences; a ``ValueError`` names what is wrong. ``args``: what functions in ``r``
+        are called with (default ``(x, t)``)."""
+        r, p = self._split(x, t, rp, args)
+        if self._native_rhs is not None:
+            return self._native_rhs(t, _f64(x), _vector(r), _f64(p))
+        return self._model.rhs(x, t, _vector(r), p)
+
+    def _rhs_function(self, time_first=False, doc=None):
+        """PyDy's ``rhs(x, t, p)`` / ``rhs(x, t, r, p)`` (``t`` first if ``time_first``), a
+        ``_core.Rhs``: numpy float64 arrays (``p`` not a dict, ``r`` not a function or a
+        dict) go straight to the compiled rhs (the interpreter's or, once built, the native
+        module's), with no Python code of ours on the way; anything else takes
+        ``_checked``, which parses as PyDy does."""
+        checked = self._checked
+        if time_first:
+            def checked(x, t, rp):
+                return self._checked(x, t, rp, (t, x))
+        rhs = _core.Rhs(self._model, checked, self.nr > 0, time_first)
+        rhs.__doc__ = doc or CompiledSystem.rhs.__doc__
+        with self._native_lock:
+            if self._native_rhs is not None:
+                rhs.set_native(self._native_rhs)
+            self._rhs_objects.add(rhs)
+        return rhs
 
     def _eval(self, name, x, t, rp, v=None):
         r, p = self._split(x, t, rp)
@@ -210,6 +242,11 @@ class CompiledSystem:
     def stats(self):
         """Operation counts of the compiled functions, per pass."""
         return self._model.stats()
+
+
+def _vector(r):
+    """A float (one specified) as PyDy takes it, or a sequence, as a 1-D float64 array."""
+    return np.ascontiguousarray(r, dtype=float).reshape(-1)
 
 
 def _f64(a):

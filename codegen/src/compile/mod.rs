@@ -789,6 +789,7 @@ fn compile_with(
     let joint_full = Function {
         kind: FnKind::MassMatrixFull,
         embeds: false,
+        tape: ir::Tape::default(),
         program,
         stats,
     };
@@ -801,6 +802,7 @@ fn compile_with(
         functions.push(Function {
             kind,
             embeds: env.embeds.contains(&kind),
+            tape: ir::Tape::new(&program),
             program,
             stats,
         });

@@ -28,7 +28,8 @@
 //! structurally equal instructions are merged everywhere (CSE is also an invariant of every
 //! pass). The [`interp`]reter runs any program, before or after any pass; the emitter writes
 //! exactly the optimized program, so what the tests check through the interpreter is what
-//! gets compiled.
+//! gets compiled. A [`Tape`] is a finished program scheduled for fast interpretation (the
+//! same values bit for bit), which `CompiledModel` evaluates with.
 
 pub mod cse;
 pub mod dce;
@@ -49,12 +50,14 @@ pub mod powers;
 pub mod repeated;
 pub mod sin_cos;
 mod stats;
+pub mod tape;
 pub mod text;
 pub mod verify;
 
 pub use interp::{Args, interpret, interpret_into};
 pub use lower::{Lowering, Signature};
 pub use stats::{OpCounts, PassStats};
+pub use tape::Tape;
 pub use verify::{Stage, VerifyError};
 
 use crate::expr::hash::FxHashMap;
