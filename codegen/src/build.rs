@@ -170,7 +170,7 @@ impl Build {
             };
             let model = match &subset {
                 Some(kinds) => compile_subset(&mut ctx, &eom, kinds)?,
-                None => compile_only(&mut ctx, &eom, &FnKind::ALL)?,
+                None => compile_only(&mut ctx, &eom, &FnKind::default_set())?,
             };
             if names.iter().any(|(n, _)| *n == model.name) {
                 return Err(CodegenError::Model(format!(

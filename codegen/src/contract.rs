@@ -372,6 +372,24 @@ impl FnKind {
         }
     }
 
+    /// Whether the function is written only when asked for by name (`--functions`,
+    /// `Build::functions`, [`crate::compile_subset`]): the `rhs` Jacobians. Their
+    /// forward-mode code is `O(n²)` operations against `rhs`'s `O(n)` (at n = 100 links
+    /// most of a crate's source), so a crate or module of the whole contract stays as it
+    /// was without them.
+    pub fn on_request(self) -> bool {
+        matches!(self, FnKind::RhsJacobianX | FnKind::RhsJacobianR)
+    }
+
+    /// The functions of a crate or module when no subset is asked for: [`FnKind::ALL`]
+    /// but those [`FnKind::on_request`].
+    pub fn default_set() -> Vec<FnKind> {
+        FnKind::ALL
+            .into_iter()
+            .filter(|k| !k.on_request())
+            .collect()
+    }
+
     /// When the function exists.
     pub fn presence(self) -> Presence {
         match self {

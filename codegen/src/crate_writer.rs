@@ -58,7 +58,7 @@ pub fn write_crate_from_equations(
     eom: &EquationsOfMotion,
     options: &CrateOptions,
 ) -> Result<Vec<PathBuf>, CodegenError> {
-    let model = compile_only(ctx, eom, &FnKind::ALL)?;
+    let model = compile_only(ctx, eom, &FnKind::default_set())?;
     write_crate(dir, &model, options)
 }
 

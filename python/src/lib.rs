@@ -361,7 +361,7 @@ impl Model {
     fn write_native_crate(&mut self, py: Python<'_>, dir: PathBuf) -> PyResult<String> {
         let (ctx, eom) = (&mut self.ctx, &self.eom);
         py.detach(|| {
-            let m = compile_only(ctx, eom, &FnKind::ALL)?;
+            let m = compile_only(ctx, eom, &FnKind::default_set())?;
             write_python_crate(&dir, &m, &PythonOptions { force: true })
         })
         .map_err(codegen_error)?;

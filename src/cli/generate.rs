@@ -59,7 +59,7 @@ pub fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     };
     let compiled = match &a.functions {
         Some(list) => compile_subset_choosing(&mut ctx, &eom, &list.0, choice),
-        None => compile_only_choosing(&mut ctx, &eom, &FnKind::ALL, choice),
+        None => compile_only_choosing(&mut ctx, &eom, &FnKind::default_set(), choice),
     }
     .map_err(|e| match (choice, e) {
         (_, e @ CodegenError::Subset(_)) => input(format!("--functions: {e}")),
