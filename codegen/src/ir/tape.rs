@@ -12,9 +12,9 @@
 //! Only the order of independent instructions changes: every value is still computed by the
 //! same IEEE operation on the same operands (`a + b`, `a.powi(k)`, `a.sin_cos()`, …) as the
 //! emitted code computes it, so the results are bit for bit those of
-//! [`interpret_into`](super::interpret_into) and of the generated code. Programs still holding
+//! [`interpret_into`] and of the generated code. Programs still holding
 //! n-ary [`Inst::Sum`]/[`Inst::Prod`] (before [`linearize`](super::linearize)) are not
-//! scheduled: [`Tape::run_into`] hands them to [`interpret_into`](super::interpret_into).
+//! scheduled: [`Tape::run_into`] hands them to [`interpret_into`].
 
 use super::interp::{Args, call, input, interpret_into};
 use super::{Inst, Program, Var};
