@@ -17,7 +17,7 @@
 //! the constant `c` (the diagonal of the cart pendulum's mass matrix is `lᵢ² Sᵢ (sin² + cos²)`);
 //! in `f64` that differs from the unsimplified value by rounding only.
 
-use super::repeated::merge_factors;
+use super::repeated::{merge_factors, merge_terms};
 use super::{Builder, F64, Inst, Program, Val, rebuild};
 use crate::expr::Func;
 
@@ -73,6 +73,10 @@ fn sum_of(b: &mut Builder, constant: f64, terms: Vec<Term>) -> Val {
             Some(v) => ts.push((v, F64(t.coeff))),
         }
     }
+    // Terms that differed only in their coefficient (`x` and `3·x`, or two products left
+    // equal by dividing out a base) are one operand now: merged, so that the sum names each
+    // operand once (the invariant of [`super::repeated`]).
+    merge_terms(&mut ts);
     if ts.is_empty() {
         return b.constant(constant);
     }
@@ -181,9 +185,11 @@ fn factor(b: &mut Builder, constant: f64, mut terms: Vec<Term>, depth: usize) ->
         };
     }
     let rest = factor(b, constant, without, depth + 1);
+    let mut terms = vec![(grouped, F64(1.0)), (rest, F64(1.0))];
+    merge_terms(&mut terms);
     b.push(Inst::Sum {
         constant: F64(0.0),
-        terms: vec![(grouped, F64(1.0)), (rest, F64(1.0))],
+        terms,
     })
 }
 
