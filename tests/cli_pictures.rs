@@ -150,15 +150,20 @@ fn models_without_visual_animate_and_view() {
         );
         let page = std::fs::read_to_string(&html).unwrap();
         let text = std::fs::read_to_string(&m).unwrap();
-        for line in text.lines().filter(|l| l.starts_with("name = \"")) {
-            let name = &line[8..line.len() - 1];
-            if !name.starts_with("no_visual") {
-                assert!(
-                    page.contains(&format!("\"{name}\"")),
-                    "{}: {name} not drawn",
-                    m.display()
-                );
-            }
+        // The declared points: the `name` line of each `[[points]]` table.
+        let lines: Vec<&str> = text.lines().collect();
+        let points: Vec<&str> = lines
+            .windows(2)
+            .filter(|w| w[0].trim() == "[[points]]" && w[1].starts_with("name = \""))
+            .map(|w| &w[1][8..w[1].len() - 1])
+            .collect();
+        assert!(points.len() >= 2, "{}: {points:?}", m.display());
+        for name in points {
+            assert!(
+                page.contains(&format!("\"{name}\"")),
+                "{}: {name} not drawn",
+                m.display()
+            );
         }
     }
 }

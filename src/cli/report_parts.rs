@@ -66,8 +66,8 @@ pub fn complex(z: nalgebra::Complex<f64>) -> String {
     }
 }
 
-/// The nonzero entries of `m` as `name[i,j] = …` lines.
-fn entries(ctx: &Context, name: &str, m: &Matrix) -> Vec<String> {
+/// The nonzero entries of `m` as `name[i,j] = …` lines (`name[i] = …` for a vector).
+fn entries(ctx: &Context, name: &str, m: &Matrix, vector: bool) -> Vec<String> {
     let mut out = Vec::new();
     for i in 0..m.rows {
         for j in 0..m.cols {
@@ -75,7 +75,7 @@ fn entries(ctx: &Context, name: &str, m: &Matrix) -> Vec<String> {
             if ctx.is_zero(e) {
                 continue;
             }
-            let idx = if m.cols == 1 {
+            let idx = if vector {
                 format!("[{i}]")
             } else {
                 format!("[{i},{j}]")
@@ -113,7 +113,10 @@ pub fn equations_section(
     forcing: &Matrix,
     esc: impl Fn(&str) -> String,
 ) -> anyhow::Result<String> {
-    let (m, f) = (entries(ctx, "M", mass), entries(ctx, "f", forcing));
+    let (m, f) = (
+        entries(ctx, "M", mass, false),
+        entries(ctx, "f", forcing, true),
+    );
     let full = format!("{}\n\n{}\n", m.join("\n"), f.join("\n"));
     output::write_file(&dir.join(EQUATIONS_FILE), full.as_bytes())?;
     let counts = format!(
