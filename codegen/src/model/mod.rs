@@ -1,7 +1,7 @@
-//! Model files: the general model language of MODEL_FORMAT.md (frames, points, particles,
+//! Model files: the general model language of `docs/model-format.md` (frames, points, particles,
 //! rigid bodies, loads, kinematic and constraint equations, written as expressions that
 //! [`parse`](self) reads with its own parser), and the first-version shorthand
-//! `[system] kind = "cart_pendulum"` (DESIGN.md), which stands for the general model
+//! `[system] kind = "cart_pendulum"` (`docs/model-format.md`), which stands for the general model
 //! [`crate::systems::cart_pendulum_document`] writes.
 //!
 //! Reading a file runs these stages, each with its own error kinds ([`ModelErrorKind`]),
@@ -12,7 +12,7 @@
 //!    declaration), expressions (syntax, types), the system built with the mechanics layer,
 //!    and the numeric rules (masses, kinematics linear in q' and solvable, constraint counts
 //!    and forms), then the operating point, controller, simulation and visual sections.
-//!    One validator ([`lower::build`] + [`check::check`]) serves files and models built in
+//!    One validator (`lower::build` + `check::check`) serves files and models built in
 //!    code ([`Model::validate`] re-reads what [`Model::to_toml_string`] writes).
 //!
 //! A model file is untrusted input to a compiler: names are plain ASCII identifiers
