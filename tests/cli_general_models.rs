@@ -82,8 +82,12 @@ fn lqr_where_the_model_has_inputs() {
         let inputs = text.contains("[inputs]");
         // No stabilizing gain over all independent states: the bicycle's yaw and wheel speed
         // are uncontrollable zero eigenvalues (whipple_bicycle_balance designs in four), the
-        // cart's undamped modes are not reached by its inputs.
-        if m.ends_with("whipple_bicycle.toml") || m.ends_with("two_wheeled_cart_incline.toml") {
+        // cart's undamped modes are not reached by its inputs, and the collar's torque does
+        // not reach its undamped vertical spring mode (A's z rows are independent of B).
+        if m.ends_with("whipple_bicycle.toml")
+            || m.ends_with("two_wheeled_cart_incline.toml")
+            || m.ends_with("joints_cylindrical_collar.toml")
+        {
             assert_eq!(r.code, 1, "{}: {} {}", m.display(), r.stdout, r.stderr);
             assert!(r.stderr.lines().count() == 1, "{}", r.stderr);
         } else if inputs {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # rhs of the seed, order-n against dense, at n = 5 10 20 50 100 (default), and
 # rhs_jacobian_x of the order-n n = 50 crate against its rhs, measured in one criterion run.
-# Generates each crate with `pydy-gen --links N --rhs order-n|dense` into a scratch
+# Generates each crate with `pydy-gen --links N --rhs order-n|dense --functions rhs` into a scratch
 # directory outside the workspace (BENCH_DIR, default /tmp/pydy_order_n_bench), renames
 # them on_N / dense_N, writes a bench crate that depends on all of them (the workspace's
 # Cargo.lock pins criterion) and runs `cargo bench` there. Prints criterion's report.
@@ -26,7 +26,11 @@ for n in "${ns[@]}"; do
   for kind in on dense; do
     [ "$kind" = dense ] && [ "$n" -gt "$dense_max" ] && continue
     rhs=$([ "$kind" = on ] && echo order-n || echo dense)
-    "$gen" -q --links "$n" --max-links "$((n > 100 ? n : 100))" --rhs "$rhs" -o "$dir/${kind}_$n" --force >/dev/null
+    # Only what is timed (the rhs Jacobians are written on request only).
+    funcs=rhs
+    [ "$kind" = on ] && [ "$n" = 50 ] && funcs=rhs,rhs_jacobian_x
+    "$gen" -q --links "$n" --max-links "$((n > 100 ? n : 100))" --rhs "$rhs" --functions "$funcs" \
+      -o "$dir/${kind}_$n" --force >/dev/null
     sed -i "s/^name = \"cart_pendulum_$n\"/name = \"${kind}_$n\"/" "$dir/${kind}_$n/Cargo.toml"
     deps+="${kind}_$n = { path = \"../${kind}_$n\" }"$'\n'
     cases+="bench_rhs!(c, ${kind}_$n, \"rhs ${rhs} n=$n\");"$'\n'
