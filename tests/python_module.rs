@@ -194,8 +194,12 @@ fn check_model(
         .unwrap_or_else(|e| panic!("the Python checks of {} failed:\n{e}", m.name));
     let got: Value = serde_json::from_str(&text).unwrap();
 
-    // The module has exactly the contract functions of the model.
-    let kinds: Vec<FnKind> = FnKind::ALL.into_iter().filter(|&k| m.has(k)).collect();
+    // The module has exactly the contract functions of the model (those written on request
+    // only, the `rhs` Jacobians, are not asked for).
+    let kinds: Vec<FnKind> = FnKind::default_set()
+        .into_iter()
+        .filter(|&k| m.has(k))
+        .collect();
     let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
     assert_eq!(got["functions"], json!(names));
     assert_eq!(

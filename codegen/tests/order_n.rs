@@ -283,7 +283,7 @@ fn rhs_jacobians_match_differences_and_the_dense_identity() {
 /// `forcing_full` (tolerance as for the `rhs` Jacobians above), and `rhs_jacobian_x` too.
 #[test]
 fn collar_jacobian_matches_differences() {
-    let path = root().join("tests/data/known_issues/joints_cylindrical_collar.toml");
+    let path = root().join("models/joints_cylindrical_collar.toml");
     let model = Model::from_file(path).unwrap();
     let mut ctx = Context::new();
     let eom = model.derive(&mut ctx).unwrap();

@@ -7,7 +7,7 @@
 
 mod support;
 
-use pydy_codegen::compile::{FnKind, compile_subset};
+use pydy_codegen::compile::{FnKind, RhsChoice, compile_subset, compile_subset_choosing};
 use pydy_codegen::expr::Context;
 use pydy_codegen::subset::parse_functions;
 use pydy_codegen::{Build, CodegenError, CompiledModel, CrateOptions, RuntimeImpl, write_crate};
@@ -93,13 +93,16 @@ fn subset_crate_builds_and_matches_the_interpreter() {
     assert_eq!(lines.len(), 2);
 }
 
-/// The closure follows the generated code's calls: from 31 speeds `rhs` is the `LDLᵀ` loop
-/// over `mass_matrix` and `forcing_full`, which come along, and `forcing_full` calls
+/// The closure follows the generated code's calls: from 31 speeds the dense `rhs` is the
+/// `LDLᵀ` loop over `mass_matrix` and `forcing_full`, which come along (the order-n `rhs`
+/// of the same tree calls nothing), and `forcing_full` calls
 /// `forcing` for its block (all named as brought along); `outputs` brings `outputs_at` and `rhs`; a subset without `rhs` has no
 /// `step_rk4`.
 #[test]
 fn subsets_close_over_the_calls() {
-    let m = seed(40, "rhs").unwrap();
+    let mut ctx = Context::new();
+    let eom = pydy_codegen::systems::cart_pendulum(&mut ctx, 40).unwrap();
+    let m = compile_subset_choosing(&mut ctx, &eom, &[FnKind::Rhs], RhsChoice::Dense).unwrap();
     assert_eq!(
         generated(&m),
         vec![
@@ -113,6 +116,10 @@ fn subsets_close_over_the_calls() {
     assert!(src.contains("with `mass_matrix`, `forcing`, `forcing_full` that they call"));
     assert!(defines(&src, "rhs") && defines(&src, "mass_matrix"));
     assert!(!defines(&src, "forcing_full_jacobian_x"));
+    assert_eq!(
+        seed(40, "rhs").map(|m| generated(&m)).unwrap(),
+        [FnKind::Rhs]
+    );
 
     let m = seed(2, "outputs").unwrap();
     assert_eq!(

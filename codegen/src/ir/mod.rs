@@ -391,9 +391,30 @@ pub fn rebuild(p: &Program, mut rewrite: impl FnMut(&mut Builder, Inst) -> Val) 
     let mut map: Vec<Val> = Vec::with_capacity(p.insts.len());
     for inst in &p.insts {
         let m = inst.map(|a| map[a as usize]);
+        // Two old operands can map to one new value: merged, so that every n-ary
+        // instruction a pass sees names each operand once ([`repeated`]).
         let v = match m {
             Inst::SinCos(a) => b.sin_cos(a).0,
             Inst::CosOf(s) => s + 1,
+            Inst::Sum {
+                constant,
+                mut terms,
+            } if repeated::has_repeats(&terms) => {
+                repeated::merge_terms(&mut terms);
+                if terms.is_empty() {
+                    b.constant(constant.0)
+                } else {
+                    rewrite(&mut b, Inst::Sum { constant, terms })
+                }
+            }
+            Inst::Prod { coeff, mut factors } if repeated::has_repeats(&factors) => {
+                repeated::merge_factors(&mut factors);
+                if factors.is_empty() {
+                    b.constant(coeff.0)
+                } else {
+                    rewrite(&mut b, Inst::Prod { coeff, factors })
+                }
+            }
             other => rewrite(&mut b, other),
         };
         map.push(v);

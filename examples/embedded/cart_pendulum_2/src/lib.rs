@@ -290,7 +290,7 @@ pub fn mass_matrix_full_times_jacobian_x(
 ///
 /// Arguments: time `t`, `x` (`[q; u]`), `r` ([`INPUTS`]), `p` ([`PARAMETERS`]).
 ///
-/// The solve is a square-root-free Cholesky (`L D Lᵀ`) factorization written out in the code (no allocation, no loops); `M_full` must be positive definite (positive masses and lengths).
+/// The system is a kinematic tree whose speeds are joint rates: `u̇` is computed in `O(n)` by the articulated-body algorithm (Featherstone 2008, ch. 7) on Kane's per-body quantities, unrolled into straight-line code (no mass matrix, no allocation, no loops); it equals `M⁻¹ f`.
 #[allow(
     clippy::too_many_lines,
     clippy::excessive_precision,
@@ -303,28 +303,46 @@ pub fn rhs(_t: f64, x: &[f64; NX], r: &[f64; NR], p: &[f64; NP]) -> [f64; NX] {
     let &[_, x1, x2, x3, x4, x5, ..] = x;
     let &[r0, ..] = r;
     let &[p0, p1, p2, p3, p4, p5, ..] = p;
-    let (w7, w8) = libm::sincos(x1);
-    let w10 = p2 * (x4 * x4);
-    let w11 = w8 * w10;
-    let (w17, w18) = libm::sincos(x2);
-    let w20 = p4 * (x5 * x5);
-    let w23 = p5 * (w11 + w18 * w20);
-    let w25 = w23 + (r0 + p3 * w11);
-    let w27 = p3 + p5;
-    let w30 = w7 * w10 + w17 * w20;
-    let w47 = w27 * (p2 * w7);
-    let w51 = w17 * (p5 * p4);
-    let w60 = 1f64 / (w27 + p1);
-    let w61 = w47 * w60;
-    let w62 = w51 * w60;
-    let w65 = 1f64 / (w27 * (p2 * p2) - w47 * w61);
-    let w67 = p2 * (p5 * (p4 * (w7 * w17 + w8 * w18))) - w51 * w61;
-    let w68 = w65 * w67;
-    let w75 = p2 * (w8 * (p5 * w30 - p0 * w27) - w7 * w23) + w25 * w61;
-    let w80 = 1f64 / (p5 * (p4 * p4) - w51 * w62 - w67 * w68)
-        * (p4 * (p5 * (w18 * (w30 - p0)) - w17 * w23) + w25 * w62 - w68 * w75);
-    let w83 = w65 * w75 - w68 * w80;
-    [x3, x4, x5, w25 * w60 + w61 * w83 + w62 * w80, w83, w80]
+    let (w8, w9) = libm::sincos(x2);
+    let w10 = p4 * p4;
+    let w11 = p5 * w10;
+    let w14 = w10 * (p5 * p5);
+    let (w19, w20) = libm::sincos(x1);
+    let w21 = p3 + p5;
+    let w22 = w21 - w8 * w8 * w14 / w11;
+    let w29 = p2 * (w19 * w22 - w8 * (w9 * (w14 * w20)) / w11);
+    let w44 = p2
+        * (w19 * w29
+            - w20
+                * (p2
+                    * (w8 * (w9 * (w14 * w19)) / w11
+                        - w20 * (w21 - w14 * (w9 * w9) / w11))));
+    let w51 = p2 * (x4 * x4);
+    let w52 = w20 * w51;
+    let w55 = p4 * (x5 * x5);
+    let w57 = w52 + w9 * w55;
+    let w60 = w19 * w51;
+    let w62 = w60 + w8 * w55;
+    let w68 = w9 * (p5 * p0 - p5 * w62) + w8 * (p5 * w57);
+    let w69 = p4 * w68;
+    let w75 = p3 * w52 + p5 * (w57 - w69 * (p4 * w8) / w11);
+    let w88 = p2
+        * (w20 * (w21 * p0 - (p3 * w60 + p5 * (w62 + w69 * (p4 * w9) / w11)))
+            + w19 * w75);
+    let w93 = (r0 + w75 - w29 * w88 / w44) / (p1 + w22 - w29 * w29 / w44);
+    let w95 = w88 - w29 * w93;
+    [
+        x3,
+        x4,
+        x5,
+        w93,
+        -(w95 / w44),
+        -(p4
+            * (w68
+                - p5
+                    * (w8 * (w93 + w95 * (p2 * w19) / w44)
+                        + w95 * (w9 * (p2 * w20)) / w44)) / w11),
+    ]
 }
 /// The total mechanical energy `T + V` of `cart_pendulum_2` at `x = [q; u]`.
 ///
