@@ -277,10 +277,11 @@ fn rhs_jacobians_match_differences_and_the_dense_identity() {
     }
 }
 
-/// The held-back collar (`tests/data/known_issues`): its `forcing_full_jacobian_x` was
-/// wrong because `factor` divided a base out of both copies of a product's repeated factor
-/// (two operands a rebuild had mapped to one value). Now it matches central differences of
-/// `forcing_full` (tolerance as for the `rhs` Jacobians above), and `rhs_jacobian_x` too.
+/// The collar (`models/joints_cylindrical_collar.toml`, held back until now): its
+/// `forcing_full_jacobian_x` was wrong because `factor` divided a base out of both copies of
+/// a product's repeated factor (two operands a rebuild had mapped to one value). Now it
+/// matches central differences of `forcing_full` (tolerance as for the `rhs` Jacobians
+/// above), and `rhs_jacobian_x` too.
 #[test]
 fn collar_jacobian_matches_differences() {
     let path = root().join("models/joints_cylindrical_collar.toml");
