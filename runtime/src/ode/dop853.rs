@@ -154,13 +154,12 @@ pub fn solve<F: OdeRhs + ?Sized>(
 
         let fac11 = err.powf(0.125);
         let fac = (fac11 / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-        let mut h_new = h / fac;
+        let h_new = h / fac;
 
         if err > 1.0 {
-            h_new = h / (1.0 / FAC_MIN).min(fac11 / SAFE);
+            h /= (1.0 / FAC_MIN).min(fac11 / SAFE);
             reject = true;
             sol.stats.rejected += 1;
-            h = h_new;
             continue;
         }
 
@@ -210,12 +209,7 @@ pub fn solve<F: OdeRhs + ?Sized>(
         } else {
             k0.copy_from_slice(&rest[11]);
         }
-        h_new = h_new.min(opts.h_max);
-        if reject {
-            h_new = h_new.min(h);
-        }
-        reject = false;
-        h = h_new;
+        h = explicit::step_after_accept(h_new, h, &mut reject, opts);
     }
 }
 

@@ -158,7 +158,7 @@ pub fn solve<F: OdeRhs + ?Sized>(
         // Lund stabilisation (PI control).
         let fac = fac11 / facold.powf(BETA);
         let fac = (fac / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-        let mut h_new = h / fac;
+        let h_new = h / fac;
 
         if err > 1.0 {
             // Rejected: shrink (no PI memory).
@@ -205,12 +205,7 @@ pub fn solve<F: OdeRhs + ?Sized>(
             f.rhs(t, &x, &mut k[0]);
             sol.stats.rhs_evals += 1;
         }
-        h_new = h_new.min(opts.h_max);
-        if reject {
-            h_new = h_new.min(h);
-        }
-        reject = false;
-        h = h_new;
+        h = explicit::step_after_accept(h_new, h, &mut reject, opts);
     }
 }
 

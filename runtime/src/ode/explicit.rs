@@ -82,3 +82,13 @@ pub(super) fn next_step(
     let last = t + 1.01 * h >= t_end;
     Ok((if last { t_end - t } else { h }, last))
 }
+
+/// The step after an accepted one: `h_new`, at most `opts.h_max`, and no larger than the
+/// accepted step when a rejection came just before it (HNW I, §II.4: after a rejection the
+/// step may not grow). Clears `reject`.
+pub(super) fn step_after_accept(h_new: f64, h: f64, reject: &mut bool, opts: &Options) -> f64 {
+    let h_new = h_new.min(opts.h_max);
+    let h_new = if *reject { h_new.min(h) } else { h_new };
+    *reject = false;
+    h_new
+}
