@@ -66,10 +66,12 @@ def build_c():
     import mujoco
     import pinocchio
 
-    site = Path(pinocchio.__file__).resolve().parents[4]
-    cmeel = site / "cmeel.prefix"
-    if not (cmeel / "include" / "pinocchio").is_dir():
-        cmeel = Path(pinocchio.__file__).resolve().parents[1] / "cmeel.prefix"
+    # the cmeel prefix that holds the C++ headers: the nearest ancestor of the module
+    # with include/pinocchio (the wheel's layout has changed between releases)
+    here = Path(pinocchio.__file__).resolve()
+    cmeel = next((d for d in here.parents if (d / "include" / "pinocchio").is_dir()), None)
+    if cmeel is None:
+        sys.exit(f"anchor: no include/pinocchio above {here}")
     mj = Path(mujoco.__file__).resolve().parent
     libmj = sorted(mj.glob("libmujoco.so*"))
     if not libmj:
