@@ -140,16 +140,18 @@ def rust_block(n, p, q, u, f, jac):
 """
 
 
-def build_rust(pydy_gen, cases):
+def build_rust(pydy_gen, cases, jac_max):
     crates = WORK / "crates"
     crates.mkdir(parents=True, exist_ok=True)
     probe = subprocess.run([pydy_gen, "-q", "--links", "1", "--functions", "rhs_jacobian_x",
                             "-o", crates / "probe", "--force"], capture_output=True, text=True)
-    jac = probe.returncode == 0
-    functions = "rhs,rhs_jacobian_x" if jac else "rhs"
+    jac_ok = probe.returncode == 0
+    functions = "rhs,rhs_jacobian_x" if jac_ok else "rhs"
     deps, blocks = [], []
     for n, (p, q, u, f) in cases.items():
-        sh([pydy_gen, "-q", "--links", str(n), "--functions", functions,
+        # the forward-mode Jacobian's crate grows like n^2 (26 MB of source at n = 100)
+        jac = jac_ok and n <= jac_max
+        sh([pydy_gen, "-q", "--links", str(n), "--functions", "rhs,rhs_jacobian_x" if jac else "rhs",
             "-o", crates / f"cart_pendulum_{n}", "--force"])
         deps.append(f'cart_pendulum_{n} = {{ path = "../crates/cart_pendulum_{n}" }}')
         blocks.append(rust_block(n, p, q, u, f, jac))
@@ -200,6 +202,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--ns", default="5,10,20,50,100")
     ap.add_argument("--passes", type=int, default=3)
+    ap.add_argument("--jac-max", type=int, default=50, help="time rhs_jacobian_x up to this n")
     ap.add_argument("--cpu", type=int, default=1, help="core to pin to (-1: no pinning)")
     ap.add_argument("--pydy-gen", default=str(ROOT / "target" / "release" / "pydy-gen"))
     a = ap.parse_args()
@@ -211,7 +214,7 @@ def main():
         q, u, f = timing_state(n, rng)
         cases[n] = (seed_params(n), q, u, f)
     pin_bin, mj_bin = build_c()
-    rs_bin, functions = build_rust(a.pydy_gen, cases)
+    rs_bin, functions = build_rust(a.pydy_gen, cases, a.jac_max)
 
     results = {}  # (engine, n) -> list of (median, min) per pass
     udots = {}
@@ -258,7 +261,8 @@ def main():
     print("| n | " + " | ".join(t for _, t in engines) + " | Pinocchio `aba` / ours | accelerations vs ours (Pinocchio, MuJoCo) |")
     print("|---:|" + "---:|" * len(engines) + "---:|---|")
     for n in ns:
-        cells = [f"{med(e, n):,.0f} ({fastest(e, n):,.0f})".replace(",", " ") for e, _ in engines]
+        cells = [f"{med(e, n):,.0f} ({fastest(e, n):,.0f})".replace(",", " ") if (e, n) in results else "—"
+                 for e, _ in engines]
         ratio = med("pinocchio_aba", n) / med("pydy_rs_rhs", n)
         print(f"| {n} | " + " | ".join(cells)
               + f" | {ratio:.2f} | {errs[('pinocchio', n)]:.0e}, {errs[('mujoco', n)]:.0e} |")

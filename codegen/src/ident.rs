@@ -17,6 +17,11 @@
 //! of any edition (strict, reserved, the 2018 and 2024 additions, and the weak keywords that
 //! are special in item position) and the names of the standard crates, which a generated
 //! crate or module would shadow.
+//!
+//! [`check_name`] and [`check_model_name`] are the same checks as
+//! [`CodegenError`]s for the compiler and the emitter (rejected values reported escaped).
+
+use crate::error::CodegenError;
 
 /// Longest accepted name, in characters.
 pub const MAX_IDENT_LEN: usize = 64;
@@ -186,5 +191,36 @@ mod tests {
         assert_eq!(name_problem("std"), None);
         assert!(identifier_problem("std").unwrap().contains("std_model"));
         assert!(is_valid_identifier("cart_pendulum_5"));
+    }
+}
+
+/// Check the name of a parameter, coordinate, speed or input (a string in generated code;
+/// a Rust keyword is fine).
+pub fn check_name(what: &'static str, s: &str) -> Result<(), CodegenError> {
+    match name_problem(s) {
+        None => Ok(()),
+        Some(_) => Err(CodegenError::InvalidIdentifier {
+            what,
+            value: s.escape_default().to_string(),
+        }),
+    }
+}
+
+/// Check a model name: an identifier that also works as a crate and module name.
+pub fn check_model_name(s: &str) -> Result<(), CodegenError> {
+    match identifier_problem(s) {
+        None => Ok(()),
+        Some(p) if name_problem(s).is_none() => Err(CodegenError::InvalidIdentifier {
+            what: if p.contains("keyword") {
+                "model name (a Rust keyword)"
+            } else {
+                "model name (reserved)"
+            },
+            value: s.to_string(),
+        }),
+        Some(_) => Err(CodegenError::InvalidIdentifier {
+            what: "model name",
+            value: s.escape_default().to_string(),
+        }),
     }
 }

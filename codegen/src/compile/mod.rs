@@ -10,9 +10,9 @@
 //! needs none of them). The result, a [`CompiledModel`], is what the emitter
 //! writes and what the interpreter runs ([`CompiledModel::eval`]).
 
-use crate::emit::ident::{check_model_name, check_name};
 use crate::error::CodegenError;
 use crate::expr::{Context, ExprId, Matrix, Node};
+use crate::ident::{check_model_name, check_name};
 use crate::ir::{self, Inst, Lowering, Observer, Output, PassStats, Program, Signature, Var};
 use crate::mechanics::EquationsOfMotion;
 use crate::outputs::{Outputs, derive_outputs};

@@ -1,42 +1,9 @@
-//! Names in the emitter, by the one rule of [`crate::ident`]: the checks as
-//! [`CodegenError`]s (the front end reports a bad name with its file position; the
-//! emitter checks the same rule again as a last line), and the identifiers the emitter
-//! makes from the model's name (its type). Rejected values are reported escaped.
+//! Names in the emitter, by the one rule of [`crate::ident`]: its checks as
+//! [`CodegenError`](crate::error::CodegenError)s (re-exported; the emitter checks the rule
+//! again as a last line), and the identifiers the emitter makes from the model's name (its
+//! type).
 
-use crate::error::CodegenError;
-pub use crate::ident::is_identifier;
-use crate::ident::{identifier_problem, name_problem};
-
-/// Check the name of a parameter, coordinate, speed or input (a string in generated code;
-/// a Rust keyword is fine).
-pub fn check_name(what: &'static str, s: &str) -> Result<(), CodegenError> {
-    match name_problem(s) {
-        None => Ok(()),
-        Some(_) => Err(CodegenError::InvalidIdentifier {
-            what,
-            value: s.escape_default().to_string(),
-        }),
-    }
-}
-
-/// Check a model name: an identifier that also works as a crate and module name.
-pub fn check_model_name(s: &str) -> Result<(), CodegenError> {
-    match identifier_problem(s) {
-        None => Ok(()),
-        Some(p) if name_problem(s).is_none() => Err(CodegenError::InvalidIdentifier {
-            what: if p.contains("keyword") {
-                "model name (a Rust keyword)"
-            } else {
-                "model name (reserved)"
-            },
-            value: s.to_string(),
-        }),
-        Some(_) => Err(CodegenError::InvalidIdentifier {
-            what: "model name",
-            value: s.escape_default().to_string(),
-        }),
-    }
-}
+pub use crate::ident::{check_model_name, check_name, is_identifier};
 
 /// Names a generated module defines in its own namespace (its constants) or relies on from
 /// the prelude (the runtime impl uses `Option`, `Some`, `Ok`, `Err`, `TryInto`, …): a model

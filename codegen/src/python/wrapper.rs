@@ -146,6 +146,14 @@ const DETACH_FROM: usize = 32;
 
 /// The helpers every wrapper shares: reading arguments with ValueError messages.
 fn helpers() -> TokenStream {
+    let args = argument_helpers();
+    let batch = batch_helpers();
+    quote! { #args #batch }
+}
+
+/// The generated module's argument readers: errors naming the argument, float64 buffers,
+/// vectors and scalars.
+fn argument_helpers() -> TokenStream {
     let detach = Literal::usize_unsuffixed(DETACH_FROM);
     quote! {
         /// `rhs_batch` runs without the GIL from this many states on.
@@ -217,6 +225,12 @@ fn helpers() -> TokenStream {
             a.extract::<f64>().map_err(|_| bad(name, "a float", a))
         }
 
+    }
+}
+
+/// The generated module's batch readers: values, row steps, rows, and the filled output.
+fn batch_helpers() -> TokenStream {
+    quote! {
         /// A batch argument's float64 values, row-major.
         enum Values<'py> {
             /// An aligned C-contiguous numpy array, read in place.
