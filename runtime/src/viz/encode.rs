@@ -124,6 +124,7 @@ fn encode_run(
     let mut prev = bg_idx.to_vec();
     let mut prev_rect = Rect::EMPTY;
     let mut dict = Lzw::new();
+    let mut spans = RowSpans::new(w, h);
     let copy = |dst: &mut [u8], src: &[u8], r: Rect| {
         if !r.is_empty() {
             for y in r.y0..r.y1 {
@@ -138,12 +139,9 @@ fn encode_run(
         let rect = canvas.dirty;
         copy(&mut cur, bg_idx, prev_rect);
         // Only the shapes' own rectangles differ from the background inside `rect`.
-        for r in canvas.drawn.iter().filter(|r| !r.is_empty()) {
-            for y in r.y0..r.y1 {
-                let (a, b) = (y * w + r.x0, y * w + r.x1);
-                quant.map_into(&canvas.rgb[3 * a..3 * b], &mut cur[a..b]);
-            }
-        }
+        spans.map(&canvas.drawn, |a, b| {
+            quant.map_into(&canvas.rgb[3 * a..3 * b], &mut cur[a..b]);
+        });
         let changed = prev_rect.union(rect);
         if k >= run.start {
             let mut frame = if k == 0 {
@@ -167,6 +165,45 @@ fn encode_run(
         prev_rect = rect;
     }
     Ok(())
+}
+
+/// The pixels of a frame's drawn rectangles, row by row, each pixel once: a mesh is drawn
+/// as many small triangles whose rectangles overlap, so mapping every rectangle would
+/// quantize most pixels several times. Each row is mapped from its leftmost to its
+/// rightmost drawn pixel; the undrawn pixels between are the background, whose indices
+/// the quantizer gives as `bg_idx` has them, so the frame is the same.
+struct RowSpans {
+    w: usize,
+    rows: Vec<(usize, usize)>,
+}
+
+impl RowSpans {
+    const NONE: (usize, usize) = (usize::MAX, 0);
+
+    fn new(w: usize, h: usize) -> Self {
+        RowSpans {
+            w,
+            rows: vec![Self::NONE; h],
+        }
+    }
+
+    /// Calls `f(a, b)` for each row's range `a..b` (indices into the frame) from its
+    /// first to its last pixel in `rects`, rows top to bottom.
+    fn map(&mut self, rects: &[Rect], mut f: impl FnMut(usize, usize)) {
+        let (mut y0, mut y1) = (usize::MAX, 0);
+        for r in rects.iter().filter(|r| !r.is_empty()) {
+            for row in &mut self.rows[r.y0..r.y1] {
+                *row = (row.0.min(r.x0), row.1.max(r.x1));
+            }
+            (y0, y1) = (y0.min(r.y0), y1.max(r.y1));
+        }
+        for y in y0..y1 {
+            let (a, b) = std::mem::replace(&mut self.rows[y], Self::NONE);
+            if a < b {
+                f(y * self.w + a, y * self.w + b);
+            }
+        }
+    }
 }
 
 /// The part of `next` that differs from `prev` (palette indices, rows of `w`), searched
