@@ -49,18 +49,27 @@ pub enum LinearizeError {
     /// A slice or matrix has the wrong size.
     #[error("linearize: {what} has size {got}, expected {expected}")]
     Dimensions {
+        /// Which argument.
         what: &'static str,
+        /// Its size.
         got: String,
+        /// The size it should have.
         expected: String,
     },
     /// `M_full` is singular at the operating point.
     #[error(
         "linearize: the mass matrix is singular at the operating point (pivot ratio {pivot_ratio:.3e})"
     )]
-    SingularMassMatrix { pivot_ratio: f64 },
+    SingularMassMatrix {
+        /// Smallest over largest pivot of the LU factorization.
+        pivot_ratio: f64,
+    },
     /// The model produced NaN or infinite values (or the operating point has them).
     #[error("linearize: {what} has non-finite entries at the operating point")]
-    NonFinite { what: &'static str },
+    NonFinite {
+        /// Which quantity.
+        what: &'static str,
+    },
     /// `M` (the dynamic block of `M_full`) is singular or not positive definite at the
     /// operating point, e.g. zero or negative masses passed at run time.
     #[error("linearize: at t = {t}, x = {state:?} the mass matrix is {reason}")]

@@ -73,9 +73,13 @@ pub enum CtrbError {
     /// `A` not square or `B` with a different number of rows.
     #[error("controllability: A is {a_rows}×{a_cols}, B is {b_rows}×{b_cols}")]
     Dimensions {
+        /// Rows of `A`.
         a_rows: usize,
+        /// Columns of `A`.
         a_cols: usize,
+        /// Rows of `B`.
         b_rows: usize,
+        /// Columns of `B`.
         b_cols: usize,
     },
     /// Non-finite input.

@@ -34,9 +34,13 @@ pub enum LyapunovError {
     /// `A` and `C` must be square and of the same size.
     #[error("Lyapunov equation: A is {a_rows}×{a_cols}, C is {c_rows}×{c_cols}; both must be n×n")]
     Dimensions {
+        /// Rows of `A`.
         a_rows: usize,
+        /// Columns of `A`.
         a_cols: usize,
+        /// Rows of `C`.
         c_rows: usize,
+        /// Columns of `C`.
         c_cols: usize,
     },
     /// The real Schur QR iteration did not converge (or the input was not finite).

@@ -16,7 +16,7 @@ pub(crate) struct Lzw {
 }
 
 impl Lzw {
-    pub fn new() -> Lzw {
+    pub(super) fn new() -> Lzw {
         Lzw {
             table: vec![0; 4096 * 256],
             used: Vec::with_capacity(4096),
@@ -32,7 +32,7 @@ impl Lzw {
 
     /// Compresses `data` (indices below `2^m`) into `out`: the byte `m`, then the code
     /// stream, as `gif::Encoder::write_lzw_pre_encoded_frame` expects.
-    pub fn encode(&mut self, data: &[u8], m: u8, out: &mut Vec<u8>) {
+    pub(super) fn encode(&mut self, data: &[u8], m: u8, out: &mut Vec<u8>) {
         self.reset();
         encode(self, data, m, out);
     }

@@ -32,19 +32,19 @@ pub(crate) struct Rect {
 }
 
 impl Rect {
-    pub const EMPTY: Rect = Rect {
+    pub(super) const EMPTY: Rect = Rect {
         x0: usize::MAX,
         y0: usize::MAX,
         x1: 0,
         y1: 0,
     };
 
-    pub fn is_empty(&self) -> bool {
+    pub(super) fn is_empty(&self) -> bool {
         self.x0 >= self.x1 || self.y0 >= self.y1
     }
 
     /// The smallest rectangle holding both.
-    pub fn union(self, o: Rect) -> Rect {
+    pub(super) fn union(self, o: Rect) -> Rect {
         if self.is_empty() {
             return o;
         }
@@ -62,7 +62,7 @@ impl Rect {
 
 impl Canvas {
     /// A canvas showing `background` (`3 · width · height` bytes).
-    pub fn new(background: &[u8], width: usize, height: usize) -> Canvas {
+    pub(super) fn new(background: &[u8], width: usize, height: usize) -> Canvas {
         Canvas {
             width,
             height,
@@ -73,7 +73,7 @@ impl Canvas {
     }
 
     /// Copies the dirty rectangle back from `background` and empties it.
-    pub fn restore(&mut self, background: &[u8]) {
+    pub(super) fn restore(&mut self, background: &[u8]) {
         let r = self.dirty;
         if !r.is_empty() {
             for y in r.y0..r.y1 {
@@ -129,7 +129,7 @@ impl Canvas {
     }
 
     /// A filled disc of radius `r` about `(cx, cy)`.
-    pub fn disc(&mut self, cx: f64, cy: f64, r: f64, c: Rgb) {
+    pub(super) fn disc(&mut self, cx: f64, cy: f64, r: f64, c: Rgb) {
         let bbox = [cx - r - 1.0, cy - r - 1.0, cx + r + 1.0, cy + r + 1.0];
         self.fill_sdf(bbox, c, |x, y| {
             r - ((x - cx).powi(2) + (y - cy).powi(2)).sqrt()
@@ -137,7 +137,7 @@ impl Canvas {
     }
 
     /// A circle line of width `w` whose outer edge has radius `r`.
-    pub fn ring(&mut self, cx: f64, cy: f64, r: f64, w: f64, c: Rgb) {
+    pub(super) fn ring(&mut self, cx: f64, cy: f64, r: f64, w: f64, c: Rgb) {
         let bbox = [cx - r - 1.0, cy - r - 1.0, cx + r + 1.0, cy + r + 1.0];
         let mid = r - 0.5 * w;
         self.fill_sdf(bbox, c, |x, y| {
@@ -146,7 +146,7 @@ impl Canvas {
     }
 
     /// A line of width `w` from `a` to `b` with round ends.
-    pub fn segment(&mut self, a: [f64; 2], b: [f64; 2], w: f64, c: Rgb) {
+    pub(super) fn segment(&mut self, a: [f64; 2], b: [f64; 2], w: f64, c: Rgb) {
         let h = 0.5 * w;
         let bbox = [
             a[0].min(b[0]) - h - 1.0,
@@ -170,7 +170,7 @@ impl Canvas {
     /// A filled triangle: every pixel whose centre is inside (or on the left/top edges, so
     /// that triangles sharing an edge neither overlap nor leave a gap). No antialiasing:
     /// meshes are drawn as many small triangles, whose blended edges would show seams.
-    pub fn triangle(&mut self, p: [[f64; 2]; 3], c: Rgb) {
+    pub(super) fn triangle(&mut self, p: [[f64; 2]; 3], c: Rgb) {
         let [a, b, d] = p;
         let area = (b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]);
         if area.abs() < 1e-12 || !area.is_finite() {
@@ -225,7 +225,7 @@ impl Canvas {
     }
 
     /// A filled axis-aligned rectangle `[x0, x1] × [y0, y1]`, coverage by area.
-    pub fn rect(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, c: Rgb) {
+    pub(super) fn rect(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, c: Rgb) {
         let r = self.region(x0, y0, x1, y1);
         let overlap = |lo: f64, hi: f64, i: usize| {
             let (p0, p1) = (i as f64, i as f64 + 1.0);
@@ -243,7 +243,7 @@ impl Canvas {
     }
 
     /// The outline of `[x0, x1] × [y0, y1]`, a line of width `w` centred on the edge.
-    pub fn rect_outline(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, w: f64, c: Rgb) {
+    pub(super) fn rect_outline(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, w: f64, c: Rgb) {
         let h = 0.5 * w;
         self.rect(x0 - h, y0 - h, x1 + h, y0 + h, c);
         self.rect(x0 - h, y1 - h, x1 + h, y1 + h, c);
@@ -252,7 +252,7 @@ impl Canvas {
     }
 
     /// Blends `c` through a coverage mask (`mw × mh` bytes, 255 = full) placed at `(x, y)`.
-    pub fn mask(&mut self, x: usize, y: usize, mask: &[u8], mw: usize, c: Rgb) {
+    pub(super) fn mask(&mut self, x: usize, y: usize, mask: &[u8], mw: usize, c: Rgb) {
         let mh = mask.len() / mw.max(1);
         let r = self.region(
             x as f64,

@@ -84,7 +84,7 @@ pub(crate) fn shade(c: Rgb, n_dot_l: f64) -> Rgb {
 }
 
 impl<'a> Renderer<'a> {
-    pub fn new(scene: &'a Scene, opts: &AnimationOptions) -> Result<Self, VizError> {
+    pub(super) fn new(scene: &'a Scene, opts: &AnimationOptions) -> Result<Self, VizError> {
         register_fonts();
         check_size(opts.width, opts.height)?;
         let k = SUPERSAMPLE;
@@ -145,12 +145,12 @@ impl<'a> Renderer<'a> {
     }
 
     /// The static picture, RGB.
-    pub fn background(&self) -> &[u8] {
+    pub(super) fn background(&self) -> &[u8] {
         &self.background
     }
 
     /// RGB pixels of frame `k`.
-    pub fn render(&self, k: usize) -> Result<Vec<u8>, VizError> {
+    pub(super) fn render(&self, k: usize) -> Result<Vec<u8>, VizError> {
         let mut canvas = Canvas::new(&self.background, self.width, self.height);
         self.draw(k, &mut canvas)?;
         Ok(canvas.rgb)
@@ -165,7 +165,7 @@ impl<'a> Renderer<'a> {
     }
 
     /// Draws frame `k`'s moving shapes and time label onto `canvas` (showing the background).
-    pub fn draw(&self, k: usize, canvas: &mut Canvas) -> Result<(), VizError> {
+    pub(super) fn draw(&self, k: usize, canvas: &mut Canvas) -> Result<(), VizError> {
         let frame = &self.scene.frames[k];
         let (vis, s) = (&self.scene.visual, self.scene.style);
         let depth = |i: usize| self.proj.depth(frame.points[i]);
@@ -273,7 +273,7 @@ impl<'a> Renderer<'a> {
     }
 
     /// The colours shapes are drawn in (for the palette).
-    pub fn shape_colours(&self) -> Vec<Rgb> {
+    pub(super) fn shape_colours(&self) -> Vec<Rgb> {
         let mut out: Vec<Rgb> = Vec::new();
         for s in &self.scene.visual.shapes {
             let grey = s.color[0] == s.color[1] && s.color[1] == s.color[2];

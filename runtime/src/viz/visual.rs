@@ -54,17 +54,47 @@ impl ViewPlane {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ShapeKind {
     /// A sphere about the centre.
-    Sphere { radius: f64 },
+    Sphere {
+        /// Radius.
+        radius: f64,
+    },
     /// A cylinder along y, centred.
-    Cylinder { radius: f64, length: f64 },
+    Cylinder {
+        /// Radius.
+        radius: f64,
+        /// Length along y.
+        length: f64,
+    },
     /// A cone along y, centred, apex towards +y.
-    Cone { radius: f64, length: f64 },
+    Cone {
+        /// Radius of the base.
+        radius: f64,
+        /// Length along y.
+        length: f64,
+    },
     /// A box, `width × height × depth` along x, y, z.
-    Box { width: f64, height: f64, depth: f64 },
+    Box {
+        /// Size along x.
+        width: f64,
+        /// Size along y.
+        height: f64,
+        /// Size along z.
+        depth: f64,
+    },
     /// A ring in the x–y plane about z, `radius` to the tube's centre line.
-    Torus { radius: f64, tube_radius: f64 },
+    Torus {
+        /// Radius to the tube's centre line.
+        radius: f64,
+        /// Radius of the tube.
+        tube_radius: f64,
+    },
     /// A rectangle in the x–y plane, `length` along x and `width` along y.
-    Plane { length: f64, width: f64 },
+    Plane {
+        /// Size along x.
+        length: f64,
+        /// Size along y.
+        width: f64,
+    },
 }
 
 /// A shape attached to a drawn frame at a drawn point (pydy.viz's `VisualizationFrame`).

@@ -7,7 +7,7 @@ use nalgebra::{Complex, ComplexField, DMatrix};
 use pydy_runtime::System;
 
 /// The n-link cart pendulum (parameter order `[g, m0, l0, m1, l1, …, l(n−1), mn]`).
-pub struct CartPendulum {
+pub(crate) struct CartPendulum {
     pub n: usize,
 }
 
@@ -184,7 +184,7 @@ impl System for CartPendulum {
     }
 }
 
-pub fn seed_params(n: usize) -> Vec<f64> {
+pub(crate) fn seed_params(n: usize) -> Vec<f64> {
     let mut p = vec![9.81, 0.01 / n as f64];
     for _ in 0..n {
         p.push(1.0 / n as f64);
@@ -195,7 +195,7 @@ pub fn seed_params(n: usize) -> Vec<f64> {
 
 /// Read a JSON file written by Python: its `json` module writes bare `NaN` / `Infinity` in
 /// diagnostics no test reads; JSON has neither, so they become `null` first.
-pub fn read_json(path: &str) -> serde_json::Value {
+pub(crate) fn read_json(path: &str) -> serde_json::Value {
     let text = std::fs::read_to_string(path)
         .unwrap_or_else(|e| panic!("{path}: {e}"))
         .replace("NaN", "null")
@@ -205,7 +205,7 @@ pub fn read_json(path: &str) -> serde_json::Value {
 }
 
 /// A JSON list of rows as a matrix.
-pub fn mat(v: &serde_json::Value) -> DMatrix<f64> {
+pub(crate) fn mat(v: &serde_json::Value) -> DMatrix<f64> {
     let rows: Vec<Vec<f64>> = v
         .as_array()
         .unwrap()
@@ -223,7 +223,7 @@ pub fn mat(v: &serde_json::Value) -> DMatrix<f64> {
 }
 
 /// A JSON list of numbers.
-pub fn vec_f(v: &serde_json::Value) -> Vec<f64> {
+pub(crate) fn vec_f(v: &serde_json::Value) -> Vec<f64> {
     v.as_array()
         .unwrap()
         .iter()

@@ -3,11 +3,11 @@
 use pydy_runtime::ode::OdeRhs;
 
 /// `x'' = −ω² x`, `x(0) = 1, x'(0) = 0`: `x = cos ωt`, `x' = −ω sin ωt`.
-pub struct Oscillator {
+pub(crate) struct Oscillator {
     pub w: f64,
 }
 impl Oscillator {
-    pub fn exact(&self, t: f64) -> [f64; 2] {
+    pub(crate) fn exact(&self, t: f64) -> [f64; 2] {
         [(self.w * t).cos(), -self.w * (self.w * t).sin()]
     }
 }
@@ -26,10 +26,10 @@ impl OdeRhs for Oscillator {
 }
 
 /// Restricted three-body problem, Arenstorf orbit (HNW I, §II.0, (0.1)–(0.2)).
-pub struct Arenstorf;
-pub const AREN_MU: f64 = 0.012277471;
-pub const AREN_T: f64 = 17.065_216_560_157_962_558_891_720_624_9;
-pub const AREN_Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.001_585_106_379_082_522_405_378_622_24];
+pub(crate) struct Arenstorf;
+pub(crate) const AREN_MU: f64 = 0.012277471;
+pub(crate) const AREN_T: f64 = 17.065_216_560_157_962_558_891_720_624_9;
+pub(crate) const AREN_Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.001_585_106_379_082_522_405_378_622_24];
 impl OdeRhs for Arenstorf {
     fn dim(&self) -> usize {
         4
@@ -50,8 +50,8 @@ impl OdeRhs for Arenstorf {
 /// Brusselator (HNW I, §II.10, (16.12)): `y₁' = 1 + y₁²y₂ − 4y₁`, `y₂' = 3y₁ − y₁²y₂`,
 /// `y(0) = (1.5, 3)`, reference at t = 20 computed in 32-digit arithmetic (Mathematica's
 /// `NDSolve` "BrusselatorODE", as quoted by the russell_ode test suite).
-pub struct Brusselator;
-pub const BRUSS_REF_20: [f64; 2] = [0.498_637_071_268_347_83, 4.596_780_349_452_011];
+pub(crate) struct Brusselator;
+pub(crate) const BRUSS_REF_20: [f64; 2] = [0.498_637_071_268_347_83, 4.596_780_349_452_011];
 impl OdeRhs for Brusselator {
     fn dim(&self) -> usize {
         2
@@ -66,11 +66,11 @@ impl OdeRhs for Brusselator {
 /// Van der Pol with μ = 1000 in the form of the Test Set for IVP Solvers (problem VDPOL,
 /// Mazzia & Magherini): `y₁' = y₂`, `y₂' = μ(1 − y₁²)y₂ − y₁`, `y(0) = (2, 0)`, t ∈ [0, 2000].
 /// It is HNW II's scaled form with ε = 1/μ² = 1e-6, t ∈ [0, 2], after `t → μt`, `y₂ → y₂/μ`.
-pub struct VanDerPol {
+pub(crate) struct VanDerPol {
     pub mu: f64,
     pub analytic_jac: bool,
 }
-pub const VDP_REF_2000: [f64; 2] = [1.706_167_732_170_469, -0.892_809_701_024_812_5e-3];
+pub(crate) const VDP_REF_2000: [f64; 2] = [1.706_167_732_170_469, -0.892_809_701_024_812_5e-3];
 impl OdeRhs for VanDerPol {
     fn dim(&self) -> usize {
         2
@@ -92,8 +92,8 @@ impl OdeRhs for VanDerPol {
 
 /// Robertson's chemical kinetics (HNW II, §IV.1, (1.3)); reference values from the Test Set
 /// for IVP Solvers (problem ROBER) at t = 1e11.
-pub struct Robertson;
-pub const ROBER_REF_1E11: [f64; 3] = [
+pub(crate) struct Robertson;
+pub(crate) const ROBER_REF_1E11: [f64; 3] = [
     0.208_334_014_970_125_5e-7,
     0.833_336_077_033_471_3e-13,
     0.999_999_979_166_505_0,
@@ -123,7 +123,7 @@ impl OdeRhs for Robertson {
 
 /// Stiff linear system with known solution: `u' = 998u + 1998v`, `v' = −999u − 1999v`,
 /// `u(0) = 1, v(0) = 0`; `u = 2e⁻ᵗ − e⁻¹⁰⁰⁰ᵗ`, `v = −e⁻ᵗ + e⁻¹⁰⁰⁰ᵗ` (eigenvalues −1, −1000).
-pub struct StiffLinear;
+pub(crate) struct StiffLinear;
 impl OdeRhs for StiffLinear {
     fn dim(&self) -> usize {
         2
@@ -134,7 +134,7 @@ impl OdeRhs for StiffLinear {
     }
 }
 
-pub fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
+pub(crate) fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
         .map(|(x, y)| (x - y).abs())
@@ -142,7 +142,7 @@ pub fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// Least-squares slope of `y` against `x`.
-pub fn slope(x: &[f64], y: &[f64]) -> f64 {
+pub(crate) fn slope(x: &[f64], y: &[f64]) -> f64 {
     let n = x.len() as f64;
     let mx = x.iter().sum::<f64>() / n;
     let my = y.iter().sum::<f64>() / n;
@@ -151,7 +151,7 @@ pub fn slope(x: &[f64], y: &[f64]) -> f64 {
     sxy / sxx
 }
 
-pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+pub(crate) fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
     (0..n)
         .map(|k| a + (b - a) * k as f64 / (n - 1) as f64)
         .collect()

@@ -157,11 +157,15 @@ fn check_viewer_in_chromium(chromium: &std::path::Path, page: &std::path::Path) 
   check(Math.abs(v.currentTime() - 2.7) < 1e-9, "slider moves time: " + v.currentTime());
   check(pixels() !== atSeek, "slider moves the scene");
   v.seek(0);
+  const p0 = performance.now();
   v.play();
   await sleep(600);
-  // At speed 1, 600 ms of (virtual) time advance the scene by 0.6 s, less the first frame,
-  // which only starts the clock, and timer granularity.
-  check(v.currentTime() > 0.5 && v.currentTime() < 0.7, "play advances time by 0.6 s: " + v.currentTime());
+  // At speed 1 the scene's time advances by the clock's elapsed time `el`, less the first
+  // frame (which only starts the clock) and the frames a loaded machine delays: never more
+  // than `el` (speed 2 would give 2 el), and more than 0.6 el (speed 0.5 gives under 0.5 el).
+  const el = (performance.now() - p0) / 1000;
+  const played = v.currentTime();
+  check(played > 0.6 * el && played <= el + 1e-9, "play advances time at speed 1: " + played + " s in " + el + " s");
   check(document.getElementById("play").textContent === "Pause", "button shows Pause while playing");
   v.pause();
   const paused = v.currentTime();

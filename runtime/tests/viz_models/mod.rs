@@ -8,7 +8,7 @@ use std::f64::consts::FRAC_PI_2;
 /// An analytically damped swing of a two-link cart pendulum over `[0, t_end]`, `k` samples:
 /// q0 = 0.3 e^{-0.2t} sin 2t, q1 = π/2 + 1.2 e^{-0.3t} cos 3t, q2 = π/2 + 1.6 e^{-0.3t} cos(4t + 0.5),
 /// and u = q̇ exactly.
-pub fn damped_swing(t_end: f64, k: usize) -> Trajectory {
+pub(crate) fn damped_swing(t_end: f64, k: usize) -> Trajectory {
     let mut t = Vec::new();
     let mut x = Vec::new();
     for i in 0..k {
@@ -37,11 +37,11 @@ pub fn damped_swing(t_end: f64, k: usize) -> Trajectory {
     }
 }
 
-pub const LENGTHS: [f64; 2] = [0.5, 0.4];
+pub(crate) const LENGTHS: [f64; 2] = [0.5, 0.4];
 
 /// The cart pendulum drawn as a general model: points P0 (the cart, a box, at (q0, 0, 0)) and
 /// P1..Pn, Pi = P(i-1) + l(i-1) (cos qi, sin qi, 0), one chain P0..Pn, seen in the xy plane.
-pub fn cart(lengths: &[f64]) -> impl SceneGeometry {
+pub(crate) fn cart(lengths: &[f64]) -> impl SceneGeometry {
     let names: Vec<String> = (0..=lengths.len()).map(|i| format!("P{i}")).collect();
     let chain = names.clone();
     let visual = Visual::from_names(&names, &[chain], &names[..1], Some("xy")).unwrap();
@@ -63,7 +63,7 @@ pub fn cart(lengths: &[f64]) -> impl SceneGeometry {
 /// height 0.4 along the symmetry axis (precessing at 1 rad/s, nutating 0.3 rad from vertical),
 /// two rim points R1, R2 at radius 0.25 spinning at 6 rad/s about the axis; chains O-C, R1-C-R2,
 /// no view plane (oblique 3D). State x = [t].
-pub fn spinning_top() -> impl SceneGeometry {
+pub(crate) fn spinning_top() -> impl SceneGeometry {
     let visual = Visual::from_names(
         &["O", "C", "R1", "R2"],
         &[vec!["O", "C"], vec!["R1", "C", "R2"]],
@@ -99,7 +99,7 @@ pub fn spinning_top() -> impl SceneGeometry {
 }
 
 /// The top's trajectory: x = [t] over `[0, t_end]`, `k` samples.
-pub fn top_trajectory(t_end: f64, k: usize) -> Trajectory {
+pub(crate) fn top_trajectory(t_end: f64, k: usize) -> Trajectory {
     let t: Vec<f64> = (0..k).map(|i| t_end * i as f64 / (k - 1) as f64).collect();
     Trajectory {
         names: vec!["phi".into(), "u".into()],
@@ -111,13 +111,13 @@ pub fn top_trajectory(t_end: f64, k: usize) -> Trajectory {
 
 /// Magenta: no other drawn element (grid, labels, triad, chains) has this hue, so the
 /// tests can find the shape's pixels.
-pub const WHEEL_COLOUR: [u8; 3] = [200, 40, 200];
+pub(crate) const WHEEL_COLOUR: [u8; 3] = [200, 40, 200];
 
 /// A wheel drawn as a torus (radius 0.3, tube 0.04) at W = (0, 0, 0.3), in a frame F that
 /// turns about the vertical by `x[0]`; the torus's axis is F's y (`rotation = [π/2, 0, 0]`),
 /// so at `x[0] = 0` the wheel faces a viewer looking along y (view "xz"). A chain O–W joins
 /// the ground point to the hub, and a box rides on the ground at the origin.
-pub fn torus_wheel(view: Option<&str>) -> impl SceneGeometry {
+pub(crate) fn torus_wheel(view: Option<&str>) -> impl SceneGeometry {
     let mut visual = Visual::from_names(&["O", "W"], &[vec!["O", "W"]], &[], view).unwrap();
     visual.frames = vec!["F".into()];
     visual.shapes = vec![Shape {
