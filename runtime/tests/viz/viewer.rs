@@ -123,92 +123,18 @@ fn write_wheel_viewer(dir: &std::path::Path) -> PathBuf {
     path
 }
 
+/// The test harness appended to a copy of a viewer page (before `</body>`): it drives the
+/// viewer and writes the verdict into the DOM, which `--dump-dom` prints.
+const HARNESS: &str = include_str!("harness.html");
+
 /// Drives the viewer `page` in headless Chromium (see [`html_viewer_in_chromium`]); for pages
 /// with shapes also that their triangles are drawn, that time moves them and that zooming
 /// redraws.
 fn check_viewer_in_chromium(chromium: &std::path::Path, page: &std::path::Path) {
     let dir = page.parent().unwrap();
-    // A test harness appended to a copy of the page: it drives the viewer and writes the
-    // verdict into the DOM, which --dump-dom prints.
-    let harness = r#"<script>
-(async function () {
-  const out = [];
-  const check = (ok, what) => out.push((ok ? "PASS " : "FAIL ") + what);
-  const v = window.pydyViewer;
-  const canvas = document.getElementById("scene");
-  const pixels = () => canvas.toDataURL();
-  const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-  // Headless Chromium's virtual time runs timers but drives almost no animation frames (0 to
-  // 2 in 3 s, measured with Chromium 148), so the page's frame clock is replaced by a 60 Hz
-  // timer that passes performance.now(), as a browser's frame clock would. The viewer looks
-  // requestAnimationFrame up at each call, so its real play loop runs on this clock.
-  window.requestAnimationFrame = (cb) => setTimeout(() => cb(performance.now()), 1000 / 60);
-  check(v && typeof v.play === "function", "pydyViewer exists");
-  const before = pixels();
-  v.seek(1.5);
-  check(Math.abs(v.currentTime() - 1.5) < 1e-9, "seek sets time");
-  check(pixels() !== before, "seek redraws the scene");
-  check(document.getElementById("slider").value === "500", "slider follows seek: " + document.getElementById("slider").value);
-  check(document.getElementById("time").textContent === "t = 1.50 s", "time label");
-  const slider = document.getElementById("slider");
-  const atSeek = pixels();
-  slider.value = "900";
-  slider.dispatchEvent(new Event("input"));
-  check(Math.abs(v.currentTime() - 2.7) < 1e-9, "slider moves time: " + v.currentTime());
-  check(pixels() !== atSeek, "slider moves the scene");
-  v.seek(0);
-  const p0 = performance.now();
-  v.play();
-  await sleep(600);
-  // At speed 1 the scene's time advances by the clock's elapsed time `el`, less the first
-  // frame (which only starts the clock) and the frames a loaded machine delays: never more
-  // than `el` (speed 2 would give 2 el), and more than 0.6 el (speed 0.5 gives under 0.5 el).
-  const el = (performance.now() - p0) / 1000;
-  const played = v.currentTime();
-  check(played > 0.6 * el && played <= el + 1e-9, "play advances time at speed 1: " + played + " s in " + el + " s");
-  check(document.getElementById("play").textContent === "Pause", "button shows Pause while playing");
-  v.pause();
-  const paused = v.currentTime();
-  await sleep(200);
-  check(v.currentTime() === paused, "pause stops time");
-  // The scene is drawn: many non-white pixels (links, bobs), not a blank canvas.
-  const img = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data;
-  let ink = 0;
-  for (let i = 0; i < img.length; i += 4) if (img[i] < 200 || img[i + 1] < 200) ink++;
-  check(ink > 500, "scene drawn: " + ink + " dark pixels");
-  if (v.shapeCount() > 0) {
-    v.seek(0.5);
-    const tris = v.trianglesDrawn();
-    check(tris > 100, "shapes drawn: " + tris + " triangles of " + v.shapeCount() + " shape(s)");
-    const atHalf = pixels();
-    v.seek(2.5);
-    check(pixels() !== atHalf, "the shapes move with time");
-    const beforeZoom = pixels();
-    v.zoom(1.5);
-    check(Math.abs(v.zoomLevel() - 1.5) < 1e-12 && pixels() !== beforeZoom, "zoom redraws the scene");
-    canvas.dispatchEvent(new WheelEvent("wheel", { deltaY: 200, bubbles: true, cancelable: true }));
-    check(v.zoomLevel() < 1.5, "the wheel zooms out: " + v.zoomLevel());
-    v.zoom(1 / v.zoomLevel());
-  }
-  // Dragging rotates the camera and redraws; a double click restores the initial view.
-  const right0 = v.camera().right.slice();
-  const beforeDrag = pixels();
-  canvas.dispatchEvent(new MouseEvent("mousedown", { clientX: 100, clientY: 100, bubbles: true }));
-  window.dispatchEvent(new MouseEvent("mousemove", { clientX: 160, clientY: 130 }));
-  window.dispatchEvent(new MouseEvent("mouseup", {}));
-  check(v.camera().right.some((c, i) => Math.abs(c - right0[i]) > 0.1), "drag rotates the camera");
-  check(pixels() !== beforeDrag, "drag redraws the scene");
-  canvas.dispatchEvent(new MouseEvent("dblclick", { bubbles: true }));
-  check(v.camera().right.every((c, i) => c === right0[i]), "double click resets the view");
-  const res = document.createElement("pre");
-  res.id = "test-result";
-  res.textContent = out.join("\n") + "\nDONE";
-  document.body.appendChild(res);
-})();
-</script></body>"#;
     let text = std::fs::read_to_string(page)
         .unwrap()
-        .replace("</body>", harness);
+        .replace("</body>", HARNESS);
     let test_page = dir.join("viewer-test.html");
     std::fs::write(&test_page, text).unwrap();
     let profile = dir.join("profile");
