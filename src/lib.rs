@@ -8,10 +8,40 @@ pub mod analysis;
 pub mod driven;
 pub mod events;
 mod interpreted;
+pub mod plant;
 
 pub use interpreted::InterpretedModel;
+pub use plant::{Plant, PlantError};
 pub use pydy_codegen as codegen;
 pub use pydy_runtime as runtime;
+
+// What `pydy-gen` (which imports only this crate) and most users need, under one roof.
+pub use pydy_codegen::fsutil;
+pub use pydy_codegen::model::{
+    DEFAULT_MAX_LINKS, EventDirection, ExtraEvent, Limits, MAX_POINTS, Model, ModelError,
+    SweepSpec, line_column, one_line, parse_sweep, quote, sanitize,
+};
+pub use pydy_codegen::systems::MAX_LINKS;
+pub use pydy_runtime::sim::EventHit;
+pub use pydy_runtime::{System, Trajectory, fault, ode, viz};
+
+/// Expressions and the equations of motion: what `pydy-gen eom` prints.
+pub mod expr {
+    pub use pydy_codegen::expr::{Context, ExprId, Matrix, Node, SharedPrint, Style};
+    pub use pydy_codegen::mechanics::EquationsOfMotion;
+}
+
+/// Compiling the equations to IR and writing them as crates: what `pydy-gen -o DIR`,
+/// `eval` and `stats` run.
+pub mod generate {
+    pub use pydy_codegen::crate_writer::MARKER;
+    pub use pydy_codegen::subset::parse_functions;
+    pub use pydy_codegen::{
+        CodegenError, CompiledModel, CrateOptions, FnKind, PythonOptions, RhsChoice, compile,
+        compile_only, compile_only_choosing, compile_subset_choosing, write_crate,
+        write_python_crate,
+    };
+}
 
 /// The README's Rust examples, compiled (and run, where they can) as doctests.
 #[doc = include_str!("../README.md")]
@@ -48,11 +78,13 @@ pub use bundled_index::BUNDLED;
 /// [`Model::structure_key`](pydy_codegen::model::Model::structure_key): a shipped model
 /// file with other parameter values or another operating point, a shorthand cart pendulum.
 pub fn bundled(model: &pydy_codegen::model::Model) -> Option<Box<dyn pydy_runtime::System + Send>> {
+    bundled_code(model).map(|b| (b.new)())
+}
+
+/// The entry of [`BUNDLED`] with `model`'s structure, if this build has one.
+pub fn bundled_code(model: &pydy_codegen::model::Model) -> Option<&'static Bundled> {
     let key = model.structure_key();
-    BUNDLED
-        .iter()
-        .find(|b| b.structure == key)
-        .map(|b| (b.new)())
+    BUNDLED.iter().find(|b| b.structure == key)
 }
 
 /// The bundled, compiled seed `n`-link cart pendulum (`cart_pendulum_<n>`) behind the

@@ -85,6 +85,7 @@ fn every_shipped_model_linearizes_as_sympy() {
 /// eigenvalue to the nearest unused one of ours): sorting by real part is not stable for
 /// the pure-imaginary pairs of an undamped model, whose real parts are rounding noise.
 fn spectrum_distance(ours: &Value, theirs: &Value) -> Vec<(f64, f64)> {
+    // The reference (tools/model_sympy.py) lists [re, im] pairs.
     let pairs = |v: &Value| -> Vec<(f64, f64)> {
         v.as_array()
             .unwrap()
@@ -92,7 +93,7 @@ fn spectrum_distance(ours: &Value, theirs: &Value) -> Vec<(f64, f64)> {
             .map(|z| (z[0].as_f64().unwrap(), z[1].as_f64().unwrap()))
             .collect()
     };
-    let (mut a, b) = (pairs(ours), pairs(theirs));
+    let (mut a, b) = (complex_list(ours), pairs(theirs));
     assert_eq!(a.len(), b.len(), "spectrum sizes");
     let mut out = Vec::with_capacity(b.len());
     for z in b {
@@ -110,6 +111,14 @@ fn spectrum_distance(ours: &Value, theirs: &Value) -> Vec<(f64, f64)> {
 
 /// An eigenvalue as (re, im).
 type Z = (f64, f64);
+
+/// The CLI's complex numbers, `{"re": [...], "im": [...]}` (README, "JSON"), as pairs.
+fn complex_list(v: &Value) -> Vec<Z> {
+    let re = common::flat(&v["re"]);
+    let im = common::flat(&v["im"]);
+    assert_eq!(re.len(), im.len(), "re and im of {v}");
+    re.into_iter().zip(im).collect()
+}
 
 fn meijaard() -> Value {
     common::json(include_str!("data/bicycle_meijaard.json"))
@@ -153,12 +162,7 @@ fn bicycle_matches_meijaard_table_2() {
     for v in 0..=10usize {
         let p = format!("v={v}");
         let ours = linearize(&[file.to_str().unwrap(), "--param", &p]);
-        let ev: Vec<(f64, f64)> = ours["eigenvalues"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|z| (z[0].as_f64().unwrap(), z[1].as_f64().unwrap()))
-            .collect();
+        let ev: Vec<(f64, f64)> = complex_list(&ours["eigenvalues"]);
         let (zero, mut modes): (Vec<&Z>, Vec<&Z>) = ev.iter().partition(|z| z.0.hypot(z.1) < 1e-8);
         modes.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
         let want = table(v);
@@ -194,4 +198,8 @@ fn bicycle_stable_speed_range() {
         "capsize speed {to} vs {capsize}"
     );
     assert_eq!(out["values"].as_array().unwrap().len(), 1001);
+    // One spectrum per value, each in the shape of every complex list (README, "JSON").
+    let spectra = out["eigenvalues"].as_array().unwrap();
+    assert_eq!(spectra.len(), 1001);
+    assert!(spectra.iter().all(|e| complex_list(e).len() == 6));
 }

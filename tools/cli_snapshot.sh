@@ -46,23 +46,21 @@ for t in "${targets[@]}"; do
     file:*) src=("${t#file:}"); name="$(basename "${t#file:}" .toml)" ;;
     links:*) src=(--links "${t#links:}"); name="links_${t#links:}" ;;
   esac
-  # `MODEL.toml` comes before the subcommand; --links after it
-  if [ "${src[0]}" = --links ]; then pre=(); post=("${src[@]}"); else pre=("${src[@]}"); post=(); fi
-  run "$name.crate" -q "${pre[@]}" "${post[@]}" -o crate
-  run "$name.eom" "${pre[@]}" eom "${post[@]}"
-  run "$name.eom_latex" "${pre[@]}" eom "${post[@]}" --format latex
-  run "$name.stats" "${pre[@]}" stats "${post[@]}"
-  run "$name.expand" "${pre[@]}" expand "${post[@]}"
-  run "$name.linearize" "${pre[@]}" linearize "${post[@]}"
-  run "$name.lqr" "${pre[@]}" lqr "${post[@]}" --rust gain.rs
-  run "$name.sim" "${pre[@]}" simulate "${post[@]}" --t-end 1 --points 51 --json sim.json --csv sim.csv
-  run "$name.sim_lqr" "${pre[@]}" simulate "${post[@]}" --lqr --t-end 1 --points 51 --json sim.json
-  run "$name.animate" "${pre[@]}" simulate "${post[@]}" --t-end 0.5 --points 11 --animate a.gif --html a.html --plot a.svg
-  run "$name.report" "${pre[@]}" report "${post[@]}" -o report
+  run "$name.crate" -q "${src[@]}" -o crate
+  run "$name.eom" eom "${src[@]}"
+  run "$name.eom_latex" eom "${src[@]}" --format latex
+  run "$name.stats" stats "${src[@]}"
+  run "$name.expand" expand "${src[@]}"
+  run "$name.linearize" linearize "${src[@]}"
+  run "$name.lqr" lqr "${src[@]}" --rust gain.rs
+  run "$name.sim" simulate "${src[@]}" --t-end 1 --points 51 --json sim.json --csv sim.csv
+  run "$name.sim_lqr" simulate "${src[@]}" --lqr --t-end 1 --points 51 --json sim.json
+  run "$name.animate" simulate "${src[@]}" --t-end 0.5 --points 11 --animate a.gif --html a.html --plot a.svg
+  run "$name.report" report "${src[@]}" -o report
 done
 # a few flags that take other paths
-run bicycle_sweep "$root"/models/whipple_bicycle.toml linearize --sweep v=0:10:51
-run bicycle_param "$root"/models/whipple_bicycle.toml linearize --param v=7
+run bicycle_sweep linearize "$root"/models/whipple_bicycle.toml --sweep v=0:10:51
+run bicycle_param linearize "$root"/models/whipple_bicycle.toml --param v=7
 run links_3_dense --links 3 --rhs dense -q -o crate
 run links_3_subset --links 3 --functions rhs,forcing_full_jacobian_x -q -o crate
 run links_2_nostd --links 2 --no-std -q -o crate

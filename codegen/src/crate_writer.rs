@@ -192,19 +192,12 @@ pub fn write_crate(
 /// Refuse `dir` if it is a file, or a non-empty directory without the marker (unless
 /// `force`): the one check of "not written by pydy-gen" for every crate writer.
 pub(crate) fn check_output_dir(dir: &Path, force: bool) -> Result<(), CodegenError> {
-    if dir.exists() {
-        if !dir.is_dir() {
-            return Err(CodegenError::NotOurs(dir.to_path_buf()));
-        }
-        let empty = std::fs::read_dir(dir)
-            .map_err(|e| CodegenError::io(dir, e))?
-            .next()
-            .is_none();
-        if !empty && !is_generated_crate(dir) && !force {
-            return Err(CodegenError::NotOurs(dir.to_path_buf()));
-        }
+    use crate::fsutil::{OutputDir, output_dir};
+    match output_dir(dir, MARKER).map_err(|e| CodegenError::io(dir, e))? {
+        OutputDir::NotADirectory => Err(CodegenError::NotOurs(dir.to_path_buf())),
+        OutputDir::Foreign if !force => Err(CodegenError::NotOurs(dir.to_path_buf())),
+        _ => Ok(()),
     }
-    Ok(())
 }
 
 /// Write `files` (paths relative to `dir`, under `src/` at most one level down) if changed,

@@ -7,9 +7,15 @@
 //! [`write_atomic_with`] is the one implementation underneath: it streams through a caller's
 //! writer (pydy-runtime's plots and animations) and keeps the caller's error type.
 //!
+//! [`output_dir`] is the one check of a directory another program wrote (a writer's marker).
+//!
 //! This crate is shared by pydy-codegen (no numeric dependencies) and pydy-runtime (which
 //! never depends on pydy-codegen), so it depends on `std` only.
 #![forbid(unsafe_code)]
+
+mod dir;
+
+pub use dir::{OutputDir, output_dir};
 
 use std::fmt;
 use std::fs::{self, File, OpenOptions};

@@ -2,9 +2,18 @@
 // The doc comments below are clap's help text (JSON and TOML examples), not rustdoc links.
 #![allow(rustdoc::broken_intra_doc_links)]
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
-use pydy_codegen::model::{DEFAULT_MAX_LINKS, MAX_POINTS};
-use pydy_codegen::systems::MAX_LINKS;
+mod eom;
+mod generate;
+mod linearize;
+mod simulate;
+
+pub use eom::{Cse, EomArgs, Format};
+pub use generate::{GenerateArgs, RhsArg};
+pub use linearize::LinearizeArgs;
+pub use simulate::{MethodArg, SimulateArgs};
+
+use clap::{Args, Parser, Subcommand};
+use pydy::{DEFAULT_MAX_LINKS, MAX_LINKS};
 use std::path::PathBuf;
 
 const TOP_EXAMPLES: &str = "\
@@ -92,83 +101,6 @@ pub struct Source {
     pub model: Option<PathBuf>,
 }
 
-/// The top-level form: write a standalone crate.
-#[derive(Args, Debug, Clone)]
-pub struct GenerateArgs {
-    /// The n-link cart pendulum with the seed's parameters (g = 9.81, masses 0.01/n,
-    /// lengths 1/n). Example: `pydy-gen --links 5`.
-    #[arg(
-        long,
-        value_name = "N",
-        value_parser = parse_links,
-        allow_negative_numbers = true,
-        conflicts_with = "model"
-    )]
-    pub links: Option<usize>,
-    /// A model file (see models/cart_pendulum_5.toml).
-    /// Example: `pydy-gen models/cart_pendulum_5.toml`.
-    #[arg(value_name = "MODEL.toml", value_parser = parse_model_path)]
-    pub model: Option<PathBuf>,
-    /// Directory to write the crate into (default: ./NAME, e.g. ./cart_pendulum_5).
-    /// Example: `pydy-gen --links 5 -o gen/cp5`.
-    #[arg(short = 'o', long = "output", value_name = "DIR")]
-    pub output: Option<PathBuf>,
-    /// Replace an existing directory even if pydy-gen did not write it.
-    /// Example: `pydy-gen --links 5 -o gen/cp5 --force`.
-    #[arg(long)]
-    pub force: bool,
-    /// A `#![no_std]` crate: math from `libm` (its only dependency), no allocation, with
-    /// `step_rk4` for a fixed-step loop on a microcontroller.
-    /// Example: `pydy-gen --links 2 --no-std -o cp2`.
-    #[arg(long = "no-std")]
-    pub no_std: bool,
-    /// A Python extension crate instead (pyo3 + numpy, pyproject.toml for maturin): the
-    /// module NAME with every contract function over numpy float64 arrays, `rhs_batch` over
-    /// (k, NX) arrays without the GIL, and the model's names and sizes. Build it with
-    /// `pip install DIR` or `maturin develop --release`.
-    /// Example: `pydy-gen --links 2 --python -o cp2py`.
-    #[arg(long, conflicts_with = "no_std")]
-    pub python: bool,
-    /// Generate only these contract functions (comma-separated names, e.g.
-    /// `rhs,forcing_full_jacobian_x`) and those they call; the crate's docs say which.
-    /// Default: every function. Example: `pydy-gen --links 100 --functions rhs -o cp100`.
-    #[arg(
-        long,
-        value_name = "LIST",
-        value_parser = parse_function_list,
-        conflicts_with = "python"
-    )]
-    pub functions: Option<FunctionList>,
-    /// How `rhs` computes `ẋ`: `order-n` (the articulated-body algorithm, for kinematic
-    /// trees whose speeds are joint rates), `dense` (solve `M_full ẋ = F_full`), or `auto`
-    /// (order-n for trees, the default). Example: `pydy-gen --links 50 --rhs dense`.
-    #[arg(long, value_enum, default_value_t = RhsArg::Auto)]
-    pub rhs: RhsArg,
-}
-
-/// The functions of `--functions LIST`, in contract order.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct FunctionList(pub Vec<pydy_codegen::FnKind>);
-
-/// `--functions LIST`: contract function names ([`pydy_codegen::subset::parse_functions`]).
-fn parse_function_list(s: &str) -> Result<FunctionList, String> {
-    pydy_codegen::subset::parse_functions(s)
-        .map(FunctionList)
-        .map_err(|e| e.to_string())
-}
-
-/// `--rhs`.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RhsArg {
-    /// Order-n for trees above the measured crossover, else dense.
-    Auto,
-    /// Always solve `M_full ẋ = F_full`.
-    Dense,
-    /// The articulated-body algorithm (an error if the model is not a tree).
-    #[value(name = "order-n")]
-    OrderN,
-}
-
 #[derive(Subcommand, Debug, Clone)]
 pub enum Command {
     /// Print the equations of motion: Fr, Fr*, the mass matrix M and the forcing f.
@@ -212,8 +144,8 @@ pub enum Command {
     /// (their ends refined by bisection).
     ///
     /// Output: {"model", "states", "inputs", "operating_point": {"q", "u", "r"}, "A", "B",
-    /// "eigenvalues": [[re, im], ...]}; with --sweep: {"parameter", "values",
-    /// "eigenvalues": [[[re, im], ...] per value], "stable": [[from, to], ...]}.
+    /// "eigenvalues": {"re": [...], "im": [...]}}; with --sweep: {"parameter", "values",
+    /// "eigenvalues": [{"re", "im"} per value], "stable": [[from, to], ...]}.
     ///
     /// Examples:
     ///   pydy-gen linearize models/rolling_disc.toml
@@ -260,138 +192,10 @@ impl Command {
     }
 }
 
-/// How `eom` prints expressions.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Format {
-    /// Readable text: q1' for derivatives, ** for powers.
-    Text,
-    /// A Python script that SymPy runs (`sympify`-able expressions).
-    Sympy,
-    /// LaTeX math (bmatrix environments).
-    Latex,
-}
-
-/// When `eom` prints the CSE'd form (`x0 = …` lines for the shared subexpressions, then the
-/// matrices).
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Cse {
-    /// When the plain form would have more than `eom::CSE_TREE_NODES` nodes (text and sympy).
-    Auto,
-    /// Always (text and sympy).
-    Always,
-    /// Never: every entry written out in full.
-    Never,
-}
-
-#[derive(Args, Debug, Clone)]
-pub struct EomArgs {
-    #[command(flatten)]
-    pub source: Source,
-    /// Output syntax. Example: `--format sympy`.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
-    /// Name the shared subexpressions (`x0 = …` lines, then the matrices): `auto` does so
-    /// when the written-out form would exceed 100 000 expression nodes (a large model such as
-    /// the Whipple bicycle); LaTeX is never CSE'd. Example: `--cse always`.
-    #[arg(long, value_enum, default_value_t = Cse::Auto)]
-    pub cse: Cse,
-}
-
 #[derive(Args, Debug, Clone)]
 pub struct EvalArgs {
     #[command(flatten)]
     pub source: Source,
-}
-
-#[derive(Args, Debug, Clone)]
-pub struct SimulateArgs {
-    #[command(flatten)]
-    pub source: Source,
-    /// Close the loop with the LQR gain about the model's operating point (Q, R from the model,
-    /// the seed's Q = ones, R = 1 by default). Example: `--lqr`.
-    #[arg(long)]
-    pub lqr: bool,
-    /// End time in seconds (default: the model's, 10). Example: `--t-end 5`.
-    #[arg(
-        long,
-        value_name = "S",
-        value_parser = parse_positive_seconds,
-        allow_negative_numbers = true
-    )]
-    pub t_end: Option<f64>,
-    /// Number of output times including both ends (default: the model's, 1000).
-    /// Example: `--points 501`.
-    #[arg(long, value_name = "K", value_parser = parse_points, allow_negative_numbers = true)]
-    pub points: Option<usize>,
-    /// Write the trajectory as JSON ({"names", "t", "x", "gain", "stats"}).
-    /// Example: `--json run.json`.
-    #[arg(long, value_name = "F")]
-    pub json: Option<PathBuf>,
-    /// Write the trajectory as CSV (a header, then t and the state per row).
-    /// Example: `--csv run.csv`.
-    #[arg(long, value_name = "F")]
-    pub csv: Option<PathBuf>,
-    /// Plot coordinates and speeds against time; SVG or PNG by extension.
-    /// Example: `--plot states.svg`.
-    #[arg(long, value_name = "F.svg|F.png", value_parser = parse_plot_path)]
-    pub plot: Option<PathBuf>,
-    /// Animate the cart and links as a GIF (30 frames per simulated second).
-    /// Example: `--animate pendulum.gif`.
-    #[arg(long, value_name = "F.gif", value_parser = parse_gif_path)]
-    pub animate: Option<PathBuf>,
-    /// Write one self-contained HTML page with an interactive viewer and the plots.
-    /// Example: `--html viewer.html`.
-    #[arg(long, value_name = "F.html", value_parser = parse_html_path)]
-    pub html: Option<PathBuf>,
-    /// Stop the run when EXPR (of t, the coordinates, speeds, inputs and parameters) crosses
-    /// zero; `A < B` stops when A falls below B, `A > B` when it rises above. Located on the
-    /// integrator's dense output (a terminal event named stop_when, besides the model's
-    /// [[events]]). Example: `--stop-when "q < 0"`.
-    #[arg(long, value_name = "EXPR")]
-    pub stop_when: Option<String>,
-    /// Integrator (default: dopri5 open loop, radau5 closed loop). dop853 (order 8) needs far
-    /// fewer steps at tight tolerances; rk4 uses the fixed step --step.
-    /// Example: `--method dop853`.
-    #[arg(long, value_enum, value_name = "METHOD")]
-    pub method: Option<MethodArg>,
-    /// RK4's fixed step in seconds (default 1e-3; only with --method rk4).
-    /// Example: `--method rk4 --step 0.01`.
-    #[arg(
-        long,
-        value_name = "S",
-        value_parser = parse_positive_step,
-        allow_negative_numbers = true
-    )]
-    pub step: Option<f64>,
-    /// Drive input NAME by an expression of t, the coordinates, the speeds and the
-    /// parameters (replaces its `[simulation.inputs]` entry; repeatable). Under `--lqr` the
-    /// feedback is added to it. Example: `--input F='0.1*sin(2*t)'`.
-    #[arg(long = "input", value_name = "NAME=EXPR", value_parser = parse_input)]
-    pub inputs: Vec<(String, String)>,
-}
-
-/// `simulate --method`.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum MethodArg {
-    /// Dormand–Prince 5(4).
-    Dopri5,
-    /// Dormand–Prince 8(5,3).
-    Dop853,
-    /// Classical Runge–Kutta, fixed step (--step).
-    Rk4,
-    /// Radau IIA order 5 (implicit, for stiff closed loops).
-    Radau5,
-}
-
-fn parse_positive_step(s: &str) -> Result<f64, String> {
-    let x: f64 = s
-        .trim()
-        .parse()
-        .map_err(|_| "not a number; expected seconds, e.g. --step 0.001".to_string())?;
-    if !(x.is_finite() && x > 0.0) {
-        return Err("must be a positive, finite number of seconds, e.g. --step 0.001".into());
-    }
-    Ok(x)
 }
 
 #[derive(Args, Debug, Clone)]
@@ -403,37 +207,6 @@ pub struct LqrArgs {
     /// Example: `pydy-gen lqr --links 2 --rust gain.rs`.
     #[arg(long, value_name = "F.rs")]
     pub rust: Option<PathBuf>,
-}
-
-#[derive(Args, Debug, Clone)]
-pub struct LinearizeArgs {
-    #[command(flatten)]
-    pub source: Source,
-    /// Linearize at COUNT values of parameter NAME from START to STOP.
-    /// Example: `--sweep v=0:10:1001`.
-    #[arg(long, value_name = "NAME=START:STOP:COUNT", value_parser = parse_sweep)]
-    pub sweep: Option<Sweep>,
-    /// With --sweep: draw the real and imaginary parts against the parameter (SVG or PNG).
-    /// Example: `--plot eigenvalues.svg`.
-    #[arg(long, value_name = "F.svg|F.png", value_parser = parse_plot_path, requires = "sweep")]
-    pub plot: Option<PathBuf>,
-}
-
-/// `--sweep NAME=START:STOP:COUNT` (the grammar of `[report] sweep`).
-pub type Sweep = pydy_codegen::model::SweepSpec;
-
-fn parse_input(s: &str) -> Result<(String, String), String> {
-    let bad = || format!("`{s}` is not NAME=EXPR (e.g. F='0.1*sin(2*t)')");
-    let (name, expr) = s.split_once('=').ok_or_else(bad)?;
-    let (name, expr) = (name.trim(), expr.trim());
-    if name.is_empty() || expr.is_empty() {
-        return Err(bad());
-    }
-    Ok((name.to_string(), expr.to_string()))
-}
-
-fn parse_sweep(s: &str) -> Result<Sweep, String> {
-    pydy_codegen::model::parse_sweep(s)
 }
 
 #[derive(Args, Debug, Clone)]
@@ -505,28 +278,6 @@ fn parse_max_links(s: &str) -> Result<usize, String> {
     Ok(n as usize)
 }
 
-fn parse_points(s: &str) -> Result<usize, String> {
-    let n = parse_count(s, "a whole number of output times ≥ 2", "--points 1000")?;
-    if n < 2 {
-        return Err("must be at least 2 (both ends of the time span), e.g. --points 1000".into());
-    }
-    if n > MAX_POINTS as u64 {
-        return Err(format!("is above the limit of {MAX_POINTS} output times"));
-    }
-    Ok(n as usize)
-}
-
-fn parse_positive_seconds(s: &str) -> Result<f64, String> {
-    let x: f64 = s
-        .trim()
-        .parse()
-        .map_err(|_| "not a number; expected seconds, e.g. --t-end 10".to_string())?;
-    if !(x.is_finite() && x > 0.0) {
-        return Err("must be a positive, finite number of seconds, e.g. --t-end 10".into());
-    }
-    Ok(x)
-}
-
 fn with_extension(s: &str, exts: &[&str], example: &str) -> Result<PathBuf, String> {
     let p = PathBuf::from(s);
     let ext = p
@@ -570,12 +321,4 @@ const SUBCOMMANDS: [&str; 6] = ["eom", "eval", "simulate", "lqr", "report", "sta
 
 fn parse_plot_path(s: &str) -> Result<PathBuf, String> {
     with_extension(s, &["svg", "png"], "--plot states.svg")
-}
-
-fn parse_gif_path(s: &str) -> Result<PathBuf, String> {
-    with_extension(s, &["gif"], "--animate pendulum.gif")
-}
-
-fn parse_html_path(s: &str) -> Result<PathBuf, String> {
-    with_extension(s, &["html", "htm"], "--html viewer.html")
 }

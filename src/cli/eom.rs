@@ -3,8 +3,7 @@
 use super::args::{Cse, EomArgs, Format, Global};
 use super::source;
 use super::ui::Ui;
-use pydy_codegen::expr::{Context, ExprId, Matrix, Node, SharedPrint, Style};
-use pydy_codegen::mechanics::EquationsOfMotion;
+use pydy::expr::{Context, EquationsOfMotion, ExprId, Matrix, Node, SharedPrint, Style};
 use std::io::{self, BufWriter, Write};
 
 pub fn run(a: &EomArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {

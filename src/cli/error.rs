@@ -1,11 +1,11 @@
 //! Failure classes and their exit codes, and one-line rendering of every error.
 //!
 //! * exit 2: usage and input errors: flags, model files, JSON on stdin ([`InputError`],
-//!   [`pydy_codegen::model::ModelError`], clap's errors);
+//!   [`pydy::ModelError`], input faults of a [`pydy::PlantError`], clap's errors);
 //! * exit 1: runtime failures: derivation, I/O while writing, numerical faults, features not
 //!   yet available, internal errors (the panic hook).
 
-use pydy_codegen::model::{ModelError, one_line};
+use pydy::{ModelError, PlantError, one_line};
 use std::fmt;
 use std::io::{self, Write};
 
@@ -28,13 +28,13 @@ pub fn input(msg: impl Into<String>) -> anyhow::Error {
 
 /// The exit code for an error: 2 for input errors, 1 for everything else.
 pub fn exit_code(e: &anyhow::Error) -> u8 {
-    if e.chain()
-        .any(|c| c.is::<InputError>() || c.is::<ModelError>())
-    {
-        2
-    } else {
-        1
-    }
+    let input = |c: &(dyn std::error::Error + 'static)| {
+        c.is::<InputError>()
+            || c.is::<ModelError>()
+            || c.downcast_ref::<PlantError>()
+                .is_some_and(PlantError::is_input)
+    };
+    if e.chain().any(input) { 2 } else { 1 }
 }
 
 /// Is this error a closed stdout (e.g. `pydy-gen eom … | head`)? Not a failure.

@@ -9,10 +9,9 @@ use super::error::input;
 use super::source;
 use super::ui::Ui;
 use anyhow::Context as _;
-use pydy_codegen::expr::Context;
-use pydy_codegen::mechanics::EquationsOfMotion;
-use pydy_codegen::model::quote;
-use pydy_codegen::{CompiledModel, FnKind, compile_only};
+use pydy::expr::{Context, EquationsOfMotion};
+use pydy::generate::{CompiledModel, FnKind, compile_only};
+use pydy::quote;
 use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::fmt;
@@ -112,7 +111,7 @@ fn parse_input(text: &[u8]) -> anyhow::Result<Vec<CaseIn>> {
     // serde would also accept a struct written as an array; insist on an object.
     if let Some(at) = text.iter().position(|b| !b.is_ascii_whitespace()) {
         if text[at] != b'{' {
-            let (line, col) = pydy_codegen::model::line_column(&String::from_utf8_lossy(text), at);
+            let (line, col) = pydy::line_column(&String::from_utf8_lossy(text), at);
             return Err(input(format!(
                 "stdin:{line}:{col}: invalid input: expected a JSON object \
                  {{\"cases\": [...]}}"
@@ -296,7 +295,7 @@ fn singular_rhs(m: &CompiledModel, x: &[f64], case: &Case, v: &[f64]) -> String 
     let nu = m.nu();
     match run(FnKind::MassMatrix) {
         Some(mm) if mm.iter().all(|y| y.is_finite()) => {
-            let rank = pydy_runtime::fault::rank(nu, |i, j| mm[i * nu + j]);
+            let rank = pydy::fault::rank(nu, |i, j| mm[i * nu + j]);
             if rank < nu {
                 format!(
                     "xdot is not finite: the mass matrix is singular at this state and these \
@@ -375,7 +374,7 @@ mod tests {
     /// every error is one line.
     #[test]
     fn mutated_inputs_never_panic() {
-        let model = pydy_codegen::model::Model::cart_pendulum(1);
+        let model = pydy::Model::cart_pendulum(1);
         let mut ctx = Context::new();
         let eom = model.derive(&mut ctx).unwrap();
         let ev = Evaluable::new(ctx, eom).unwrap();
@@ -418,7 +417,7 @@ mod tests {
                     ok += 1;
                 }
                 Err(e) => {
-                    let msg = pydy_codegen::model::one_line(&format!("{e:#}"));
+                    let msg = pydy::one_line(&format!("{e:#}"));
                     assert!(!msg.is_empty());
                     err += 1;
                 }

@@ -1,10 +1,7 @@
 //! `simulate`'s events: `--stop-when EXPR` as one more terminal event, and the crossings in
-//! the JSON and CSV outputs.
+//! the CSV output (the JSON is [`pydy::plant::json::events`]).
 
-use pydy_codegen::model::{EventDirection, ExtraEvent, ModelError};
-use pydy_runtime::Trajectory;
-use pydy_runtime::sim::EventHit;
-use serde_json::json;
+use pydy::{EventDirection, EventHit, ExtraEvent, ModelError, Trajectory};
 use std::io::Write;
 
 /// `--stop-when`'s event: `A < B` stops when `A − B` falls through 0, `A > B` when it
@@ -58,13 +55,6 @@ impl StopWhen {
         }
         e
     }
-}
-
-/// The crossings as JSON: `[{"name", "t", "state", "terminal"}, …]`.
-pub fn hits_json(hits: &[EventHit]) -> serde_json::Value {
-    hits.iter()
-        .map(|h| json!({"name": h.name, "t": h.t, "state": h.state, "terminal": h.terminal}))
-        .collect()
 }
 
 /// The trajectory's CSV with the crossings among its rows: a last column `event`, empty on

@@ -4,7 +4,7 @@ use super::args::{ExpandArgs, Global};
 use super::source;
 use super::ui::Ui;
 
-/// Print [`pydy_codegen::model::Model::to_toml_string`] of the model.
+/// Print [`pydy::Model::to_toml_string`] of the model.
 pub fn run(a: &ExpandArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     use std::io::Write as _;
     let model = source::load(&a.source, g, ui)?;

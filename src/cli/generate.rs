@@ -1,16 +1,16 @@
 //! The top-level form: `pydy-gen (--links N | MODEL.toml) [-o DIR] [--force]` writes a
 //! standalone crate (Cargo.toml, src/lib.rs, README.md and the marker `.pydy-gen`) with
-//! [`pydy_codegen::write_crate`]; with `--python`, a Python extension crate (also
-//! pyproject.toml and src/model.rs) with [`pydy_codegen::write_python_crate`].
+//! [`pydy::generate::write_crate`]; with `--python`, a Python extension crate (also
+//! pyproject.toml and src/model.rs) with [`pydy::generate::write_python_crate`].
 
 use super::args::{GenerateArgs, Global, RhsArg, Source};
 use super::error::input;
+use super::output;
 use super::output::shown;
 use super::source;
 use super::ui::Ui;
-use pydy_codegen::crate_writer::{MARKER, is_generated_crate};
-use pydy_codegen::{
-    CodegenError, CrateOptions, FnKind, PythonOptions, RhsChoice, compile_only_choosing,
+use pydy::generate::{
+    CodegenError, CrateOptions, FnKind, MARKER, PythonOptions, RhsChoice, compile_only_choosing,
     compile_subset_choosing, write_crate, write_python_crate,
 };
 use std::path::PathBuf;
@@ -32,23 +32,11 @@ pub fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(&model.name));
     // Refuse a foreign directory before any work (write_crate checks again).
-    if dir.exists() && !dir.is_dir() {
-        return Err(input(format!(
-            "-o {}: is a file, not a directory",
-            shown(&dir)
-        )));
-    }
-    if dir.exists() && !a.force {
-        let foreign = std::fs::read_dir(&dir).is_ok_and(|mut d| d.next().is_some())
-            && !is_generated_crate(&dir);
-        if foreign {
-            return Err(input(format!(
-                "-o {}: exists and was not written by pydy-gen (no {MARKER} marker); \
-                 choose another directory or pass --force to replace its files",
-                shown(&dir)
-            )));
-        }
-    }
+    let refusal = format!(
+        "exists and was not written by pydy-gen (no {MARKER} marker); choose another \
+         directory or pass --force to replace its files"
+    );
+    output::check_output_dir(&dir, a.force, MARKER, &refusal)?;
     let (mut ctx, eom) = source::derive(&model, ui)?;
     // Every function of the crate (or the subset asked for), without the op-count
     // report's joint program, with the `rhs` asked for.

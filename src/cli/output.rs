@@ -3,8 +3,8 @@
 
 use super::error::input;
 use anyhow::Context as _;
-use pydy_codegen::fsutil;
-use pydy_codegen::model::sanitize;
+use pydy::fsutil::{self, OutputDir, output_dir};
+use pydy::sanitize;
 use std::path::Path;
 
 /// The path for messages (control and bidi characters escaped).
@@ -42,9 +42,28 @@ pub fn check_output_path(flag: &str, path: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Check before any work that the directory `-o dir` may be written: not a file, and,
+/// unless `force`, not a non-empty directory without the writer's `marker`
+/// ([`fsutil::output_dir`]); `refusal` says why not (after `-o DIR: `). A directory that
+/// cannot be listed is left to fail when written.
+pub fn check_output_dir(
+    dir: &Path,
+    force: bool,
+    marker: &str,
+    refusal: &str,
+) -> anyhow::Result<()> {
+    match output_dir(dir, marker) {
+        Ok(OutputDir::NotADirectory) => Err(input(format!(
+            "-o {}: is a file, not a directory",
+            shown(dir)
+        ))),
+        Ok(OutputDir::Foreign) if !force => Err(input(format!("-o {}: {refusal}", shown(dir)))),
+        _ => Ok(()),
+    }
+}
+
 /// Write `bytes` to `path` atomically (see [`fsutil::write_atomic`]); a failure is a runtime
 /// error (exit 1) naming the file, and leaves any old file intact.
-#[allow(dead_code)] // used by the simulate/report outputs as they are wired
 pub fn write_file(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     fsutil::write_atomic(path, bytes).with_context(|| format!("cannot write {}", shown(path)))
 }

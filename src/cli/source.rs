@@ -4,9 +4,8 @@ use super::args::{Global, Source};
 use super::error::input;
 use super::ui::Ui;
 use anyhow::Context as _;
-use pydy_codegen::expr::Context;
-use pydy_codegen::mechanics::EquationsOfMotion;
-use pydy_codegen::model::{DEFAULT_MAX_LINKS, Limits, Model};
+use pydy::expr::{Context, EquationsOfMotion};
+use pydy::{DEFAULT_MAX_LINKS, Limits, Model};
 
 /// The limits in force (`--max-links`).
 pub fn limits(g: &Global) -> Limits {

@@ -4,12 +4,12 @@ use super::args::{Global, StatsArgs};
 use super::source;
 use super::ui::Ui;
 
-/// Compile the model and print [`pydy_codegen::CompiledModel::stats_report`].
+/// Compile the model and print [`pydy::generate::CompiledModel::stats_report`].
 pub fn run(a: &StatsArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     use std::io::Write as _;
     let model = source::load(&a.source, g, ui)?;
     let (mut ctx, eom) = source::derive(&model, ui)?;
-    let compiled = pydy_codegen::compile(&mut ctx, &eom)
+    let compiled = pydy::generate::compile(&mut ctx, &eom)
         .map_err(|e| anyhow::anyhow!("cannot generate code for {}: {e}", model.name))?;
     let mut report = compiled.stats_report();
     let ours = compiled
@@ -35,7 +35,7 @@ const SYMPY_OPS: &str = include_str!("../../tests/data/sympy_cse_ops.json");
 
 /// The comparison line for a model with the structure of a shipped one that has a SymPy
 /// count (other parameter values give the same expressions).
-fn sympy_comparison(model: &pydy_codegen::model::Model, ours: usize) -> Option<String> {
+fn sympy_comparison(model: &pydy::Model, ours: usize) -> Option<String> {
     let key = model.structure_key();
     let shipped = pydy::BUNDLED.iter().find(|b| b.structure == key)?;
     let table: serde_json::Value = serde_json::from_str(SYMPY_OPS).ok()?;

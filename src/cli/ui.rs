@@ -33,7 +33,7 @@ impl Ui {
     }
 
     /// A warning about the input (one line each, e.g. a model's
-    /// [`warnings`](pydy_codegen::model::Model::warnings)): shown even with `--quiet`, which
+    /// [`warnings`](pydy::Model::warnings)): shown even with `--quiet`, which
     /// silences status, not doubts about the model.
     pub fn warning(&self, msg: &str) {
         let _ = writeln!(std::io::stderr().lock(), "pydy-gen: {msg}");
@@ -95,11 +95,11 @@ impl Ui {
     pub fn progress_gif(
         &self,
         path: &std::path::Path,
-        traj: &pydy_runtime::Trajectory,
-        geometry: &impl pydy_runtime::viz::scene::SceneGeometry,
+        traj: &pydy::Trajectory,
+        geometry: &impl pydy::viz::SceneGeometry,
     ) -> anyhow::Result<usize> {
         use anyhow::Context as _;
-        use pydy_runtime::viz::animate;
+        use pydy::viz::animate;
         let shown = super::output::shown(path);
         let opts = animate::AnimationOptions::default();
         let scene = animate::animation_scene(traj, geometry, opts.fps)
