@@ -42,8 +42,14 @@ fn sympy_comparison(model: &pydy_codegen::model::Model, ours: usize) -> Option<S
     let entry = table.get(shipped.name)?;
     let theirs = entry.get("ops")?.as_u64()?;
     let version = entry.get("sympy")?.as_str()?;
+    // "ops" counts SymPy's cse output by our rule (tools/sympy_cse_ops.py); "count_ops" is
+    // SymPy's own figure, which also counts q(t) as a call and a Rational as a division.
+    let own = entry
+        .get("count_ops")
+        .and_then(|v| v.as_u64())
+        .map_or(String::new(), |c| format!(" (SymPy's count_ops: {c})"));
     Some(format!(
-        "SymPy {version}, joint cse of the same M_full and F_full ({}): {theirs} ops; ours / SymPy = {:.2}\n",
+        "SymPy {version}, joint cse of the same M_full and F_full ({}): {theirs} ops{own}; ours / SymPy = {:.2}\n",
         shipped.name,
         ours as f64 / theirs.max(1) as f64
     ))

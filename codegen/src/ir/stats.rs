@@ -6,6 +6,13 @@
 //! the cosine), so that pairing never looks cheaper than it is in these counts. Inputs and
 //! constants are free. Before [`super::linearize`], n-ary sums and products are counted as the
 //! binary operations a naive expansion would need.
+//!
+//! The SymPy figure beside ours (`tests/data/sympy_cse_ops.json`, `pydy-gen stats`) is
+//! counted by the same rule on SymPy's joint `cse` output (`emitted_ops` in
+//! `tools/sympy_cse_ops.py`), not by SymPy's `count_ops`, which also counts each `q1(t)` as a
+//! call, a rational number as a division, `sqrt` as a division and a power, and `x³` as one
+//! power where the emitted code multiplies twice (`count_ops` is kept there as
+//! `count_ops`).
 
 use super::{Inst, Program};
 use std::fmt;

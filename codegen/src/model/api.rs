@@ -289,12 +289,37 @@ impl Model {
 
     /// Derive the equations of motion (Kane's method) with the current parameter values as
     /// defaults.
+    ///
+    /// When every set rate is its orientation's, the two-point theorem may write `ω × r` in
+    /// `ω`'s frames or in `r`'s (SymPy's): the same vectors, so the same equations. Both are
+    /// derived and the one whose `M_full` and `F_full` cost fewer operations
+    /// (optimized as one program, what `pydy-gen stats` reports as "joint") is kept: inertial-frame sums suit absolute angles (the seed),
+    /// link frames relative ones (the double pendulum).
     pub fn derive(&self, ctx: &mut Context) -> Result<EquationsOfMotion, MechanicsError> {
+        if !self.rates_consistent {
+            return self.derive_in(ctx, false);
+        }
+        let in_w = self.derive_in(ctx, true)?;
+        let in_r = self.derive_in(ctx, false)?;
+        Ok(if joint_ops(ctx, &in_r) < joint_ops(ctx, &in_w) {
+            in_r
+        } else {
+            in_w
+        })
+    }
+
+    /// [`Model::derive`] with `ω × r` of the two-point theorem in `ω`'s frames (`in_w`, only
+    /// when every set rate is its orientation's) or in `r`'s.
+    fn derive_in(
+        &self,
+        ctx: &mut Context,
+        in_w: bool,
+    ) -> Result<EquationsOfMotion, MechanicsError> {
         let src = Src {
             path: &self.path,
             text: &self.text,
         };
-        let b = build(ctx, src, &self.doc, self.rates_consistent)
+        let b = build(ctx, src, &self.doc, in_w)
             .map_err(|e| MechanicsError::Unsupported(e.to_string()))?;
         let v = &self.visual;
         let drawn = v
@@ -597,4 +622,20 @@ fn validate_doc(src: &Src<'_>, doc: &Doc, values: &[f64]) -> Result<Validated, M
         warnings,
         rates_consistent,
     })
+}
+
+/// Operations of `M_full` and `F_full` optimized as one IR program (the joint count of
+/// `pydy-gen stats`); `usize::MAX` when they cannot be lowered.
+fn joint_ops(ctx: &Context, e: &EquationsOfMotion) -> usize {
+    use crate::ir::{Lowering, Signature};
+    let sig = Signature::new(&e.q, &e.u, &e.r, &e.params, &[]);
+    let mut l = Lowering::new(ctx, &sig);
+    let (Ok(m), Ok(f)) = (
+        l.matrix(&e.mass_matrix_full, "mass_matrix_full"),
+        l.matrix(&e.forcing_full, "forcing_full"),
+    ) else {
+        return usize::MAX;
+    };
+    let (p, _) = crate::ir::optimize(l.finish(vec![m, f]));
+    p.op_counts().total()
 }
