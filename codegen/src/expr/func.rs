@@ -210,6 +210,12 @@ impl Context {
                 return self.one();
             }
         }
+        // sin and cos of a multiple of π/2 are exact, as in SymPy (a joint's π/2 axis
+        // offset gives 0 and ±1, not cos(π/2) ≈ 6e-17 folded at run time).
+        if let (Func::Sin | Func::Cos, Some(k)) = (f, self.half_pi_multiple(a)) {
+            let k = if matches!(f, Func::Cos) { k + 1 } else { k };
+            return self.int([0, 1, 0, -1][k.rem_euclid(4) as usize]);
+        }
         // Odd functions pull the sign out, even ones drop it.
         let odd = matches!(
             f,
@@ -249,6 +255,20 @@ impl Context {
     pub fn pi(&mut self) -> ExprId {
         let m1 = self.int(-1);
         self.intern_node(Node::Fun(Func::Acos, m1))
+    }
+
+    /// `k` when `e` is `k·π/2` for an integer `k`.
+    fn half_pi_multiple(&self, e: ExprId) -> Option<i128> {
+        if self.is_pi(e) {
+            return Some(2);
+        }
+        let Node::Mul { coeff, factors } = self.node(e) else {
+            return None;
+        };
+        let (&[(p, 1)], d @ (1 | 2)) = (&factors[..], coeff.denom()) else {
+            return None;
+        };
+        self.is_pi(p).then(|| coeff.numer() * (2 / d))
     }
 
     /// Is `e` the node [`Context::pi`] builds?
