@@ -37,10 +37,10 @@ const PINNED: [(&str, usize); 36] = [
     ("joints_cylindrical_collar", 12),
     ("joints_double_pendulum", 32),
     ("joints_four_bar", 236),
-    ("joints_planar_puck", 99),
+    ("joints_planar_puck", 77),
     ("joints_spherical_pendulum", 133),
     ("joints_spring_damper", 29),
-    ("joints_welded_pendulum", 32),
+    ("joints_welded_pendulum", 22),
     ("keyword_names", 189),
     ("multi_mass_spring_damper", 23),
     ("one_dof", 4),
@@ -59,11 +59,10 @@ const PINNED: [(&str, usize); 36] = [
 /// The pinned models where we still take more operations than SymPy (the target
 /// is none). A ratchet: any other model above SymPy's count fails, and so does a model
 /// listed here that is no longer above it (remove it from the list).
-const ABOVE_SYMPY: [&str; 8] = [
+const ABOVE_SYMPY: [&str; 7] = [
     "cart_pendulum_1",
     "double_pendulum_spring_damper",
     "joints_spring_damper",
-    "joints_welded_pendulum",
     "parallel_axis",
     "rolling_disc",
     "rolling_disc_nonminimal",
