@@ -44,8 +44,9 @@ fn main() {
     for n in [1, 2, 3, 4, 5, 6, 7, 8, 10, 20] {
         let file = format!("models/cart_pendulum_{n}.toml");
         if !(model_files && Path::new(&file).exists()) {
-            build = build.cart_pendulum(n);
-            bundled.push(Model::cart_pendulum(n));
+            let seed = pydy_codegen::systems::cart_pendulum::model(n);
+            build = build.add_model(seed.clone());
+            bundled.push(seed);
         }
     }
     if let Err(e) = build.write_to_out_dir() {

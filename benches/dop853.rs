@@ -4,7 +4,6 @@
 //! are printed once before timing (they do not depend on the machine); criterion times
 //! each run, the two methods in the same process and group, so they share a baseline.
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use pydy::codegen::model::Model;
 use pydy::runtime::ode::Method;
 use pydy::runtime::scenario::open_loop;
 use pydy::runtime::sim::Simulation;
@@ -14,8 +13,9 @@ fn dop853_vs_dopri5(c: &mut Criterion) {
     let mut g = c.benchmark_group("open_loop_rtol_1e-10");
     g.sample_size(10);
     for n in [5usize, 20] {
-        let sys = pydy::bundled_cart_pendulum(n).expect("bundled seed");
-        let model = Model::cart_pendulum(n);
+        let sys = pydy::bundled_named(&pydy::codegen::systems::cart_pendulum::name(n))
+            .expect("bundled seed");
+        let model = pydy::codegen::systems::cart_pendulum::model(n);
         let p = model.parameters();
         let x0 = model.initial_state(false);
         for (name, method) in [("dopri5", Method::Dopri5), ("dop853", Method::Dop853)] {

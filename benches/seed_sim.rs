@@ -6,7 +6,6 @@
 //! 0.4 s of CPU at its default tolerance and 3.2 s at 1e-12 (31 528 rhs evaluations).
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::DMatrix;
-use pydy::codegen::model::Model;
 use pydy::runtime::ode::Method;
 use pydy::runtime::scenario::{StateWeight, closed_loop, design_lqr};
 use pydy::runtime::sim::Simulation;
@@ -14,18 +13,18 @@ use std::hint::black_box;
 
 /// The seed model's operating point (upright), from its model file.
 fn equilibrium(n: usize) -> Vec<f64> {
-    let op = Model::cart_pendulum(n).operating_point();
+    let op = pydy::codegen::systems::cart_pendulum::model(n).operating_point();
     op.q.into_iter().chain(op.u).collect()
 }
 
 fn seed_closed_loop(c: &mut Criterion) {
     let n = 5;
-    let sys = pydy::bundled_cart_pendulum(n).unwrap();
+    let sys = pydy::bundled_named(&pydy::codegen::systems::cart_pendulum::name(n)).unwrap();
     let p = pydy::codegen::systems::seed_parameters(n);
     let x_eq = equilibrium(n);
     let r = DMatrix::from_element(1, 1, 1.0);
     let d = design_lqr(sys.as_ref(), &p, &x_eq, &[0.0], &StateWeight::Ones, &r).unwrap();
-    let x0 = Model::cart_pendulum(n).initial_state(true);
+    let x0 = pydy::codegen::systems::cart_pendulum::model(n).initial_state(true);
     let mut g = c.benchmark_group("seed_closed_loop_n5");
     g.sample_size(10);
     for (name, method) in [("radau5", Method::Radau5), ("dopri5", Method::Dopri5)] {
@@ -48,7 +47,7 @@ fn lqr_design(c: &mut Criterion) {
     let mut g = c.benchmark_group("lqr_design");
     g.sample_size(10);
     for n in [5usize, 20] {
-        let sys = pydy::bundled_cart_pendulum(n).unwrap();
+        let sys = pydy::bundled_named(&pydy::codegen::systems::cart_pendulum::name(n)).unwrap();
         let p = pydy::codegen::systems::seed_parameters(n);
         let x_eq = equilibrium(n);
         let r = DMatrix::from_element(1, 1, 1.0);

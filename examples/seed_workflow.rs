@@ -8,7 +8,7 @@
 //! cargo run --release --example seed_workflow -- 5 docs  # also write the README pictures
 //! ```
 //! The simulations run the IR interpreter on the freshly derived equations (no build step);
-//! `pydy::bundled_cart_pendulum(n)` gives the compiled code of the same equations.
+//! `pydy::bundled_named(&pydy::codegen::systems::cart_pendulum::name(n))` gives the compiled code of the same equations.
 
 use nalgebra::DMatrix;
 use pydy::InterpretedModel;
@@ -28,7 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // 1. Derive the equations of motion with Kane's method.
     let t0 = Instant::now();
     let mut ctx = Context::new();
-    let model = pydy::codegen::model::Model::cart_pendulum(n);
+    let model = pydy::codegen::systems::cart_pendulum::model(n);
     let eom = model.derive(&mut ctx)?;
     println!(
         "derived the {n}-link cart pendulum in {:.2} ms ({} DAG nodes)",

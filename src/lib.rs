@@ -55,13 +55,13 @@ pub fn bundled(model: &pydy_codegen::model::Model) -> Option<Box<dyn pydy_runtim
         .map(|b| (b.new)())
 }
 
-/// The bundled, compiled seed `n`-link cart pendulum (`cart_pendulum_<n>`) behind the
-/// runtime's [`System`] trait, if this build has one (n = 1..8, 10, 20). Parameters are
+/// The bundled compiled code of the module `name` under [`models`] behind the runtime's
+/// [`System`] trait, if this build has it (e.g. the seed's
+/// `pydy::bundled_named(&pydy::codegen::systems::cart_pendulum::name(5))`). Parameters are
 /// passed at run time, so it serves any parameter values, not only the defaults it was
 /// generated with.
 ///
 /// [`System`]: pydy_runtime::System
-pub fn bundled_cart_pendulum(links: usize) -> Option<Box<dyn pydy_runtime::System + Send>> {
-    let name = format!("cart_pendulum_{links}");
+pub fn bundled_named(name: &str) -> Option<Box<dyn pydy_runtime::System + Send>> {
     BUNDLED.iter().find(|b| b.name == name).map(|b| (b.new)())
 }

@@ -38,9 +38,9 @@ fn structure_decides() {
         "a 29th parameter changes the code"
     );
     assert!(
-        pydy::bundled(&Model::cart_pendulum(9)).is_none(),
+        pydy::bundled(&pydy::codegen::systems::cart_pendulum::model(9)).is_none(),
         "n = 9 is not bundled"
     );
-    let five = pydy::bundled(&Model::cart_pendulum(5)).unwrap();
+    let five = pydy::bundled(&pydy::codegen::systems::cart_pendulum::model(5)).unwrap();
     assert_eq!(five.nq(), 6);
 }

@@ -115,7 +115,10 @@ fn seed_round_trips_plain_and_cse() {
         return;
     }
     let dir = Scratch::new("eom-sympy-seed");
-    let (m, src) = (Model::cart_pendulum(2), ["--links", "2"]);
+    let (m, src) = (
+        pydy::codegen::systems::cart_pendulum::model(2),
+        ["--links", "2"],
+    );
     check(
         dir.path(),
         &m,

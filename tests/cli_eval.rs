@@ -108,7 +108,7 @@ fn eval_matches_sympy_on_every_reference_case() {
 fn omitted_parameters_take_the_models_defaults() {
     let q = [0.1, 1.2, 1.4];
     let u = [0.3, -0.2, 0.5];
-    let seed = pydy_codegen::model::Model::cart_pendulum(2);
+    let seed = pydy_codegen::systems::cart_pendulum::model(2);
     let names = seed.parameter_names();
     let values = seed.parameters();
     let all: serde_json::Map<String, Value> = names

@@ -10,7 +10,7 @@ use common::fails_with;
 
 /// A valid general model (a pendulum with a torque input), shared with the model front
 /// end's unit tests: each case edits one place.
-const PEND: &str = include_str!("../codegen/src/model/testdata/pendulum_torque.toml");
+const PEND: &str = include_str!("../codegen/src/model/testdata/swing_torque.toml");
 
 /// `m.toml:LINE:COL` of `pat` in the first line of `text` that contains `line_pat`.
 fn at(text: &str, line_pat: &str, pat: &str) -> String {

@@ -21,7 +21,7 @@ use std::f64::consts::FRAC_PI_2;
 const METHODS: [Method; 3] = [Method::Dopri5, Method::Radau5, Method::Rk4 { h: 1e-3 }];
 
 fn system(n: usize) -> Box<dyn System> {
-    pydy::bundled_cart_pendulum(n).expect("bundled model")
+    pydy::bundled_named(&pydy::codegen::systems::cart_pendulum::name(n)).expect("bundled model")
 }
 
 /// Parameters `[g, m0, l0, m1, l1, …]` with every mass set to `mass(i)`.

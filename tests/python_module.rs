@@ -281,7 +281,7 @@ fn python_module_matches_the_crate_and_balances_the_seed() {
         .find(|c| c["n"] == 2)
         .unwrap();
     let final_state = &lqr_ref["simulations"]["closed_loop_tol1e-10"]["final_state"];
-    let seed = Model::cart_pendulum(2);
+    let seed = pydy::codegen::systems::cart_pendulum::model(2);
     let got = check_model(
         &py,
         tmp.path(),

@@ -65,7 +65,7 @@ fn params(case: &Value, n: usize) -> Vec<f64> {
 fn linearization_and_lqr_match_sympy_and_python_control() {
     for case in reference().iter().filter(|c| c["n"].as_u64().unwrap() <= 6) {
         let n = case["n"].as_u64().unwrap() as usize;
-        let sys = pydy::bundled_cart_pendulum(n).unwrap();
+        let sys = pydy::bundled_named(&pydy::codegen::systems::cart_pendulum::name(n)).unwrap();
         let p = params(case, n);
         let x_eq = common::seed_upright(n);
         assert_eq!(x_eq, vecf(&case["x_eq"]));
@@ -131,7 +131,7 @@ fn linearization_and_lqr_match_sympy_and_python_control() {
 fn seed_closed_loop_balances_n_1_to_5_and_matches_odeint() {
     for case in reference().iter().filter(|c| c["n"].as_u64().unwrap() <= 5) {
         let n = case["n"].as_u64().unwrap() as usize;
-        let sys = pydy::bundled_cart_pendulum(n).unwrap();
+        let sys = pydy::bundled_named(&pydy::codegen::systems::cart_pendulum::name(n)).unwrap();
         let p = params(case, n);
         let x_eq = common::seed_upright(n);
         let r = DMatrix::from_element(1, 1, 1.0);
@@ -164,7 +164,7 @@ fn seed_closed_loop_balances_n_1_to_5_and_matches_odeint() {
 #[test]
 fn seed_closed_loop_at_n_6_is_reported_as_divergence() {
     let n = 6;
-    let sys = pydy::bundled_cart_pendulum(n).unwrap();
+    let sys = pydy::bundled_named(&pydy::codegen::systems::cart_pendulum::name(n)).unwrap();
     let p = pydy::codegen::systems::seed_parameters(n);
     let x_eq = common::seed_upright(n);
     let r = DMatrix::from_element(1, 1, 1.0);
@@ -199,7 +199,7 @@ fn seed_closed_loop_at_n_6_is_reported_as_divergence() {
 #[test]
 fn seed_open_loop_conserves_energy() {
     for n in 1..=5 {
-        let sys = pydy::bundled_cart_pendulum(n).unwrap();
+        let sys = pydy::bundled_named(&pydy::codegen::systems::cart_pendulum::name(n)).unwrap();
         let p = pydy::codegen::systems::seed_parameters(n);
         let sim = Simulation::linspace(0.0, 10.0, 1000)
             .method(Method::Dopri5)

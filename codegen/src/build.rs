@@ -5,7 +5,9 @@
 //! // build.rs
 //! fn main() -> Result<(), Box<dyn std::error::Error>> {
 //!     pydy_codegen::Build::new()
-//!         .cart_pendulum(5)                 // or .model("models/cart_pendulum_5.toml")
+//!         .model("models/pendulum.toml")
+//!         // a model built in code: here the seed's 5-link cart pendulum
+//!         .add_model(pydy_codegen::systems::cart_pendulum::model(5))
 //!         .write_to_out_dir()?;
 //!     Ok(())
 //! }
@@ -26,7 +28,7 @@ use std::path::{Path, PathBuf};
 
 enum Source {
     File(PathBuf),
-    Links(usize),
+    Model(Box<crate::model::Model>),
     Equations(Box<(Context, EquationsOfMotion)>),
 }
 
@@ -67,9 +69,11 @@ impl Build {
         self
     }
 
-    /// Add the seed's `links`-link cart pendulum (`cart_pendulum_<links>`, seed parameters).
-    pub fn cart_pendulum(mut self, links: usize) -> Build {
-        self.sources.push(Source::Links(links));
+    /// Add a validated model (read from a file, written as a shorthand, or built in code:
+    /// [`crate::systems`], [`crate::model::builder`]), derived with its current parameter
+    /// values as defaults.
+    pub fn add_model(mut self, model: crate::model::Model) -> Build {
+        self.sources.push(Source::Model(Box::new(model)));
         self
     }
 
@@ -161,9 +165,9 @@ impl Build {
                     }
                     from_model_file(&path)?
                 }
-                Source::Links(n) => {
+                Source::Model(model) => {
                     let mut ctx = Context::new();
-                    let eom = crate::systems::cart_pendulum(&mut ctx, n)?;
+                    let eom = model.derive(&mut ctx)?;
                     (ctx, eom)
                 }
                 Source::Equations(b) => *b,

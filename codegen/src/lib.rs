@@ -18,6 +18,7 @@ pub mod error;
 pub mod expr;
 pub mod ident;
 pub mod ir;
+pub mod load;
 pub mod mechanics;
 pub mod model;
 pub mod outputs;

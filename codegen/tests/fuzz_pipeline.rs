@@ -416,7 +416,7 @@ fn mutated_model_files_through_the_pipeline() {
             let text: String = chars.into_iter().collect();
             match Model::from_str(&text, "fuzz.toml") {
                 Ok(model) => {
-                    if model.links() > 3 {
+                    if pydy_codegen::systems::cart_pendulum::links(&model) > 3 {
                         // Valid, but larger than this harness derives (links = 20, …).
                         return Ok(());
                     }
@@ -449,7 +449,7 @@ fn arbitrary_bytes_as_a_model_file() {
             std::fs::write(&path, &bytes).unwrap();
             match Model::from_file(&path) {
                 Ok(model) => {
-                    if model.links() <= 3 {
+                    if pydy_codegen::systems::cart_pendulum::links(&model) <= 3 {
                         check_pipeline(&model)?;
                     }
                 }

@@ -10,7 +10,7 @@ use std::path::Path;
 fn written_out_pendulum_equals_the_shorthand() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/cart_pendulum_2_general.toml");
     let general = Model::from_file(path).unwrap();
-    let short = Model::cart_pendulum(2);
+    let short = pydy_codegen::systems::cart_pendulum::model(2);
     assert_eq!(general.parameter_names(), short.parameter_names());
     assert_eq!(general.parameters(), short.parameters());
     assert_eq!(general.operating_point(), short.operating_point());

@@ -200,7 +200,7 @@ fn build_api_writes_only_on_change() {
     let tmp = tempfile::tempdir().unwrap();
     let write = || {
         pydy_codegen::Build::new()
-            .cart_pendulum(2)
+            .add_model(pydy_codegen::systems::cart_pendulum::model(2))
             .out_dir(tmp.path())
             .cargo_metadata(false)
             .index("models.rs")
@@ -227,8 +227,8 @@ fn build_api_writes_only_on_change() {
     assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 2);
     // Two models of one name are an error.
     let r = pydy_codegen::Build::new()
-        .cart_pendulum(1)
-        .cart_pendulum(1)
+        .add_model(pydy_codegen::systems::cart_pendulum::model(1))
+        .add_model(pydy_codegen::systems::cart_pendulum::model(1))
         .out_dir(tmp.path())
         .cargo_metadata(false)
         .write();

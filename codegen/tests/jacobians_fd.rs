@@ -131,7 +131,10 @@ fn every_models_jacobians_match_central_differences() {
     let shipped = files.len();
     toml_files(&root().join("tests/data"), &mut files);
     files.sort();
-    let mut models: Vec<(String, Model)> = vec![("seed, 3 links".into(), Model::cart_pendulum(3))];
+    let mut models: Vec<(String, Model)> = vec![(
+        "seed, 3 links".into(),
+        pydy_codegen::systems::cart_pendulum::model(3),
+    )];
     for f in &files {
         match Model::from_file(f) {
             Ok(m) => models.push((f.display().to_string(), m)),

@@ -70,6 +70,11 @@ fn only_the_slipped_gimbal_warns_and_names_its_frame() {
 #[test]
 fn the_seed_does_not_warn() {
     for n in [1, 5, 20] {
-        assert!(Model::cart_pendulum(n).warnings().is_empty(), "n = {n}");
+        assert!(
+            pydy_codegen::systems::cart_pendulum::model(n)
+                .warnings()
+                .is_empty(),
+            "n = {n}"
+        );
     }
 }

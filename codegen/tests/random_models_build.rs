@@ -54,7 +54,7 @@ fn random_name(rng: &mut Rng, k: usize) -> String {
 
 fn random_model(rng: &mut Rng, k: usize) -> Model {
     let n = 1 + rng.below(3) as usize;
-    let mut m = Model::cart_pendulum(n);
+    let mut m = pydy_codegen::systems::cart_pendulum::model(n);
     m.name = random_name(rng, k);
     m.set_parameter("g", rng.uniform(-20.0, 20.0)).unwrap();
     for i in 0..=n {
@@ -129,7 +129,11 @@ fn random_valid_models_compile_as_one_crate() {
             name = model.name
         )
         .unwrap();
-        eprintln!("  model {} (links {})", model.name, model.links());
+        eprintln!(
+            "  model {} (links {})",
+            model.name,
+            pydy_codegen::systems::cart_pendulum::links(&model)
+        );
     }
     std::fs::write(root.join("src/lib.rs"), lib).unwrap();
     let main = format!("use random_models as m;\n\nfn main() {{\n{body}}}\n");

@@ -161,7 +161,7 @@ fn bad_subsets_are_clear_errors() {
 
     let tmp = tempfile::tempdir().unwrap();
     let e = Build::new()
-        .cart_pendulum(2)
+        .add_model(pydy_codegen::systems::cart_pendulum::model(2))
         .functions(&["rhs", "nope"])
         .out_dir(tmp.path())
         .cargo_metadata(false)
@@ -178,7 +178,7 @@ fn bad_subsets_are_clear_errors() {
 fn build_api_writes_the_subset() {
     let tmp = tempfile::tempdir().unwrap();
     let paths = Build::new()
-        .cart_pendulum(2)
+        .add_model(pydy_codegen::systems::cart_pendulum::model(2))
         .functions(&["rhs"])
         .out_dir(tmp.path())
         .cargo_metadata(false)

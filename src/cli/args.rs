@@ -3,8 +3,8 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use pydy_codegen::model::{DEFAULT_MAX_LINKS, MAX_POINTS};
-use pydy_codegen::systems::MAX_LINKS;
+use pydy_codegen::model::MAX_POINTS;
+use pydy_codegen::systems::cart_pendulum::{DEFAULT_MAX_LINKS, MAX_LINKS};
 use std::path::PathBuf;
 
 const TOP_EXAMPLES: &str = "\

@@ -375,7 +375,7 @@ mod tests {
     /// every error is one line.
     #[test]
     fn mutated_inputs_never_panic() {
-        let model = pydy_codegen::model::Model::cart_pendulum(1);
+        let model = pydy_codegen::systems::cart_pendulum::model(1);
         let mut ctx = Context::new();
         let eom = model.derive(&mut ctx).unwrap();
         let ev = Evaluable::new(ctx, eom).unwrap();

@@ -6,12 +6,14 @@ use super::ui::Ui;
 use anyhow::Context as _;
 use pydy_codegen::expr::Context;
 use pydy_codegen::mechanics::EquationsOfMotion;
-use pydy_codegen::model::{DEFAULT_MAX_LINKS, Limits, Model};
+use pydy_codegen::model::{Limits, Model};
+use pydy_codegen::systems::cart_pendulum;
 
-/// The limits in force (`--max-links`).
+/// The limits in force (`--max-links`: the seed shorthand's size).
 pub fn limits(g: &Global) -> Limits {
     Limits {
-        max_links: g.max_links.unwrap_or(DEFAULT_MAX_LINKS),
+        shorthand_size: g.max_links,
+        ..Limits::default()
     }
 }
 
@@ -21,10 +23,11 @@ pub fn load(src: &Source, g: &Global, ui: &Ui) -> anyhow::Result<Model> {
     let limits = limits(g);
     let model = match (src.links, &src.model) {
         (Some(n), None) => {
-            if let Some((_, why)) = limits.links_problem(i64::try_from(n).unwrap_or(i64::MAX)) {
+            let links = i64::try_from(n).unwrap_or(i64::MAX);
+            if let Some((_, why)) = cart_pendulum::links_problem(&limits, links) {
                 return Err(input(format!("--links {n} {why}")));
             }
-            Model::cart_pendulum(n)
+            cart_pendulum::model(n)
         }
         (None, Some(path)) => Model::from_file_with(path, &limits)?,
         _ => return Err(input("give either --links N or a MODEL.toml file")),
@@ -38,13 +41,8 @@ pub fn load(src: &Source, g: &Global, ui: &Ui) -> anyhow::Result<Model> {
             .set_parameter(name, *value)
             .map_err(|e| input(format!("--param {name}={value}: {e}")))?;
     }
-    match &model.system {
-        Some(s) => ui.detail(&format!(
-            "model {}: {}-link {}",
-            model.name,
-            s.links,
-            s.kind.name()
-        )),
+    match &model.shorthand {
+        Some(s) => ui.detail(&format!("model {}: {}", model.name, s.summary)),
         None => ui.detail(&format!(
             "model {}: {} coordinates, {} speeds, {} inputs",
             model.name,

@@ -132,7 +132,7 @@ pub fn skip_or_fail_under_ci(test: &str, why: &str) {
 /// `[operating_point]` (the model file is the one place that knows it).
 #[allow(dead_code)]
 pub fn seed_upright(n: usize) -> Vec<f64> {
-    let op = pydy::codegen::model::Model::cart_pendulum(n).operating_point();
+    let op = pydy::codegen::systems::cart_pendulum::model(n).operating_point();
     op.q.into_iter().chain(op.u).collect()
 }
 
@@ -140,7 +140,7 @@ pub fn seed_upright(n: usize) -> Vec<f64> {
 /// (u = 1e-3) or the closed loop's (u = 1).
 #[allow(dead_code)]
 pub fn seed_start(n: usize, closed_loop: bool) -> Vec<f64> {
-    pydy::codegen::model::Model::cart_pendulum(n).initial_state(closed_loop)
+    pydy::codegen::systems::cart_pendulum::model(n).initial_state(closed_loop)
 }
 
 /// Words that only a panic or backtrace would print.

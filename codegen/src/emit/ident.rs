@@ -136,7 +136,7 @@ mod tests {
 
     #[test]
     fn identifiers() {
-        for ok in ["g", "m0", "cart_pendulum_5", "_x", "Q1"] {
+        for ok in ["g", "m0", "rolling_disc_5", "_x", "Q1"] {
             assert!(is_identifier(ok), "{ok}");
         }
         for bad in [
@@ -161,11 +161,11 @@ mod tests {
             assert!(!is_identifier(bad), "{bad:?}");
         }
         assert_eq!(
-            camel_case("cart_pendulum_5").as_deref(),
-            Some("CartPendulum5")
+            camel_case("rolling_disc_5").as_deref(),
+            Some("RollingDisc5")
         );
         assert_eq!(camel_case("self_").as_deref(), None);
-        assert_eq!(type_name("cart_pendulum_5"), "CartPendulum5");
+        assert_eq!(type_name("rolling_disc_5"), "RollingDisc5");
         for clash in ["NQ", "NAME", "Option", "some", "try_into", "model", "self_"] {
             assert_eq!(type_name(clash), "Model", "{clash}");
         }

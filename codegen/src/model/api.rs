@@ -1,37 +1,28 @@
 //! [`Model`]: a validated model file, what the CLI, `build.rs` and the runtime wiring use.
 
-use super::ang_vel::{ModelWarning, check_rates};
-use super::derive::{Extras, derive, drawn_positions};
-use super::error::{ModelError, ModelErrorKind, quote};
-use super::expressions::{Defs, read as read_expressions};
-use super::lower::{Names, build, declare_all};
-use super::raw::RawModel;
+use super::ang_vel::ModelWarning;
+use super::derive::{Extras, derive};
+use super::expressions::Defs;
+use super::lower::{Names, build};
 use super::schema::{Doc, Ordered};
 use super::sections::{self, Constants};
 use super::source::Src;
 use super::value::Sym;
-use super::values::{check_masses, operating_point, starts};
 use super::visual::VisualParts;
-use super::{
-    Controller, Limits, MAX_FILE_BYTES, QWeight, RWeight, Simulation, System, Visual,
-    identifier_problem,
-};
+use super::{Controller, Origin, QWeight, RWeight, Simulation, Visual};
 use crate::expr::Context;
-use crate::mechanics::{EquationsOfMotion, MechanicsError, PointId};
-use crate::systems::{CartPendulumSpec, cart_pendulum_document};
-use std::path::Path;
+use crate::mechanics::{EquationsOfMotion, MechanicsError};
 use toml::Spanned;
 
 /// A validated model: the general document, its current parameter values and every
-/// section resolved. Built by [`Model::from_file`], [`Model::from_str`] or
-/// [`Model::cart_pendulum`].
+/// section resolved. Built by [`Model::from_file`], [`Model::from_str`], a shorthand
+/// ([`crate::systems`]) or [`builder::SystemBuilder`](super::builder::SystemBuilder).
 #[derive(Clone, Debug)]
 pub struct Model {
     /// A valid, non-keyword Rust identifier; names the module or crate.
     pub name: String,
-    /// The first-version `[system]`, when the model was written as that shorthand
-    /// (compatibility: the bundled code is chosen by it).
-    pub system: Option<System>,
+    /// The `[system]` shorthand the model was written as, if any.
+    pub shorthand: Option<Origin>,
     /// `[controller]`: LQR weights.
     pub controller: Controller,
     /// `[simulation]`'s times.
@@ -56,11 +47,11 @@ impl PartialEq for Model {
     /// Two models are equal when they say the same: same shorthand (if any) and the same
     /// general document.
     fn eq(&self, other: &Model) -> bool {
-        self.system == other.system && self.to_toml_string() == other.to_toml_string()
+        self.shorthand == other.shorthand && self.to_toml_string() == other.to_toml_string()
     }
 }
 
-fn keys<V>(t: &Option<Spanned<Ordered<V>>>) -> Vec<String> {
+pub(super) fn keys<V>(t: &Option<Spanned<Ordered<V>>>) -> Vec<String> {
     t.as_ref().map_or(vec![], |t| {
         t.get_ref()
             .0
@@ -71,151 +62,6 @@ fn keys<V>(t: &Option<Spanned<Ordered<V>>>) -> Vec<String> {
 }
 
 impl Model {
-    /// The seed's `n`-link cart pendulum (`cart_pendulum_<n>`, [`CartPendulumSpec::seed`]).
-    pub fn cart_pendulum(n: usize) -> Model {
-        let spec = CartPendulumSpec::seed(n);
-        Model::from_spec(&spec, Controller::seed(), "cart_pendulum")
-            // The seed's document is valid for every n (tested for 0..=6 and 100).
-            .expect("the seed's cart-pendulum document is a valid model")
-    }
-
-    fn from_spec(spec: &CartPendulumSpec, c: Controller, path: &str) -> Result<Model, ModelError> {
-        let text = cart_pendulum_document(spec);
-        let mut m = Model::general(text, path)?;
-        m.controller = c;
-        m.system = Some(System {
-            kind: super::SystemKind::CartPendulum,
-            links: spec.links(),
-        });
-        Ok(m)
-    }
-
-    /// Read and validate a model file with the default [`Limits`].
-    pub fn from_file(path: impl AsRef<Path>) -> Result<Model, ModelError> {
-        Model::from_file_with(path, &Limits::default())
-    }
-
-    /// Read and validate a model file.
-    pub fn from_file_with(path: impl AsRef<Path>, limits: &Limits) -> Result<Model, ModelError> {
-        let path = path.as_ref();
-        let shown = path.display().to_string();
-        let io = |what: &str, e: std::io::Error| {
-            ModelError::whole_file(&shown, ModelErrorKind::Io, format!("cannot {what}: {e}"))
-        };
-        let meta = std::fs::metadata(path).map_err(|e| io("read the model file", e))?;
-        if meta.is_dir() {
-            return Err(ModelError::whole_file(
-                &shown,
-                ModelErrorKind::Io,
-                "is a directory, not a model file",
-            ));
-        }
-        if meta.len() > MAX_FILE_BYTES {
-            return Err(ModelError::whole_file(
-                &shown,
-                ModelErrorKind::Limit,
-                format!(
-                    "is {} bytes; model files are limited to {MAX_FILE_BYTES} bytes",
-                    meta.len()
-                ),
-            ));
-        }
-        let bytes = std::fs::read(path).map_err(|e| io("read the model file", e))?;
-        let text = match String::from_utf8(bytes) {
-            Ok(t) => t,
-            Err(e) => {
-                let at = e.utf8_error().valid_up_to();
-                let text = String::from_utf8_lossy(e.as_bytes()).into_owned();
-                return Err(ModelError::at(
-                    &shown,
-                    &text,
-                    at,
-                    ModelErrorKind::Syntax,
-                    "the file is not valid UTF-8",
-                ));
-            }
-        };
-        Model::from_str_with(&text, &shown, limits)
-    }
-
-    /// Parse and validate model text with the default [`Limits`]; `path` names the file in
-    /// messages.
-    pub fn from_str(text: &str, path: &str) -> Result<Model, ModelError> {
-        Model::from_str_with(text, path, &Limits::default())
-    }
-
-    /// Parse and validate model text (general or shorthand); `path` names the file in
-    /// messages.
-    pub fn from_str_with(text: &str, path: &str, limits: &Limits) -> Result<Model, ModelError> {
-        let src = Src { path, text };
-        let table = toml::from_str::<toml::Table>(text).map_err(|e| {
-            let at = e.span().map_or(0, |s| s.start);
-            ModelError::at(
-                path,
-                text,
-                at,
-                ModelErrorKind::Syntax,
-                format!("invalid TOML: {}", e.message()),
-            )
-        })?;
-        if table.contains_key("system") {
-            let raw: RawModel = toml::from_str(text).map_err(|e| schema_error(&src, &e))?;
-            let s = super::shorthand::read(&src, raw, limits)?;
-            let mut m = Model::from_spec(&s.spec, s.controller, path)?;
-            m.system = Some(System {
-                kind: s.kind,
-                links: s.spec.links(),
-            });
-            return Ok(m);
-        }
-        Model::general(text.to_string(), path)
-    }
-
-    /// Read a general document.
-    fn general(text: String, path: &str) -> Result<Model, ModelError> {
-        let src = Src { path, text: &text };
-        let doc: Doc = toml::from_str(&text).map_err(|e| schema_error(&src, &e))?;
-        let doc = super::joints::expand(&src, doc)?;
-        let values: Vec<f64> = doc.parameters.as_ref().map_or(vec![], |p| {
-            p.get_ref().0.iter().map(|(_, v)| *v.get_ref()).collect()
-        });
-        let v = validate_doc(&src, &doc, &values)?;
-        let (names, defs, controller, simulation, visual) =
-            (v.names, v.defs, v.controller, v.simulation, v.visual);
-        let sweep = super::report::sweep(&src, &doc, &keys(&doc.parameters))?;
-        Ok(Model {
-            warnings: v.warnings,
-            rates_consistent: v.rates_consistent,
-            name: doc.name.get_ref().clone(),
-            system: None,
-            controller,
-            simulation,
-            doc,
-            path: path.to_string(),
-            text: text.clone(),
-            values,
-            names,
-            defs,
-            visual,
-            sweep,
-        })
-    }
-
-    /// Check the model (as [`Model::to_toml_string`] writes it, so edits of the public
-    /// fields count) with the same validator as a file; and `links` against `limits`.
-    pub fn validate(&self, limits: &Limits) -> Result<(), ModelError> {
-        if let Some(s) = &self.system {
-            if let Some((kind, p)) = limits.links_problem(s.links.min(i64::MAX as usize) as i64) {
-                return Err(ModelError::whole_file(
-                    &self.name,
-                    kind,
-                    format!("links = {} {p}", s.links),
-                ));
-            }
-        }
-        Model::from_str(&self.to_toml_string(), &self.name).map(|_| ())
-    }
-
     /// The general model file this model is (`pydy-gen expand`).
     pub fn to_toml_string(&self) -> String {
         let mut doc = self.doc.clone();
@@ -377,12 +223,6 @@ impl Model {
         self.doc.description.as_ref().map(|d| d.get_ref().as_str())
     }
 
-    /// Number of links of a cart-pendulum shorthand model, 0 for a general model
-    /// (compatibility).
-    pub fn links(&self) -> usize {
-        self.system.as_ref().map_or(0, |s| s.links)
-    }
-
     /// Number of coordinates.
     pub fn nq(&self) -> usize {
         self.coordinate_names().len()
@@ -467,134 +307,4 @@ impl Model {
             RWeight::Matrix(m) => m.clone(),
         }
     }
-}
-
-impl Controller {
-    /// The seed's weights: `Q = ones`, `R = 1`.
-    pub fn seed() -> Controller {
-        Controller {
-            q: QWeight::Ones,
-            r: RWeight::Scalar(1.0),
-            states: None,
-        }
-    }
-}
-
-fn schema_error(src: &Src<'_>, e: &toml::de::Error) -> ModelError {
-    let at = e.span().map_or(0, |s| s.start);
-    ModelError::at(src.path, src.text, at, ModelErrorKind::Schema, e.message())
-}
-
-/// What [`validate_doc`] finds in a valid document.
-struct Validated {
-    names: Names,
-    defs: Defs,
-    controller: Controller,
-    simulation: Simulation,
-    visual: VisualParts,
-    warnings: Vec<ModelWarning>,
-    rates_consistent: bool,
-}
-
-/// Everything checked about a general document at parameter values `values`: the
-/// validator of files and of models built in code alike.
-fn validate_doc(src: &Src<'_>, doc: &Doc, values: &[f64]) -> Result<Validated, ModelError> {
-    let name = doc.name.get_ref();
-    if let Some(p) = identifier_problem(name) {
-        return Err(src.at(
-            &doc.name.span(),
-            ModelErrorKind::Identifier,
-            format!(
-                "name {} {p}; the name must be a plain Rust identifier such as \"rolling_disc\"",
-                quote(name)
-            ),
-        ));
-    }
-    for table in [&doc.parameters, &doc.inputs].into_iter().flatten() {
-        for (k, v) in &table.get_ref().0 {
-            if !v.get_ref().is_finite() {
-                return Err(src.at(
-                    &v.span(),
-                    ModelErrorKind::Value,
-                    format!("{} = {} must be finite", k.get_ref(), v.get_ref()),
-                ));
-            }
-        }
-    }
-    let names = declare_all(src, doc)?;
-    super::events::check(src, doc)?;
-    let defs = read_expressions(src, doc, &names)?;
-    let c = Constants {
-        src: *src,
-        names: &names,
-        values,
-        defs: &defs,
-    };
-    check_masses(&c, doc)?;
-    let mut ctx = Context::new();
-    let mut b = build(&mut ctx, *src, doc, false)?;
-    super::check::check(&mut ctx, src, doc, &b, values)?;
-    let frame_names: Vec<String> = doc
-        .frames
-        .iter()
-        .map(|f| f.get_ref().name.get_ref().clone())
-        .collect();
-    let (warnings, rates_consistent) = check_rates(&mut ctx, src, &mut b, &frame_names, values);
-    super::drive::check(&mut ctx, *src, doc, &b, &names)?;
-    let nx = b.q.len() + b.u.len();
-    let state_names: Vec<(String, bool)> = {
-        let (c, s) = (doc.coordinates.get_ref(), doc.speeds.get_ref());
-        let ind = |l: &Vec<Spanned<String>>, yes: bool| {
-            l.iter()
-                .map(move |n| (n.get_ref().clone(), yes))
-                .collect::<Vec<_>>()
-        };
-        [
-            ind(&c.independent, true),
-            ind(&c.dependent, false),
-            ind(&s.independent, true),
-            ind(&s.dependent, false),
-        ]
-        .concat()
-    };
-    debug_assert_eq!(state_names.len(), nx);
-    let controller =
-        sections::controller(src, doc.controller.as_ref(), &state_names, b.inputs.len())?;
-    let sim = doc.simulation.as_ref().map(|s| s.get_ref());
-    let (t_end, points) = sections::simulation_times(
-        src,
-        sim.and_then(|s| s.t_end.as_ref()),
-        sim.and_then(|s| s.points.as_ref()),
-    )?;
-    let simulation = Simulation { t_end, points };
-    let op = operating_point(&c, doc)?;
-    starts(&c, doc, &op, &simulation)?;
-    let visual = super::visual::resolve(src, doc, &names, &mut ctx, &mut b)?;
-    if !visual.default {
-        let ids: Vec<PointId> = visual
-            .points
-            .iter()
-            .filter_map(|n| b.point_names.iter().find(|p| p.0 == *n).map(|p| p.1))
-            .collect();
-        let candidates: Vec<PointId> = b.point_names.iter().map(|p| p.1).collect();
-        if drawn_positions(&mut ctx, &mut b.world, b.inertial, &candidates, &ids).is_none() {
-            let span = doc.visual.as_ref().map_or(doc.name.span(), |v| v.span());
-            return Err(src.at(
-                &span,
-                ModelErrorKind::Value,
-                "visual: the drawn points have no positions from the origin (nor from one \
-                 common point); give them origin + pos",
-            ));
-        }
-        super::visual::shapes_at(&c, doc, &visual)?;
-    }
-    Ok(Validated {
-        names,
-        defs,
-        controller,
-        simulation,
-        visual,
-        warnings,
-        rates_consistent,
-    })
 }

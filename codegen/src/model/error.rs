@@ -87,6 +87,13 @@ impl ModelError {
     }
 }
 
+/// A schema error of serde (an unknown key, a wrong type, a missing key) at its position in
+/// `src`.
+pub(crate) fn schema_error(src: &super::source::Src<'_>, e: &toml::de::Error) -> ModelError {
+    let at = e.span().map_or(0, |s| s.start);
+    ModelError::at(src.path, src.text, at, ModelErrorKind::Schema, e.message())
+}
+
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let path = sanitize(&self.path);

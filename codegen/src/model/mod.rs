@@ -1,8 +1,8 @@
 //! Model files: the general model language of `docs/model-format.md` (frames, points, particles,
 //! rigid bodies, loads, kinematic and constraint equations, written as expressions that
-//! [`parse`](self) reads with its own parser), and the first-version shorthand
-//! `[system] kind = "cart_pendulum"` (`docs/model-format.md`), which stands for the general model
-//! [`crate::systems::cart_pendulum_document`] writes.
+//! [`parse`](self) reads with its own parser). A file with a `[system]` table is a
+//! shorthand for a general document; the model layer hands it to the shorthand its `kind`
+//! names ([`Origin`]), which the front end supplies ([`crate::load`], [`crate::systems`]).
 //!
 //! Reading a file runs these stages, each with its own error kinds ([`ModelErrorKind`]),
 //! every error naming the file, line and column and quoting the offending text:
@@ -23,9 +23,15 @@
 //!
 //! ```
 //! use pydy_codegen::model::Model;
-//! let m = Model::from_str("name = \"p\"\n[system]\nkind = \"cart_pendulum\"\nlinks = 2\n", "p.toml")?;
-//! assert_eq!(m.parameters().len(), 6); // [g, m0, l0, m1, l1, m2]
-//! let err = Model::from_str("name = \"fn\"\n[system]\nkind = \"cart_pendulum\"\nlinks = 1\n", "bad.toml").unwrap_err();
+//! let swing = "name = \"p\"\n[parameters]\nm = 1.0\nl = 2.0\n\
+//!     [coordinates]\nindependent = [\"q\"]\n[speeds]\nindependent = [\"u\"]\n\
+//!     [kinematics]\nequations = [\"q' - u\"]\n\
+//!     [[frames]]\nname = \"A\"\nparent = \"N\"\naxis = \"N.z\"\nangle = \"q\"\n\
+//!     [[points]]\nname = \"P\"\norigin = \"O\"\npos = \"l*A.x\"\nv2pt = [\"O\", \"A\"]\n\
+//!     [[particles]]\nname = \"bob\"\npoint = \"P\"\nmass = \"m\"\n";
+//! let m = Model::from_str(swing, "p.toml")?;
+//! assert_eq!(m.parameters(), [1.0, 2.0]);
+//! let err = Model::from_str(&swing.replace("\"p\"", "\"fn\""), "bad.toml").unwrap_err();
 //! assert!(err.to_string().starts_with("bad.toml:1:8:"));
 //! # Ok::<(), pydy_codegen::model::ModelError>(())
 //! ```
@@ -40,28 +46,33 @@ mod error;
 mod events;
 mod expressions;
 mod joints;
+mod limits;
 mod lower;
 mod nonsmooth_call;
 mod parse;
 mod raw;
+mod read;
 mod report;
 mod schema;
 mod sections;
 mod shorthand;
 mod source;
 #[cfg(test)]
-mod tests;
-#[cfg(test)]
 mod tests_expressions;
 #[cfg(test)]
 mod tests_general;
 #[cfg(test)]
+mod tests_parser;
+#[cfg(test)]
 mod tests_values;
 #[cfg(test)]
 mod tests_visual;
+mod validate;
 mod value;
+mod value_call;
 mod values;
 mod visual;
+mod visual_default;
 
 pub use crate::ident::{
     MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier, name_problem,
@@ -73,14 +84,22 @@ pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,
 };
 pub use events::{EventDirection, EventSpec, ExtraEvent};
+pub use limits::{DEFAULT_MAX_BODIES, DEFAULT_MAX_COORDINATES, Limits};
 pub use parse::{MAX_DEPTH, MAX_TREE_DEPTH};
 pub use report::{MAX_SWEEP, SweepSpec, parse_sweep};
+pub use shorthand::Origin;
 pub use visual::{Shape, ShapeKind, Visual};
 
-use crate::systems::MAX_LINKS;
-
-/// Default limit on `links` (raise it with [`Limits::max_links`], `--max-links` on the CLI).
-pub const DEFAULT_MAX_LINKS: usize = 100;
+// What a shorthand (`crate::systems`) builds its document and reads its file with.
+pub(crate) use error::schema_error;
+pub(crate) use raw::{RawController, collect as collect_seq};
+pub(crate) use schema::{
+    Doc, FrameDecl, Kinematics, LoadDecl, NameLists, NumOrExpr, OpPointDecl, Ordered, ParticleDecl,
+    PointDecl, SimulationDecl, StartDecl, StateSpec, VisualDecl,
+};
+pub(crate) use sections::{controller as read_controller, simulation_times};
+pub(crate) use shorthand::{Shorthand, ShorthandFile};
+pub(crate) use source::Src;
 
 /// Largest `[simulation] points` accepted.
 pub const MAX_POINTS: usize = 10_000_000;
@@ -88,90 +107,10 @@ pub const MAX_POINTS: usize = 10_000_000;
 /// Largest model file read, in bytes (a model file is a few hundred bytes).
 pub const MAX_FILE_BYTES: u64 = 16 << 20;
 
-/// Resource limits applied while reading a model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Limits {
-    /// Largest accepted `links`; values above [`MAX_LINKS`] act as that hard cap.
-    pub max_links: usize,
-}
-
-impl Default for Limits {
-    fn default() -> Limits {
-        Limits {
-            max_links: DEFAULT_MAX_LINKS,
-        }
-    }
-}
-
-impl Limits {
-    /// The limit in force: `max_links`, capped at [`MAX_LINKS`].
-    pub fn effective_max_links(&self) -> usize {
-        self.max_links.min(MAX_LINKS)
-    }
-
-    /// Why `links` is not acceptable under these limits (`None` if it is). The message reads
-    /// after the subject (`"links = 5000 "` or `"--links 5000 "`) and says how to raise the
-    /// limit.
-    pub fn links_problem(&self, links: i64) -> Option<(ModelErrorKind, String)> {
-        let max = self.effective_max_links();
-        if links < 1 {
-            return Some((
-                ModelErrorKind::Value,
-                "must be at least 1 (the number of pendulum links)".into(),
-            ));
-        }
-        if links as u64 > MAX_LINKS as u64 {
-            return Some((
-                ModelErrorKind::Limit,
-                format!(
-                    "is beyond the hard limit of {MAX_LINKS} links \
-                     (pydy_codegen::systems::MAX_LINKS)"
-                ),
-            ));
-        }
-        if links as u64 > max as u64 {
-            return Some((
-                ModelErrorKind::Limit,
-                format!(
-                    "is above the limit of {max} links (derivation time and memory grow \
-                     quickly with n); raise it with --max-links {links} (at most {MAX_LINKS})"
-                ),
-            ));
-        }
-        None
-    }
-}
-
-/// The kind of system a model describes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum SystemKind {
-    /// The seed: an n-link pendulum on a sliding cart.
-    CartPendulum,
-}
-
-impl SystemKind {
-    /// The name used in model files.
-    pub fn name(self) -> &'static str {
-        match self {
-            SystemKind::CartPendulum => "cart_pendulum",
-        }
-    }
-}
-
-/// `[system]`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct System {
-    /// `kind`.
-    pub kind: SystemKind,
-    /// `links`: the number of pendulum links n.
-    pub links: usize,
-}
-
 /// The LQR state weight `Q`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum QWeight {
-    /// Every entry 1 (the seed's `Q = ones`).
+    /// Every entry 1 (`Q = ones`).
     Ones,
     /// The identity.
     Identity,

@@ -1,41 +1,10 @@
-//! The model file as written: serde structs with spans, before validation.
+//! The `[controller]` section as written: serde structs with spans, before validation.
 
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::ser::Serializer;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use toml::Spanned;
-
-#[derive(Deserialize, Debug)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct RawModel {
-    pub name: Spanned<String>,
-    pub system: Spanned<RawSystem>,
-    #[serde(default)]
-    pub parameters: Option<Spanned<RawParameters>>,
-    #[serde(default)]
-    pub controller: Option<Spanned<RawController>>,
-    #[serde(default)]
-    pub simulation: Option<Spanned<RawSimulation>>,
-}
-
-#[derive(Deserialize, Debug)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct RawSystem {
-    pub kind: Spanned<String>,
-    pub links: Spanned<i64>,
-}
-
-#[derive(Deserialize, Debug)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct RawParameters {
-    #[serde(default)]
-    pub g: Option<Spanned<f64>>,
-    #[serde(default)]
-    pub m: Option<Spanned<NumOrList>>,
-    #[serde(default)]
-    pub l: Option<Spanned<NumOrList>>,
-}
 
 #[derive(Deserialize, Serialize, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -49,27 +18,7 @@ pub(crate) struct RawController {
     pub states: Option<Spanned<Vec<Spanned<String>>>>,
 }
 
-#[derive(Deserialize, Debug)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct RawSimulation {
-    #[serde(default)]
-    pub t_end: Option<Spanned<f64>>,
-    #[serde(default)]
-    pub points: Option<Spanned<i64>>,
-    #[serde(default)]
-    pub q0: Option<Spanned<Vec<Spanned<f64>>>>,
-    #[serde(default)]
-    pub u0: Option<Spanned<Vec<Spanned<f64>>>>,
-}
-
 pub(crate) type RawMatrix = Vec<Spanned<Vec<Spanned<f64>>>>;
-
-/// A number, or a list of numbers.
-#[derive(Debug)]
-pub(crate) enum NumOrList {
-    Num(f64),
-    List(Vec<Spanned<f64>>),
-}
 
 /// `"ones"`, `"identity"` or a matrix.
 #[derive(Debug, Clone, PartialEq)]
@@ -85,37 +34,14 @@ pub(crate) enum RawR {
     Matrix(RawMatrix),
 }
 
-fn collect<'de, A: SeqAccess<'de>, T: Deserialize<'de>>(mut seq: A) -> Result<Vec<T>, A::Error> {
+pub(crate) fn collect<'de, A: SeqAccess<'de>, T: Deserialize<'de>>(
+    mut seq: A,
+) -> Result<Vec<T>, A::Error> {
     let mut out = Vec::new();
     while let Some(x) = seq.next_element()? {
         out.push(x);
     }
     Ok(out)
-}
-
-impl<'de> Deserialize<'de> for NumOrList {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> Visitor<'de> for V {
-            type Value = NumOrList;
-            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-                f.write_str("a number or a list of numbers")
-            }
-            fn visit_f64<E: de::Error>(self, v: f64) -> Result<NumOrList, E> {
-                Ok(NumOrList::Num(v))
-            }
-            fn visit_i64<E: de::Error>(self, v: i64) -> Result<NumOrList, E> {
-                Ok(NumOrList::Num(v as f64))
-            }
-            fn visit_u64<E: de::Error>(self, v: u64) -> Result<NumOrList, E> {
-                Ok(NumOrList::Num(v as f64))
-            }
-            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<NumOrList, A::Error> {
-                Ok(NumOrList::List(collect(seq)?))
-            }
-        }
-        d.deserialize_any(V)
-    }
 }
 
 impl<'de> Deserialize<'de> for RawQ {

@@ -1,192 +1,66 @@
-//! The first-version file (`[system] kind = "cart_pendulum"`, `docs/model-format.md`): checked against
-//! its own schema, then expanded into the general model it stands for
-//! ([`crate::systems::cart_pendulum_document`]).
-//!
-//! Keys keep their first-version meaning: `links` (limited by [`Limits`]), `g`, `m` and `l`
-//! (one number for every body, or one per body), `[controller]`, `[simulation]` (`q0`, `u0`
-//! lists of n + 1 values start both the open and the closed loop; by default the seed's
-//! start: links upright, every speed 1e-3 open loop and 1 under LQR).
+//! `[system]` shorthands: short files that stand for a general document (as SymPy's
+//! `models.py` builds ready-made systems from the general classes). The model layer knows
+//! no shorthand by name: the front end ([`crate::load`]) passes the ones it offers, and a
+//! file with a `[system]` table is handed to the one whose `kind` it names.
 
-use super::error::{ModelError, ModelErrorKind, quote};
-use super::raw::{NumOrList, RawModel};
-use super::source::Src;
-use super::{Controller, Limits, SystemKind};
-use crate::systems::CartPendulumSpec;
-use toml::Spanned;
+use super::error::ModelError;
+use super::{Limits, Model};
 
-fn positive_finite(x: f64) -> bool {
-    x.is_finite() && x > 0.0
+/// What a model written as a shorthand was written as: the shorthand's `kind`, its size in
+/// its own unit (e.g. the seed's number of links), and a one-line summary for messages
+/// (`"5-link cart_pendulum"`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Origin {
+    /// The `[system] kind`.
+    pub kind: String,
+    /// The shorthand's size, in its own unit.
+    pub size: usize,
+    /// A one-line summary.
+    pub summary: String,
 }
 
-/// A checked first-version file: the kind, the spec to expand, and its controller.
-pub(crate) struct Shorthand {
-    pub kind: SystemKind,
-    pub spec: CartPendulumSpec,
-    pub controller: Controller,
+/// A file with a `[system]` table, handed to a [`Shorthand`].
+pub(crate) struct ShorthandFile<'a> {
+    /// The file name, for messages.
+    pub path: &'a str,
+    /// The whole text.
+    pub text: &'a str,
+    /// Every kind on offer (for the message naming an unknown one).
+    pub kinds: &'a [&'static str],
 }
 
-/// Check `raw` (read from `src`) and expand it.
-pub(crate) fn read(src: &Src<'_>, raw: RawModel, limits: &Limits) -> Result<Shorthand, ModelError> {
-    let name_span = raw.name.span();
-    let name = raw.name.into_inner();
-    if let Some(p) = super::identifier_problem(&name) {
-        return Err(src.at(
-            &name_span,
-            ModelErrorKind::Identifier,
-            format!(
-                "name {} {p}; the name must be a plain Rust identifier such as \
-                 \"cart_pendulum_5\"",
-                quote(&name)
-            ),
-        ));
-    }
-    let system = raw.system.into_inner();
-    let kind = match system.kind.get_ref().as_str() {
-        "cart_pendulum" => SystemKind::CartPendulum,
-        other => {
-            return Err(src.at(
-                &system.kind.span(),
-                ModelErrorKind::Value,
-                format!(
-                    "unknown system kind {}; supported: \"cart_pendulum\" (or write the \
-                     general model: frames, points, bodies, see MODEL_FORMAT)",
-                    quote(other)
-                ),
-            ));
-        }
-    };
-    let links = *system.links.get_ref();
-    if let Some((kind, p)) = limits.links_problem(links) {
-        return Err(src.at(&system.links.span(), kind, format!("links = {links} {p}")));
-    }
-    let n = links as usize;
-    let mut spec = CartPendulumSpec::seed(n);
-    spec.name = name;
-    if let Some(params) = raw.parameters {
-        let params = params.into_inner();
-        if let Some(g) = params.g {
-            if !g.get_ref().is_finite() {
-                return Err(src.at(
-                    &g.span(),
-                    ModelErrorKind::Value,
-                    format!("g = {} must be finite", g.get_ref()),
-                ));
-            }
-            spec.g = *g.get_ref();
-        }
-        if let Some(m) = params.m {
-            spec.m = per_body(src, "m", m, n + 1, "m0..mn, the cart first")?;
-        }
-        if let Some(l) = params.l {
-            spec.l = per_body(src, "l", l, n, "l0..l(n-1)")?;
-        }
-    }
-    let (qn, un) = crate::systems::cart_pendulum_state_names(n);
-    let names: Vec<(String, bool)> = qn.into_iter().chain(un).map(|s| (s, true)).collect();
-    let controller = super::sections::controller(src, raw.controller.as_ref(), &names, 1)?;
-    if let Some(s) = raw.simulation {
-        let s = s.into_inner();
-        let (t_end, points) =
-            super::sections::simulation_times(src, s.t_end.as_ref(), s.points.as_ref())?;
-        spec.t_end = t_end;
-        spec.points = points;
-        if let Some(q0) = s.q0 {
-            spec.q0 = Some(state_part(src, "q0", q0, n + 1)?);
-        }
-        if let Some(u0) = s.u0 {
-            spec.u0 = Some(state_part(src, "u0", u0, n + 1)?);
-        }
-    }
-    Ok(Shorthand {
-        kind,
-        spec,
-        controller,
-    })
-}
-
-/// `m` or `l`: a positive scalar for every body, or one positive value per body.
-fn per_body(
-    src: &Src<'_>,
-    key: &str,
-    v: Spanned<NumOrList>,
-    len: usize,
-    names: &str,
-) -> Result<Vec<f64>, ModelError> {
-    let span = v.span();
-    match v.into_inner() {
-        NumOrList::Num(x) => {
-            if !positive_finite(x) {
-                return Err(src.at(
-                    &span,
-                    ModelErrorKind::Value,
-                    format!("{key} = {x} must be positive and finite"),
-                ));
-            }
-            Ok(vec![x; len])
-        }
-        NumOrList::List(xs) => {
-            if xs.len() != len {
-                return Err(src.at(
-                    &span,
-                    ModelErrorKind::Shape,
-                    format!(
-                        "{key} has {} values but this model needs {len} ({names}); \
-                         or give one number for all",
-                        xs.len()
-                    ),
-                ));
-            }
-            xs.into_iter()
-                .enumerate()
-                .map(|(i, x)| {
-                    let v = *x.get_ref();
-                    if positive_finite(v) {
-                        Ok(v)
-                    } else {
-                        Err(src.at(
-                            &x.span(),
-                            ModelErrorKind::Value,
-                            format!("{key}{i} = {v} must be positive and finite"),
-                        ))
-                    }
-                })
-                .collect()
-        }
+impl ShorthandFile<'_> {
+    /// `supported: "a", "b"` for the message about an unknown kind.
+    pub(crate) fn supported(&self) -> String {
+        let kinds: Vec<String> = self.kinds.iter().map(|k| format!("\"{k}\"")).collect();
+        kinds.join(", ")
     }
 }
 
-fn state_part(
-    src: &Src<'_>,
-    key: &str,
-    v: Spanned<Vec<Spanned<f64>>>,
-    len: usize,
-) -> Result<Vec<f64>, ModelError> {
-    let span = v.span();
-    let xs = v.into_inner();
-    if xs.len() != len {
-        return Err(src.at(
-            &span,
-            ModelErrorKind::Shape,
-            format!(
-                "simulation.{key} has {} values but this model needs {len} (one per \
-                 coordinate)",
-                xs.len()
-            ),
-        ));
-    }
-    xs.into_iter()
-        .enumerate()
-        .map(|(i, x)| {
-            let v = *x.get_ref();
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(src.at(
-                    &x.span(),
-                    ModelErrorKind::Value,
-                    format!("simulation.{key}[{i}] = {v} must be finite"),
-                ))
-            }
-        })
-        .collect()
+/// One shorthand: reads its own schema (errors at file:line:column of its file) and builds
+/// the general document it stands for.
+pub(crate) trait Shorthand: Sync {
+    /// The `[system] kind` it reads.
+    fn kind(&self) -> &'static str;
+    /// Read `file` into a model whose [`Model::shorthand`] is set. Also called for a file
+    /// whose kind no shorthand reads (then it reports the file's first problem, the unknown
+    /// kind at the latest, naming [`ShorthandFile::kinds`]).
+    fn read(&self, file: &ShorthandFile<'_>, limits: &Limits) -> Result<Model, ModelError>;
+}
+
+/// The shorthand that reads `table` (a file with a `[system]` table): the one named by its
+/// `kind`, else the first (which reports the problem).
+pub(crate) fn reader<'s>(
+    table: &toml::Table,
+    shorthands: &[&'s dyn Shorthand],
+) -> Option<&'s dyn Shorthand> {
+    let kind = table
+        .get("system")
+        .and_then(|s| s.get("kind"))
+        .and_then(|k| k.as_str());
+    shorthands
+        .iter()
+        .find(|s| Some(s.kind()) == kind)
+        .or(shorthands.first())
+        .copied()
 }

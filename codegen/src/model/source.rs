@@ -13,13 +13,17 @@ pub(crate) struct Src<'a> {
 }
 
 impl Src<'_> {
-    /// An error at the start of `span`.
+    /// An error at the start of `span`; without a position for a document built in code
+    /// (no text).
     pub(crate) fn at(
         &self,
         span: &Range<usize>,
         kind: ModelErrorKind,
         msg: impl Into<String>,
     ) -> ModelError {
+        if self.text.is_empty() {
+            return ModelError::whole_file(self.path, kind, msg);
+        }
         ModelError::at(self.path, self.text, span.start, kind, msg)
     }
 
@@ -32,6 +36,9 @@ impl Src<'_> {
         kind: ModelErrorKind,
         msg: impl Into<String>,
     ) -> ModelError {
+        if self.text.is_empty() {
+            return ModelError::whole_file(self.path, kind, msg);
+        }
         let span = s.span();
         let at =
             content_start(self.text, &span, s.get_ref()).map_or(span.start, |start| start + inner);

@@ -3,7 +3,7 @@
 use super::tests_general::PEND;
 use super::{Model, ModelErrorKind};
 
-/// `tests_general`'s pendulum with a fourth parameter `w`, a mass of `2*m`, and an
+/// `tests_general`'s swinging bob with a fourth parameter `w`, a mass of `2*m`, and an
 /// operating point and start that depend on the parameters: u = w/l, q0 = π/l.
 fn pend() -> String {
     let edits = [

@@ -2,7 +2,7 @@
 //! [`Vector`], built in a [`Context`] against the model's names and the [`World`] built so far.
 //!
 //! Types are checked as the tree is walked: `+ −` need two scalars or two vectors, `*` at
-//! most one vector, `/` and `**` a scalar on the right, functions scalars (see [`call`]).
+//! most one vector, `/` and `**` a scalar on the right, functions scalars (see [`super::value_call`]).
 //! `a ** b`: an integer constant `b` is `pow`, `1/2` is `sqrt`, `−1/2` is `1/sqrt`, anything
 //! else `exp(b log a)`. `q'` is `d/dt q` (a coordinate only); in `[outputs]` a speed's `u'`
 //! is its acceleration (from the solved dynamics).
@@ -11,7 +11,7 @@ use super::error::{ModelError, ModelErrorKind, quote};
 use super::expressions::Defs;
 use super::parse::{Ast, AstKind, BinOp};
 use super::source::Src;
-use crate::expr::{Context, ExprId, Func, Rational};
+use crate::expr::{Context, ExprId, Rational};
 use crate::mechanics::{FrameId, PointId, Vector, World};
 use std::collections::HashMap;
 use std::ops::Range;
@@ -142,7 +142,7 @@ impl At<'_> {
     }
 }
 
-fn mech(at: &At<'_>, span: &Range<usize>, e: impl std::fmt::Display) -> ModelError {
+pub(super) fn mech(at: &At<'_>, span: &Range<usize>, e: impl std::fmt::Display) -> ModelError {
     at.err(
         span,
         ModelErrorKind::Value,
@@ -160,80 +160,11 @@ impl Scope<'_> {
         ast: &Ast,
     ) -> Result<Val, ModelError> {
         let sp = &ast.span;
-        let scalar = |v: Val, a: &Ast| match v {
-            Val::S(s) => Ok(s),
-            Val::V(_) => Err(at.err(
-                &a.span,
-                ModelErrorKind::Type,
-                "is a vector where a scalar is expected",
-            )),
-        };
         Ok(match &ast.kind {
             AstKind::Num(r) => Val::S(ctx.num(*r)),
             AstKind::Name(n) if n == "pi" && !self.names.contains_key(n) => Val::S(ctx.pi()),
-            AstKind::Name(n) => match self.lookup(at, sp, n)? {
-                Sym::Param(i) => Val::S(self.params[i]),
-                Sym::Input(i) => {
-                    self.input(at, sp)?;
-                    Val::S(self.inputs[i])
-                }
-                Sym::Coord(i) => {
-                    self.state(at, sp, false)?;
-                    Val::S(self.q[i])
-                }
-                Sym::Speed(i) => {
-                    self.state(at, sp, true)?;
-                    Val::S(self.u[i])
-                }
-                Sym::Time => Val::S(self.time(ctx, at, sp)?),
-                Sym::Expr(i) => self.expression(at, sp, i)?,
-                Sym::Frame(_) => {
-                    return Err(at.err(
-                        sp,
-                        ModelErrorKind::Type,
-                        "is a frame, not a value (use its unit vectors, e.g. A.x, or ang_vel(A))",
-                    ));
-                }
-                Sym::Point(_) => {
-                    return Err(at.err(
-                        sp,
-                        ModelErrorKind::Type,
-                        "is a point, not a value (use pos(P, Q) or vel(P))",
-                    ));
-                }
-            },
-            AstKind::Prime(n) => match self.lookup(at, sp, n)? {
-                Sym::Coord(i) => {
-                    if matches!(self.allow, Allow::Configuration) {
-                        return Err(at.err(
-                            sp,
-                            ModelErrorKind::Type,
-                            "is a coordinate rate, not allowed here",
-                        ));
-                    }
-                    self.state(at, sp, false)?;
-                    Val::S(ctx.diff_t(self.q[i]))
-                }
-                Sym::Speed(i) if self.allow == Allow::Outputs => Val::S(ctx.diff_t(self.u[i])),
-                Sym::Speed(_) => {
-                    return Err(at.err(
-                        sp,
-                        ModelErrorKind::Type,
-                        "is an acceleration, available in [outputs] only (elsewhere only \
-                         coordinates have a time derivative, q')",
-                    ));
-                }
-                other => {
-                    return Err(at.err(
-                        sp,
-                        ModelErrorKind::Type,
-                        &format!(
-                            "takes the time derivative of {}; only coordinates have one (q')",
-                            other.what()
-                        ),
-                    ));
-                }
-            },
+            AstKind::Name(n) => self.name(ctx, at, sp, n)?,
+            AstKind::Prime(n) => self.prime(ctx, at, sp, n)?,
             AstKind::Unit(f, axis) => {
                 self.no_rates(at, sp)?;
                 let fr = self.frame(at, sp, f)?;
@@ -243,151 +174,147 @@ impl Scope<'_> {
                 Val::S(s) => Val::S(ctx.neg(s)),
                 Val::V(v) => Val::V(v.neg(ctx)),
             },
-            AstKind::Bin(op, a, b) => {
-                let x = self.eval(ctx, world, at, a)?;
-                let y = self.eval(ctx, world, at, b)?;
-                let mismatch = |msg: &str| Err(at.err(sp, ModelErrorKind::Type, msg));
-                match (op, x, y) {
-                    (BinOp::Add, Val::S(x), Val::S(y)) => Val::S(ctx.add(x, y)),
-                    (BinOp::Sub, Val::S(x), Val::S(y)) => Val::S(ctx.sub(x, y)),
-                    (BinOp::Add, Val::V(x), Val::V(y)) => Val::V(x.add(ctx, &y)),
-                    (BinOp::Sub, Val::V(x), Val::V(y)) => Val::V(x.sub(ctx, &y)),
-                    (BinOp::Add | BinOp::Sub, _, _) => {
-                        return mismatch("adds a scalar and a vector");
-                    }
-                    (BinOp::Mul, Val::S(x), Val::S(y)) => Val::S(ctx.mul(x, y)),
-                    (BinOp::Mul, Val::S(s), Val::V(v)) | (BinOp::Mul, Val::V(v), Val::S(s)) => {
-                        Val::V(v.scale(ctx, s))
-                    }
-                    (BinOp::Mul, Val::V(_), Val::V(_)) => {
-                        return mismatch("multiplies two vectors; use dot(a, b) or cross(a, b)");
-                    }
-                    (BinOp::Div | BinOp::Pow, _, Val::V(_)) => {
-                        return Err(at.err(
-                            &b.span,
-                            ModelErrorKind::Type,
-                            "is a vector where a scalar is expected",
-                        ));
-                    }
-                    (BinOp::Div, Val::S(x), Val::S(y)) => Val::S(ctx.div(x, y)),
-                    (BinOp::Div, Val::V(v), Val::S(y)) => {
-                        let one = ctx.one();
-                        let r = ctx.div(one, y);
-                        Val::V(v.scale(ctx, r))
-                    }
-                    (BinOp::Pow, Val::V(_), _) => {
-                        return Err(at.err(
-                            &a.span,
-                            ModelErrorKind::Type,
-                            "is a vector where a scalar is expected",
-                        ));
-                    }
-                    (BinOp::Pow, Val::S(x), Val::S(y)) => Val::S(power(ctx, x, y)),
-                }
+            AstKind::Bin(op, a, b) => self.binary(ctx, world, at, sp, *op, a, b)?,
+            AstKind::Call(name, args) => self.call(ctx, world, at, ast, name, args)?,
+        })
+    }
+
+    /// A name's value: a symbol, time, or an `[expressions]` value; frames and points are
+    /// no values.
+    fn name(
+        &self,
+        ctx: &mut Context,
+        at: &At<'_>,
+        sp: &Range<usize>,
+        n: &str,
+    ) -> Result<Val, ModelError> {
+        Ok(match self.lookup(at, sp, n)? {
+            Sym::Param(i) => Val::S(self.params[i]),
+            Sym::Input(i) => {
+                self.input(at, sp)?;
+                Val::S(self.inputs[i])
             }
-            AstKind::Call(name, args) => {
-                let want = |n: usize| {
-                    if args.len() == n {
-                        Ok(())
-                    } else {
-                        Err(at.err(
-                            sp,
-                            ModelErrorKind::Type,
-                            &format!("calls {name} with {} argument(s); it takes {n}", args.len()),
-                        ))
-                    }
-                };
-                if let Some(v) = self.nonsmooth_call(ctx, world, at, ast, name, args)? {
-                    return Ok(Val::S(v));
-                }
-                if let Some(f) = func(name) {
-                    want(1)?;
-                    let x = self.eval(ctx, world, at, &args[0])?;
-                    let x = scalar(x, &args[0])?;
-                    return Ok(Val::S(ctx.fun(f, x)));
-                }
-                match name.as_str() {
-                    "atan2" => {
-                        want(2)?;
-                        let y = self.eval(ctx, world, at, &args[0])?;
-                        let y = scalar(y, &args[0])?;
-                        let x = self.eval(ctx, world, at, &args[1])?;
-                        let x = scalar(x, &args[1])?;
-                        Val::S(ctx.atan2(y, x))
-                    }
-                    "dot" | "cross" => {
-                        want(2)?;
-                        let a = self.vector(ctx, world, at, &args[0])?;
-                        let b = self.vector(ctx, world, at, &args[1])?;
-                        if name == "dot" {
-                            Val::S(world.dot(ctx, &a, &b).map_err(|e| mech(at, sp, e))?)
-                        } else {
-                            Val::V(
-                                world
-                                    .cross_in(ctx, &a, &b, true)
-                                    .map_err(|e| mech(at, sp, e))?,
-                            )
-                        }
-                    }
-                    "magnitude" | "normalize" => {
-                        want(1)?;
-                        let a = self.vector(ctx, world, at, &args[0])?;
-                        let aa = world.dot(ctx, &a, &a).map_err(|e| mech(at, sp, e))?;
-                        let m = ctx.sqrt(aa);
-                        if name == "magnitude" {
-                            Val::S(m)
-                        } else {
-                            let one = ctx.one();
-                            let r = ctx.div(one, m);
-                            Val::V(a.scale(ctx, r))
-                        }
-                    }
-                    "pos" => {
-                        want(2)?;
-                        let p = self.point_arg(at, &args[0])?;
-                        let q = self.point_arg(at, &args[1])?;
-                        Val::V(world.pos_from(ctx, p, q).map_err(|e| mech(at, sp, e))?)
-                    }
-                    "vel" => {
-                        want(1)?;
-                        self.no_rates(at, sp)?;
-                        let p = self.point_arg(at, &args[0])?;
-                        Val::V(
-                            world
-                                .vel(ctx, p, self.inertial)
-                                .map_err(|e| mech(at, sp, e))?,
-                        )
-                    }
-                    "ang_vel" => {
-                        want(1)?;
-                        self.no_rates(at, sp)?;
-                        let f = match &args[0].kind {
-                            AstKind::Name(n) => self.frame(at, &args[0].span, n)?,
-                            _ => {
-                                return Err(at.err(
-                                    &args[0].span,
-                                    ModelErrorKind::Type,
-                                    "is not a frame's name",
-                                ));
-                            }
-                        };
-                        Val::V(
-                            world
-                                .ang_vel(ctx, f, self.inertial)
-                                .map_err(|e| mech(at, sp, e))?,
-                        )
-                    }
-                    _ => {
-                        return Err(at.err(
-                            sp,
-                            ModelErrorKind::Name,
-                            "calls an unknown function (known: sin cos tan asin acos atan \
-                             atan2 sinh cosh tanh exp log sqrt abs sign heaviside min max dot \
-                             cross normalize magnitude pos vel ang_vel)",
-                        ));
-                    }
-                }
+            Sym::Coord(i) => {
+                self.state(at, sp, false)?;
+                Val::S(self.q[i])
             }
+            Sym::Speed(i) => {
+                self.state(at, sp, true)?;
+                Val::S(self.u[i])
+            }
+            Sym::Time => Val::S(self.time(ctx, at, sp)?),
+            Sym::Expr(i) => self.expression(at, sp, i)?,
+            Sym::Frame(_) => {
+                return Err(at.err(
+                    sp,
+                    ModelErrorKind::Type,
+                    "is a frame, not a value (use its unit vectors, e.g. A.x, or ang_vel(A))",
+                ));
+            }
+            Sym::Point(_) => {
+                return Err(at.err(
+                    sp,
+                    ModelErrorKind::Type,
+                    "is a point, not a value (use pos(P, Q) or vel(P))",
+                ));
+            }
+        })
+    }
+
+    /// `n'`: a coordinate's rate `d/dt q` (not in configuration constraints), or in
+    /// `[outputs]` a speed's acceleration.
+    fn prime(
+        &self,
+        ctx: &mut Context,
+        at: &At<'_>,
+        sp: &Range<usize>,
+        n: &str,
+    ) -> Result<Val, ModelError> {
+        Ok(match self.lookup(at, sp, n)? {
+            Sym::Coord(i) => {
+                if matches!(self.allow, Allow::Configuration) {
+                    return Err(at.err(
+                        sp,
+                        ModelErrorKind::Type,
+                        "is a coordinate rate, not allowed here",
+                    ));
+                }
+                self.state(at, sp, false)?;
+                Val::S(ctx.diff_t(self.q[i]))
+            }
+            Sym::Speed(i) if self.allow == Allow::Outputs => Val::S(ctx.diff_t(self.u[i])),
+            Sym::Speed(_) => {
+                return Err(at.err(
+                    sp,
+                    ModelErrorKind::Type,
+                    "is an acceleration, available in [outputs] only (elsewhere only \
+                     coordinates have a time derivative, q')",
+                ));
+            }
+            other => {
+                return Err(at.err(
+                    sp,
+                    ModelErrorKind::Type,
+                    &format!(
+                        "takes the time derivative of {}; only coordinates have one (q')",
+                        other.what()
+                    ),
+                ));
+            }
+        })
+    }
+
+    /// `a op b`, with the types checked (see the module docs).
+    #[allow(clippy::too_many_arguments)]
+    fn binary(
+        &self,
+        ctx: &mut Context,
+        world: &mut World,
+        at: &At<'_>,
+        sp: &Range<usize>,
+        op: BinOp,
+        a: &Ast,
+        b: &Ast,
+    ) -> Result<Val, ModelError> {
+        let x = self.eval(ctx, world, at, a)?;
+        let y = self.eval(ctx, world, at, b)?;
+        let mismatch = |msg: &str| Err(at.err(sp, ModelErrorKind::Type, msg));
+        Ok(match (op, x, y) {
+            (BinOp::Add, Val::S(x), Val::S(y)) => Val::S(ctx.add(x, y)),
+            (BinOp::Sub, Val::S(x), Val::S(y)) => Val::S(ctx.sub(x, y)),
+            (BinOp::Add, Val::V(x), Val::V(y)) => Val::V(x.add(ctx, &y)),
+            (BinOp::Sub, Val::V(x), Val::V(y)) => Val::V(x.sub(ctx, &y)),
+            (BinOp::Add | BinOp::Sub, _, _) => {
+                return mismatch("adds a scalar and a vector");
+            }
+            (BinOp::Mul, Val::S(x), Val::S(y)) => Val::S(ctx.mul(x, y)),
+            (BinOp::Mul, Val::S(s), Val::V(v)) | (BinOp::Mul, Val::V(v), Val::S(s)) => {
+                Val::V(v.scale(ctx, s))
+            }
+            (BinOp::Mul, Val::V(_), Val::V(_)) => {
+                return mismatch("multiplies two vectors; use dot(a, b) or cross(a, b)");
+            }
+            (BinOp::Div | BinOp::Pow, _, Val::V(_)) => {
+                return Err(at.err(
+                    &b.span,
+                    ModelErrorKind::Type,
+                    "is a vector where a scalar is expected",
+                ));
+            }
+            (BinOp::Div, Val::S(x), Val::S(y)) => Val::S(ctx.div(x, y)),
+            (BinOp::Div, Val::V(v), Val::S(y)) => {
+                let one = ctx.one();
+                let r = ctx.div(one, y);
+                Val::V(v.scale(ctx, r))
+            }
+            (BinOp::Pow, Val::V(_), _) => {
+                return Err(at.err(
+                    &a.span,
+                    ModelErrorKind::Type,
+                    "is a vector where a scalar is expected",
+                ));
+            }
+            (BinOp::Pow, Val::S(x), Val::S(y)) => Val::S(power(ctx, x, y)),
         })
     }
 
@@ -420,7 +347,7 @@ impl Scope<'_> {
         }
     }
 
-    fn no_rates(&self, at: &At<'_>, sp: &Range<usize>) -> Result<(), ModelError> {
+    pub(super) fn no_rates(&self, at: &At<'_>, sp: &Range<usize>) -> Result<(), ModelError> {
         match self.allow {
             Allow::Constants => Err(at.err(
                 sp,
@@ -474,7 +401,12 @@ impl Scope<'_> {
         }
     }
 
-    fn frame(&self, at: &At<'_>, sp: &Range<usize>, n: &str) -> Result<FrameId, ModelError> {
+    pub(super) fn frame(
+        &self,
+        at: &At<'_>,
+        sp: &Range<usize>,
+        n: &str,
+    ) -> Result<FrameId, ModelError> {
         match self.lookup(at, sp, n)? {
             Sym::Frame(i) if i < self.frames_ready => Ok(self.frames[i]),
             Sym::Frame(_) => Err(at.err(
@@ -491,7 +423,7 @@ impl Scope<'_> {
         }
     }
 
-    fn point_arg(&self, at: &At<'_>, a: &Ast) -> Result<PointId, ModelError> {
+    pub(super) fn point_arg(&self, at: &At<'_>, a: &Ast) -> Result<PointId, ModelError> {
         let AstKind::Name(n) = &a.kind else {
             return Err(at.err(&a.span, ModelErrorKind::Type, "is not a point's name"));
         };
@@ -511,24 +443,6 @@ impl Scope<'_> {
             )),
         }
     }
-}
-
-fn func(name: &str) -> Option<Func> {
-    Some(match name {
-        "sin" => Func::Sin,
-        "cos" => Func::Cos,
-        "tan" => Func::Tan,
-        "asin" => Func::Asin,
-        "acos" => Func::Acos,
-        "atan" => Func::Atan,
-        "sinh" => Func::Sinh,
-        "cosh" => Func::Cosh,
-        "tanh" => Func::Tanh,
-        "exp" => Func::Exp,
-        "log" => Func::Log,
-        "sqrt" => Func::Sqrt,
-        _ => return None,
-    })
 }
 
 /// `a ** b`: see the module docs.

@@ -50,87 +50,48 @@ fn torque_on(span: &Range<usize>, frame: &str, torque: String) -> Spanned<LoadDe
     )
 }
 
-/// The loads of one actuator. `frames` maps rigid-body names to their frames; `pins` the
-/// `PinJoint`s by name.
-pub(crate) fn loads(
-    src: &Src<'_>,
-    a: &Spanned<ActuatorDecl>,
-    frames: &HashMap<String, String>,
-    pins: &HashMap<String, PinInfo>,
-) -> Result<Vec<Spanned<LoadDecl>>, ModelError> {
-    let d = a.get_ref();
-    let span = a.span();
-    let kind = d.kind.get_ref().as_str();
-    let what = match &d.name {
-        Some(n) => format!("actuator {}", quote(n.get_ref())),
-        None => format!("actuator {}", quote(kind)),
-    };
-    let need = |e: &Option<Expr>, key: &str| -> Result<String, ModelError> {
+/// The checks of one actuator entry, for located messages.
+struct Checks<'a> {
+    src: &'a Src<'a>,
+    span: Range<usize>,
+    what: &'a str,
+    kind: &'a str,
+}
+
+impl Checks<'_> {
+    /// The expression at `key`, parenthesized, which this kind needs.
+    fn need(&self, e: &Option<Expr>, key: &str) -> Result<String, ModelError> {
         e.as_ref()
             .map(|e| format!("({})", e.get_ref()))
             .ok_or_else(|| {
-                src.at(
-                    &span,
+                self.src.at(
+                    &self.span,
                     ModelErrorKind::Schema,
-                    format!("{what}: a {kind} needs {key}"),
+                    format!("{}: a {} needs {key}", self.what, self.kind),
                 )
             })
-    };
-    let refuse = |present: &[(&str, bool)]| -> Result<(), ModelError> {
+    }
+
+    /// An error for the first key that is present but that this kind has not.
+    fn refuse(&self, present: &[(&str, bool)]) -> Result<(), ModelError> {
         match present.iter().find(|(_, p)| *p) {
-            Some((key, _)) => Err(src.at(
-                &span,
+            Some((key, _)) => Err(self.src.at(
+                &self.span,
                 ModelErrorKind::Schema,
-                format!("{what}: a {kind} has no {key}"),
+                format!("{}: a {} has no {key}", self.what, self.kind),
             )),
             None => Ok(()),
         }
-    };
-    const KINDS: [&str; 4] = [
-        "LinearSpring",
-        "LinearDamper",
-        "ForceActuator",
-        "TorqueActuator",
-    ];
-    if !KINDS.contains(&kind) {
-        return Err(src.at(
-            &d.kind.span(),
-            ModelErrorKind::Value,
-            format!(
-                "{what}: unknown type {}; SymPy's actuators: {}",
-                quote(kind),
-                KINDS.join(", ")
-            ),
-        ));
     }
-    if kind == "TorqueActuator" {
-        refuse(&[
-            ("pathway", d.pathway.is_some()),
-            ("stiffness", d.stiffness.is_some()),
-            ("equilibrium_length", d.equilibrium_length.is_some()),
-            ("damping", d.damping.is_some()),
-            ("force", d.force.is_some()),
-        ])?;
-        return torque(
-            src,
-            d,
-            &span,
-            &what,
-            frames,
-            pins,
-            need(&d.torque, "torque")?,
-        );
-    }
-    refuse(&[
-        ("torque", d.torque.is_some()),
-        ("axis", d.axis.is_some()),
-        ("target_frame", d.target_frame.is_some()),
-        ("reaction_frame", d.reaction_frame.is_some()),
-        ("pin_joint", d.pin_joint.is_some()),
-    ])?;
+}
+
+/// The loads of a force actuator along its pathway: each segment's ends pulled together by
+/// the tension `F` of its kind (see the module docs).
+fn pathway_loads(c: &Checks<'_>, d: &ActuatorDecl) -> Result<Vec<Spanned<LoadDecl>>, ModelError> {
+    let (src, span, what, kind) = (c.src, &c.span, c.what, c.kind);
     let Some(path) = &d.pathway else {
         return Err(src.at(
-            &span,
+            span,
             ModelErrorKind::Schema,
             format!("{what}: a {kind} needs pathway = [\"P\", \"Q\"]"),
         ));
@@ -167,7 +128,7 @@ pub(crate) fn loads(
                 .as_ref()
                 .map_or("0".to_string(), |e| format!("({})", e.get_ref()));
             (
-                format!("-{}*({length} - {l0})", need(&d.stiffness, "stiffness")?),
+                format!("-{}*({length} - {l0})", c.need(&d.stiffness, "stiffness")?),
                 [
                     ("damping", d.damping.is_some()),
                     ("force", d.force.is_some()),
@@ -175,14 +136,14 @@ pub(crate) fn loads(
             )
         }
         "LinearDamper" => (
-            format!("-{}*({rate})", need(&d.damping, "damping")?),
+            format!("-{}*({rate})", c.need(&d.damping, "damping")?),
             [
                 ("stiffness", d.stiffness.is_some()),
                 ("force", d.force.is_some()),
             ],
         ),
         "ForceActuator" => (
-            need(&d.force, "force")?,
+            c.need(&d.force, "force")?,
             [
                 ("stiffness", d.stiffness.is_some()),
                 ("damping", d.damping.is_some()),
@@ -200,20 +161,82 @@ pub(crate) fn loads(
             ));
         }
     };
-    refuse(&extra)?;
+    c.refuse(&extra)?;
     if kind != "LinearSpring" && d.equilibrium_length.is_some() {
-        refuse(&[("equilibrium_length", true)])?;
+        c.refuse(&[("equilibrium_length", true)])?;
     }
     let mut out = Vec::new();
     for (p, q) in segs {
-        out.push(force_at(
-            &span,
-            p,
-            format!("-{f}*{}/{}", r(p, q), len(p, q)),
-        ));
-        out.push(force_at(&span, q, format!("{f}*{}/{}", r(p, q), len(p, q))));
+        out.push(force_at(span, p, format!("-{f}*{}/{}", r(p, q), len(p, q))));
+        out.push(force_at(span, q, format!("{f}*{}/{}", r(p, q), len(p, q))));
     }
     Ok(out)
+}
+
+/// The loads of one actuator. `frames` maps rigid-body names to their frames; `pins` the
+/// `PinJoint`s by name.
+pub(crate) fn loads(
+    src: &Src<'_>,
+    a: &Spanned<ActuatorDecl>,
+    frames: &HashMap<String, String>,
+    pins: &HashMap<String, PinInfo>,
+) -> Result<Vec<Spanned<LoadDecl>>, ModelError> {
+    let d = a.get_ref();
+    let span = a.span();
+    let kind = d.kind.get_ref().as_str();
+    let what = match &d.name {
+        Some(n) => format!("actuator {}", quote(n.get_ref())),
+        None => format!("actuator {}", quote(kind)),
+    };
+    let c = Checks {
+        src,
+        span: span.clone(),
+        what: &what,
+        kind,
+    };
+    const KINDS: [&str; 4] = [
+        "LinearSpring",
+        "LinearDamper",
+        "ForceActuator",
+        "TorqueActuator",
+    ];
+    if !KINDS.contains(&kind) {
+        return Err(src.at(
+            &d.kind.span(),
+            ModelErrorKind::Value,
+            format!(
+                "{what}: unknown type {}; SymPy's actuators: {}",
+                quote(kind),
+                KINDS.join(", ")
+            ),
+        ));
+    }
+    if kind == "TorqueActuator" {
+        c.refuse(&[
+            ("pathway", d.pathway.is_some()),
+            ("stiffness", d.stiffness.is_some()),
+            ("equilibrium_length", d.equilibrium_length.is_some()),
+            ("damping", d.damping.is_some()),
+            ("force", d.force.is_some()),
+        ])?;
+        return torque(
+            src,
+            d,
+            &span,
+            &what,
+            frames,
+            pins,
+            c.need(&d.torque, "torque")?,
+        );
+    }
+    c.refuse(&[
+        ("torque", d.torque.is_some()),
+        ("axis", d.axis.is_some()),
+        ("target_frame", d.target_frame.is_some()),
+        ("reaction_frame", d.reaction_frame.is_some()),
+        ("pin_joint", d.pin_joint.is_some()),
+    ])?;
+    pathway_loads(&c, d)
 }
 
 fn torque(

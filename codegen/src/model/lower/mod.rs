@@ -17,6 +17,11 @@ use std::ops::Range;
 use toml::Spanned;
 
 mod auxiliary;
+mod bodies;
+mod declare;
+use bodies::symbols;
+use declare::own;
+pub(crate) use declare::{declare_all, frame_and_origin};
 mod geometry;
 mod outputs;
 
@@ -255,118 +260,6 @@ impl Lowering<'_, '_> {
     }
 }
 
-/// Declare `name` as `sym`, refusing bad identifiers, reserved words and duplicates.
-fn declare(
-    src: &Src<'_>,
-    names: &mut Names,
-    name: &Spanned<String>,
-    sym: Sym,
-) -> Result<(), ModelError> {
-    let n = name.get_ref();
-    let span = name.span();
-    if let Some(p) = name_problem(n) {
-        return Err(src.at(
-            &span,
-            ModelErrorKind::Identifier,
-            format!("{} ({}) {p}", quote(n), sym.what()),
-        ));
-    }
-    if RESERVED.contains(&n.as_str()) {
-        return Err(src.at(
-            &span,
-            ModelErrorKind::Name,
-            format!(
-                "{} cannot be declared as {}: it is reserved (the time t, pi and the \
-                 functions of expressions)",
-                quote(n),
-                sym.what()
-            ),
-        ));
-    }
-    if let Some((old, at)) = names.get(n) {
-        let (line, col) = super::error::line_column(src.text, at.start);
-        return Err(src.at(
-            &span,
-            ModelErrorKind::Name,
-            format!(
-                "{} is declared twice: as {} here and as {} at {line}:{col}",
-                quote(n),
-                sym.what(),
-                old.what()
-            ),
-        ));
-    }
-    names.insert(n.clone(), (sym, span));
-    Ok(())
-}
-
-/// The name of the inertial frame and of the origin, with the spans to blame.
-pub(crate) fn frame_and_origin(doc: &Doc) -> (Spanned<String>, Spanned<String>) {
-    let at = doc.name.span();
-    let frame = doc
-        .inertial_frame
-        .clone()
-        .unwrap_or_else(|| Spanned::new(at.clone(), "N".into()));
-    let origin = doc
-        .origin
-        .clone()
-        .unwrap_or_else(|| Spanned::new(at, "O".into()));
-    (frame, origin)
-}
-
-/// Every declared name (the first pass: later sections may use names declared anywhere).
-pub(crate) fn declare_all(src: &Src<'_>, doc: &Doc) -> Result<Names, ModelError> {
-    let mut names = Names::new();
-    if let Some(p) = &doc.parameters {
-        for (i, (k, _)) in p.get_ref().0.iter().enumerate() {
-            declare(src, &mut names, k, Sym::Param(i))?;
-        }
-    }
-    if let Some(p) = &doc.inputs {
-        for (i, (k, _)) in p.get_ref().0.iter().enumerate() {
-            declare(src, &mut names, k, Sym::Input(i))?;
-        }
-    }
-    let c = doc.coordinates.get_ref();
-    for (i, k) in c.independent.iter().chain(&c.dependent).enumerate() {
-        declare(src, &mut names, k, Sym::Coord(i))?;
-    }
-    let s = doc.speeds.get_ref();
-    for (i, k) in s.independent.iter().chain(&s.dependent).enumerate() {
-        declare(src, &mut names, k, Sym::Speed(i))?;
-    }
-    if let Some(e) = &doc.expressions {
-        for (i, (k, _)) in e.get_ref().0.iter().enumerate() {
-            declare(src, &mut names, k, Sym::Expr(i))?;
-        }
-    }
-    let (frame, origin) = frame_and_origin(doc);
-    declare(src, &mut names, &frame, Sym::Frame(0))?;
-    for (i, f) in doc.frames.iter().enumerate() {
-        declare(src, &mut names, &f.get_ref().name, Sym::Frame(i + 1))?;
-    }
-    declare(src, &mut names, &origin, Sym::Point(0))?;
-    for (i, p) in doc.points.iter().enumerate() {
-        declare(src, &mut names, &p.get_ref().name, Sym::Point(i + 1))?;
-    }
-    Ok(names)
-}
-
-/// A body's frame or point; [`super::joints::expand`] gives every body its own before
-/// lowering, so a missing one is a document that skipped the expansion.
-fn own<'d>(
-    v: &'d Option<Spanned<String>>,
-    body: &Spanned<String>,
-) -> Result<&'d Spanned<String>, ModelError> {
-    v.as_ref().ok_or_else(|| {
-        ModelError::whole_file(
-            body.get_ref(),
-            ModelErrorKind::Schema,
-            "a body without its frame or point reached the lowering unexpanded",
-        )
-    })
-}
-
 /// Build the whole system of `doc` in `ctx`, and with `[constraint_forces]` the same system
 /// again with their auxiliary speeds ([`auxiliary`]). `rates_consistent`: every set
 /// `ang_vel` is known to be its orientation's rate ([`World::set_rates_consistent`]; `false`
@@ -412,40 +305,8 @@ fn build_pass(
 ) -> Result<Built, ModelError> {
     let names = declare_all(&src, doc)?;
     let defs = expressions::read(&src, doc, &names)?;
-    let sym_err = |e: crate::expr::ExprError| {
-        src.at(
-            &doc.name.span(),
-            ModelErrorKind::Value,
-            format!("cannot declare the symbols: {e}"),
-        )
-    };
-    let mut symbols =
-        |keys: Vec<&Spanned<String>>, dynamic: bool| -> Result<Vec<ExprId>, ModelError> {
-            keys.into_iter()
-                .map(|k| {
-                    if dynamic {
-                        ctx.dynamic_symbol(k.get_ref())
-                    } else {
-                        ctx.symbol(k.get_ref())
-                    }
-                    .map_err(sym_err)
-                })
-                .collect()
-        };
-    let pkeys = doc
-        .parameters
-        .as_ref()
-        .map_or(vec![], |p| p.get_ref().0.iter().map(|(k, _)| k).collect());
-    let params = symbols(pkeys, false)?;
-    let ikeys = doc
-        .inputs
-        .as_ref()
-        .map_or(vec![], |p| p.get_ref().0.iter().map(|(k, _)| k).collect());
-    let inputs = symbols(ikeys, true)?;
-    let c = doc.coordinates.get_ref();
-    let q = symbols(c.independent.iter().chain(&c.dependent).collect(), true)?;
-    let s = doc.speeds.get_ref();
-    let u = symbols(s.independent.iter().chain(&s.dependent).collect(), true)?;
+    let (params, inputs, q, u) = symbols(ctx, &src, doc)?;
+    let (c, s) = (doc.coordinates.get_ref(), doc.speeds.get_ref());
     let (frame_name, origin_name) = frame_and_origin(doc);
     let mut world = World::new();
     world.set_rates_consistent(rates_consistent);
@@ -487,130 +348,14 @@ fn build_pass(
         l.point(i, p)?;
         l.add_aux(plan, i + 1, &mut dirs)?;
     }
-    let mut bodies = Vec::new();
-    for (i, p) in doc.particles.iter().enumerate() {
-        let p = p.get_ref();
-        let what = format!("particles[{i}] {}", quote(p.name.get_ref()));
-        let point = l.point_ref(own(&p.point, &p.name)?, &format!("{what} point"))?;
-        let mass = l.scalar(&p.mass, &format!("{what} mass"), Allow::Constants)?;
-        bodies.push(Body::Particle(Particle {
-            name: p.name.get_ref().clone(),
-            point,
-            mass,
-        }));
-    }
-    for (i, b) in doc.bodies.iter().enumerate() {
-        let b = b.get_ref();
-        let what = format!("bodies[{i}] {}", quote(b.name.get_ref()));
-        let masscenter =
-            l.point_ref(own(&b.masscenter, &b.name)?, &format!("{what} masscenter"))?;
-        let frame = l.frame_ref(own(&b.frame, &b.name)?, &format!("{what} frame"))?;
-        let mass = l.scalar(&b.mass, &format!("{what} mass"), Allow::Constants)?;
-        let ine = b.inertia.get_ref();
-        let iframe = match &ine.frame {
-            Some(f) => l.frame_ref(f, &format!("{what} inertia frame"))?,
-            None => frame,
-        };
-        let mut comp = |e: &Option<Expr>, key: &str| -> Result<ExprId, ModelError> {
-            match e {
-                Some(e) => l.scalar(e, &format!("{what} inertia {key}"), Allow::All),
-                None => Ok(l.ctx.zero()),
-            }
-        };
-        let (xx, yy, zz) = (
-            comp(&ine.xx, "xx")?,
-            comp(&ine.yy, "yy")?,
-            comp(&ine.zz, "zz")?,
-        );
-        let (xy, yz, zx) = (
-            comp(&ine.xy, "xy")?,
-            comp(&ine.yz, "yz")?,
-            comp(&ine.zx, "zx")?,
-        );
-        let about = match &b.inertia_about {
-            Some(p) => l.point_ref(p, &format!("{what} inertia_about"))?,
-            None => masscenter,
-        };
-        let inertia = Inertia {
-            frame: iframe,
-            matrix: [[xx, xy, zx], [xy, yy, yz], [zx, yz, zz]],
-            about,
-        };
-        bodies.push(Body::Rigid(RigidBody {
-            name: b.name.get_ref().clone(),
-            masscenter,
-            frame,
-            mass,
-            inertia,
-        }));
-    }
-    let mut loads = Vec::new();
-    for (i, ld) in doc.loads.iter().enumerate() {
-        let span = ld.span();
-        let ld = ld.get_ref();
-        let what = format!("loads[{i}]");
-        match (&ld.point, &ld.force, &ld.frame, &ld.torque) {
-            (Some(p), Some(f), None, None) => {
-                let point = l.point_ref(p, &format!("{what} point"))?;
-                let force = l.vector(f, &format!("{what} force"))?;
-                loads.push(Load::Force { point, force });
-            }
-            (None, None, Some(fr), Some(t)) => {
-                let frame = l.frame_ref(fr, &format!("{what} frame"))?;
-                let torque = l.vector(t, &format!("{what} torque"))?;
-                loads.push(Load::Torque { frame, torque });
-            }
-            _ => {
-                return Err(l.err(
-                    &span,
-                    ModelErrorKind::Schema,
-                    format!("{what}: give point + force, or frame + torque"),
-                ));
-            }
-        }
-    }
-    let gravity = match &doc.gravity {
-        Some(g) => Some(l.vector(g, "gravity")?),
-        None => None,
-    };
-    if let Some(g) = &gravity {
-        for b in &bodies {
-            let (point, mass) = match b {
-                Body::Particle(p) => (p.point, p.mass),
-                Body::Rigid(r) => (r.masscenter, r.mass),
-            };
-            let force = g.scale(l.ctx, mass);
-            loads.push(Load::Force { point, force });
-        }
-    }
-    let mut kd = Vec::new();
-    for (i, e) in doc.kinematics.get_ref().equations.iter().enumerate() {
-        kd.push(l.scalar(e, &format!("kinematics.equations[{i}]"), Allow::All)?);
-    }
-    let (mut configuration, mut velocity) = (Vec::new(), Vec::new());
-    if let Some(c) = &doc.constraints {
-        for (i, e) in c.get_ref().configuration.iter().enumerate() {
-            let what = format!("constraints.configuration[{i}]");
-            configuration.push(l.scalar(e, &what, Allow::Configuration)?);
-        }
-        for (i, e) in c.get_ref().velocity.iter().enumerate() {
-            velocity.push(l.scalar(e, &format!("constraints.velocity[{i}]"), Allow::All)?);
-        }
-    }
+    let bodies = l.bodies(doc)?;
+    let (loads, gravity) = l.loads(doc, &bodies)?;
+    let (kd, configuration, velocity) = l.equations(doc)?;
     let outputs = match plain {
         true => l.outputs(doc, &bodies, gravity.as_ref(), origin)?,
         false => Vec::new(),
     };
-    let mut events = Vec::new();
-    for (i, ev) in doc.events.iter().enumerate() {
-        let ev = ev.get_ref();
-        let what = format!("events[{i}] {}", quote(ev.name.get_ref()));
-        let src = l.src;
-        events.push(l.event(&src, &ev.expression, &what)?);
-    }
-    for (src, e, what) in extra_events {
-        events.push(l.event(src, e, what)?);
-    }
+    let events = l.events(doc, extra_events)?;
     let mut point_names = vec![(origin_name.get_ref().clone(), origin)];
     for (p, id) in doc.points.iter().zip(&l.tab.points[1..]) {
         point_names.push((p.get_ref().name.get_ref().clone(), *id));
