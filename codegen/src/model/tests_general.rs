@@ -1,9 +1,8 @@
 //! Tests of the general model language: the expression parser, every class of malformed
 //! model (with its located message), and the Model API.
 
-use super::parse::{AstKind, BinOp, parse};
 use super::*;
-use crate::expr::{Context, Evaluator, Rational};
+use crate::expr::{Context, Evaluator};
 
 /// A swinging bob (one coordinate) with a torque input and every section the error tests
 /// edit (also the base of `tests/cli_model_errors.rs`; their messages name its line
@@ -12,7 +11,13 @@ pub(super) const PEND: &str = include_str!("testdata/swing_torque.toml");
 
 /// `PEND` with `from` replaced by `to` must fail with `kind` at the first occurrence of
 /// `at` (in the edited text, after `after` if given), and the message must contain `needle`.
-fn bad(from: &str, to: &str, kind: ModelErrorKind, at: &str, needle: &str) -> ModelError {
+pub(super) fn bad(
+    from: &str,
+    to: &str,
+    kind: ModelErrorKind,
+    at: &str,
+    needle: &str,
+) -> ModelError {
     assert!(PEND.contains(from), "{from}");
     let text = PEND.replacen(from, to, 1);
     let e = Model::from_str(&text, "m.toml").expect_err("expected an error");

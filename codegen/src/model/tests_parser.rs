@@ -2,8 +2,9 @@
 //! function against `f64`, spans, and bounded nesting.
 
 use super::parse::{AstKind, BinOp, parse};
+use super::tests_general::bad;
 use super::*;
-use crate::expr::{Context, Evaluator, Rational};
+use crate::expr::Rational;
 
 /// The value of the constant expression `text` with parameters `a`, `b`, `c`.
 fn value_of(text: &str, vars: &[(&str, f64)]) -> f64 {
