@@ -172,28 +172,6 @@ pub fn is_identifier(s: &str) -> bool {
         && !RUST_KEYWORDS.contains(&s)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Keywords are names but not identifiers; the rest of the rule is shared.
-    #[test]
-    fn names_and_identifiers() {
-        for kw in ["do", "fn", "type", "self", "Self", "crate", "gen", "async"] {
-            assert_eq!(name_problem(kw), None, "{kw}");
-            assert!(identifier_problem(kw).unwrap().contains("keyword"), "{kw}");
-            assert!(!is_identifier(kw), "{kw}");
-        }
-        for bad in ["", "_", "0a", "r#fn", "a-b", "m\u{430}", "a\u{202e}", "__x"] {
-            assert!(name_problem(bad).is_some(), "{bad:?}");
-            assert!(identifier_problem(bad).is_some(), "{bad:?}");
-        }
-        assert_eq!(name_problem("std"), None);
-        assert!(identifier_problem("std").unwrap().contains("std_model"));
-        assert!(is_valid_identifier("cart_pendulum_5"));
-    }
-}
-
 /// Check the name of a parameter, coordinate, speed or input (a string in generated code;
 /// a Rust keyword is fine).
 pub fn check_name(what: &'static str, s: &str) -> Result<(), CodegenError> {
@@ -222,5 +200,27 @@ pub fn check_model_name(s: &str) -> Result<(), CodegenError> {
             what: "model name",
             value: s.escape_default().to_string(),
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Keywords are names but not identifiers; the rest of the rule is shared.
+    #[test]
+    fn names_and_identifiers() {
+        for kw in ["do", "fn", "type", "self", "Self", "crate", "gen", "async"] {
+            assert_eq!(name_problem(kw), None, "{kw}");
+            assert!(identifier_problem(kw).unwrap().contains("keyword"), "{kw}");
+            assert!(!is_identifier(kw), "{kw}");
+        }
+        for bad in ["", "_", "0a", "r#fn", "a-b", "m\u{430}", "a\u{202e}", "__x"] {
+            assert!(name_problem(bad).is_some(), "{bad:?}");
+            assert!(identifier_problem(bad).is_some(), "{bad:?}");
+        }
+        assert_eq!(name_problem("std"), None);
+        assert!(identifier_problem("std").unwrap().contains("std_model"));
+        assert!(is_valid_identifier("cart_pendulum_5"));
     }
 }
