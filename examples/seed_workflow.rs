@@ -11,11 +11,11 @@
 //! code of the same equations when this build has it (n = 1..8, 10, 20), else the IR
 //! interpreter on the freshly derived equations (no build step).
 
+use pydy::Plant;
 use pydy::codegen::expr::Context;
 use pydy::codegen::{EmitOptions, compile, emit};
 use pydy::plant::RunOptions;
 use pydy::viz::{animate, plot};
-use pydy::{Model, Plant};
 use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -26,7 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // 1. Derive the equations of motion with Kane's method.
     let t0 = Instant::now();
     let mut ctx = Context::new();
-    let model = Model::cart_pendulum(n);
+    let model = pydy::cart_pendulum::model(n);
     let eom = model.derive(&mut ctx)?;
     println!(
         "derived the {n}-link cart pendulum in {:.2} ms ({} DAG nodes)",

@@ -18,10 +18,12 @@ pub use pydy_runtime as runtime;
 // What `pydy-gen` (which imports only this crate) and most users need, under one roof.
 pub use pydy_codegen::fsutil;
 pub use pydy_codegen::model::{
-    DEFAULT_MAX_LINKS, EventDirection, ExtraEvent, Limits, MAX_POINTS, Model, ModelError,
-    SweepSpec, line_column, one_line, parse_sweep, quote, sanitize,
+    EventDirection, ExtraEvent, Limits, MAX_POINTS, Model, ModelError, SweepSpec, line_column,
+    one_line, parse_sweep, quote, sanitize,
 };
-pub use pydy_codegen::systems::MAX_LINKS;
+/// The seed, the n-link cart pendulum (`--links N`): its model, name and `links` limits.
+pub use pydy_codegen::systems::cart_pendulum;
+pub use pydy_codegen::systems::cart_pendulum::{DEFAULT_MAX_LINKS, MAX_LINKS};
 pub use pydy_runtime::sim::EventHit;
 pub use pydy_runtime::{System, Trajectory, fault, ode, viz};
 
@@ -87,13 +89,13 @@ pub fn bundled_code(model: &pydy_codegen::model::Model) -> Option<&'static Bundl
     BUNDLED.iter().find(|b| b.structure == key)
 }
 
-/// The bundled, compiled seed `n`-link cart pendulum (`cart_pendulum_<n>`) behind the
-/// runtime's [`System`] trait, if this build has one (n = 1..8, 10, 20). Parameters are
+/// The bundled compiled code of the module `name` under [`models`] behind the runtime's
+/// [`System`] trait, if this build has it (e.g. the seed's
+/// `pydy::bundled_named(&pydy::codegen::systems::cart_pendulum::name(5))`). Parameters are
 /// passed at run time, so it serves any parameter values, not only the defaults it was
 /// generated with.
 ///
 /// [`System`]: pydy_runtime::System
-pub fn bundled_cart_pendulum(links: usize) -> Option<Box<dyn pydy_runtime::System + Send>> {
-    let name = format!("cart_pendulum_{links}");
+pub fn bundled_named(name: &str) -> Option<Box<dyn pydy_runtime::System + Send>> {
     BUNDLED.iter().find(|b| b.name == name).map(|b| (b.new)())
 }
