@@ -246,61 +246,79 @@ fn derive(b: &mut Builder, y: Val, inst: &Inst, d: &dyn Fn(Val) -> Option<Val>) 
         }
         Inst::Call(f, a) => {
             let da = d(a)?;
-            match f {
-                Func::Sin => {
-                    let c = b.push(Inst::Call(Func::Cos, a));
-                    chain(b, 1.0, vec![(c, 1)], da)
-                }
-                Func::Cos => {
-                    let s = b.push(Inst::Call(Func::Sin, a));
-                    chain(b, -1.0, vec![(s, 1)], da)
-                }
-                // d tan = 1 + tan²
-                Func::Tan => {
-                    let t2 = square(b, y);
-                    let o = affine(b, 1.0, vec![(t2, 1.0)]);
-                    chain(b, 1.0, vec![(o, 1)], da)
-                }
-                Func::Exp => chain(b, 1.0, vec![(y, 1)], da),
-                Func::Log => chain(b, 1.0, vec![(a, -1)], da),
-                // d √a = 1 / (2 √a)
-                Func::Sqrt => chain(b, 0.5, vec![(y, -1)], da),
-                // d asin = 1/√(1 − a²), d acos = −1/√(1 − a²)
-                Func::Asin | Func::Acos => {
-                    let a2 = square(b, a);
-                    let r = affine(b, 1.0, vec![(a2, -1.0)]);
-                    let s = b.push(Inst::Call(Func::Sqrt, r));
-                    let c = if f == Func::Acos { -1.0 } else { 1.0 };
-                    chain(b, c, vec![(s, -1)], da)
-                }
-                // d atan = 1/(1 + a²)
-                Func::Atan => {
-                    let a2 = square(b, a);
-                    let r = affine(b, 1.0, vec![(a2, 1.0)]);
-                    chain(b, 1.0, vec![(r, -1)], da)
-                }
-                Func::Sinh => {
-                    let c = b.push(Inst::Call(Func::Cosh, a));
-                    chain(b, 1.0, vec![(c, 1)], da)
-                }
-                Func::Cosh => {
-                    let s = b.push(Inst::Call(Func::Sinh, a));
-                    chain(b, 1.0, vec![(s, 1)], da)
-                }
-                // d tanh = 1 − tanh²
-                Func::Tanh => {
-                    let t2 = square(b, y);
-                    let o = affine(b, 1.0, vec![(t2, -1.0)]);
-                    chain(b, 1.0, vec![(o, 1)], da)
-                }
-                Func::Abs => {
-                    let s = b.push(Inst::Call(Func::Sign, a));
-                    chain(b, 1.0, vec![(s, 1)], da)
-                }
-                Func::Sign | Func::Heaviside => None,
-            }
+            derive_call(b, y, f, a, da)
         }
-        Inst::Call2(f @ (Func2::Min | Func2::Max), a, c) => {
+        Inst::Call2(f, a, c) => derive_call2(b, f, a, c, d),
+    }
+}
+
+/// The derivative of `y = f(a)`, with `ȧ = da`.
+fn derive_call(b: &mut Builder, y: Val, f: Func, a: Val, da: Val) -> Option<Val> {
+    match f {
+        Func::Sin => {
+            let c = b.push(Inst::Call(Func::Cos, a));
+            chain(b, 1.0, vec![(c, 1)], da)
+        }
+        Func::Cos => {
+            let s = b.push(Inst::Call(Func::Sin, a));
+            chain(b, -1.0, vec![(s, 1)], da)
+        }
+        // d tan = 1 + tan²
+        Func::Tan => {
+            let t2 = square(b, y);
+            let o = affine(b, 1.0, vec![(t2, 1.0)]);
+            chain(b, 1.0, vec![(o, 1)], da)
+        }
+        Func::Exp => chain(b, 1.0, vec![(y, 1)], da),
+        Func::Log => chain(b, 1.0, vec![(a, -1)], da),
+        // d √a = 1 / (2 √a)
+        Func::Sqrt => chain(b, 0.5, vec![(y, -1)], da),
+        // d asin = 1/√(1 − a²), d acos = −1/√(1 − a²)
+        Func::Asin | Func::Acos => {
+            let a2 = square(b, a);
+            let r = affine(b, 1.0, vec![(a2, -1.0)]);
+            let s = b.push(Inst::Call(Func::Sqrt, r));
+            let c = if f == Func::Acos { -1.0 } else { 1.0 };
+            chain(b, c, vec![(s, -1)], da)
+        }
+        // d atan = 1/(1 + a²)
+        Func::Atan => {
+            let a2 = square(b, a);
+            let r = affine(b, 1.0, vec![(a2, 1.0)]);
+            chain(b, 1.0, vec![(r, -1)], da)
+        }
+        Func::Sinh => {
+            let c = b.push(Inst::Call(Func::Cosh, a));
+            chain(b, 1.0, vec![(c, 1)], da)
+        }
+        Func::Cosh => {
+            let s = b.push(Inst::Call(Func::Sinh, a));
+            chain(b, 1.0, vec![(s, 1)], da)
+        }
+        // d tanh = 1 − tanh²
+        Func::Tanh => {
+            let t2 = square(b, y);
+            let o = affine(b, 1.0, vec![(t2, -1.0)]);
+            chain(b, 1.0, vec![(o, 1)], da)
+        }
+        Func::Abs => {
+            let s = b.push(Inst::Call(Func::Sign, a));
+            chain(b, 1.0, vec![(s, 1)], da)
+        }
+        Func::Sign | Func::Heaviside => None,
+    }
+}
+
+/// The derivative of `f(a, c)` (`min`, `max`, `atan2`); `d` gives the operands' derivatives.
+fn derive_call2(
+    b: &mut Builder,
+    f: Func2,
+    a: Val,
+    c: Val,
+    d: &dyn Fn(Val) -> Option<Val>,
+) -> Option<Val> {
+    match f {
+        Func2::Min | Func2::Max => {
             let (da, dc) = (d(a), d(c));
             if da.is_none() && dc.is_none() {
                 return None;
@@ -322,7 +340,7 @@ fn derive(b: &mut Builder, y: Val, inst: &Inst, d: &dyn Fn(Val) -> Option<Val>) 
             }
             sum(b, ts)
         }
-        Inst::Call2(Func2::Atan2, a, c) => {
+        Func2::Atan2 => {
             let (da, dc) = (d(a), d(c));
             if da.is_none() && dc.is_none() {
                 return None;

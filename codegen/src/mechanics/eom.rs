@@ -57,7 +57,7 @@ pub struct EquationsOfMotion {
     pub order_n: Option<Matrix>,
 }
 
-/// The constraints of a model with dependent coordinates and speeds (MODEL_FORMAT.md): the
+/// The constraints of a model with dependent coordinates and speeds (docs/model-format.md): the
 /// last `n_dependent_q` entries of `q` and the last `n_dependent_u` entries of `u` are
 /// dependent. Empty for unconstrained models.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]

@@ -1,4 +1,4 @@
-//! The general model file as written (MODEL_FORMAT.md): serde structs with spans, before
+//! The general model file as written (docs/model-format.md): serde structs with spans, before
 //! validation. The same structs serialize back to TOML (`pydy-gen expand`).
 
 pub(crate) use super::joints::{ActuatorDecl, JointDecl};

@@ -29,7 +29,7 @@ fn input(s: Sym) -> Option<usize> {
 }
 
 /// Every particle's and body's mass at the values of `c` is finite and not negative (zero:
-/// a massless body or particle, MODEL_FORMAT.md's third version).
+/// a massless body or particle, docs/model-format.md's third version).
 pub(super) fn check_masses(c: &Constants<'_>, doc: &Doc) -> Result<(), ModelError> {
     let particles = doc.particles.iter().map(|p| &p.get_ref().mass);
     let bodies = doc.bodies.iter().map(|b| &b.get_ref().mass);

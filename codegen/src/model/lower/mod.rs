@@ -1,6 +1,6 @@
 //! From a general model document ([`Doc`]) to the mechanics layer: the names, the [`World`]
 //! of frames and points, bodies, loads, kinematic and constraint equations. This is also
-//! the model's validator: every name, order, type and form rule of MODEL_FORMAT.md is
+//! the model's validator: every name, order, type and form rule of docs/model-format.md is
 //! checked here (and in `check` for the numeric ones), with located messages.
 
 use super::error::{ModelError, ModelErrorKind, quote};

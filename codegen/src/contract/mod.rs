@@ -3,13 +3,18 @@
 //!
 //! The emitter writes signatures and docs from it, the interpreter ([`crate::compile`](mod@crate::compile))
 //! maps a function's inputs through it, and `InterpretedModel` and the Python target check
-//! lengths against it, so the contract is written down once (DESIGN.md, "Generated code").
+//! lengths against it, so the contract is written down once.
 //!
 //! Shapes are row-major: [`Shape::Matrix`]`(rows, cols)` is `[[f64; cols]; rows]`, entry
 //! `out[i][j]` is row `i`, column `j`; flat outputs (runtime, interpreter) put it at
 //! `i * cols + j`.
 
 use crate::ir::Var;
+
+mod docs;
+mod solve;
+
+pub use solve::{EMBED_MIN_SPEEDS, LDLT_KERNEL_MIN_SPEEDS, ORDER_N_MIN_SPEEDS, RhsSolve};
 
 /// A function argument of the generated code.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -458,159 +463,5 @@ impl FnKind {
             Var::T => (Arg::T, 0),
         };
         args.contains(&arg).then_some((arg, i))
-    }
-
-    /// The doc of the generated function (markdown, one paragraph per `\n\n`), for the
-    /// model `name`. `rhs` says how it solves in [`RhsSolve::doc`].
-    pub fn doc(self, name: &str) -> String {
-        let qp = "Arguments: `q` (coordinates, order of [`COORDINATES`]), `p` (parameters, order of [`PARAMETERS`]).";
-        let qurtp = "Arguments: `q` ([`COORDINATES`]), `u` ([`SPEEDS`]), `r` ([`INPUTS`]), time `t`, `p` ([`PARAMETERS`]).";
-        let xrtp = "Arguments: `x` (`[q; u]`), `r` ([`INPUTS`]), time `t`, `p` ([`PARAMETERS`]).";
-        match self {
-            FnKind::MassMatrix => format!(
-                "The mass matrix `M(q)` of `{name}` (`NU × NU`, row-major: `out[i][j]` is row i, column j), from `M(q, t) u̇ = f(q, u, r, t)`.\n\n{qp}"
-            ),
-            FnKind::Forcing => format!(
-                "The forcing vector `f(q, u, r, t)` of `{name}` (length `NU`), from `M u̇ = f`.\n\n{qurtp}"
-            ),
-            FnKind::MassMatrixFull => format!(
-                "The full mass matrix `M_full(x)` of `{name}` (`NX × NX`, row-major) over the state `x = [q; u]`, from `M_full ẋ = F_full`.\n\nArguments: `x` (`[q; u]`), `p` ([`PARAMETERS`])."
-            ),
-            FnKind::ForcingFull => format!(
-                "The full forcing vector `F_full(x, r, t)` of `{name}` (length `NX`), from `M_full ẋ = F_full`.\n\n{xrtp}"
-            ),
-            FnKind::ForcingFullJacobianX => format!(
-                "The Jacobian `∂F_full/∂x` of `{name}` (`NX × NX`, row-major: `out[i][j] = ∂F_full[i]/∂x[j]`), by symbolic differentiation.\n\n{xrtp}"
-            ),
-            FnKind::ForcingFullJacobianR => format!(
-                "The Jacobian `∂F_full/∂r` of `{name}` (`NX × NR`, row-major: `out[i][j] = ∂F_full[i]/∂r[j]`), by symbolic differentiation.\n\n{xrtp}"
-            ),
-            FnKind::MassMatrixFullTimesJacobianX => format!(
-                "`∂(M_full(x) · v)/∂x` of `{name}` (`NX × NX`, row-major: `out[i][j] = ∂(Σ_k M_full[i][k] v[k])/∂x[j]`), so that linearization is exact at any operating point (use `v = ẋ`).\n\nArguments: `x` (`[q; u]`), `v` (any vector of length `NX`), `p` ([`PARAMETERS`])."
-            ),
-            FnKind::Rhs => format!(
-                "The state derivative `ẋ` of `{name}` (length `NX`): solves `M_full(x) ẋ = F_full(x, r, t)`.\n\nArguments: time `t`, `x` (`[q; u]`), `r` ([`INPUTS`]), `p` ([`PARAMETERS`])."
-            ),
-            FnKind::RhsJacobianX => format!(
-                "The Jacobian `∂ẋ/∂x` of `{name}`'s `rhs` (`NX × NX`, row-major: `out[i][j] = ∂rhs[i]/∂x[j]`), by forward-mode differentiation of the `rhs` program (exact, no finite differences); equal to `M_full⁻¹ (∂F_full/∂x − ∂(M_full v)/∂x)` at `v = ẋ`.\n\nArguments: time `t`, `x` (`[q; u]`), `r` ([`INPUTS`]), `p` ([`PARAMETERS`])."
-            ),
-            FnKind::RhsJacobianR => format!(
-                "The Jacobian `∂ẋ/∂r` of `{name}`'s `rhs` (`NX × NR`, row-major: `out[i][j] = ∂rhs[i]/∂r[j]`), by forward-mode differentiation of the `rhs` program; equal to `M_full⁻¹ ∂F_full/∂r`.\n\nArguments: time `t`, `x` (`[q; u]`), `r` ([`INPUTS`]), `p` ([`PARAMETERS`])."
-            ),
-            FnKind::TotalEnergy => format!(
-                "The total mechanical energy `T + V` of `{name}` at `x = [q; u]`.\n\nArguments: `x` (`[q; u]`), `p` ([`PARAMETERS`])."
-            ),
-            FnKind::PointPositions => format!(
-                "The positions of the drawn points of `{name}` (`NVP × 3`: row k is point [`VISUAL_POINTS`]`[k]`, its x, y, z in the inertial frame).\n\n{qp}"
-            ),
-            FnKind::FrameOrientations => format!(
-                "The orientations of the drawn frames of `{name}` (`NVF × 9`: row k is the direction cosine matrix `ᴺR_F` of frame [`VISUAL_FRAMES`]`[k]` row-major, so `[v]_N = ᴺR_F [v]_F`; its columns are F's unit vectors in the inertial frame N).\n\n{qp}"
-            ),
-            FnKind::ConfigurationConstraints => format!(
-                "The configuration constraints `f_c(q)` of `{name}` (length `NQD`; zero on consistent configurations; the last `NQD` coordinates are dependent).\n\n{qp}"
-            ),
-            FnKind::ConfigurationConstraintsJacobianQ => format!(
-                "The Jacobian `∂f_c/∂q` of `{name}` (`NQD × NQ`, row-major: `out[i][j] = ∂f_c[i]/∂q[j]`), by symbolic differentiation.\n\n{qp}"
-            ),
-            FnKind::VelocityConstraints => format!(
-                "The velocity constraints `f_v(q, u, t)` of `{name}` (length `NUD`; zero on consistent states; the time derivatives of the configuration constraints, then the nonholonomic ones; the last `NUD` speeds are dependent).\n\n{qurtp}"
-            ),
-            FnKind::VelocityConstraintsJacobianQ => format!(
-                "The Jacobian `∂f_v/∂q` of `{name}` (`NUD × NQ`, row-major: `out[i][j] = ∂f_v[i]/∂q[j]`), by symbolic differentiation.\n\n{qurtp}"
-            ),
-            FnKind::VelocityConstraintsJacobianU => format!(
-                "The Jacobian `∂f_v/∂u` of `{name}` (`NUD × NU`, row-major: `out[i][j] = ∂f_v[i]/∂u[j]`), by symbolic differentiation.\n\n{qurtp}"
-            ),
-            FnKind::OutputsAt => format!(
-                "The outputs of `{name}` (length `NO`, order of [`OUTPUTS`]: the model's `[outputs]`, its `[constraint_forces]`, then `kinetic_energy` and `potential_energy` when the energy is known) at the state `x` whose rate is `v`: accelerations `u'` are read from `v`, so `v` must be `ẋ` (as [`outputs`] passes) for them to be the model's.\n\nArguments: `x` (`[q; u]`), `v` (`ẋ`, length `NX`), `r` ([`INPUTS`]), time `t`, `p` ([`PARAMETERS`])."
-            ),
-            FnKind::Outputs => format!(
-                "The outputs of `{name}` (length `NO`, order of [`OUTPUTS`]) along the motion: [`outputs_at`] at `v = rhs(t, x, r, p)`, so that accelerations and constraint forces are those of the solved dynamics.\n\n{xrtp}"
-            ),
-        }
-    }
-}
-
-/// How `rhs` solves `M_full ẋ = F_full`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum RhsSolve {
-    /// A square-root-free Cholesky (`L D Lᵀ`) written into the program ([`crate::ir::ldlt`]),
-    /// by blocks when `M_full` is block diagonal: `M_full` symmetric positive definite.
-    #[default]
-    Ldlt,
-    /// `mass_matrix_full` and `forcing_full`, then an LU factorization with partial
-    /// (row) pivoting ([`crate::ir::lu`]): any nonsingular `M_full`, e.g. a constrained
-    /// model's, whose velocity-constraint rows make it unsymmetric.
-    Lu,
-    /// `forcing_full` and `mass_matrix`, then `L D Lᵀ` of `M` by a loop
-    /// ([`crate::ir::ldlt_kernel`]): `M_full = diag(I, M)` with a symmetric positive definite
-    /// `M` of at least [`LDLT_KERNEL_MIN_SPEEDS`] speeds, where the written-out
-    /// factorization would be most of the generated code.
-    LdltKernel,
-    /// No mass matrix: `u̇` by the articulated-body algorithm, expanded per body into
-    /// straight-line code ([`crate::mechanics::EquationsOfMotion::order_n`]): a kinematic
-    /// tree whose speeds are joint rates, unconstrained, with at least
-    /// [`ORDER_N_MIN_SPEEDS`] speeds.
-    OrderN,
-}
-
-/// From this many speeds on, `rhs` of a model with `M_full = diag(I, M)` factors `M` by the
-/// loop of [`RhsSolve::LdltKernel`] instead of writing the factorization out
-/// ([`RhsSolve::Ldlt`]). Measured on the seed (README, "The rhs solve"): `rhs` by the
-/// written-out form is 2× faster at 11 speeds, 6 % faster at 31, and 25 % slower at 51,
-/// where the loop also halves the crate's build time.
-pub const LDLT_KERNEL_MIN_SPEEDS: usize = 31;
-
-/// From this many speeds on, a model with an order-n `u̇` (a kinematic tree whose speeds
-/// are joint rates) gets the order-n `rhs` ([`RhsSolve::OrderN`]); below, the dense path.
-/// Measured on the seed (`benches/order_n/run.sh`, README "The rhs solve"): equal within
-/// noise at 6 speeds, order-n faster from 11 on (2× at 21, 7.7× at 51), so always.
-pub const ORDER_N_MIN_SPEEDS: usize = 1;
-
-/// From this many speeds on, `mass_matrix_full` and `forcing_full` call `mass_matrix` and
-/// `forcing` for the blocks that are those outputs node for node ([`FnKind::embeddable`]),
-/// instead of repeating their programs. At 100 links the repeats were a sixth of the
-/// crate's code and of its build time; below this size a model's crate builds in seconds
-/// either way, and a straight-line `M_full` saves the call and the copy.
-pub const EMBED_MIN_SPEEDS: usize = 31;
-
-impl RhsSolve {
-    /// The matrix a numeric solve factors (with `forcing_full` as the right-hand side, whose
-    /// last rows it solves for when the matrix is `mass_matrix`); `None` when the solve is
-    /// part of `rhs`'s own program.
-    pub fn matrix(self) -> Option<FnKind> {
-        match self {
-            RhsSolve::Ldlt | RhsSolve::OrderN => None,
-            RhsSolve::Lu => Some(FnKind::MassMatrixFull),
-            RhsSolve::LdltKernel => Some(FnKind::MassMatrix),
-        }
-    }
-
-    /// The name `pydy-gen stats` shows.
-    pub fn name(self) -> &'static str {
-        match self {
-            RhsSolve::Ldlt => "dense, LDLT written out",
-            RhsSolve::Lu => "dense, LU with partial pivoting",
-            RhsSolve::LdltKernel => "dense, LDLT loop",
-            RhsSolve::OrderN => "order-n (articulated-body algorithm)",
-        }
-    }
-
-    /// The sentence the `rhs` doc adds.
-    pub fn doc(self) -> &'static str {
-        match self {
-            RhsSolve::Ldlt => {
-                "The solve is a square-root-free Cholesky (`L D Lᵀ`) factorization written out in the code (no allocation, no loops); `M_full` must be positive definite (positive masses and lengths)."
-            }
-            RhsSolve::Lu => {
-                "The solve is an LU factorization with partial pivoting (no allocation); a singular `M_full` (a zero pivot column) gives NaN in every entry instead of dividing by zero."
-            }
-            RhsSolve::OrderN => {
-                "The system is a kinematic tree whose speeds are joint rates: `u̇` is computed in `O(n)` by the articulated-body algorithm (Featherstone 2008, ch. 7) on Kane's per-body quantities, unrolled into straight-line code (no mass matrix, no allocation, no loops); it equals `M⁻¹ f`."
-            }
-            RhsSolve::LdltKernel => {
-                "`M_full = diag(I, M)`: the first `NQ` entries are those of `forcing_full`, the last `NU` solve `M u̇ = f` by a square-root-free Cholesky (`L D Lᵀ`) loop over `mass_matrix` (no allocation); a pivot that is not positive (an `M` that is not positive definite) gives NaN in every entry."
-            }
-        }
     }
 }
