@@ -139,11 +139,17 @@ impl Model {
     /// When every set rate is its orientation's, the two-point theorem may write `ω × r` in
     /// `ω`'s frames or in `r`'s (SymPy's): the same vectors, so the same equations. Both are
     /// derived and the one whose `M_full` and `F_full` cost fewer operations
-    /// (optimized as one program, what `pydy-gen stats` reports as "joint") is kept: inertial-frame sums suit absolute angles (the seed),
-    /// link frames relative ones (the double pendulum).
+    /// (optimized as one program, what `pydy-gen stats` reports as "joint") is kept:
+    /// inertial-frame sums suit absolute angles (the seed), link frames relative ones (the
+    /// double pendulum). Above [`FRAME_CHOICE_MAX_SPEEDS`] speeds only `ω`'s frames are
+    /// derived: the second derivation and the two optimizations would cost more than the
+    /// choice saves (at 61 speeds they made the seed's derivation 2.8× slower).
     pub fn derive(&self, ctx: &mut Context) -> Result<EquationsOfMotion, MechanicsError> {
         if !self.rates_consistent {
             return self.derive_in(ctx, false);
+        }
+        if self.nu() > FRAME_CHOICE_MAX_SPEEDS {
+            return self.derive_in(ctx, true);
         }
         let in_w = self.derive_in(ctx, true)?;
         let in_r = self.derive_in(ctx, false)?;
@@ -333,6 +339,11 @@ impl Model {
         }
     }
 }
+/// Most speeds for which [`Model::derive`] derives both frame choices of the two-point
+/// theorem and keeps the cheaper (every shipped model with a choice but the seeds above
+/// 15 links, whose choice, `ω`'s frames, is known from the smaller ones).
+pub const FRAME_CHOICE_MAX_SPEEDS: usize = 16;
+
 /// Operations of `M_full` and `F_full` optimized as one IR program (the joint count of
 /// `pydy-gen stats`); `usize::MAX` when they cannot be lowered.
 fn joint_ops(ctx: &Context, e: &EquationsOfMotion) -> usize {

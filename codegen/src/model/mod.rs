@@ -78,7 +78,7 @@ pub use crate::ident::{
     MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier, name_problem,
 };
 pub use ang_vel::ModelWarning;
-pub use api::Model;
+pub use api::{FRAME_CHOICE_MAX_SPEEDS, Model};
 pub use drive::InputLaw;
 pub use error::{
     ModelError, ModelErrorKind, is_dangerous_char, line_column, one_line, quote, sanitize,
