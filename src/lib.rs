@@ -65,7 +65,7 @@ pub struct Bundled {
     pub name: &'static str,
     /// Its [`Model::structure_key`](pydy_codegen::model::Model::structure_key).
     pub structure: &'static str,
-    /// A new instance behind the runtime's [`System`](pydy_runtime::System) trait.
+    /// A new instance behind the runtime's [`System`] trait.
     pub new: fn() -> Box<dyn pydy_runtime::System + Send>,
 }
 

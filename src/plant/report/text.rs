@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 /// Significant digits of a printed number.
 const DIGITS: usize = 6;
 
-/// `v` with [`DIGITS`] significant digits, trailing zeros dropped: `0` for zero (and `−0`),
+/// `v` with six significant digits (`DIGITS`), trailing zeros dropped: `0` for zero (and `−0`),
 /// fixed notation from `1e-4` to below `1e6`, else `m e k` (`1.5e-7`, `-2e8`). Never
 /// `-0.000000` or `0.000000e0`.
 pub fn num(v: f64) -> String {
