@@ -72,7 +72,7 @@ pub fn mass_matrix(q: &[f64; NQ], p: &[f64; NP]) -> [[f64; NU]; NU] {
     let w11 = -(w3 * (p2 * w7));
     let (w14, w15) = libm::sincos(q2);
     let w18 = -(w14 * (p5 * p4));
-    let w26 = p5 * (p2 * (p4 * (w7 * w14 + w8 * w15)));
+    let w26 = (w8 * w15 + w7 * w14) * (p5 * (p2 * p4));
     [[p1 + w3, w11, w18], [w11, w3 * (p2 * p2), w26], [w18, w26, p5 * (p4 * p4)]]
 }
 /// The forcing vector `f(q, u, r, t)` of `cart_pendulum_2` (length `NU`), from `M u̇ = f`.
@@ -97,17 +97,16 @@ pub fn forcing(
     let &[_, u1, u2, ..] = u;
     let &[r0, ..] = r;
     let &[p0, _, p2, p3, p4, p5, ..] = p;
-    let (w5, w6) = libm::sincos(q1);
-    let w8 = p2 * (u1 * u1);
-    let w9 = w6 * w8;
-    let (w15, w16) = libm::sincos(q2);
-    let w18 = p4 * (u2 * u2);
-    let w21 = p5 * (w9 + w16 * w18);
-    let w28 = w5 * w8 + w15 * w18;
+    let (w4, w5) = libm::sincos(q1);
+    let w8 = p3 + p5;
+    let w10 = p2 * (u1 * u1);
+    let (w16, w17) = libm::sincos(q2);
+    let w20 = u2 * u2 * (p5 * p4);
+    let w27 = w5 * w16 - w4 * w17;
     [
-        w21 + (r0 + p3 * w9),
-        p2 * (w6 * (p5 * w28 - p0 * (p3 + p5)) - w5 * w21),
-        p4 * (p5 * (w16 * (w28 - p0)) - w15 * w21),
+        w17 * w20 + (r0 + w8 * (w5 * w10)),
+        p2 * (w20 * w27 - w8 * (w5 * p0)),
+        -(p5 * (p4 * (w17 * p0 + w10 * w27))),
     ]
 }
 /// The full mass matrix `M_full(x)` of `cart_pendulum_2` (`NX × NX`, row-major) over the state `x = [q; u]`, from `M_full ẋ = F_full`.
@@ -129,7 +128,7 @@ pub fn mass_matrix_full(x: &[f64; NX], p: &[f64; NP]) -> [[f64; NX]; NX] {
     let w13 = -(w5 * (p2 * w9));
     let (w16, w17) = libm::sincos(x2);
     let w20 = -(w16 * (p5 * p4));
-    let w28 = p5 * (p2 * (p4 * (w9 * w16 + w10 * w17)));
+    let w28 = (w10 * w17 + w9 * w16) * (p5 * (p2 * p4));
     [
         [1f64, 0f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 1f64, 0f64, 0f64, 0f64, 0f64],
@@ -154,20 +153,19 @@ pub fn forcing_full(x: &[f64; NX], r: &[f64; NR], _t: f64, p: &[f64; NP]) -> [f6
     let &[_, x1, x2, x3, x4, x5, ..] = x;
     let &[r0, ..] = r;
     let &[p0, _, p2, p3, p4, p5, ..] = p;
-    let (w7, w8) = libm::sincos(x1);
-    let w10 = p2 * (x4 * x4);
-    let w11 = w8 * w10;
-    let (w16, w17) = libm::sincos(x2);
-    let w19 = p4 * (x5 * x5);
-    let w22 = p5 * (w11 + w17 * w19);
-    let w29 = w7 * w10 + w16 * w19;
+    let (w6, w7) = libm::sincos(x1);
+    let w10 = p3 + p5;
+    let w12 = p2 * (x4 * x4);
+    let (w17, w18) = libm::sincos(x2);
+    let w21 = x5 * x5 * (p5 * p4);
+    let w28 = w7 * w17 - w6 * w18;
     [
         x3,
         x4,
         x5,
-        w22 + (r0 + p3 * w11),
-        p2 * (w8 * (p5 * w29 - p0 * (p3 + p5)) - w7 * w22),
-        p4 * (p5 * (w17 * (w29 - p0)) - w16 * w22),
+        w18 * w21 + (r0 + w10 * (w7 * w12)),
+        p2 * (w21 * w28 - w10 * (w7 * p0)),
+        -(p5 * (p4 * (w18 * p0 + w12 * w28))),
     ]
 }
 /// The Jacobian `∂F_full/∂x` of `cart_pendulum_2` (`NX × NX`, row-major: `out[i][j] = ∂F_full[i]/∂x[j]`), by symbolic differentiation.
@@ -189,47 +187,44 @@ pub fn forcing_full_jacobian_x(
 ) -> [[f64; NX]; NX] {
     let &[_, x1, x2, _, x4, x5, ..] = x;
     let &[p0, _, p2, p3, p4, p5, ..] = p;
-    let (w5, w6) = libm::sincos(x1);
-    let w8 = p2 * (x4 * x4);
-    let w9 = w6 * w8;
-    let (w14, w15) = libm::sincos(x2);
-    let w17 = p4 * (x5 * x5);
-    let w18 = w15 * w17;
-    let w21 = p5 * (w9 + w18);
-    let w24 = w5 * w8;
-    let w25 = w14 * w17;
-    let w26 = w24 + w25;
-    let w32 = p5 * w24;
-    let w49 = p5 * w25;
-    let w65 = x4 * p2;
-    let w66 = w6 * w65;
-    let w71 = 2f64 * (p5 * w66);
-    let w73 = w5 * w65;
-    let w87 = x5 * p4;
-    let w90 = 2f64 * (p5 * (w15 * w87));
-    let w91 = w14 * w87;
+    let (w4, w5) = libm::sincos(x1);
+    let w8 = p3 + p5;
+    let (w12, w13) = libm::sincos(x2);
+    let w18 = w5 * w12 - w4 * w13;
+    let w20 = p2 * (x4 * x4);
+    let w26 = w5 * w13 + w4 * w12;
+    let w31 = p4 * (p5 * (x5 * x5));
+    let w32 = w26 * w31;
+    let w35 = w20 * w26;
+    let w46 = x4 * p2;
+    let w57 = p4 * (x5 * p5);
     [
         [0f64, 0f64, 0f64, 1f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 1f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 0f64, 1f64],
-        [0f64, -(p3 * w24 + w32), -w49, 0f64, p3 * (w66 * 2f64) + w71, w90],
         [
             0f64,
-            p2
-                * (w6 * (w9 * p5) - w5 * (p5 * w26 - p0 * (p3 + p5))
-                    + (w5 * w32 - w6 * w21)),
-            p2 * (w6 * (p5 * w18) + w5 * w49),
+            -(w4 * (w8 * w20)),
+            -(w12 * w31),
             0f64,
-            -(p2 * (w5 * w71 - 2f64 * (w6 * (p5 * w73)))),
-            -(p2 * (w5 * w90 - 2f64 * (w6 * (p5 * w91)))),
+            w8 * (w5 * w46) * 2f64,
+            2f64 * (w13 * w57),
         ],
         [
             0f64,
-            p4 * (p5 * (w9 * w15) + w14 * w32),
-            p4 * (p5 * (w15 * w18 - w14 * (w26 - p0)) + (w14 * w49 - w15 * w21)),
+            p2 * (w4 * (w8 * p0) - w32),
+            p2 * w32,
             0f64,
-            p4 * (p5 * (2f64 * (w15 * w73)) - w14 * w71),
-            p4 * (p5 * (2f64 * (w15 * w91)) - w14 * w90),
+            0f64,
+            2f64 * (p2 * (w18 * w57)),
+        ],
+        [
+            0f64,
+            p5 * (p4 * w35),
+            -(p5 * (p4 * (w35 - w12 * p0))),
+            0f64,
+            -(p5 * (2f64 * (p4 * (w18 * w46)))),
+            0f64,
         ],
     ]
 }
@@ -274,16 +269,17 @@ pub fn mass_matrix_full_times_jacobian_x(
     let w2 = p3 + p5;
     let (w7, w8) = libm::sincos(x1);
     let (w12, w13) = libm::sincos(x2);
-    let w24 = p5 * (p2 * (p4 * (w8 * w12 - w7 * w13)));
-    let w25 = v5 * w24;
-    let w30 = v4 * w24;
+    let w21 = w8 * w12 - w7 * w13;
+    let w24 = v5 * (p5 * p4);
+    let w25 = w21 * w24;
+    let w30 = w21 * (p2 * v4);
     [
         [0f64, 0f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 0f64, 0f64],
-        [0f64, -(w8 * (v4 * (w2 * p2))), -(w13 * (v5 * (p5 * p4))), 0f64, 0f64, 0f64],
-        [0f64, w25 - w8 * (p2 * (w2 * v3)), -w25, 0f64, 0f64, 0f64],
-        [0f64, w30, -(w30 + w13 * (p4 * (p5 * v3))), 0f64, 0f64, 0f64],
+        [0f64, -(w8 * (v4 * (w2 * p2))), -(w13 * w24), 0f64, 0f64, 0f64],
+        [0f64, p2 * (w25 - w2 * (v3 * w8)), -(p2 * w25), 0f64, 0f64, 0f64],
+        [0f64, p5 * (p4 * w30), -(p5 * (p4 * (w30 + v3 * w13))), 0f64, 0f64, 0f64],
     ]
 }
 /// The state derivative `ẋ` of `cart_pendulum_2` (length `NX`): solves `M_full(x) ẋ = F_full(x, r, t)`.
@@ -360,14 +356,17 @@ pub fn total_energy(x: &[f64; NX], p: &[f64; NP]) -> f64 {
     let &[p0, p1, p2, p3, p4, p5, ..] = p;
     let (w4, w5) = libm::sincos(x1);
     let (w11, w12) = libm::sincos(x2);
-    let w22 = p2 * x4;
-    let w24 = x3 - w4 * w22;
-    let w33 = p4 * x5;
-    let w35 = w24 - w11 * w33;
-    let w39 = w5 * w22 + w12 * w33;
-    p3 * (w4 * (p0 * p2) + (w24 * w24 + w5 * w5 * (p2 * p2 * (x4 * x4))) * 0.5f64)
-        + (p5 * (p0 * (p2 * w4 + p4 * w11) + (w35 * w35 + w39 * w39) * 0.5f64)
-            + p1 * (x3 * x3) * 0.5f64)
+    let w19 = x3 * x3;
+    let w23 = p2 * x4;
+    let w29 = w19 + p2 * (x4 * (w23 - w4 * x3 * 2f64));
+    p3 * (w4 * (p0 * p2) + w29 * 0.5f64)
+        + (p5
+            * (p0 * (p2 * w4 + p4 * w11)
+                + (w29
+                    + p4
+                        * (x5
+                            * (p4 * x5 + 2f64 * (w23 * (w5 * w12 + w4 * w11))
+                                - 2f64 * (w11 * x3)))) * 0.5f64) + p1 * w19 * 0.5f64)
 }
 /// The positions of the drawn points of `cart_pendulum_2` (`NVP × 3`: row k is point [`VISUAL_POINTS`]`[k]`, its x, y, z in the inertial frame).
 ///
@@ -410,16 +409,17 @@ pub fn outputs_at(
     let &[_, x1, x2, x3, x4, x5, ..] = x;
     let &[p0, p1, p2, p3, p4, p5, ..] = p;
     let (w8, w9) = libm::sincos(x1);
-    let w10 = p2 * x4;
-    let w12 = x3 - w8 * w10;
+    let w13 = p2 * x4;
+    let w19 = p2 * p2 * (x4 * x4) + x3 * (x3 - w8 * w13 * 2f64);
     let (w25, w26) = libm::sincos(x2);
-    let w27 = p4 * x5;
-    let w29 = w12 - w25 * w27;
-    let w33 = w9 * w10 + w26 * w27;
     [
-        p1 * (x3 * x3) * 0.5f64
-            + p3 * (w12 * w12 + w9 * w9 * (p2 * p2 * (x4 * x4))) * 0.5f64
-            + p5 * (w29 * w29 + w33 * w33) * 0.5f64,
+        p1 * (x3 * x3) * 0.5f64 + p3 * w19 * 0.5f64
+            + p5
+                * (w19
+                    + p4
+                        * (x5
+                            * (p4 * x5 + 2f64 * (w13 * (w9 * w26 + w8 * w25))
+                                - 2f64 * (x3 * w25)))) * 0.5f64,
         p3 * (w8 * (p2 * p0)) + p5 * (p0 * (p2 * w8 + p4 * w25)),
     ]
 }
