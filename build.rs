@@ -30,7 +30,7 @@ fn main() {
         })
         .unwrap_or_default();
     files.sort();
-    let model_files = pydy_codegen::build::MODEL_FILES_SUPPORTED;
+    let model_files = pydy_codegen::MODEL_FILES_SUPPORTED;
     let mut bundled: Vec<Model> = Vec::new();
     if model_files {
         for f in &files {

@@ -15,7 +15,7 @@
 //! `∂r/∂x` is exact (the law's Jacobian program, minus `K`), so Radau IIA keeps its analytic
 //! closed-loop Jacobian. No allocation per call once the scratch buffers have grown.
 
-use pydy_codegen::ir::interp::{Args, interpret_into};
+use pydy_codegen::ir::{Args, interpret_into};
 use pydy_codegen::model::InputLaw;
 use pydy_runtime::sim::{Controller, LinearFeedback};
 

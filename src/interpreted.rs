@@ -4,8 +4,8 @@
 //! code's up to nothing (same operations in the same order). Lengths are checked against
 //! the contract table ([`FnKind::args`], [`FnKind::shape`]).
 
-use pydy_codegen::compile::{CompiledModel, FnKind, Scratch};
-use pydy_codegen::contract::{Arg, Sizes};
+use pydy_codegen::{Arg, Sizes};
+use pydy_codegen::{CompiledModel, FnKind, Scratch};
 use pydy_runtime::System;
 use std::cell::RefCell;
 

@@ -36,8 +36,8 @@ pub mod expr {
 /// Compiling the equations to IR and writing them as crates: what `pydy-gen -o DIR`,
 /// `eval` and `stats` run.
 pub mod generate {
-    pub use pydy_codegen::crate_writer::MARKER;
-    pub use pydy_codegen::subset::parse_functions;
+    pub use pydy_codegen::MARKER;
+    pub use pydy_codegen::parse_functions;
     pub use pydy_codegen::{
         CodegenError, CompiledModel, CrateOptions, FnKind, PythonOptions, RhsChoice, compile,
         compile_only, compile_only_choosing, compile_subset_choosing, write_crate,

@@ -17,9 +17,9 @@
 mod common;
 
 use pydy::InterpretedModel;
-use pydy::codegen::compile::{FnKind, compile_only};
 use pydy::codegen::expr::Context;
 use pydy::codegen::systems::{cart_pendulum, seed_parameters};
+use pydy::codegen::{FnKind, compile_only};
 use serde_json::json;
 use std::path::Path;
 use std::process::Command;

@@ -24,7 +24,7 @@ mod common;
 
 use common::{Scratch, run, run_in, skip_or_fail_under_ci};
 use pydy::codegen::CompiledModel;
-use pydy::codegen::contract::FnKind;
+use pydy::codegen::FnKind;
 use pydy::codegen::expr::Context;
 use pydy::codegen::model::Model;
 use pydy::runtime::System;

@@ -1,3 +1,6 @@
+//! Prints the seed's `M` and `f` (the n-link cart pendulum, n from the first argument,
+//! default 2) as text, one entry a line: `cargo run -p pydy-codegen --example dump -- 3`.
+
 use pydy_codegen::expr::Context;
 fn main() {
     let n: usize = std::env::args()

@@ -89,7 +89,8 @@ pub const RUST_KEYWORDS: &[&str] = &[
 
 /// Names a generated crate or module must not take: a crate or module of that name would
 /// shadow a standard crate (or `build`, the build script's name).
-pub const RESERVED_CRATES: &[&str] = &["std", "core", "alloc", "proc_macro", "test", "build"];
+pub(crate) const RESERVED_CRATES: &[&str] =
+    &["std", "core", "alloc", "proc_macro", "test", "build"];
 
 /// Why `name` is not an acceptable name of a model's parameter, coordinate, speed, input,
 /// frame, point, body or expression (`None` if it is). Keywords are accepted.
@@ -161,7 +162,7 @@ pub fn is_valid_identifier(name: &str) -> bool {
 
 /// Is `s` a plain, non-keyword ASCII Rust identifier (any length, standard crate names
 /// included: the emitter's test for the identifiers it makes, such as type names)?
-pub fn is_identifier(s: &str) -> bool {
+pub(crate) fn is_identifier(s: &str) -> bool {
     let mut chars = s.chars();
     let Some(first) = chars.next() else {
         return false;
@@ -174,7 +175,7 @@ pub fn is_identifier(s: &str) -> bool {
 
 /// Check the name of a parameter, coordinate, speed or input (a string in generated code;
 /// a Rust keyword is fine).
-pub fn check_name(what: &'static str, s: &str) -> Result<(), CodegenError> {
+pub(crate) fn check_name(what: &'static str, s: &str) -> Result<(), CodegenError> {
     match name_problem(s) {
         None => Ok(()),
         Some(_) => Err(CodegenError::InvalidIdentifier {

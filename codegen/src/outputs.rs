@@ -293,7 +293,7 @@ fn order_n_rhs(ctx: &Context, eom: &EquationsOfMotion) -> Option<Matrix> {
 }
 
 /// The energies' output names: appended to the model's outputs when the energy is known.
-pub const ENERGY_OUTPUTS: [&str; 2] = ["kinetic_energy", "potential_energy"];
+pub(crate) const ENERGY_OUTPUTS: [&str; 2] = ["kinetic_energy", "potential_energy"];
 
 /// The outputs of `outputs_at`: the model's, with `u̇ᵢ → v[nq + i]` (`v` the symbols of
 /// `ẋ`), then [`ENERGY_OUTPUTS`] when the energy is known. A coordinate rate left in an

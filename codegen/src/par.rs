@@ -12,7 +12,7 @@ const STACK_BYTES: usize = 64 << 20;
 
 /// The number of worker threads: `PYDY_THREADS` if set (at least 1), otherwise the
 /// available parallelism.
-pub fn threads() -> usize {
+pub(crate) fn threads() -> usize {
     std::env::var("PYDY_THREADS")
         .ok()
         .and_then(|s| s.trim().parse::<usize>().ok())
@@ -22,7 +22,7 @@ pub fn threads() -> usize {
 
 /// `job(i)` for every `i < n`, started in the order of increasing `rank(i)` (the expensive
 /// jobs first, so that the last one to finish is short); the results in order of `i`.
-pub fn map_ranked<T: Send, K: Ord>(
+pub(crate) fn map_ranked<T: Send, K: Ord>(
     n: usize,
     rank: impl Fn(usize) -> K,
     job: impl Fn(usize) -> T + Sync,
@@ -41,7 +41,7 @@ pub fn map_ranked<T: Send, K: Ord>(
 }
 
 /// `job(i)` for every `i < n`, on up to [`threads`] threads; the results in order of `i`.
-pub fn map<T: Send>(n: usize, job: impl Fn(usize) -> T + Sync) -> Vec<T> {
+pub(crate) fn map<T: Send>(n: usize, job: impl Fn(usize) -> T + Sync) -> Vec<T> {
     let workers = threads().min(n);
     if workers <= 1 {
         return (0..n).map(job).collect();

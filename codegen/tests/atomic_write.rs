@@ -1,5 +1,5 @@
 //! A simulated interruption of the atomic writers ([`pydy_codegen::fsutil::write_atomic`],
-//! [`pydy_codegen::write::write_if_changed`]): the temporary file is written but cannot be
+//! [`pydy_codegen::write_if_changed`]): the temporary file is written but cannot be
 //! renamed over the target (the target is a non-empty directory). The old content stays intact
 //! and no temporary file is left behind. Also: stale temporary files from an interrupted
 //! earlier run neither block a write nor get clobbered, and a failed write over an existing
@@ -38,7 +38,7 @@ fn rename_over_a_non_empty_directory_fails_cleanly() {
     eprintln!("fsutil::write_if_changed: {e}");
     assert_eq!(entries(tmp.path()), before);
 
-    let e = pydy_codegen::write::write_if_changed(&target, b"new content").unwrap_err();
+    let e = pydy_codegen::write_if_changed(&target, b"new content").unwrap_err();
     let shown = e.to_string();
     assert!(shown.contains("out.rs"), "{shown}");
     assert!(!shown.contains('\n'), "{shown}");
@@ -81,7 +81,7 @@ fn failed_write_into_a_missing_directory_keeps_nothing() {
     fs::write(&file, "keep").unwrap();
     // Parent is a regular file: ENOTDIR.
     assert!(write_atomic(file.join("x.rs"), b"x").is_err());
-    assert!(pydy_codegen::write::write_if_changed(&file.join("x.rs"), b"x").is_err());
+    assert!(pydy_codegen::write_if_changed(&file.join("x.rs"), b"x").is_err());
     assert_eq!(fs::read_to_string(&file).unwrap(), "keep");
     assert_eq!(entries(tmp.path()), vec!["afile".to_string()]);
 }

@@ -14,7 +14,7 @@
 
 mod support;
 
-use pydy_codegen::compile::RhsSolve;
+use pydy_codegen::RhsSolve;
 use pydy_codegen::expr::{Context, Matrix};
 use pydy_codegen::mechanics::{Constraints, EquationsOfMotion};
 use pydy_codegen::{CompiledModel, FnKind, compile};

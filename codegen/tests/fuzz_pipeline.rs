@@ -483,15 +483,12 @@ fn model_and_emitter_agree_on_names() {
     runner
         .run(&names, |name| {
             let model_ok = pydy_codegen::model::is_valid_identifier(&name);
-            let emit_ok = pydy_codegen::emit::ident::check_model_name(&name).is_ok();
+            let emit_ok = pydy_codegen::model::check_model_name(&name).is_ok();
             prop_assert_eq!(model_ok, emit_ok, "{:?}", name);
             Ok(())
         })
         .unwrap();
     for kw in pydy_codegen::model::RUST_KEYWORDS {
-        assert!(
-            pydy_codegen::emit::ident::check_model_name(kw).is_err(),
-            "{kw}"
-        );
+        assert!(pydy_codegen::model::check_model_name(kw).is_err(), "{kw}");
     }
 }

@@ -121,7 +121,7 @@ fn main() {{
     for (k, m) in [(0, &plain), (1, &chunked)] {
         // The eleven functions the client dumps, in its order (the cart pendulum has no
         // constraints and no drawn points): `rhs` and its Jacobians by the order-n path.
-        assert_eq!(m.rhs_solve, pydy_codegen::compile::RhsSolve::OrderN);
+        assert_eq!(m.rhs_solve, pydy_codegen::RhsSolve::OrderN);
         for (i, kind) in FnKind::ALL[..11].iter().enumerate() {
             let want = m.eval(*kind, &X, &R, 0.0, &p, &V).unwrap();
             let want = format!("{} {:?}", kind.name(), want);
@@ -322,29 +322,24 @@ fn build_from_model_files() {
     assert!(!out2.exists());
 }
 
-/// From [`LDLT_KERNEL_MIN_SPEEDS`](pydy_codegen::compile::LDLT_KERNEL_MIN_SPEEDS) speeds on
+/// From [`LDLT_KERNEL_MIN_SPEEDS`](pydy_codegen::LDLT_KERNEL_MIN_SPEEDS) speeds on
 /// (here the 30-link seed, 31 speeds), `rhs` factors the mass matrix by the numeric loop:
 /// the interpreted `rhs` solves `M u̇ = f` (residual relative 1e-12: `M` of the seed at this
 /// state has a condition number near 1e3, so rounding leaves ~1e-13), its first `NQ` entries
 /// are `forcing_full`'s, and the compiled crate (clippy-clean) gives the interpreter's
-/// numbers bit for bit. From [`EMBED_MIN_SPEEDS`](pydy_codegen::compile::EMBED_MIN_SPEEDS)
+/// numbers bit for bit. From [`EMBED_MIN_SPEEDS`](pydy_codegen::EMBED_MIN_SPEEDS)
 /// speeds on, `mass_matrix_full` and `forcing_full` call `mass_matrix` and `forcing` for
 /// their lower blocks: in both the interpreter and the crate they are still exactly the
 /// seed's `diag(I, M)` and `[u; f]` (its kinematics are `q̇ = u`), bit for bit alike.
 #[test]
 fn large_model_rhs_by_the_ldlt_loop_matches_the_interpreter() {
-    use pydy_codegen::compile::RhsSolve;
+    use pydy_codegen::RhsSolve;
     let n = 30;
     let mut ctx = Context::new();
     let mut eom = pydy_codegen::systems::cart_pendulum(&mut ctx, n).unwrap();
     eom.name = "cart_pendulum_30".to_string();
-    let m = pydy_codegen::compile::compile_only_with_rhs(
-        &mut ctx,
-        &eom,
-        &FnKind::ALL,
-        RhsSolve::LdltKernel,
-    )
-    .unwrap();
+    let m = pydy_codegen::compile_only_with_rhs(&mut ctx, &eom, &FnKind::ALL, RhsSolve::LdltKernel)
+        .unwrap();
     assert_eq!(m.rhs_solve, RhsSolve::LdltKernel);
     assert!(
         m.function(FnKind::Rhs).is_none(),

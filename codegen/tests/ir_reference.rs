@@ -10,10 +10,10 @@
 
 mod support;
 
+use pydy_codegen::derive_outputs;
 use pydy_codegen::expr::{Context, Evaluator};
 use pydy_codegen::ir::{Args, Program, interpret};
 use pydy_codegen::mechanics::EquationsOfMotion;
-use pydy_codegen::outputs::derive_outputs;
 use pydy_codegen::{FnKind, compile, compile_observed};
 use support::*;
 

@@ -14,11 +14,11 @@
 
 mod support;
 
-use pydy_codegen::compile::{RhsSolve, compile_only_with_rhs};
 use pydy_codegen::expr::Context;
 use pydy_codegen::mechanics::EquationsOfMotion;
 use pydy_codegen::model::Model;
 use pydy_codegen::{CompiledModel, FnKind};
+use pydy_codegen::{RhsSolve, compile_only_with_rhs};
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {

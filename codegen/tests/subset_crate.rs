@@ -7,10 +7,10 @@
 
 mod support;
 
-use pydy_codegen::compile::{FnKind, RhsChoice, compile_subset, compile_subset_choosing};
 use pydy_codegen::expr::Context;
-use pydy_codegen::subset::parse_functions;
+use pydy_codegen::parse_functions;
 use pydy_codegen::{Build, CodegenError, CompiledModel, CrateOptions, RuntimeImpl, write_crate};
+use pydy_codegen::{FnKind, RhsChoice, compile_subset, compile_subset_choosing};
 use std::process::Command;
 
 fn seed(n: usize, list: &str) -> Result<CompiledModel, CodegenError> {

@@ -5,8 +5,8 @@
 //! one IEEE operation on the same operands, so any difference (even one ulp) is a bug, and
 //! the check is exact. Programs with n-ary instructions are not scheduled and still run.
 
+use pydy_codegen::CompiledModel;
 use pydy_codegen::compile;
-use pydy_codegen::compile::CompiledModel;
 use pydy_codegen::expr::{Context, Matrix};
 use pydy_codegen::ir::{Args, Lowering, Signature, Tape, interpret_into};
 use pydy_codegen::model::Model;

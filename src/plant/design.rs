@@ -88,6 +88,6 @@ impl Design {
     pub fn to_rust(&self, name: &str) -> Result<String, pydy_codegen::CodegenError> {
         let d = &self.lqr;
         let r0: Vec<f64> = d.linear.r0.iter().copied().collect();
-        pydy_codegen::emit::gain_module(name, &d.gain_rows(), &d.x_eq, &r0)
+        pydy_codegen::gain_module(name, &d.gain_rows(), &d.x_eq, &r0)
     }
 }

@@ -33,7 +33,7 @@ pub use run::{CLOSED_LOOP_TOL, OPEN_LOOP_TOL, RK4_STEP, Run, RunOptions, Track};
 use crate::Bundled;
 use crate::analysis::{self, AnalysisError, Sweep};
 use crate::interpreted::InterpretedModel;
-use pydy_codegen::compile::CompiledModel;
+use pydy_codegen::CompiledModel;
 use pydy_codegen::expr::Context;
 use pydy_codegen::mechanics::EquationsOfMotion;
 use pydy_codegen::model::{Model, SweepSpec};

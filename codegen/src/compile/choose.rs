@@ -114,10 +114,10 @@ pub(super) fn without_block(ctx: &Context, o: &Outputs, host: FnKind) -> Matrix 
 /// the matrices a numeric `rhs` solve runs, and the blocks of the functions in `embeds`.
 pub(super) fn closure(kinds: &[FnKind], rhs_solve: RhsSolve, embeds: &[FnKind]) -> Vec<FnKind> {
     // A function evaluated at the rate `rhs` gives runs `rhs` and the other's program
-    // (the calls every model's code makes, [`crate::subset::calls`]).
+    // (the calls every model's code makes, [`crate::contract::subset::calls`]).
     let calls: Vec<FnKind> = kinds
         .iter()
-        .flat_map(|&k| crate::subset::calls(k))
+        .flat_map(|&k| crate::contract::subset::calls(k))
         .collect();
     let kinds: Vec<FnKind> = kinds.iter().copied().chain(calls).collect();
     let kinds = &kinds[..];

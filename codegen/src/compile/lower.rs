@@ -154,7 +154,7 @@ pub(super) fn lower_rhs(
             }
             lower.push(row);
         }
-        let y = ir::ldlt::solve(l.builder(), &lower, &f[lo..hi]);
+        let y = crate::solve::ldlt::solve(l.builder(), &lower, &f[lo..hi]);
         xdot.extend(y);
     }
     let out = Output {

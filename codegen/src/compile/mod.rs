@@ -2,7 +2,7 @@
 //!
 //! [`compile`] derives every contract output ([`crate::outputs`]), lowers each generated
 //! function's outputs into its own program ([`crate::ir::lower`]; `rhs` lowers `M` and
-//! `F_full` together and appends the `LDLᵀ` solve of [`crate::ir::ldlt`]) and runs the pass
+//! `F_full` together and appends the `LDLᵀ` solve of [`crate::solve::ldlt`]) and runs the pass
 //! pipeline ([`crate::ir::optimize`]). The Jacobians are taken on the optimized n-ary
 //! programs of `F_full` and `M_full v` ([`crate::ir::diff`]), which `forcing_full` and both
 //! Jacobians of `F_full` share. [`compile_only`] compiles just the functions a caller needs
@@ -26,8 +26,8 @@ use choose::*;
 use jobs::*;
 use lower::*;
 
-pub use crate::contract::{
-    Arg, EMBED_MIN_SPEEDS, FnKind, LDLT_KERNEL_MIN_SPEEDS, ORDER_N_MIN_SPEEDS, RhsSolve,
+pub(crate) use crate::contract::{
+    EMBED_MIN_SPEEDS, FnKind, LDLT_KERNEL_MIN_SPEEDS, ORDER_N_MIN_SPEEDS, RhsSolve,
 };
 use crate::contract::{Presence, Sizes};
 pub use model::{CompiledModel, Function, Scratch, Subset};
@@ -52,7 +52,7 @@ pub fn compile_only(
 }
 
 /// Compile the subset `kinds` of the contract for a crate or module that has only these
-/// functions ([`crate::subset`]): [`compile_only`], closed over the functions they call,
+/// functions ([`crate::contract::subset`]): [`compile_only`], closed over the functions they call,
 /// with [`CompiledModel::subset`] set, so that the emitter writes only the closed list
 /// ([`CompiledModel::has`]). A function asked for that the model does not have (drawn
 /// points without `[visual]`, constraints of an unconstrained model, an energy the
@@ -75,7 +75,7 @@ pub fn compile_subset_choosing(
     if kinds.is_empty() {
         return Err(CodegenError::Subset(format!(
             "the function list is empty; name one or more of: {}",
-            crate::subset::all_names()
+            crate::contract::subset::all_names()
         )));
     }
     let solve = match choice {

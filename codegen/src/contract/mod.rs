@@ -13,6 +13,7 @@ use crate::ir::Var;
 
 mod docs;
 mod solve;
+pub(crate) mod subset;
 
 pub use solve::{EMBED_MIN_SPEEDS, LDLT_KERNEL_MIN_SPEEDS, ORDER_N_MIN_SPEEDS, RhsSolve};
 

@@ -14,12 +14,12 @@ use crate::contract::FnKind;
 use crate::error::CodegenError;
 
 /// The contract function named `name` (its name in generated code).
-pub fn kind_named(name: &str) -> Option<FnKind> {
+pub(crate) fn kind_named(name: &str) -> Option<FnKind> {
     FnKind::ALL.into_iter().find(|k| k.name() == name)
 }
 
 /// Every function of the contract, comma-separated, for error messages.
-pub fn all_names() -> String {
+pub(crate) fn all_names() -> String {
     FnKind::ALL.map(FnKind::name).join(", ")
 }
 
@@ -32,7 +32,7 @@ pub fn parse_functions(list: &str) -> Result<Vec<FnKind>, CodegenError> {
 }
 
 /// [`parse_functions`] for names already split.
-pub fn functions_named<S: AsRef<str>>(names: &[S]) -> Result<Vec<FnKind>, CodegenError> {
+pub(crate) fn functions_named<S: AsRef<str>>(names: &[S]) -> Result<Vec<FnKind>, CodegenError> {
     if names.is_empty() || names.iter().all(|n| n.as_ref().trim().is_empty()) {
         return Err(CodegenError::Subset(format!(
             "the function list is empty; name one or more of: {}",
@@ -63,7 +63,7 @@ pub fn functions_named<S: AsRef<str>>(names: &[S]) -> Result<Vec<FnKind>, Codege
 /// model-dependent calls, the `rhs` solve's and embedded blocks', the compiler adds):
 /// a function evaluated at the rate `rhs` gives ([`FnKind::rates_from`]) calls that
 /// function and `rhs`.
-pub fn calls(kind: FnKind) -> Vec<FnKind> {
+pub(crate) fn calls(kind: FnKind) -> Vec<FnKind> {
     match kind.rates_from() {
         Some(inner) => vec![inner, FnKind::Rhs],
         None => Vec::new(),
@@ -72,7 +72,7 @@ pub fn calls(kind: FnKind) -> Vec<FnKind> {
 
 /// The doc sentence of a subset crate or module: the functions asked for, and those
 /// included because they call them (`closed` is the closed list, in contract order).
-pub fn describe(asked: &[FnKind], closed: &[FnKind]) -> String {
+pub(crate) fn describe(asked: &[FnKind], closed: &[FnKind]) -> String {
     let quote = |ks: &mut dyn Iterator<Item = &FnKind>| {
         ks.map(|k| format!("`{}`", k.name()))
             .collect::<Vec<_>>()

@@ -114,14 +114,14 @@ impl ExprWriter<'_> {
     }
 
     /// Forget the inputs read so far (a new function or part begins).
-    pub fn clear_reads(&mut self) {
+    pub(super) fn clear_reads(&mut self) {
         self.used_args.clear();
         self.reads.clear();
     }
 
     /// The statements that name the inputs read so far, one per array argument in the
     /// order of `kind.args()`: `let &[q0, _, q2, ..] = q;`.
-    pub fn input_lets(&self) -> Vec<Stmt> {
+    pub(super) fn input_lets(&self) -> Vec<Stmt> {
         let mut out = Vec::new();
         for &arg in self.kind.args() {
             let Some((_, read)) = self.reads.iter().find(|(a, _)| *a == arg) else {
@@ -140,7 +140,7 @@ impl ExprWriter<'_> {
 
     /// In a later part of a chunked function: the statement that takes the carried values
     /// under their own names, `let &[w3, w8] = c;` (`None` when nothing is carried in).
-    pub fn carry_let(&self) -> Option<Stmt> {
+    pub(super) fn carry_let(&self) -> Option<Stmt> {
         if self.carry_in.is_empty() {
             return None;
         }
@@ -150,12 +150,12 @@ impl ExprWriter<'_> {
     }
 
     /// The name of a `let` value.
-    pub fn name(v: Val) -> Ident {
+    pub(super) fn name(v: Val) -> Ident {
         ast::ident(&format!("w{v}"))
     }
 
     /// The expression for value `v` and its precedence.
-    pub fn expr(&mut self, v: Val) -> Result<(Expr, Prec), CodegenError> {
+    pub(super) fn expr(&mut self, v: Val) -> Result<(Expr, Prec), CodegenError> {
         if self.plan.is_let[v as usize] {
             debug_assert!(
                 self.plan.def_chunk[v as usize] == self.chunk
@@ -266,7 +266,7 @@ impl ExprWriter<'_> {
     }
 
     /// The `let` statement of value `v`.
-    pub fn let_stmt(&mut self, v: Val) -> Result<Stmt, CodegenError> {
+    pub(super) fn let_stmt(&mut self, v: Val) -> Result<Stmt, CodegenError> {
         let p = self.p;
         let inst = &p.insts[v as usize];
         let uses = &self.plan.uses;

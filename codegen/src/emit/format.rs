@@ -23,19 +23,19 @@ pub(super) fn syntax(e: syn::Error) -> CodegenError {
 
 impl Formatter {
     /// A formatter whose text starts with `header`.
-    pub fn new(header: String) -> Formatter {
+    pub(super) fn new(header: String) -> Formatter {
         Formatter { text: header }
     }
 
     /// Append items (and, first in a crate root, inner attributes) given as tokens.
-    pub fn tokens(&mut self, tokens: TokenStream) -> Result<(), CodegenError> {
+    pub(super) fn tokens(&mut self, tokens: TokenStream) -> Result<(), CodegenError> {
         let file: syn::File = syn::parse2(tokens).map_err(syntax)?;
         self.text.push_str(&prettyplease::unparse(&file));
         Ok(())
     }
 
     /// Append one item.
-    pub fn item(&mut self, item: Item) {
+    pub(super) fn item(&mut self, item: Item) {
         let file = syn::File {
             shebang: None,
             frontmatter: None,
@@ -46,12 +46,12 @@ impl Formatter {
     }
 
     /// Append text formatted elsewhere (by another formatter).
-    pub fn text(&mut self, text: &str) {
+    pub(super) fn text(&mut self, text: &str) {
         self.text.push_str(text);
     }
 
     /// The text so far.
-    pub fn finish(self) -> String {
+    pub(super) fn finish(self) -> String {
         self.text
     }
 }

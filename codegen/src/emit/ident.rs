@@ -3,7 +3,7 @@
 //! again as a last line), and the identifiers the emitter makes from the model's name (its
 //! type).
 
-pub use crate::ident::{check_model_name, check_name, is_identifier};
+pub(crate) use crate::ident::{check_model_name, is_identifier};
 
 /// Names a generated module defines in its own namespace (its constants) or relies on from
 /// the prelude (the runtime impl uses `Option`, `Some`, `Ok`, `Err`, `TryInto`, …): a model
@@ -74,7 +74,7 @@ const TAKEN_TYPE_NAMES: &[&str] = &[
 /// The name of the model's type: [`camel_case`] of the model name, or `Model` when that is
 /// not an identifier or would clash with a name the module defines or uses
 /// (`TAKEN_TYPE_NAMES`).
-pub fn type_name(model_name: &str) -> String {
+pub(crate) fn type_name(model_name: &str) -> String {
     match camel_case(model_name) {
         Some(t) if !TAKEN_TYPE_NAMES.contains(&t.as_str()) => t,
         _ => "Model".to_string(),
@@ -82,7 +82,7 @@ pub fn type_name(model_name: &str) -> String {
 }
 
 /// `cart_pendulum_5` → `CartPendulum5`, if that is an identifier.
-pub fn camel_case(s: &str) -> Option<String> {
+pub(crate) fn camel_case(s: &str) -> Option<String> {
     let mut out = String::new();
     for part in s.split('_').filter(|p| !p.is_empty()) {
         let mut cs = part.chars();

@@ -26,7 +26,7 @@ mod chunk;
 mod expr;
 mod format;
 mod gain;
-pub mod ident;
+pub(crate) mod ident;
 mod module;
 mod nonsmooth;
 mod plan;
@@ -96,7 +96,7 @@ pub fn emit(model: &CompiledModel, opts: &EmitOptions) -> Result<String, Codegen
 
 /// An index module: `pub mod <name> { include!(concat!(env!("OUT_DIR"), "/<name>.rs")); }`
 /// for each `(name, doc)`, formatted, with the generated-file header.
-pub fn index(models: &[(String, String)]) -> Result<String, CodegenError> {
+pub(crate) fn index(models: &[(String, String)]) -> Result<String, CodegenError> {
     let mut items = Vec::new();
     for (name, doc) in models {
         ident::check_model_name(name)?;

@@ -41,7 +41,7 @@ pub(super) struct Plan {
 
 impl Plan {
     /// Is the function split into parts?
-    pub fn chunked(&self) -> bool {
+    pub(super) fn chunked(&self) -> bool {
         self.chunks.len() > 1
     }
 }

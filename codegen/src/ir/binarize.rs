@@ -1,4 +1,5 @@
-//! Linearization: n-ary sums and products become binary instructions.
+//! Binarization: n-ary sums and products become binary instructions (the pass that `stats`
+//! lists as `linearize`).
 //!
 //! `c₀ + Σ cᵢtᵢ` becomes a left-to-right chain of additions of `cᵢ·tᵢ` (a term with
 //! coefficient 1 is added as it is), positive coefficients first so the chain starts with a
@@ -24,7 +25,7 @@ fn chain_mul(b: &mut Builder, vals: &[Val]) -> Option<Val> {
 }
 
 /// Expand one instruction (operands already mapped).
-pub fn expand(b: &mut Builder, inst: Inst) -> Val {
+pub(crate) fn binarize(b: &mut Builder, inst: Inst) -> Val {
     match inst {
         Inst::Sum { constant, terms } => {
             let mut ordered: Vec<_> = terms.iter().filter(|t| t.1.0 > 0.0).collect();
@@ -78,6 +79,6 @@ pub fn expand(b: &mut Builder, inst: Inst) -> Val {
 }
 
 /// Run the pass.
-pub fn run(p: &Program) -> Program {
-    rebuild(p, expand)
+pub(crate) fn run(p: &Program) -> Program {
+    rebuild(p, binarize)
 }

@@ -8,7 +8,7 @@
 use super::{Builder, Inst, Program, Val, rebuild};
 
 /// Canonicalize one instruction (operands already mapped).
-pub fn canonical(b: &mut Builder, inst: Inst) -> Val {
+pub(crate) fn canonical(b: &mut Builder, inst: Inst) -> Val {
     match inst {
         Inst::Add(x, y) if y < x => b.push(Inst::Add(y, x)),
         Inst::Mul(x, y) if y < x => b.push(Inst::Mul(y, x)),
@@ -17,6 +17,6 @@ pub fn canonical(b: &mut Builder, inst: Inst) -> Val {
 }
 
 /// Run the pass.
-pub fn run(p: &Program) -> Program {
+pub(crate) fn run(p: &Program) -> Program {
     rebuild(p, canonical)
 }

@@ -7,7 +7,7 @@
 use super::{Builder, Inst, Program, Val, remap_outputs};
 
 /// Which instructions the outputs depend on.
-pub fn live(p: &Program) -> Vec<bool> {
+pub(crate) fn live(p: &Program) -> Vec<bool> {
     let mut live = vec![false; p.insts.len()];
     for o in &p.outputs {
         for &v in &o.data {
@@ -30,7 +30,7 @@ pub fn live(p: &Program) -> Vec<bool> {
 }
 
 /// Remove dead instructions.
-pub fn run(p: &Program) -> Program {
+pub(crate) fn run(p: &Program) -> Program {
     let live = live(p);
     let mut b = Builder::with_capacity(p.insts.len());
     let mut map: Vec<Val> = vec![Val::MAX; p.insts.len()];

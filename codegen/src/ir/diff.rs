@@ -396,7 +396,7 @@ impl Deps {
 /// with respect to `wrt` (the columns), as a program with one output `name` of
 /// `entries × wrt.len()`. `p` is kept as the primal part; run [`super::optimize`] on the
 /// result.
-pub fn jacobian(p: &Program, wrt: &[Var], name: &str) -> Program {
+pub(crate) fn jacobian(p: &Program, wrt: &[Var], name: &str) -> Program {
     // The primal program, copied. A program built through a `Builder` has no duplicate
     // instructions, so the copy keeps every value number; any other is renumbered first.
     let mut b = Builder::with_capacity(p.insts.len());

@@ -194,7 +194,7 @@ fn factor(b: &mut Builder, constant: f64, mut terms: Vec<Term>, depth: usize) ->
 }
 
 /// Rewrite one instruction (operands already mapped).
-pub fn rewrite(b: &mut Builder, inst: Inst) -> Val {
+pub(crate) fn rewrite(b: &mut Builder, inst: Inst) -> Val {
     match inst {
         Inst::Sum { constant, terms } if terms.len() >= 2 => {
             let ts: Vec<Term> = terms.iter().map(|&(t, c)| term_of(b, t, c.0)).collect();
@@ -205,6 +205,6 @@ pub fn rewrite(b: &mut Builder, inst: Inst) -> Val {
 }
 
 /// Run the pass.
-pub fn run(p: &Program) -> Program {
+pub(crate) fn run(p: &Program) -> Program {
     rebuild(p, rewrite)
 }

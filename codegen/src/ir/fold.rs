@@ -12,7 +12,7 @@ use super::interp::{call, eval_binary};
 use super::{Builder, Inst, Program, Val, rebuild};
 
 /// Simplify one instruction (operands already mapped).
-pub fn simplify(b: &mut Builder, inst: Inst) -> Val {
+pub(crate) fn simplify(b: &mut Builder, inst: Inst) -> Val {
     let c = |b: &Builder, v: Val| b.as_const(v);
     match inst {
         Inst::Add(x, y) | Inst::Sub(x, y) | Inst::Mul(x, y) | Inst::Div(x, y)
@@ -71,6 +71,6 @@ pub fn simplify(b: &mut Builder, inst: Inst) -> Val {
 }
 
 /// Run the pass.
-pub fn run(p: &Program) -> Program {
+pub(crate) fn run(p: &Program) -> Program {
     rebuild(p, simplify)
 }

@@ -25,12 +25,12 @@ pub struct Args<'a> {
 }
 
 /// An elementary function, as the emitted code calls it.
-pub fn call(f: Func, x: f64) -> f64 {
+pub(crate) fn call(f: Func, x: f64) -> f64 {
     f.eval(x)
 }
 
 /// A binary instruction on two values.
-pub fn eval_binary(inst: &Inst, a: f64, b: f64) -> f64 {
+pub(crate) fn eval_binary(inst: &Inst, a: f64, b: f64) -> f64 {
     match inst {
         Inst::Add(..) => a + b,
         Inst::Sub(..) => a - b,

@@ -16,7 +16,7 @@
 //!    The Jacobians branch off here: [`diff`] differentiates the shared n-ary program
 //!    (forward mode, one sweep per input over the values that depend on it) and the
 //!    derivative program runs the whole pipeline again from step 2.
-//! 3. [`linearize`]: n-ary instructions become binary ones (`+ − × ÷`, `powi`).
+//! 3. [`binarize`]: n-ary instructions become binary ones (`+ − × ÷`, `powi`).
 //! 4. [`fold`]: constant folding and the identities `x·1`, `x·0`, `x+0`, `x·(−1) = −x`.
 //! 5. [`negation`]: negations pushed outward and folded into subtractions.
 //! 6. [`powers`]: small integer powers as multiplications.
@@ -31,35 +31,33 @@
 //! gets compiled. A [`Tape`] is a finished program scheduled for fast interpretation (the
 //! same values bit for bit), which `CompiledModel` evaluates with.
 
+pub(crate) mod binarize;
 mod builder;
-pub mod cse;
-pub mod dce;
-pub mod diff;
-pub mod factor;
-pub mod fold;
-pub mod interp;
-pub mod ldlt;
-pub mod ldlt_kernel;
-pub mod linearize;
-pub mod lower;
-pub mod lu;
-pub mod negation;
-pub mod partial_sums;
+pub(crate) mod cse;
+pub(crate) mod dce;
+pub(crate) mod diff;
+pub(crate) mod factor;
+pub(crate) mod fold;
+pub(crate) mod interp;
+pub(crate) mod lower;
+pub(crate) mod negation;
+pub(crate) mod partial_sums;
 #[cfg(test)]
 mod pass_tests;
-pub mod powers;
-pub mod repeated;
-pub mod sin_cos;
+pub(crate) mod powers;
+pub(crate) mod repeated;
+pub(crate) mod sin_cos;
 mod stats;
-pub mod tape;
-pub mod text;
+pub(crate) mod tape;
+pub(crate) mod text;
 pub mod verify;
 
-pub use builder::Builder;
+pub(crate) use builder::Builder;
 pub use interp::{Args, interpret, interpret_into};
 pub use lower::{Lowering, Signature};
 pub use stats::{OpCounts, PassStats};
 pub use tape::Tape;
+pub use text::{TextError, parse};
 pub use verify::{Stage, VerifyError};
 
 use crate::expr::hash::FxHashMap;
@@ -104,14 +102,14 @@ pub enum Inst {
     Input(Var),
     /// A finite constant.
     Const(F64),
-    /// `constant + Σ coeff·term` (before [`linearize`]).
+    /// `constant + Σ coeff·term` (before [`binarize`]).
     Sum {
         /// The constant part.
         constant: F64,
         /// `(term, coefficient)` pairs.
         terms: Vec<(Val, F64)>,
     },
-    /// `coeff · Π base^exp` (before [`linearize`]).
+    /// `coeff · Π base^exp` (before [`binarize`]).
     Prod {
         /// The numeric factor.
         coeff: F64,
@@ -264,7 +262,7 @@ impl Program {
 
 /// Rebuild `p` instruction by instruction: `rewrite(builder, inst_with_mapped_operands)`
 /// returns the new value of each old one. `SinCos`/`CosOf` pairs are copied as pairs.
-pub fn rebuild(p: &Program, mut rewrite: impl FnMut(&mut Builder, Inst) -> Val) -> Program {
+pub(crate) fn rebuild(p: &Program, mut rewrite: impl FnMut(&mut Builder, Inst) -> Val) -> Program {
     let mut b = Builder::with_capacity(p.insts.len());
     let mut map: Vec<Val> = Vec::with_capacity(p.insts.len());
     for inst in &p.insts {
@@ -314,7 +312,7 @@ pub(crate) fn remap_outputs(outputs: &[Output], map: &[Val]) -> Vec<Output> {
 }
 
 /// A pass: a program in, a rewritten program out.
-pub type Pass = fn(&Program) -> Program;
+pub(crate) type Pass = fn(&Program) -> Program;
 
 /// The n-ary stage: the passes that share structure before anything is made binary
 /// (what [`diff::jacobian`] differentiates).
@@ -326,7 +324,7 @@ const NARY: [(&str, Pass); 3] = [
 
 /// The binary stage, after the n-ary one.
 const BINARY: [(&str, Pass); 9] = [
-    ("linearize", linearize::run),
+    ("linearize", binarize::run),
     ("fold", fold::run),
     ("negation", negation::run),
     ("powers", powers::run),
@@ -360,7 +358,7 @@ fn run_passes(
 
 /// Run the n-ary stage on a lowered program (statistics start with `first`, the label of
 /// the program as given).
-pub fn optimize_nary(
+pub(crate) fn optimize_nary(
     p: Program,
     first: &'static str,
     observe: Observer<'_>,
@@ -376,7 +374,7 @@ pub fn optimize_nary(
 }
 
 /// Run the binary stage on a program from [`optimize_nary`], appending to its statistics.
-pub fn optimize_binary(
+pub(crate) fn optimize_binary(
     p: Program,
     mut stats: Vec<PassStats>,
     observe: Observer<'_>,

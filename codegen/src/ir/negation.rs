@@ -22,7 +22,7 @@ fn neg_const(b: &Builder, v: Val) -> Option<f64> {
 }
 
 /// Rewrite one instruction (operands already mapped).
-pub fn rewrite(b: &mut Builder, inst: Inst) -> Val {
+pub(crate) fn rewrite(b: &mut Builder, inst: Inst) -> Val {
     match inst {
         Inst::Neg(a) => {
             if let Some(x) = neg_of(b, a) {
@@ -98,6 +98,6 @@ pub fn rewrite(b: &mut Builder, inst: Inst) -> Val {
 }
 
 /// Run the pass.
-pub fn run(p: &Program) -> Program {
+pub(crate) fn run(p: &Program) -> Program {
     rebuild(p, rewrite)
 }

@@ -219,7 +219,7 @@ fn decompose(index: &Index, p: &Program, a: Val, inst: &Inst) -> (Vec<Val>, Vec<
 }
 
 /// Run the pass.
-pub fn run(p: &Program) -> Program {
+pub(crate) fn run(p: &Program) -> Program {
     let index = Index::build(p);
     let mut r = Rewriter {
         p,

@@ -110,7 +110,7 @@ fn factor_uses_the_pythagorean_identity() {
 #[test]
 fn linearize_makes_binary_chains() {
     check(
-        super::linearize::run,
+        super::binarize::run,
         "%0 = input q0\n%1 = input q1\n%2 = sum 1.5 2.0*%0 -1.0*%1\n\
          %3 = prod 3.0 %0^2 %1^-1\nout m 1x2: %2 %3\n",
         "%0 = input q0\n%1 = input q1\n%2 = const 2.0\n%3 = mul %2 %0\n%4 = const -1.0\n\

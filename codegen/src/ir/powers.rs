@@ -24,7 +24,7 @@ fn pow_mul(b: &mut Builder, x: Val, k: u32) -> Val {
 }
 
 /// Rewrite one instruction (operands already mapped).
-pub fn rewrite(b: &mut Builder, inst: Inst) -> Val {
+pub(crate) fn rewrite(b: &mut Builder, inst: Inst) -> Val {
     match inst {
         Inst::Powi(x, k) if (2..=8).contains(&k.unsigned_abs()) => {
             let p = pow_mul(b, x, k.unsigned_abs());
@@ -40,6 +40,6 @@ pub fn rewrite(b: &mut Builder, inst: Inst) -> Val {
 }
 
 /// Run the pass.
-pub fn run(p: &Program) -> Program {
+pub(crate) fn run(p: &Program) -> Program {
     rebuild(p, rewrite)
 }

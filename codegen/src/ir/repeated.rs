@@ -13,7 +13,7 @@ use super::{F64, Val};
 
 /// Does `items` name some operand twice? (Quadratic for the short lists of most
 /// instructions, sorted otherwise.)
-pub fn has_repeats<T>(items: &[(Val, T)]) -> bool {
+pub(crate) fn has_repeats<T>(items: &[(Val, T)]) -> bool {
     if items.len() <= 16 {
         return items
             .iter()
@@ -43,12 +43,12 @@ fn merge<T: Copy>(items: &mut Vec<(Val, T)>, add: impl Fn(T, T) -> T, zero: impl
 }
 
 /// `b^j · b^k = b^(j+k)`; a base whose exponents cancel is dropped.
-pub fn merge_factors(factors: &mut Vec<(Val, i32)>) {
+pub(crate) fn merge_factors(factors: &mut Vec<(Val, i32)>) {
     merge(factors, |a, b| a + b, |k| k == 0);
 }
 
 /// `a·t + b·t = (a + b)·t`; a term whose coefficients cancel is dropped.
-pub fn merge_terms(terms: &mut Vec<(Val, F64)>) {
+pub(crate) fn merge_terms(terms: &mut Vec<(Val, F64)>) {
     merge(terms, |a, b| F64(a.0 + b.0), |c| c.0 == 0.0);
 }
 

@@ -9,7 +9,7 @@ use crate::expr::Func;
 use crate::expr::hash::FxHashSet;
 
 /// Run the pass.
-pub fn run(p: &Program) -> Program {
+pub(crate) fn run(p: &Program) -> Program {
     let mut sins = FxHashSet::default();
     let mut coss = FxHashSet::default();
     for inst in &p.insts {

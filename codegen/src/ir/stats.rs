@@ -4,7 +4,7 @@
 //! every `×` a mul, every `÷` a div, every unary `−` a neg, every elementary function
 //! (`sin`, `cos`, `powi`, …) a call; a `sin_cos` pair counts as **two** calls (the sine and
 //! the cosine), so that pairing never looks cheaper than it is in these counts. Inputs and
-//! constants are free. Before [`super::linearize`], n-ary sums and products are counted as the
+//! constants are free. Before [`super::binarize`], n-ary sums and products are counted as the
 //! binary operations a naive expansion would need.
 //!
 //! The SymPy figure beside ours (`tests/data/sympy_cse_ops.json`, `pydy-gen stats`) is

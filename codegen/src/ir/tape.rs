@@ -13,7 +13,7 @@
 //! same IEEE operation on the same operands (`a + b`, `a.powi(k)`, `a.sin_cos()`, …) as the
 //! emitted code computes it, so the results are bit for bit those of
 //! [`interpret_into`] and of the generated code. Programs still holding
-//! n-ary [`Inst::Sum`]/[`Inst::Prod`] (before [`linearize`](super::linearize)) are not
+//! n-ary [`Inst::Sum`]/[`Inst::Prod`] (before [`binarize`](super::binarize)) are not
 //! scheduled: [`Tape::run_into`] hands them to [`interpret_into`].
 
 use super::interp::{Args, call, input, interpret_into};

@@ -5,7 +5,7 @@
 //!   `SinCos` is followed by its `CosOf`.
 //! * Constants are finite (the IR never holds NaN or ±∞).
 //! * Outputs have `rows · cols` entries, each a defined value.
-//! * Stage: after [`super::linearize`] (the binary stage) no n-ary `Sum`/`Prod` is left.
+//! * Stage: after [`super::binarize`] (the binary stage) no n-ary `Sum`/`Prod` is left.
 //! * An n-ary `Sum`/`Prod` names each operand once ([`super::repeated`]: `factor` and
 //!   `partial_sums` rely on it).
 //!
@@ -25,7 +25,7 @@ use thiserror::Error;
 pub enum Stage {
     /// Lowered or n-ary (`Sum` and `Prod` allowed).
     Nary,
-    /// After [`super::linearize`]: binary instructions only.
+    /// After [`super::binarize`]: binary instructions only.
     Binary,
 }
 

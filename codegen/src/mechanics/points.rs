@@ -167,9 +167,9 @@ impl World {
         let w = self.ang_vel(ctx, fixed, out)?;
         let al = self.ang_acc(ctx, fixed, out)?;
         let r = self.pos_from(ctx, p, other)?;
-        let t1 = self.cross(ctx, &al, &r)?;
-        let wr = self.cross(ctx, &w, &r)?;
-        let t2 = self.cross(ctx, &w, &wr)?;
+        let t1 = self.cross_in_frames_of_a(ctx, &al, &r)?;
+        let wr = self.cross_in_frames_of_a(ctx, &w, &r)?;
+        let t2 = self.cross_in_frames_of_a(ctx, &w, &wr)?;
         let a = ao.add(ctx, &t1).add(ctx, &t2);
         self.set_acc(p, out, a.clone());
         Ok(a)

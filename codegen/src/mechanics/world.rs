@@ -351,8 +351,21 @@ impl World {
         Ok(a.scale(ctx, inv))
     }
 
-    /// `a × b`, with each result component in the frame of the component of `a`.
+    /// `a × b` as SymPy's `Vector.cross` writes it: each result component in the frame of
+    /// `b`'s component (`cross_in(.., true)`).
     pub fn cross(
+        &mut self,
+        ctx: &mut Context,
+        a: &Vector,
+        b: &Vector,
+    ) -> Result<Vector, MechanicsError> {
+        self.cross_in(ctx, a, b, true)
+    }
+
+    /// `a × b` with each result component in the frame of `a`'s component
+    /// (`cross_in(.., false)`; not SymPy's choice, see [`World::cross`]): the two-point
+    /// acceleration theorem's `α × r` and `ω × (ω × r)` ([`World::a2pt_theory`]).
+    pub fn cross_in_frames_of_a(
         &mut self,
         ctx: &mut Context,
         a: &Vector,

@@ -31,8 +31,9 @@ pub enum ModelWarning {
     AngVelNotOrientationRate {
         /// The file name as given.
         path: String,
-        /// 1-based line and column of the `ang_vel` string.
+        /// 1-based line of the `ang_vel` string.
         line: usize,
+        /// 1-based column of the `ang_vel` string.
         column: usize,
         /// The frame's index in `[[frames]]`.
         index: usize,

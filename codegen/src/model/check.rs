@@ -1,5 +1,5 @@
 //! The rules of a model's form (`docs/model-format.md`), on what [`super::lower::build`] built
-//! (masses are checked with the other value rules, in [`super::values`]): one kinematic equation per
+//! (masses are checked with the other value rules, in [`super::param_values`]): one kinematic equation per
 //! coordinate, each linear in the rates `q'` (`∂²eᵢ/∂q'ⱼ∂q'ₖ = 0`) and solvable for them
 //! (`det k_q̇ ≠ 0` at random states); configuration constraints one per dependent coordinate,
 //! velocity-level ones (their derivatives, then the velocity constraints) one per dependent

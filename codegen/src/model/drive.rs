@@ -14,9 +14,9 @@
 use super::api::Model;
 use super::error::{ModelError, ModelErrorKind, quote};
 use super::lower::{Built, build, eval_str};
+use super::meaning::{Allow, Scope, Val};
 use super::schema::{Doc, NumOrExpr};
 use super::source::Src;
-use super::value::{Allow, Scope, Val};
 use crate::expr::{Context, ExprId, Node};
 use crate::ir::{self, Lowering, Output, Program, Signature, Var};
 use toml::Spanned;
@@ -205,7 +205,7 @@ fn lower_entries(
 
 fn input_index(names: &super::lower::Names, n: &str) -> Option<usize> {
     match names.get(n) {
-        Some((super::value::Sym::Input(i), _)) => Some(*i),
+        Some((super::meaning::Sym::Input(i), _)) => Some(*i),
         _ => None,
     }
 }
@@ -214,7 +214,7 @@ fn input_list(names: &super::lower::Names) -> String {
     let mut ins: Vec<(usize, &String)> = names
         .iter()
         .filter_map(|(k, (s, _))| match s {
-            super::value::Sym::Input(i) => Some((*i, k)),
+            super::meaning::Sym::Input(i) => Some((*i, k)),
             _ => None,
         })
         .collect();

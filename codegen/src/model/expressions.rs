@@ -13,10 +13,10 @@
 
 use super::error::{ModelError, ModelErrorKind, quote};
 use super::lower::Names;
+use super::meaning::{Allow, At, Scope, Sym, Val};
 use super::parse::{Ast, AstKind, parse};
 use super::schema::{Doc, Expr};
 use super::source::Src;
-use super::value::{Allow, At, Scope, Sym, Val};
 use crate::expr::ExprId;
 use std::ops::Range;
 use toml::Spanned;

@@ -2,7 +2,7 @@
 //! [`Vector`], built in a [`Context`] against the model's names and the [`World`] built so far.
 //!
 //! Types are checked as the tree is walked: `+ −` need two scalars or two vectors, `*` at
-//! most one vector, `/` and `**` a scalar on the right, functions scalars (see [`super::value_call`]).
+//! most one vector, `/` and `**` a scalar on the right, functions scalars (see [`super::meaning_call`]).
 //! `a ** b`: an integer constant `b` is `pow`, `1/2` is `sqrt`, `−1/2` is `1/sqrt`, anything
 //! else `exp(b log a)`. `q'` is `d/dt q` (a coordinate only); in `[outputs]` a speed's `u'`
 //! is its acceleration (from the solved dynamics).

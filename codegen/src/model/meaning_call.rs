@@ -4,8 +4,8 @@
 //! frame.
 
 use super::error::{ModelError, ModelErrorKind};
+use super::meaning::{At, Scope, Val, mech};
 use super::parse::{Ast, AstKind};
-use super::value::{At, Scope, Val, mech};
 use crate::expr::{Context, Func};
 use crate::mechanics::World;
 

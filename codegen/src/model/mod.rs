@@ -48,7 +48,10 @@ mod expressions;
 mod joints;
 mod limits;
 mod lower;
+mod meaning;
+mod meaning_call;
 mod nonsmooth_call;
+mod param_values;
 mod parse;
 mod raw;
 mod read;
@@ -68,14 +71,12 @@ mod tests_values;
 #[cfg(test)]
 mod tests_visual;
 mod validate;
-mod value;
-mod value_call;
-mod values;
 mod visual;
 mod visual_default;
 
 pub use crate::ident::{
-    MAX_IDENT_LEN, RUST_KEYWORDS, identifier_problem, is_valid_identifier, name_problem,
+    MAX_IDENT_LEN, RUST_KEYWORDS, check_model_name, identifier_problem, is_valid_identifier,
+    name_problem,
 };
 pub use ang_vel::ModelWarning;
 pub use api::{FRAME_CHOICE_MAX_SPEEDS, Model};

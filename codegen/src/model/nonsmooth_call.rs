@@ -4,8 +4,8 @@
 //! n-ary `Min`). The meaning is `tools/model_sympy.py`'s `SCALAR_FUNCS`.
 
 use super::error::{ModelError, ModelErrorKind};
+use super::meaning::{At, Scope, Val};
 use super::parse::Ast;
-use super::value::{At, Scope, Val};
 use crate::expr::{Context, ExprId};
 use crate::mechanics::World;
 

@@ -10,10 +10,10 @@
 use super::api::Model;
 use super::error::{ModelError, ModelErrorKind, quote};
 use super::lower::Names;
+use super::meaning::Sym;
 use super::schema::{Doc, NumOrExpr, StateSpec};
 use super::sections::Constants;
 use super::source::Src;
-use super::value::Sym;
 use super::{OperatingPoint, Simulation, SimulationSetup};
 use toml::Spanned;
 

@@ -24,14 +24,14 @@ pub const MAX_TREE_DEPTH: usize = 1000;
 
 /// A syntax error: the message and the byte span in the expression string.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ParseError {
+pub(super) struct ParseError {
     pub span: Range<usize>,
     pub message: String,
 }
 
 /// Binary operators.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BinOp {
+pub(super) enum BinOp {
     Add,
     Sub,
     Mul,
@@ -41,7 +41,7 @@ pub enum BinOp {
 
 /// An expression tree node with its span (byte offsets into the expression string).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Ast {
+pub(super) struct Ast {
     pub kind: AstKind,
     pub span: Range<usize>,
     /// Height of the tree below and including this node (1 for a leaf).
@@ -50,7 +50,7 @@ pub struct Ast {
 
 /// What an [`Ast`] node is.
 #[derive(Clone, Debug, PartialEq)]
-pub enum AstKind {
+pub(super) enum AstKind {
     /// An exact number.
     Num(Rational),
     /// A name (parameter, input, coordinate, speed, `t`, `pi`, frame or point).
@@ -424,7 +424,7 @@ fn bin(op: BinOp, a: Ast, b: Ast) -> Result<Ast, ParseError> {
 }
 
 /// Parse one expression string.
-pub fn parse(s: &str) -> Result<Ast, ParseError> {
+pub(super) fn parse(s: &str) -> Result<Ast, ParseError> {
     let toks = tokenize(s)?;
     if toks.is_empty() {
         return err(0..s.len(), "the expression is empty");

@@ -4,10 +4,10 @@
 use super::error::{ModelError, ModelErrorKind, quote};
 use super::expressions::{Def, Defs, values};
 use super::lower::{Names, eval_str};
+use super::meaning::{Allow, Scope, Sym};
 use super::raw::{RawController, RawMatrix, RawQ, RawR};
 use super::schema::{NumOrExpr, Ordered, StateSpec};
 use super::source::Src;
-use super::value::{Allow, Scope, Sym};
 use super::{Controller, MAX_POINTS, QWeight, RWeight};
 use crate::expr::{Context, Evaluator};
 use crate::mechanics::World;
@@ -326,8 +326,8 @@ impl Constants<'_> {
         scope.exprs = &exprs;
         let val = eval_str(&mut ctx, &mut world, &scope, &self.src, &e, what)?;
         let x = match val {
-            super::value::Val::S(x) => ev.eval(&ctx, &[x]).map_or(f64::NAN, |v| v[0]),
-            super::value::Val::V(_) => f64::NAN,
+            super::meaning::Val::S(x) => ev.eval(&ctx, &[x]).map_or(f64::NAN, |v| v[0]),
+            super::meaning::Val::V(_) => f64::NAN,
         };
         if !x.is_finite() {
             return Err(self.src.in_expr(

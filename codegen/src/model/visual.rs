@@ -18,10 +18,10 @@
 use super::View;
 use super::error::{ModelError, ModelErrorKind, quote};
 use super::lower::{Built, Names};
+use super::meaning::Sym;
 use super::schema::{Doc, NumOrExpr, ShapeDecl, VisualDecl};
 use super::sections::Constants;
 use super::source::Src;
-use super::value::Sym;
 use super::visual_default::default_drawing;
 use crate::expr::Context;
 use toml::Spanned;
@@ -68,17 +68,47 @@ pub struct Shape {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ShapeKind {
     /// A sphere about the point.
-    Sphere { radius: f64 },
+    Sphere {
+        /// Radius.
+        radius: f64,
+    },
     /// A cylinder along y, centred at the point.
-    Cylinder { radius: f64, length: f64 },
+    Cylinder {
+        /// Radius.
+        radius: f64,
+        /// Length along y.
+        length: f64,
+    },
     /// A cone along y, centred at the point, apex towards +y.
-    Cone { radius: f64, length: f64 },
+    Cone {
+        /// Radius of the base.
+        radius: f64,
+        /// Length along y, base to apex.
+        length: f64,
+    },
     /// A box, `width × height × depth` along x, y, z.
-    Box { width: f64, height: f64, depth: f64 },
+    Box {
+        /// Size along x.
+        width: f64,
+        /// Size along y.
+        height: f64,
+        /// Size along z.
+        depth: f64,
+    },
     /// A ring in the x–y plane (axis z): `radius` to the tube's centre line.
-    Torus { radius: f64, tube_radius: f64 },
+    Torus {
+        /// Distance from the centre to the tube's centre line.
+        radius: f64,
+        /// Radius of the tube.
+        tube_radius: f64,
+    },
     /// A rectangle in the x–y plane, `length` along x, `width` along y.
-    Plane { length: f64, width: f64 },
+    Plane {
+        /// Size along x.
+        length: f64,
+        /// Size along y.
+        width: f64,
+    },
 }
 
 /// The sizes each shape takes, in the order of [`ShapeKind`]'s fields.

@@ -13,9 +13,9 @@
 //! ```
 //! Only the lower triangle of `M` is read. Every index is a constant, so the emitted code
 //! has no loops, no bounds checks and no allocation. `n` divisions, no square roots;
-//! structural zeros of `M` fold away ([`super::fold`]).
+//! structural zeros of `M` fold away ([`crate::ir::fold`]).
 
-use super::{Builder, Inst, Val};
+use crate::ir::{Builder, Inst, Val};
 
 fn dot_sub(b: &mut Builder, start: Val, pairs: &[(Val, Val)]) -> Val {
     pairs.iter().fold(start, |acc, &(x, y)| {
@@ -26,7 +26,7 @@ fn dot_sub(b: &mut Builder, start: Val, pairs: &[(Val, Val)]) -> Val {
 
 /// Append the solve of `M y = rhs`; `m[i][j]` for `j ≤ i` are the lower triangle's values.
 /// Returns `y`.
-pub fn solve(b: &mut Builder, m: &[Vec<Val>], rhs: &[Val]) -> Vec<Val> {
+pub(crate) fn solve(b: &mut Builder, m: &[Vec<Val>], rhs: &[Val]) -> Vec<Val> {
     let n = rhs.len();
     let mut l = vec![vec![0 as Val; n]; n];
     let mut w = vec![vec![0 as Val; n]; n];

@@ -31,7 +31,7 @@
 //! for bit. It uses only `core`, so `no_std` code can carry it.
 
 /// This file's source text (the emitter extracts [`ldlt_solve`] from it).
-pub const SOURCE: &str = include_str!("ldlt_kernel.rs");
+pub(crate) const SOURCE: &str = include_str!("ldlt_kernel.rs");
 
 /// Solve `A y = b` in place for a symmetric positive definite `A`: `a` is `n × n` row-major
 /// (only its upper triangle is read; it is overwritten by `Lᵀ` and `D`), `b` becomes `y`. A
@@ -41,7 +41,7 @@ pub const SOURCE: &str = include_str!("ldlt_kernel.rs");
 /// # Panics
 /// If `a` has fewer than `n·n` or `b` fewer than `n` entries.
 #[allow(clippy::many_single_char_names, clippy::needless_range_loop)]
-pub fn ldlt_solve(n: usize, a: &mut [f64], b: &mut [f64]) {
+pub(crate) fn ldlt_solve(n: usize, a: &mut [f64], b: &mut [f64]) {
     for k in 0..n {
         let d = a[k * n + k];
         if d.is_nan() || d <= 0.0 {

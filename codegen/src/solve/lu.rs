@@ -20,7 +20,7 @@
 //! It uses only `core` (`f64::abs`, `slice::swap`), so `no_std` code can carry it.
 
 /// This file's source text (the emitter extracts [`lu_solve`] from it).
-pub const SOURCE: &str = include_str!("lu.rs");
+pub(crate) const SOURCE: &str = include_str!("lu.rs");
 
 /// Solve `A y = b` in place: `a` is `n × n` row-major (overwritten by the factors), `b`
 /// becomes `y`. A singular `A` (a zero pivot column) sets every entry of `b` to NaN.
@@ -28,7 +28,7 @@ pub const SOURCE: &str = include_str!("lu.rs");
 /// # Panics
 /// If `a` has fewer than `n·n` or `b` fewer than `n` entries.
 #[allow(clippy::many_single_char_names, clippy::needless_range_loop)]
-pub fn lu_solve(n: usize, a: &mut [f64], b: &mut [f64]) {
+pub(crate) fn lu_solve(n: usize, a: &mut [f64], b: &mut [f64]) {
     for k in 0..n {
         let mut piv = k;
         let mut best = a[k * n + k].abs();

@@ -21,7 +21,9 @@
 //!
 //! Any other kind is [`DagError::UnknownNode`], naming it: never a wrong number.
 
-pub mod ode;
+mod ode;
+
+pub use ode::{Atoms, Forms, equations};
 
 use crate::expr::hash::FxHashMap;
 use crate::expr::{Context, ExprError, ExprId, Func, Func2, Rational};

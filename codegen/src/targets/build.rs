@@ -15,7 +15,7 @@
 //! // pub mod cart_pendulum_5 { include!(concat!(env!("OUT_DIR"), "/cart_pendulum_5.rs")); }
 //! ```
 //! Each model becomes `<out_dir>/<name>.rs`, written atomically and only when its content
-//! changed ([`crate::write::write_if_changed`]); for model files `cargo:rerun-if-changed`
+//! changed ([`crate::targets::write::write_if_changed`]); for model files `cargo:rerun-if-changed`
 //! lines are printed when running under cargo.
 
 use crate::compile::{FnKind, compile_only, compile_subset};
@@ -23,7 +23,7 @@ use crate::emit::{EmitOptions, RuntimeImpl, emit};
 use crate::error::CodegenError;
 use crate::expr::Context;
 use crate::mechanics::EquationsOfMotion;
-use crate::write::write_if_changed;
+use crate::targets::write::write_if_changed;
 use std::path::{Path, PathBuf};
 
 enum Source {
@@ -124,7 +124,7 @@ impl Build {
     }
 
     /// Generate only these contract functions (by name, as in generated code: `"rhs"`,
-    /// `"forcing_full_jacobian_x"`, …) and those they call ([`crate::subset`]), for every
+    /// `"forcing_full_jacobian_x"`, …) and those they call ([`crate::contract::subset`]), for every
     /// model; the module's header says which. The default is the whole contract. An unknown
     /// name is an error of [`Build::write`] that names it and lists the valid ones; so is
     /// a function a model does not have, and a runtime impl without the `System` methods
@@ -151,7 +151,7 @@ impl Build {
         let subset = self
             .functions
             .as_deref()
-            .map(crate::subset::functions_named)
+            .map(crate::contract::subset::functions_named)
             .transpose()?;
         // Everything is derived and emitted before anything is written: an error in any
         // model writes nothing.

@@ -17,7 +17,7 @@ use crate::emit::{EmitOptions, RuntimeImpl, Target, emit};
 use crate::error::CodegenError;
 use crate::expr::Context;
 use crate::mechanics::EquationsOfMotion;
-use crate::write::{fnv1a, write_if_changed};
+use crate::targets::write::{fnv1a, write_if_changed};
 use std::path::{Path, PathBuf};
 
 /// The marker file's name.
@@ -155,7 +155,10 @@ pub fn write_crate(
         String::new()
     };
     let subset_note = match &model.subset {
-        Some(s) => format!("{}\n\n", crate::subset::describe(&s.asked, &s.closed)),
+        Some(s) => format!(
+            "{}\n\n",
+            crate::contract::subset::describe(&s.asked, &s.closed)
+        ),
         None => String::new(),
     };
     let example = if model.has(FnKind::Rhs) {

@@ -15,7 +15,7 @@ pub fn write_if_changed(path: &Path, content: &[u8]) -> Result<bool, CodegenErro
 }
 
 /// A 64-bit FNV-1a hash (for the marker of generated crates; not cryptographic).
-pub fn fnv1a(bytes: &[u8]) -> u64 {
+pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
     })

@@ -7,7 +7,7 @@ use pydy_codegen::expr::{Context, ExprId, Matrix};
 use pydy_codegen::mechanics::EquationsOfMotion;
 
 /// The seed's parameters `[g, m0, l0, m1, l1, …, l(n-1), mn]`.
-pub fn seed_params(n: usize) -> Vec<f64> {
+pub(crate) fn seed_params(n: usize) -> Vec<f64> {
     let mut p = vec![9.81, 0.01 / n as f64];
     for _ in 0..n {
         p.push(1.0 / n as f64);
@@ -17,7 +17,7 @@ pub fn seed_params(n: usize) -> Vec<f64> {
 }
 
 /// The n-link cart pendulum, by hand.
-pub fn hand_cart_pendulum(ctx: &mut Context, n: usize) -> EquationsOfMotion {
+pub(crate) fn hand_cart_pendulum(ctx: &mut Context, n: usize) -> EquationsOfMotion {
     let g = ctx.symbol("g").unwrap();
     let m: Vec<ExprId> = (0..=n)
         .map(|i| ctx.symbol(&format!("m{i}")).unwrap())
@@ -137,7 +137,7 @@ pub fn hand_cart_pendulum(ctx: &mut Context, n: usize) -> EquationsOfMotion {
 }
 
 /// One reference case.
-pub struct Case {
+pub(crate) struct Case {
     pub n: usize,
     pub p: Vec<f64>,
     pub x: Vec<f64>,
@@ -160,7 +160,7 @@ fn flat(v: &serde_json::Value) -> Vec<f64> {
 }
 
 /// The public reference cases (tests/data/reference_public.json of the workspace).
-pub fn reference_cases() -> Vec<Case> {
+pub(crate) fn reference_cases() -> Vec<Case> {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let path = [root.join("tests/data"), root.join("../tests/data")]
         .into_iter()
@@ -201,7 +201,7 @@ pub fn reference_cases() -> Vec<Case> {
 }
 
 /// `max |a − b| / max(1, |b|_∞)` style relative error: `max_i |a_i − b_i| / max(scale, |b|_∞)`.
-pub fn rel_err(a: &[f64], b: &[f64], floor: f64) -> f64 {
+pub(crate) fn rel_err(a: &[f64], b: &[f64], floor: f64) -> f64 {
     assert_eq!(a.len(), b.len());
     let scale = b.iter().fold(floor, |m, v| m.max(v.abs()));
     a.iter()
@@ -214,7 +214,7 @@ pub fn rel_err(a: &[f64], b: &[f64], floor: f64) -> f64 {
 /// Sets `path`'s modification time to 2001-09-09 and returns it: a later rewrite of the file
 /// changes it even on a file system with coarse timestamps, so "the mtime is unchanged" proves
 /// the file was not rewritten (no sleeping, no race with the clock's granularity).
-pub fn backdate(path: &std::path::Path) -> std::time::SystemTime {
+pub(crate) fn backdate(path: &std::path::Path) -> std::time::SystemTime {
     let old = std::time::UNIX_EPOCH + std::time::Duration::from_secs(1_000_000_000);
     std::fs::File::options()
         .write(true)
@@ -227,7 +227,7 @@ pub fn backdate(path: &std::path::Path) -> std::time::SystemTime {
 /// A test that cannot run on this machine because `why` (a tool or file system is missing).
 /// Under `CI=true` that is a failure: this panics with the reason. Locally it prints why the
 /// test is skipped; the caller then returns.
-pub fn skip_or_fail_under_ci(test: &str, why: &str) {
+pub(crate) fn skip_or_fail_under_ci(test: &str, why: &str) {
     if std::env::var("CI").as_deref() == Ok("true") {
         panic!("{test}: {why}; under CI=true a missing tool fails the run instead of skipping");
     }
@@ -236,7 +236,7 @@ pub fn skip_or_fail_under_ci(test: &str, why: &str) {
 
 /// A binary crate `root/client` with the given `[dependencies]` lines and `src/main.rs`, in
 /// a workspace of its own; returns its directory.
-pub fn client(root: &std::path::Path, deps: &str, main: &str) -> std::path::PathBuf {
+pub(crate) fn client(root: &std::path::Path, deps: &str, main: &str) -> std::path::PathBuf {
     let dir = root.join("client");
     std::fs::create_dir_all(dir.join("src")).unwrap();
     std::fs::write(
@@ -253,7 +253,12 @@ pub fn client(root: &std::path::Path, deps: &str, main: &str) -> std::path::Path
 
 /// Run `cargo ARGS` offline in `dir` with its own target directory and `RUSTFLAGS`
 /// (the generated crates' tests); fails the test with cargo's stderr.
-pub fn cargo(dir: &std::path::Path, target: &std::path::Path, args: &[&str], rustflags: &str) {
+pub(crate) fn cargo(
+    dir: &std::path::Path,
+    target: &std::path::Path,
+    args: &[&str],
+    rustflags: &str,
+) {
     let out = std::process::Command::new(env!("CARGO"))
         .arg(args[0])
         .arg("--offline")

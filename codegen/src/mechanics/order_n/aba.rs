@@ -157,7 +157,7 @@ fn articulate(
 
 /// `ẇ` for every speed (indexed by speed), or `None` if a joint's `D` is structurally
 /// singular.
-pub fn joint_accelerations(
+pub(super) fn joint_accelerations(
     ctx: &mut Context,
     tree: &Tree,
     bodies: &[SpatialBody],

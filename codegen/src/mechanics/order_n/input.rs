@@ -19,7 +19,7 @@ use crate::mechanics::mat3::{matmul, matvec, transpose};
 use crate::mechanics::world::World;
 
 /// One body in spatial form.
-pub struct SpatialBody {
+pub(super) struct SpatialBody {
     /// The mass centre (the body's reference point).
     pub point: PointId,
     /// A rigid body (a particle's angular velocity is not defined: it is taken as zero).
@@ -33,7 +33,7 @@ pub struct SpatialBody {
 }
 
 /// The bodies of Kane's method in spatial form.
-pub fn spatial_bodies(
+pub(super) fn spatial_bodies(
     ctx: &mut Context,
     world: &mut World,
     n: FrameId,

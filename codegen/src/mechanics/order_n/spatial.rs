@@ -16,22 +16,22 @@ use crate::expr::{Context, ExprId};
 use crate::mechanics::mat3::{Vec3, cross3};
 
 /// A spatial (motion or force) vector: `(angular; linear)`.
-pub type SVec = [ExprId; 6];
+pub(super) type SVec = [ExprId; 6];
 /// A spatial matrix, row-major.
-pub type SMat = [[ExprId; 6]; 6];
+pub(super) type SMat = [[ExprId; 6]; 6];
 
 /// The zero vector.
-pub fn zero_vec(ctx: &Context) -> SVec {
+pub(super) fn zero_vec(ctx: &Context) -> SVec {
     [ctx.zero(); 6]
 }
 
 /// The zero matrix.
-pub fn zero_mat(ctx: &Context) -> SMat {
+pub(super) fn zero_mat(ctx: &Context) -> SMat {
     [[ctx.zero(); 6]; 6]
 }
 
 /// Is every component structurally zero?
-pub fn is_zero_vec(ctx: &Context, v: &SVec) -> bool {
+pub(super) fn is_zero_vec(ctx: &Context, v: &SVec) -> bool {
     v.iter().all(|&e| ctx.is_zero(e))
 }
 
@@ -44,7 +44,7 @@ fn join(a: Vec3, b: Vec3) -> SVec {
 }
 
 /// `X v = (ω; v + ω × r)`.
-pub fn motion(ctx: &mut Context, r: Option<Vec3>, v: &SVec) -> SVec {
+pub(super) fn motion(ctx: &mut Context, r: Option<Vec3>, v: &SVec) -> SVec {
     let Some(r) = r else { return *v };
     let (w, lin) = split(v);
     let wr = cross3(ctx, w, r);
@@ -53,7 +53,7 @@ pub fn motion(ctx: &mut Context, r: Option<Vec3>, v: &SVec) -> SVec {
 }
 
 /// `Xᵀ f = (n + r × f; f)`.
-pub fn force(ctx: &mut Context, r: Option<Vec3>, f: &SVec) -> SVec {
+pub(super) fn force(ctx: &mut Context, r: Option<Vec3>, f: &SVec) -> SVec {
     let Some(r) = r else { return *f };
     let (n, lin) = split(f);
     let rf = cross3(ctx, r, lin);
@@ -63,7 +63,7 @@ pub fn force(ctx: &mut Context, r: Option<Vec3>, f: &SVec) -> SVec {
 
 /// `Xᵀ I X` (column by column: `I X` applies `X` to each column's motion, then `Xᵀ` to each
 /// column of the result as a force).
-pub fn inertia(ctx: &mut Context, r: Option<Vec3>, m: &SMat) -> SMat {
+pub(super) fn inertia(ctx: &mut Context, r: Option<Vec3>, m: &SMat) -> SMat {
     if r.is_none() {
         return *m;
     }
@@ -85,13 +85,13 @@ pub fn inertia(ctx: &mut Context, r: Option<Vec3>, m: &SMat) -> SMat {
 }
 
 /// `a · b`.
-pub fn dot(ctx: &mut Context, a: &SVec, b: &SVec) -> ExprId {
+pub(super) fn dot(ctx: &mut Context, a: &SVec, b: &SVec) -> ExprId {
     let terms: Vec<ExprId> = (0..6).map(|i| ctx.mul(a[i], b[i])).collect();
     ctx.sum(terms)
 }
 
 /// `M v`.
-pub fn mat_vec(ctx: &mut Context, m: &SMat, v: &SVec) -> SVec {
+pub(super) fn mat_vec(ctx: &mut Context, m: &SMat, v: &SVec) -> SVec {
     let mut out = zero_vec(ctx);
     for (i, row) in m.iter().enumerate() {
         out[i] = dot(ctx, row, v);
@@ -100,7 +100,7 @@ pub fn mat_vec(ctx: &mut Context, m: &SMat, v: &SVec) -> SVec {
 }
 
 /// `a + s b` for a number `s` (`1` or `−1` in practice) or any scalar expression.
-pub fn axpy(ctx: &mut Context, a: &SVec, s: ExprId, b: &SVec) -> SVec {
+pub(super) fn axpy(ctx: &mut Context, a: &SVec, s: ExprId, b: &SVec) -> SVec {
     [0, 1, 2, 3, 4, 5].map(|i| {
         let t = ctx.mul(s, b[i]);
         ctx.add(a[i], t)

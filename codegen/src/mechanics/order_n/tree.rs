@@ -26,7 +26,7 @@ use crate::mechanics::mat3::Vec3;
 use crate::mechanics::world::World;
 
 /// The tree, in an order where parents come first.
-pub struct Tree {
+pub(super) struct Tree {
     /// Body indices, parents first.
     pub order: Vec<usize>,
     /// Each body's parent (`None`: on the ground).
@@ -52,7 +52,7 @@ fn subset(a: &[usize], b: &[usize]) -> bool {
 
 /// The tree of `bodies` over `nu` speeds, or `None` if the system is not one (as proved by
 /// the module's identities).
-pub fn detect(
+pub(super) fn detect(
     ctx: &mut Context,
     world: &mut World,
     n: FrameId,

@@ -11,9 +11,9 @@
 //! which no model can name.
 
 use super::super::error::{ModelError, ModelErrorKind, quote};
+use super::super::meaning::Sym;
 use super::super::schema::{Doc, Expr};
 use super::super::source::Src;
-use super::super::value::Sym;
 use super::{AuxPlan, Lowering, build_pass, declare_all};
 use crate::expr::{Context, ExprId};
 use crate::mechanics::{Body, PointId, Vector, World};

@@ -5,10 +5,10 @@
 
 use super::error::{ModelError, ModelErrorKind, quote};
 use super::expressions::{self, Defs};
+use super::meaning::{Allow, At, RESERVED, Scope, Sym, Val};
 use super::parse::parse;
 use super::schema::{Doc, Expr, FrameDecl, PointDecl};
 use super::source::Src;
-use super::value::{Allow, At, RESERVED, Scope, Sym, Val};
 use crate::expr::{Context, ExprId};
 use crate::ident::name_problem;
 use crate::mechanics::{Body, FrameId, Inertia, Load, Particle, PointId, RigidBody, Vector, World};

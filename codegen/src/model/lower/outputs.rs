@@ -8,8 +8,8 @@
 //! frame, `name.x`, `name.y`, `name.z` (for another frame, output `dot(v, B.x)` and so on).
 
 use super::super::error::{ModelError, ModelErrorKind, quote};
+use super::super::meaning::{Allow, Sym};
 use super::super::schema::Doc;
-use super::super::value::{Allow, Sym};
 use super::{Lowering, eval_str};
 use crate::expr::Context;
 use crate::expr::ExprId;
@@ -72,8 +72,8 @@ impl Lowering<'_, '_> {
             scope.params = &params;
             let val = eval_str(self.ctx, &mut self.world, &scope, &self.src, e, &what)?;
             match val {
-                super::super::value::Val::S(s) => out.push((name.get_ref().clone(), s)),
-                super::super::value::Val::V(vec) => {
+                super::super::meaning::Val::S(s) => out.push((name.get_ref().clone(), s)),
+                super::super::meaning::Val::V(vec) => {
                     let c = self
                         .world
                         .express(self.ctx, &vec, n)

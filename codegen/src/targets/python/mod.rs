@@ -11,13 +11,13 @@
 mod wrapper;
 
 use crate::compile::CompiledModel;
-use crate::crate_writer::{check_output_dir, write_files};
 use crate::emit::{EmitOptions, Target, emit, ident};
 use crate::error::CodegenError;
+use crate::targets::crate_writer::{check_output_dir, write_files};
 use std::path::{Path, PathBuf};
 
 /// The pyo3 and numpy versions the crate depends on (numpy's release follows pyo3's).
-pub const PYO3_VERSION: &str = "0.30";
+pub(crate) const PYO3_VERSION: &str = "0.30";
 
 /// Options of [`write_python_crate`].
 #[derive(Clone, Debug, Default)]
@@ -27,7 +27,7 @@ pub struct PythonOptions {
 }
 
 /// The wrapper crate's `lib.rs`, formatted, with the generated-file header.
-pub fn python_lib(model: &CompiledModel) -> Result<String, CodegenError> {
+pub(crate) fn python_lib(model: &CompiledModel) -> Result<String, CodegenError> {
     ident::check_model_name(&model.name)?;
     let file: syn::File =
         syn::parse2(wrapper::lib_tokens(model)).map_err(|e| CodegenError::Syntax(e.to_string()))?;
