@@ -10,7 +10,6 @@ mod args;
 mod call;
 
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
-use pydy_codegen::{CompiledModel, FnKind, Scratch, compile_only};
 use pydy_codegen::Shape;
 use pydy_codegen::expr::hash::FxHashMap;
 use pydy_codegen::expr::{Context, ExprId, Matrix};
@@ -18,6 +17,7 @@ use pydy_codegen::ir::{Inst, Var};
 use pydy_codegen::mechanics::EquationsOfMotion;
 use pydy_codegen::sympy_dag::{Atoms, Forms, equations};
 use pydy_codegen::sympy_dag::{Dag, read};
+use pydy_codegen::{CompiledModel, FnKind, Scratch, compile_only};
 use pydy_codegen::{PythonOptions, write_python_crate};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;

@@ -52,7 +52,7 @@ pub fn compile_only(
 }
 
 /// Compile the subset `kinds` of the contract for a crate or module that has only these
-/// functions ([`crate::contract::subset`]): [`compile_only`], closed over the functions they call,
+/// functions (`crate::contract::subset`): [`compile_only`], closed over the functions they call,
 /// with [`CompiledModel::subset`] set, so that the emitter writes only the closed list
 /// ([`CompiledModel::has`]). A function asked for that the model does not have (drawn
 /// points without `[visual]`, constraints of an unconstrained model, an energy the

@@ -55,8 +55,8 @@ pub struct CompiledModel {
     pub constraints: Option<(usize, usize)>,
     /// How `rhs` solves: by [`RhsSolve::Ldlt`] its program is in `functions`; by
     /// [`RhsSolve::Lu`] it has none (it runs `mass_matrix_full`, `forcing_full` and
-    /// [`crate::solve::lu::lu_solve`]), nor by [`RhsSolve::LdltKernel`] (`forcing_full`,
-    /// `mass_matrix` and [`crate::solve::ldlt_kernel::ldlt_solve`]).
+    /// `crate::solve::lu::lu_solve`), nor by [`RhsSolve::LdltKernel`] (`forcing_full`,
+    /// `mass_matrix` and `crate::solve::ldlt_kernel::ldlt_solve`).
     pub rhs_solve: RhsSolve,
     /// The functions with a program, in [`FnKind::ALL`] order (each present per
     /// [`FnKind::presence`]; only the requested ones after [`compile_only`](super::compile_only)).
@@ -70,7 +70,7 @@ pub struct CompiledModel {
     pub subset: Option<Subset>,
 }
 
-/// A subset of the contract ([`crate::contract::subset`]).
+/// A subset of the contract (`crate::contract::subset`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Subset {
     /// The functions asked for, in contract order.
@@ -169,8 +169,8 @@ impl CompiledModel {
     /// [`Self::eval`] into `out` (row-major, [`FnKind::shape`]'s length) with `scratch` for
     /// the program's values: no allocation once `scratch` has grown. `inputs` is
     /// `(r, t, v)`. `rhs` by LU runs `mass_matrix_full` and `forcing_full` and solves with
-    /// [`crate::solve::lu::lu_solve`], by the `L D Lᵀ` loop `forcing_full` and `mass_matrix` and
-    /// [`crate::solve::ldlt_kernel::ldlt_solve`], exactly as the generated `rhs` does.
+    /// `crate::solve::lu::lu_solve`, by the `L D Lᵀ` loop `forcing_full` and `mass_matrix` and
+    /// `crate::solve::ldlt_kernel::ldlt_solve`, exactly as the generated `rhs` does.
     ///
     /// # Panics
     /// If the function is not generated, `x` is shorter than `NX` or `out` has the wrong

@@ -5,16 +5,16 @@ use super::*;
 /// How `rhs` solves `M_full ẋ = F_full`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum RhsSolve {
-    /// A square-root-free Cholesky (`L D Lᵀ`) written into the program ([`crate::solve::ldlt`]),
+    /// A square-root-free Cholesky (`L D Lᵀ`) written into the program (`crate::solve::ldlt`),
     /// by blocks when `M_full` is block diagonal: `M_full` symmetric positive definite.
     #[default]
     Ldlt,
     /// `mass_matrix_full` and `forcing_full`, then an LU factorization with partial
-    /// (row) pivoting ([`crate::solve::lu`]): any nonsingular `M_full`, e.g. a constrained
+    /// (row) pivoting (`crate::solve::lu`): any nonsingular `M_full`, e.g. a constrained
     /// model's, whose velocity-constraint rows make it unsymmetric.
     Lu,
     /// `forcing_full` and `mass_matrix`, then `L D Lᵀ` of `M` by a loop
-    /// ([`crate::solve::ldlt_kernel`]): `M_full = diag(I, M)` with a symmetric positive definite
+    /// (`crate::solve::ldlt_kernel`): `M_full = diag(I, M)` with a symmetric positive definite
     /// `M` of at least [`LDLT_KERNEL_MIN_SPEEDS`] speeds, where the written-out
     /// factorization would be most of the generated code.
     LdltKernel,

@@ -4,29 +4,30 @@
 //! ([`Val`]) and refers only to earlier values. Its [`Output`]s are matrices of values. There
 //! are no branches, loops or memory: inputs → temporaries → outputs.
 //!
-//! The pipeline ([`optimize`]) is a sequence of passes, one per file, each documented there:
+//! The pipeline ([`optimize`]) is a sequence of passes, one per (crate-private) file
+//! `ir/<pass>.rs`, each documented there:
 //!
-//! 1. [`lower`]: the expression DAG (n-ary sums and products, exact coefficients) becomes
+//! 1. `lower`: the expression DAG (n-ary sums and products, exact coefficients) becomes
 //!    n-ary [`Inst::Sum`]/[`Inst::Prod`] instructions, one per DAG node reachable from the
 //!    outputs (the DAG's own sharing is kept); the `rhs` program appends an `LDLᵀ` solve.
-//! 2. [`partial_sums`]: common partial sums and products: a sum (product) that contains all
+//! 2. `partial_sums`: common partial sums and products: a sum (product) that contains all
 //!    terms (factors) of another one is rewritten to reuse it (suffix sums of masses become
 //!    an incremental chain).
-//!    Then [`factor`]: common factors pulled out of sums (greedy multivariate Horner).
-//!    The Jacobians branch off here: [`diff`] differentiates the shared n-ary program
+//!    Then `factor`: common factors pulled out of sums (greedy multivariate Horner).
+//!    The Jacobians branch off here: `diff` differentiates the shared n-ary program
 //!    (forward mode, one sweep per input over the values that depend on it) and the
 //!    derivative program runs the whole pipeline again from step 2.
-//! 3. [`binarize`]: n-ary instructions become binary ones (`+ − × ÷`, `powi`).
-//! 4. [`fold`]: constant folding and the identities `x·1`, `x·0`, `x+0`, `x·(−1) = −x`.
-//! 5. [`negation`]: negations pushed outward and folded into subtractions.
-//! 6. [`powers`]: small integer powers as multiplications.
-//! 7. [`sin_cos`]: `sin a` and `cos a` of the same `a` computed by one `sin_cos`.
-//! 8. [`cse`]: value numbering with commutative operands (`a+b = b+a`).
-//! 9. [`dce`]: instructions no output depends on are removed.
+//! 3. `binarize`: n-ary instructions become binary ones (`+ − × ÷`, `powi`).
+//! 4. `fold`: constant folding and the identities `x·1`, `x·0`, `x+0`, `x·(−1) = −x`.
+//! 5. `negation`: negations pushed outward and folded into subtractions.
+//! 6. `powers`: small integer powers as multiplications.
+//! 7. `sin_cos`: `sin a` and `cos a` of the same `a` computed by one `sin_cos`.
+//! 8. `cse`: value numbering with commutative operands (`a+b = b+a`).
+//! 9. `dce`: instructions no output depends on are removed.
 //!
-//! Every pass rebuilds the program through a [`Builder`], which interns instructions, so
+//! Every pass rebuilds the program through a `Builder`, which interns instructions, so
 //! structurally equal instructions are merged everywhere (CSE is also an invariant of every
-//! pass). The [`interp`]reter runs any program, before or after any pass; the emitter writes
+//! pass). The interpreter ([`interpret`]) runs any program, before or after any pass; the emitter writes
 //! exactly the optimized program, so what the tests check through the interpreter is what
 //! gets compiled. A [`Tape`] is a finished program scheduled for fast interpretation (the
 //! same values bit for bit), which `CompiledModel` evaluates with.
@@ -102,14 +103,14 @@ pub enum Inst {
     Input(Var),
     /// A finite constant.
     Const(F64),
-    /// `constant + Σ coeff·term` (before [`binarize`]).
+    /// `constant + Σ coeff·term` (before `binarize`).
     Sum {
         /// The constant part.
         constant: F64,
         /// `(term, coefficient)` pairs.
         terms: Vec<(Val, F64)>,
     },
-    /// `coeff · Π base^exp` (before [`binarize`]).
+    /// `coeff · Π base^exp` (before `binarize`).
     Prod {
         /// The numeric factor.
         coeff: F64,

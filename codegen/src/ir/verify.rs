@@ -5,8 +5,8 @@
 //!   `SinCos` is followed by its `CosOf`.
 //! * Constants are finite (the IR never holds NaN or ±∞).
 //! * Outputs have `rows · cols` entries, each a defined value.
-//! * Stage: after [`super::binarize`] (the binary stage) no n-ary `Sum`/`Prod` is left.
-//! * An n-ary `Sum`/`Prod` names each operand once ([`super::repeated`]: `factor` and
+//! * Stage: after `super::binarize` (the binary stage) no n-ary `Sum`/`Prod` is left.
+//! * An n-ary `Sum`/`Prod` names each operand once (`super::repeated`: `factor` and
 //!   `partial_sums` rely on it).
 //!
 //! [`verify`] checks a program and says what is broken, where; [`verify_if`] runs it after a
@@ -25,7 +25,7 @@ use thiserror::Error;
 pub enum Stage {
     /// Lowered or n-ary (`Sum` and `Prod` allowed).
     Nary,
-    /// After [`super::binarize`]: binary instructions only.
+    /// After `super::binarize`: binary instructions only.
     Binary,
 }
 

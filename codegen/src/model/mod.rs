@@ -2,7 +2,7 @@
 //! rigid bodies, loads, kinematic and constraint equations, written as expressions that
 //! [`parse`](self) reads with its own parser). A file with a `[system]` table is a
 //! shorthand for a general document; the model layer hands it to the shorthand its `kind`
-//! names ([`Origin`]), which the front end supplies ([`crate::load`], [`crate::systems`]).
+//! names ([`Origin`]), which the front end supplies (`crate::load`, [`crate::systems`]).
 //!
 //! Reading a file runs these stages, each with its own error kinds ([`ModelErrorKind`]),
 //! every error naming the file, line and column and quoting the offending text:

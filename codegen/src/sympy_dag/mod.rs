@@ -80,7 +80,7 @@ pub enum DagError {
     /// A malformed DAG (lengths, a child that is not an earlier node, a bad index).
     #[error("malformed expression DAG: {0}")]
     Malformed(String),
-    /// Inconsistent shapes or lengths of the equations (see [`ode`]).
+    /// Inconsistent shapes or lengths of the equations (see `ode`).
     #[error("{0}")]
     Shape(String),
     /// An error of the symbolic core (overflow, division by zero).

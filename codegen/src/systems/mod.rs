@@ -1,6 +1,6 @@
 //! Ready-made systems, built as general model documents (`docs/model-format.md`), and the
 //! `[system]` shorthands that stand for them (offered to the model reader by
-//! [`crate::load`]).
+//! `crate::load`).
 
 pub mod cart_pendulum;
 

@@ -124,7 +124,7 @@ impl Build {
     }
 
     /// Generate only these contract functions (by name, as in generated code: `"rhs"`,
-    /// `"forcing_full_jacobian_x"`, …) and those they call ([`crate::contract::subset`]), for every
+    /// `"forcing_full_jacobian_x"`, …) and those they call (`crate::contract::subset`), for every
     /// model; the module's header says which. The default is the whole contract. An unknown
     /// name is an error of [`Build::write`] that names it and lists the valid ones; so is
     /// a function a model does not have, and a runtime impl without the `System` methods
