@@ -7,10 +7,10 @@ mod generate;
 mod linearize;
 mod simulate;
 
-pub use eom::{Cse, EomArgs, Format};
-pub use generate::{GenerateArgs, RhsArg};
-pub use linearize::LinearizeArgs;
-pub use simulate::{MethodArg, SimulateArgs};
+pub(super) use eom::{Cse, EomArgs, Format};
+pub(super) use generate::{GenerateArgs, RhsArg};
+pub(super) use linearize::LinearizeArgs;
+pub(super) use simulate::{MethodArg, SimulateArgs};
 
 use clap::{Args, Parser, Subcommand};
 use pydy::{DEFAULT_MAX_LINKS, MAX_LINKS};
@@ -42,7 +42,7 @@ Exit status: 0 on success, 2 for usage and input errors (flags, model files, JSO
     after_help = "Examples: pydy-gen --links 5 | pydy-gen eom --links 2 | pydy-gen MODEL.toml -o DIR \
                   (see --help for more)"
 )]
-pub struct Cli {
+pub(super) struct Cli {
     #[command(flatten)]
     pub global: Global,
     #[command(flatten)]
@@ -53,7 +53,7 @@ pub struct Cli {
 
 /// Flags accepted everywhere.
 #[derive(Args, Debug, Clone)]
-pub struct Global {
+pub(super) struct Global {
     /// Raise the limit on the number of links (default 100, at most 1000). Example:
     /// `pydy-gen eom --links 150 --max-links 150`.
     ///
@@ -91,7 +91,7 @@ fn parse_param(s: &str) -> Result<(String, f64), String> {
 /// Which model to work on: the seed pendulum with N links, or a model file.
 #[derive(Args, Debug, Clone)]
 #[group(required = true, multiple = false)]
-pub struct Source {
+pub(super) struct Source {
     /// The n-link cart pendulum with the seed's parameters (g = 9.81, masses 0.01/n,
     /// lengths 1/n). Example: `--links 5`.
     #[arg(long, value_name = "N", value_parser = parse_links, allow_negative_numbers = true)]
@@ -102,7 +102,7 @@ pub struct Source {
 }
 
 #[derive(Subcommand, Debug, Clone)]
-pub enum Command {
+pub(super) enum Command {
     /// Print the equations of motion: Fr, Fr*, the mass matrix M and the forcing f.
     ///
     /// Examples:
@@ -178,7 +178,7 @@ pub enum Command {
 
 impl Command {
     /// The subcommand's name on the command line.
-    pub fn name(&self) -> &'static str {
+    pub(super) fn name(&self) -> &'static str {
         match self {
             Command::Eom(_) => "eom",
             Command::Eval(_) => "eval",
@@ -193,13 +193,13 @@ impl Command {
 }
 
 #[derive(Args, Debug, Clone)]
-pub struct EvalArgs {
+pub(super) struct EvalArgs {
     #[command(flatten)]
     pub source: Source,
 }
 
 #[derive(Args, Debug, Clone)]
-pub struct LqrArgs {
+pub(super) struct LqrArgs {
     #[command(flatten)]
     pub source: Source,
     /// Also write the gain `K: [[f64; NX]; NR]`, the operating point and
@@ -210,7 +210,7 @@ pub struct LqrArgs {
 }
 
 #[derive(Args, Debug, Clone)]
-pub struct ReportArgs {
+pub(super) struct ReportArgs {
     #[command(flatten)]
     pub source: Source,
     /// Directory for the report (index.html and its pictures). Example: `-o report`.
@@ -222,13 +222,13 @@ pub struct ReportArgs {
 }
 
 #[derive(Args, Debug, Clone)]
-pub struct StatsArgs {
+pub(super) struct StatsArgs {
     #[command(flatten)]
     pub source: Source,
 }
 
 #[derive(Args, Debug, Clone)]
-pub struct ExpandArgs {
+pub(super) struct ExpandArgs {
     #[command(flatten)]
     pub source: Source,
 }
@@ -255,7 +255,7 @@ fn parse_count(s: &str, what: &str, example: &str) -> Result<u64, String> {
 
 /// `--links N`: a whole number ≥ 1 (the upper limit is checked against `--max-links` later,
 /// so that the message can say how to raise it).
-pub fn parse_links(s: &str) -> Result<usize, String> {
+pub(super) fn parse_links(s: &str) -> Result<usize, String> {
     let n = parse_count(s, "a whole number of links ≥ 1", "--links 5")?;
     if n == 0 {
         return Err("must be at least 1 (the number of pendulum links), e.g. --links 5".into());

@@ -10,7 +10,7 @@ use pydy::Plant;
 use pydy::plant::{Design, json};
 
 /// Design the plant's LQR gain ([`Plant::design_lqr`]), saying how it went with `--verbose`.
-pub fn design(plant: &Plant, ui: &Ui) -> anyhow::Result<Design> {
+pub(super) fn design(plant: &Plant, ui: &Ui) -> anyhow::Result<Design> {
     let d = plant.design_lqr()?;
     match &d.reduced {
         Some(rd) => ui.detail(&format!(
@@ -30,7 +30,7 @@ pub fn design(plant: &Plant, ui: &Ui) -> anyhow::Result<Design> {
 }
 
 /// `pydy-gen lqr`: the design as JSON on stdout ([`json::design`]).
-pub fn lqr(a: &LqrArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+pub(super) fn lqr(a: &LqrArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     if let Some(path) = &a.rust {
         check_output_path("--rust", path)?;
     }

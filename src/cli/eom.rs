@@ -6,7 +6,7 @@ use super::ui::Ui;
 use pydy::expr::{Context, EquationsOfMotion, ExprId, Matrix, Node, SharedPrint, Style};
 use std::io::{self, BufWriter, Write};
 
-pub fn run(a: &EomArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+pub(super) fn run(a: &EomArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let model = source::load(&a.source, g, ui)?;
     let (ctx, eom) = source::derive(&model, ui)?;
     let stdout = io::stdout();
@@ -18,7 +18,7 @@ pub fn run(a: &EomArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
 }
 
 /// The name of an atom (a parameter symbol or a dynamic symbol).
-pub fn atom_name(ctx: &Context, e: ExprId) -> String {
+pub(super) fn atom_name(ctx: &Context, e: ExprId) -> String {
     match ctx.node(e) {
         Node::Sym(s) | Node::Dyn { sym: s, order: 0 } => ctx.symbol_name(*s).to_string(),
         _ => ctx.print(e, Style::Text),
@@ -38,7 +38,7 @@ fn matrices(eom: &EquationsOfMotion) -> [&Matrix; 4] {
 
 /// `--cse auto` prints the CSE'd form above this many tree nodes (the plain print of the
 /// seed at n = 3 has about 2 000; the Whipple bicycle's has billions, 139 MB printed).
-pub const CSE_TREE_NODES: u64 = 100_000;
+pub(super) const CSE_TREE_NODES: u64 = 100_000;
 
 /// Every entry of the four matrices, row-major, matrix after matrix.
 fn entries(eom: &EquationsOfMotion) -> Vec<ExprId> {
@@ -68,7 +68,7 @@ fn printed(ctx: &Context, eom: &EquationsOfMotion, style: Style, cse: Cse) -> Sh
     }
 }
 
-pub fn write_eom(
+pub(super) fn write_eom(
     out: &mut impl Write,
     ctx: &Context,
     eom: &EquationsOfMotion,

@@ -11,7 +11,7 @@ use std::io::{self, Write};
 
 /// An error in what the user gave us (flags, files, stdin): exit code 2.
 #[derive(Debug)]
-pub struct InputError(pub String);
+pub(super) struct InputError(pub String);
 
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -22,12 +22,12 @@ impl fmt::Display for InputError {
 impl std::error::Error for InputError {}
 
 /// An [`InputError`] as an `anyhow::Error`.
-pub fn input(msg: impl Into<String>) -> anyhow::Error {
+pub(super) fn input(msg: impl Into<String>) -> anyhow::Error {
     anyhow::Error::new(InputError(msg.into()))
 }
 
 /// The exit code for an error: 2 for input errors, 1 for everything else.
-pub fn exit_code(e: &anyhow::Error) -> u8 {
+pub(super) fn exit_code(e: &anyhow::Error) -> u8 {
     let input = |c: &(dyn std::error::Error + 'static)| {
         c.is::<InputError>()
             || c.is::<ModelError>()
@@ -38,7 +38,7 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
 }
 
 /// Is this error a closed stdout (e.g. `pydy-gen eom … | head`)? Not a failure.
-pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
+pub(super) fn is_broken_pipe(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
         c.downcast_ref::<io::Error>()
             .is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe)
@@ -46,13 +46,13 @@ pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
 }
 
 /// Print `pydy-gen: error: MESSAGE` as exactly one line on stderr.
-pub fn report(msg: &str) {
+pub(super) fn report(msg: &str) {
     let _ = writeln!(io::stderr().lock(), "pydy-gen: error: {}", one_line(msg));
 }
 
 /// Render a clap error (other than help/version) as one line: clap's message with its
 /// tips, without the usage block, followed by where to get help.
-pub fn clap_one_line(e: &clap::Error) -> String {
+pub(super) fn clap_one_line(e: &clap::Error) -> String {
     let text = e.render().to_string();
     let mut parts = Vec::new();
     for line in text.lines() {
@@ -88,7 +88,7 @@ pub fn clap_one_line(e: &clap::Error) -> String {
 
 /// Install the panic hook: a panic is a bug, reported as one line and exit code 1, never a
 /// backtrace.
-pub fn install_panic_hook() {
+pub(super) fn install_panic_hook() {
     std::panic::set_hook(Box::new(|info| {
         let payload = info.payload();
         let what = payload

@@ -20,7 +20,7 @@ use std::io::{self, BufWriter, Read, Write};
 /// Largest accepted input on stdin.
 const MAX_INPUT_BYTES: u64 = 256 << 20;
 
-pub fn run(a: &EvalArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+pub(super) fn run(a: &EvalArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let model = source::load(&a.source, g, ui)?;
     let mut text = Vec::new();
     if io::IsTerminal::is_terminal(&io::stdin()) {
@@ -141,7 +141,7 @@ fn parse_input(text: &[u8]) -> anyhow::Result<Vec<CaseIn>> {
 // ----- evaluation ----------------------------------------------------------------------
 
 /// One case, checked and completed: every parameter, in the model's order.
-pub struct Case {
+pub(super) struct Case {
     pub params: Vec<f64>,
     pub q: Vec<f64>,
     pub u: Vec<f64>,
@@ -151,7 +151,7 @@ pub struct Case {
 
 /// Everything `eval` reports for one case. Matrices are lists of rows.
 #[derive(Serialize)]
-pub struct CaseResult {
+pub(super) struct CaseResult {
     pub mass_matrix: Vec<Vec<f64>>,
     pub forcing: Vec<f64>,
     pub mass_matrix_full: Vec<Vec<f64>>,
@@ -188,14 +188,14 @@ const EVALUATED: [FnKind; 9] = [
 
 /// The compiled model: one optimized IR program per generated function, run by the IR
 /// interpreter, so `eval` checks exactly the programs the emitter writes.
-pub struct Evaluable {
+pub(super) struct Evaluable {
     model: CompiledModel,
     /// The `r` of a case that gives none: the model's `[inputs]` defaults.
     default_inputs: Vec<f64>,
 }
 
 impl Evaluable {
-    pub fn new(mut ctx: Context, eom: EquationsOfMotion) -> anyhow::Result<Evaluable> {
+    pub(super) fn new(mut ctx: Context, eom: EquationsOfMotion) -> anyhow::Result<Evaluable> {
         let model = compile_only(&mut ctx, &eom, &EVALUATED)
             .map_err(|e| anyhow::anyhow!("cannot compile {}: {e}", eom.name))?;
         let default_inputs = vec![0.0; model.nr()];
@@ -206,7 +206,7 @@ impl Evaluable {
     }
 
     /// Use `r` (the model's `[inputs]` defaults) for cases that give no `r`.
-    pub fn with_default_inputs(mut self, r: Vec<f64>) -> Evaluable {
+    pub(super) fn with_default_inputs(mut self, r: Vec<f64>) -> Evaluable {
         self.default_inputs = r;
         self
     }
@@ -323,7 +323,7 @@ fn rows(vals: Vec<f64>, cols: usize) -> Vec<Vec<f64>> {
 
 /// Evaluate every output of one case. The single entry point for numbers (today the IR
 /// interpreter over the compiled programs).
-pub fn evaluate_case(ev: &Evaluable, case: &Case) -> anyhow::Result<CaseResult> {
+pub(super) fn evaluate_case(ev: &Evaluable, case: &Case) -> anyhow::Result<CaseResult> {
     let m = &ev.model;
     let x: Vec<f64> = case.q.iter().chain(&case.u).copied().collect();
     let v = vec![0.0; m.nx()];

@@ -8,7 +8,7 @@ use std::io::Write;
 /// rises through 0, and a plain expression when it crosses 0 either way. The comparison is
 /// read as the expression `(A)-(B)`; [`StopWhen::relocate`] maps a message's column back
 /// to the text as given.
-pub struct StopWhen {
+pub(super) struct StopWhen {
     /// The event.
     pub event: ExtraEvent,
     /// Length of `A` in a comparison.
@@ -17,7 +17,7 @@ pub struct StopWhen {
 
 impl StopWhen {
     /// Reads `--stop-when TEXT`.
-    pub fn new(text: &str) -> StopWhen {
+    pub(super) fn new(text: &str) -> StopWhen {
         let split = |op: char| {
             text.split_once(op)
                 .map(|(a, b)| (format!("({a})-({b})"), a.len()))
@@ -41,7 +41,7 @@ impl StopWhen {
     }
 
     /// A message about `(A)-(B)` with its column moved to the same place in `A < B`.
-    pub fn relocate(&self, mut e: ModelError) -> ModelError {
+    pub(super) fn relocate(&self, mut e: ModelError) -> ModelError {
         if let (Some(n), true) = (self.split, e.path == self.event.label && e.column > 0) {
             let i = e.column - 1; // 0-based in "(A)-(B)"
             // "(" A ")-(" B ")": A from 1, B from n + 4; the parentheses of B map to its start.
@@ -60,7 +60,7 @@ impl StopWhen {
 /// The trajectory's CSV with the crossings among its rows: a last column `event`, empty on
 /// the output rows and naming the event on its row (in time order; an event row comes after
 /// an output row of the same time).
-pub fn csv_with_events(
+pub(super) fn csv_with_events(
     traj: &Trajectory,
     hits: &[EventHit],
     mut w: impl Write,

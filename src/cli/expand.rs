@@ -5,7 +5,7 @@ use super::source;
 use super::ui::Ui;
 
 /// Print [`pydy::Model::to_toml_string`] of the model.
-pub fn run(a: &ExpandArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+pub(super) fn run(a: &ExpandArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     use std::io::Write as _;
     let model = source::load(&a.source, g, ui)?;
     let mut out = std::io::stdout().lock();

@@ -15,7 +15,7 @@ use pydy::generate::{
 };
 use std::path::PathBuf;
 
-pub fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+pub(super) fn run(a: &GenerateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     if a.links.is_none() && a.model.is_none() {
         return Err(input(
             "nothing to do: give --links N or MODEL.toml to write a crate, or a subcommand \

@@ -14,7 +14,7 @@ use pydy::plant::json;
 use pydy::viz::sweep_plot::{SweepPlot, write_sweep_plot};
 
 /// `pydy-gen linearize`.
-pub fn run(a: &LinearizeArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+pub(super) fn run(a: &LinearizeArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let model = source::load(&a.source, g, ui)?;
     if let Some(p) = &a.plot {
         output::check_output_path("--plot", p)?;

@@ -29,7 +29,7 @@ use std::process::ExitCode;
 const STACK_BYTES: usize = 256 << 20;
 
 /// Parse the command line, run it, and map the outcome to an exit code.
-pub fn main() -> ExitCode {
+pub(crate) fn main() -> ExitCode {
     error::install_panic_hook();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,

@@ -8,14 +8,14 @@ use pydy::sanitize;
 use std::path::Path;
 
 /// The path for messages (control and bidi characters escaped).
-pub fn shown(path: &Path) -> String {
+pub(super) fn shown(path: &Path) -> String {
     sanitize(&path.display().to_string())
 }
 
 /// Check before any work that `path` can be written: its directory exists and it is not a
 /// directory itself. `flag` names the option in the message (e.g. `--plot`). An input error
 /// (exit 2) otherwise, so that a long run does not fail at its very end.
-pub fn check_output_path(flag: &str, path: &Path) -> anyhow::Result<()> {
+pub(super) fn check_output_path(flag: &str, path: &Path) -> anyhow::Result<()> {
     if path.is_dir() {
         return Err(input(format!(
             "{flag} {}: is a directory; give a file name",
@@ -46,7 +46,7 @@ pub fn check_output_path(flag: &str, path: &Path) -> anyhow::Result<()> {
 /// unless `force`, not a non-empty directory without the writer's `marker`
 /// ([`fsutil::output_dir`]); `refusal` says why not (after `-o DIR: `). A directory that
 /// cannot be listed is left to fail when written.
-pub fn check_output_dir(
+pub(super) fn check_output_dir(
     dir: &Path,
     force: bool,
     marker: &str,
@@ -64,13 +64,13 @@ pub fn check_output_dir(
 
 /// Write `bytes` to `path` atomically (see [`fsutil::write_atomic`]); a failure is a runtime
 /// error (exit 1) naming the file, and leaves any old file intact.
-pub fn write_file(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+pub(super) fn write_file(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     fsutil::write_atomic(path, bytes).with_context(|| format!("cannot write {}", shown(path)))
 }
 
 /// Print `text` and a newline on stdout (a closed pipe is not an error, see
 /// [`super::error::is_broken_pipe`]).
-pub fn print_stdout(text: &str) -> anyhow::Result<()> {
+pub(super) fn print_stdout(text: &str) -> anyhow::Result<()> {
     use std::io::Write as _;
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());

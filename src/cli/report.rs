@@ -25,7 +25,7 @@ use pydy::viz::{html, plot};
 use std::path::Path;
 
 /// Marks a directory written by `pydy-gen report`.
-pub const REPORT_MARKER: &str = ".pydy-gen-report";
+pub(super) const REPORT_MARKER: &str = ".pydy-gen-report";
 
 /// A run's pictures and data: `{stem}.svg`, `.gif`, `.html` and `.json`.
 fn write_run(
@@ -57,7 +57,7 @@ fn write_run(
     output::write_file(&json, serde_json::to_string(&json::run(run))?.as_bytes())
 }
 
-pub fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+pub(super) fn report(a: &ReportArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let model = source::load(&a.source, g, ui)?;
     let dir = &a.output;
     let refusal = format!(

@@ -17,7 +17,7 @@ use pydy::viz::{html, plot, series_plot};
 use std::path::{Path, PathBuf};
 
 /// Where `--plot FILE.ext` puts the outputs' plot: `FILE_outputs.ext`.
-pub fn outputs_plot_path(p: &Path) -> Option<PathBuf> {
+pub(super) fn outputs_plot_path(p: &Path) -> Option<PathBuf> {
     let stem = p.file_stem()?.to_string_lossy();
     let ext = p.extension()?.to_string_lossy();
     Some(p.with_file_name(format!("{stem}_outputs.{ext}")))
@@ -41,7 +41,7 @@ fn method(a: &SimulateArgs) -> anyhow::Result<Option<Method>> {
     })
 }
 
-pub fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+pub(super) fn simulate(a: &SimulateArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     let model = source::load(&a.source, g, ui)?;
     // Checked before anything runs or is written: a bad input expression is an input error.
     let law = model.input_law(&a.inputs)?;

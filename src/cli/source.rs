@@ -8,7 +8,7 @@ use pydy::expr::{Context, EquationsOfMotion};
 use pydy::{Limits, Model, cart_pendulum};
 
 /// The limits in force (`--max-links`: the seed shorthand's size).
-pub fn limits(g: &Global) -> Limits {
+pub(super) fn limits(g: &Global) -> Limits {
     Limits {
         shorthand_size: g.max_links,
         ..Limits::default()
@@ -17,7 +17,7 @@ pub fn limits(g: &Global) -> Limits {
 
 /// The model named on the command line, validated against the limits. Every failure is an
 /// input error (exit 2) naming the flag or the file, line and column.
-pub fn load(src: &Source, g: &Global, ui: &Ui) -> anyhow::Result<Model> {
+pub(super) fn load(src: &Source, g: &Global, ui: &Ui) -> anyhow::Result<Model> {
     let limits = limits(g);
     let model = match (src.links, &src.model) {
         (Some(n), None) => {
@@ -53,7 +53,7 @@ pub fn load(src: &Source, g: &Global, ui: &Ui) -> anyhow::Result<Model> {
 }
 
 /// Derive the equations of motion (a runtime failure, exit 1, if it fails).
-pub fn derive(model: &Model, ui: &Ui) -> anyhow::Result<(Context, EquationsOfMotion)> {
+pub(super) fn derive(model: &Model, ui: &Ui) -> anyhow::Result<(Context, EquationsOfMotion)> {
     let mut ctx = Context::new();
     let eom = model
         .derive(&mut ctx)

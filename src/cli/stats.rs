@@ -5,7 +5,7 @@ use super::source;
 use super::ui::Ui;
 
 /// Compile the model and print [`pydy::generate::CompiledModel::stats_report`].
-pub fn run(a: &StatsArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
+pub(super) fn run(a: &StatsArgs, g: &Global, ui: &Ui) -> anyhow::Result<()> {
     use std::io::Write as _;
     let model = source::load(&a.source, g, ui)?;
     let (mut ctx, eom) = source::derive(&model, ui)?;

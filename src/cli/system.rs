@@ -7,7 +7,7 @@ use pydy::{Model, Plant};
 
 /// The plant of `model`. Parameters are not baked in (they are passed at run time), so the
 /// bundled code serves any parameter values of the same structure.
-pub fn plant(model: Model, ui: &Ui) -> anyhow::Result<Plant> {
+pub(super) fn plant(model: Model, ui: &Ui) -> anyhow::Result<Plant> {
     let spin = pydy::bundled_code(&model)
         .is_none()
         .then(|| ui.spinner(&format!("deriving and compiling {}", model.name)));
@@ -19,7 +19,7 @@ pub fn plant(model: Model, ui: &Ui) -> anyhow::Result<Plant> {
 }
 
 /// The plant of `model` with its equations of motion, derived once.
-pub fn plant_with_equations(model: Model, ui: &Ui) -> anyhow::Result<Plant> {
+pub(super) fn plant_with_equations(model: Model, ui: &Ui) -> anyhow::Result<Plant> {
     let spin = ui.spinner("deriving the equations of motion");
     let plant = Plant::with_equations(model);
     spin.finish_and_clear();

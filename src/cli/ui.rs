@@ -6,7 +6,7 @@ use std::time::Instant;
 
 /// Where informational output goes.
 #[derive(Clone, Copy)]
-pub struct Ui {
+pub(super) struct Ui {
     quiet: bool,
     verbose: bool,
     start: Instant,
@@ -16,7 +16,7 @@ pub struct Ui {
 }
 
 impl Ui {
-    pub fn new(g: &Global) -> Ui {
+    pub(super) fn new(g: &Global) -> Ui {
         Ui {
             quiet: g.quiet,
             verbose: g.verbose,
@@ -26,7 +26,7 @@ impl Ui {
     }
 
     /// A status line (e.g. "wrote ./cart_pendulum_5"), unless `--quiet`.
-    pub fn info(&self, msg: &str) {
+    pub(super) fn info(&self, msg: &str) {
         if !self.quiet {
             let _ = writeln!(std::io::stderr().lock(), "pydy-gen: {msg}");
         }
@@ -35,12 +35,12 @@ impl Ui {
     /// A warning about the input (one line each, e.g. a model's
     /// [`warnings`](pydy::Model::warnings)): shown even with `--quiet`, which
     /// silences status, not doubts about the model.
-    pub fn warning(&self, msg: &str) {
+    pub(super) fn warning(&self, msg: &str) {
         let _ = writeln!(std::io::stderr().lock(), "pydy-gen: {msg}");
     }
 
     /// A detail with the elapsed time, only with `--verbose`.
-    pub fn detail(&self, msg: &str) {
+    pub(super) fn detail(&self, msg: &str) {
         if self.verbose {
             let ms = self.start.elapsed().as_secs_f64() * 1e3;
             let _ = writeln!(std::io::stderr().lock(), "pydy-gen: [{ms:9.1} ms] {msg}");
@@ -49,7 +49,7 @@ impl Ui {
 
     /// The same messages without progress bars or spinners: for work that runs beside
     /// other work that shows its progress.
-    pub fn without_progress(&self) -> Ui {
+    pub(super) fn without_progress(&self) -> Ui {
         Ui {
             bars: false,
             ..*self
@@ -65,7 +65,7 @@ impl Ui {
 
     /// A spinner with `msg` while long work runs (hidden when not interactive); finish it
     /// with `finish_and_clear`.
-    pub fn spinner(&self, msg: &str) -> indicatif::ProgressBar {
+    pub(super) fn spinner(&self, msg: &str) -> indicatif::ProgressBar {
         if !self.interactive() {
             return indicatif::ProgressBar::hidden();
         }
@@ -76,7 +76,7 @@ impl Ui {
     }
 
     /// A progress bar over `len` steps (hidden when not interactive).
-    pub fn bar(&self, len: u64, msg: &str) -> indicatif::ProgressBar {
+    pub(super) fn bar(&self, len: u64, msg: &str) -> indicatif::ProgressBar {
         if !self.interactive() {
             return indicatif::ProgressBar::hidden();
         }
@@ -92,7 +92,7 @@ impl Ui {
 
     /// Encode the GIF animation of `traj` at 30 frames per simulated second, with a progress
     /// bar. Returns the number of frames.
-    pub fn progress_gif(
+    pub(super) fn progress_gif(
         &self,
         path: &std::path::Path,
         traj: &pydy::Trajectory,

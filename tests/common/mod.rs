@@ -8,18 +8,18 @@ use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The binary under test.
-pub const BIN: &str = env!("CARGO_BIN_EXE_pydy-gen");
+pub(crate) const BIN: &str = env!("CARGO_BIN_EXE_pydy-gen");
 
 /// The outcome of one run.
 #[derive(Debug)]
-pub struct Run {
+pub(crate) struct Run {
     pub code: i32,
     pub stdout: String,
     pub stderr: String,
 }
 
 /// Run `pydy-gen args…` in `cwd` with `stdin` piped in.
-pub fn run_in(cwd: &Path, args: &[&str], stdin: &str) -> Run {
+pub(crate) fn run_in(cwd: &Path, args: &[&str], stdin: &str) -> Run {
     let mut child = Command::new(BIN)
         .args(args)
         .current_dir(cwd)
@@ -44,17 +44,17 @@ pub fn run_in(cwd: &Path, args: &[&str], stdin: &str) -> Run {
 }
 
 /// Run in the repository root.
-pub fn run(args: &[&str], stdin: &str) -> Run {
+pub(crate) fn run(args: &[&str], stdin: &str) -> Run {
     run_in(Path::new(env!("CARGO_MANIFEST_DIR")), args, stdin)
 }
 
 static COUNTER: AtomicUsize = AtomicUsize::new(0);
 
 /// A fresh, empty scratch directory (removed on drop).
-pub struct Scratch(pub PathBuf);
+pub(crate) struct Scratch(pub PathBuf);
 
 impl Scratch {
-    pub fn new(tag: &str) -> Scratch {
+    pub(crate) fn new(tag: &str) -> Scratch {
         let d = std::env::temp_dir().join(format!(
             "pydy-cli-{tag}-{}-{}",
             std::process::id(),
@@ -65,12 +65,12 @@ impl Scratch {
         Scratch(d)
     }
 
-    pub fn path(&self) -> &Path {
+    pub(crate) fn path(&self) -> &Path {
         &self.0
     }
 
     /// Every entry below the directory, recursively, as sorted relative paths.
-    pub fn listing(&self) -> Vec<String> {
+    pub(crate) fn listing(&self) -> Vec<String> {
         fn walk(base: &Path, d: &Path, out: &mut Vec<String>) {
             for e in std::fs::read_dir(d).unwrap() {
                 let p = e.unwrap().path();
@@ -96,7 +96,7 @@ impl Drop for Scratch {
 /// The cases of `tests/data/lqr_reference.json`. Python's `json` wrote one bare `NaN` (the
 /// `tcur_max` diagnostic of the failed n = 6 run, which no test reads); JSON has no NaN, so
 /// it becomes `null` first.
-pub fn lqr_reference_cases() -> Vec<serde_json::Value> {
+pub(crate) fn lqr_reference_cases() -> Vec<serde_json::Value> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/lqr_reference.json");
     let text = std::fs::read_to_string(path)
         .unwrap()
@@ -108,7 +108,7 @@ pub fn lqr_reference_cases() -> Vec<serde_json::Value> {
 /// Sets `path`'s modification time to 2001-09-09 and returns it: a later rewrite of the file
 /// changes it even on a file system with coarse timestamps, so "the mtime is unchanged" proves
 /// the file was not rewritten (no sleeping, no race with the clock's granularity).
-pub fn backdate(path: &std::path::Path) -> std::time::SystemTime {
+pub(crate) fn backdate(path: &std::path::Path) -> std::time::SystemTime {
     let old = std::time::UNIX_EPOCH + std::time::Duration::from_secs(1_000_000_000);
     std::fs::File::options()
         .write(true)
@@ -121,7 +121,7 @@ pub fn backdate(path: &std::path::Path) -> std::time::SystemTime {
 /// A test that cannot run on this machine because `why` (a tool or file system is missing).
 /// Under `CI=true` that is a failure: this panics with the reason. Locally it prints why the
 /// test is skipped; the caller then returns.
-pub fn skip_or_fail_under_ci(test: &str, why: &str) {
+pub(crate) fn skip_or_fail_under_ci(test: &str, why: &str) {
     if std::env::var("CI").as_deref() == Ok("true") {
         panic!("{test}: {why}; under CI=true a missing tool fails the run instead of skipping");
     }
@@ -131,7 +131,7 @@ pub fn skip_or_fail_under_ci(test: &str, why: &str) {
 /// The seed's upright equilibrium `[q; u]` for `n` links, from its model's
 /// `[operating_point]` (the model file is the one place that knows it).
 #[allow(dead_code)]
-pub fn seed_upright(n: usize) -> Vec<f64> {
+pub(crate) fn seed_upright(n: usize) -> Vec<f64> {
     let op = pydy::codegen::systems::cart_pendulum::model(n).operating_point();
     op.q.into_iter().chain(op.u).collect()
 }
@@ -139,12 +139,12 @@ pub fn seed_upright(n: usize) -> Vec<f64> {
 /// The seed's initial state for `n` links from its model's `[simulation]`: the open loop's
 /// (u = 1e-3) or the closed loop's (u = 1).
 #[allow(dead_code)]
-pub fn seed_start(n: usize, closed_loop: bool) -> Vec<f64> {
+pub(crate) fn seed_start(n: usize, closed_loop: bool) -> Vec<f64> {
     pydy::codegen::systems::cart_pendulum::model(n).initial_state(closed_loop)
 }
 
 /// Words that only a panic or backtrace would print.
-pub const PANIC_TEXT: [&str; 5] = [
+pub(crate) const PANIC_TEXT: [&str; 5] = [
     "panicked",
     "backtrace",
     "RUST_BACKTRACE",
@@ -154,7 +154,7 @@ pub const PANIC_TEXT: [&str; 5] = [
 
 /// One failed run: exit `code`, nothing on stdout, one `pydy-gen: error: ` line on stderr
 /// that contains `needle`, no panic text and no control characters.
-pub fn check_failure(r: &Run, code: i32, needle: &str, what: &str) {
+pub(crate) fn check_failure(r: &Run, code: i32, needle: &str, what: &str) {
     assert_eq!(r.code, code, "{what}: exit code (stderr: {})", r.stderr);
     assert!(r.stdout.is_empty(), "{what}: wrote to stdout: {}", r.stdout);
     let lines: Vec<&str> = r.stderr.lines().collect();
@@ -187,7 +187,13 @@ pub fn check_failure(r: &Run, code: i32, needle: &str, what: &str) {
 
 /// Run in a scratch directory holding only `files`; check the failure and that nothing new
 /// appeared there.
-pub fn fails_with(args: &[&str], stdin: &str, files: &[(&str, &[u8])], code: i32, needle: &str) {
+pub(crate) fn fails_with(
+    args: &[&str],
+    stdin: &str,
+    files: &[(&str, &[u8])],
+    code: i32,
+    needle: &str,
+) {
     let dir = Scratch::new("err");
     for (name, body) in files {
         std::fs::write(dir.path().join(name), body).unwrap();
@@ -199,12 +205,12 @@ pub fn fails_with(args: &[&str], stdin: &str, files: &[(&str, &[u8])], code: i32
 }
 
 /// `text` as JSON (a panic names the text).
-pub fn json(text: &str) -> serde_json::Value {
+pub(crate) fn json(text: &str) -> serde_json::Value {
     serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
 }
 
 /// Every number of a JSON number or (nested) array, in order.
-pub fn flat(v: &serde_json::Value) -> Vec<f64> {
+pub(crate) fn flat(v: &serde_json::Value) -> Vec<f64> {
     match v {
         serde_json::Value::Array(a) => a.iter().flat_map(flat).collect(),
         serde_json::Value::Number(x) => vec![x.as_f64().unwrap()],
@@ -213,6 +219,6 @@ pub fn flat(v: &serde_json::Value) -> Vec<f64> {
 }
 
 /// A JSON list of rows of numbers.
-pub fn rows(v: &serde_json::Value) -> Vec<Vec<f64>> {
+pub(crate) fn rows(v: &serde_json::Value) -> Vec<Vec<f64>> {
     v.as_array().unwrap().iter().map(flat).collect()
 }

@@ -5,7 +5,7 @@ use clap::{Args, ValueEnum};
 
 /// How `eom` prints expressions.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Format {
+pub(crate) enum Format {
     /// Readable text: q1' for derivatives, ** for powers.
     Text,
     /// A Python script that SymPy runs (`sympify`-able expressions).
@@ -17,7 +17,7 @@ pub enum Format {
 /// When `eom` prints the CSE'd form (`x0 = …` lines for the shared subexpressions, then the
 /// matrices).
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Cse {
+pub(crate) enum Cse {
     /// When the plain form would have more than `eom::CSE_TREE_NODES` nodes (text and sympy).
     Auto,
     /// Always (text and sympy).
@@ -27,7 +27,7 @@ pub enum Cse {
 }
 
 #[derive(Args, Debug, Clone)]
-pub struct EomArgs {
+pub(crate) struct EomArgs {
     #[command(flatten)]
     pub source: Source,
     /// Output syntax. Example: `--format sympy`.

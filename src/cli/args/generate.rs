@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 /// The top-level form: write a standalone crate.
 #[derive(Args, Debug, Clone)]
-pub struct GenerateArgs {
+pub(crate) struct GenerateArgs {
     /// The n-link cart pendulum with the seed's parameters (g = 9.81, masses 0.01/n,
     /// lengths 1/n). Example: `pydy-gen --links 5`.
     #[arg(
@@ -60,7 +60,7 @@ pub struct GenerateArgs {
 
 /// The functions of `--functions LIST`, in contract order.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct FunctionList(pub Vec<pydy::generate::FnKind>);
+pub(crate) struct FunctionList(pub Vec<pydy::generate::FnKind>);
 
 /// `--functions LIST`: contract function names ([`pydy::generate::parse_functions`]).
 fn parse_function_list(s: &str) -> Result<FunctionList, String> {
@@ -71,7 +71,7 @@ fn parse_function_list(s: &str) -> Result<FunctionList, String> {
 
 /// `--rhs`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RhsArg {
+pub(crate) enum RhsArg {
     /// Order-n for trees above the measured crossover, else dense.
     Auto,
     /// Always solve `M_full ẋ = F_full`.

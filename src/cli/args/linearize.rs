@@ -5,7 +5,7 @@ use clap::Args;
 use std::path::PathBuf;
 
 #[derive(Args, Debug, Clone)]
-pub struct LinearizeArgs {
+pub(crate) struct LinearizeArgs {
     #[command(flatten)]
     pub source: Source,
     /// Linearize at COUNT values of parameter NAME from START to STOP.
@@ -19,7 +19,7 @@ pub struct LinearizeArgs {
 }
 
 /// `--sweep NAME=START:STOP:COUNT` (the grammar of `[report] sweep`).
-pub type Sweep = pydy::SweepSpec;
+pub(super) type Sweep = pydy::SweepSpec;
 
 fn parse_sweep(s: &str) -> Result<Sweep, String> {
     pydy::parse_sweep(s)

@@ -6,7 +6,7 @@ use pydy::MAX_POINTS;
 use std::path::PathBuf;
 
 #[derive(Args, Debug, Clone)]
-pub struct SimulateArgs {
+pub(crate) struct SimulateArgs {
     #[command(flatten)]
     pub source: Source,
     /// Close the loop with the LQR gain about the model's operating point (Q, R from the model,
@@ -74,7 +74,7 @@ pub struct SimulateArgs {
 
 /// `simulate --method`.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum MethodArg {
+pub(crate) enum MethodArg {
     /// Dormand–Prince 5(4).
     Dopri5,
     /// Dormand–Prince 8(5,3).
