@@ -64,7 +64,7 @@ impl Func2 {
     }
 
     /// The value at `(a, b)`, as the emitted code computes it (`a.atan2(b)`; `min` and
-    /// `max` as the generated module's helpers, [`nan_min`] and [`nan_max`]).
+    /// `max` as the generated module's helpers, `nan_min` and `nan_max`).
     pub fn eval(self, a: f64, b: f64) -> f64 {
         match self {
             Func2::Atan2 => a.atan2(b),

@@ -35,9 +35,9 @@ mod func;
 pub mod hash;
 mod matrix;
 mod nonsmooth;
-pub mod nonsmooth_f64;
+pub(crate) mod nonsmooth_f64;
 mod print;
-pub mod rational;
+pub(crate) mod rational;
 mod walk;
 
 pub use eval::{Evaluator, MissingValue};

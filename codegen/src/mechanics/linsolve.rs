@@ -20,11 +20,11 @@ use crate::expr::{Context, Evaluator, ExprId, Matrix, Node};
 
 /// Largest coupled block solved by Cramer's rule (the blocks are independent, so the
 /// system itself may be of any size).
-pub const MAX_CORE: usize = 16;
+pub(crate) const MAX_CORE: usize = 16;
 
 /// Why a system was not solved.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub enum SolveError {
+pub(crate) enum SolveError {
     /// `K` is singular (structurally, or its determinant vanishes at random points).
     Singular,
     /// A coupled block has this many equations (more than [`MAX_CORE`], or too dense for
@@ -33,7 +33,7 @@ pub enum SolveError {
 }
 
 /// `x = K⁻¹ b` for a square `K` (`n × n`) and `b` (`n × m`).
-pub fn solve(ctx: &mut Context, k: &Matrix, b: &Matrix) -> Result<Matrix, SolveError> {
+pub(crate) fn solve(ctx: &mut Context, k: &Matrix, b: &Matrix) -> Result<Matrix, SolveError> {
     let n = k.rows;
     assert_eq!(k.cols, n, "square system");
     assert_eq!(b.rows, n, "right-hand side rows");
@@ -284,7 +284,7 @@ fn sub_matrix(k: &Matrix, rows: &[usize], cols: &[usize]) -> Matrix {
 /// masks of rows and columns); `None` when more than [`MINOR_BUDGET`] distinct minors
 /// would be needed (a dense block: `n · 2ⁿ` minors, 384 for 6 × 6, 49 152 for 12 × 12;
 /// the 3 × 3 blocks of Euler-angle kinematics need a handful each).
-pub fn det_adj(ctx: &mut Context, k: &Matrix) -> Option<(ExprId, Matrix)> {
+pub(crate) fn det_adj(ctx: &mut Context, k: &Matrix) -> Option<(ExprId, Matrix)> {
     let n = k.rows;
     assert!(n <= MAX_CORE && k.cols == n);
     let mut memo: FxHashMap<(u32, u32), ExprId> = FxHashMap::default();
@@ -307,7 +307,7 @@ pub fn det_adj(ctx: &mut Context, k: &Matrix) -> Option<(ExprId, Matrix)> {
 }
 
 /// The most distinct minors [`det_adj`] builds before it gives up.
-pub const MINOR_BUDGET: usize = 200_000;
+pub(crate) const MINOR_BUDGET: usize = 200_000;
 
 /// The determinant of the rows and columns of `k` in the masks (equal counts); `None`
 /// past the budget.
@@ -362,7 +362,7 @@ fn minor(
 /// `[0.3, 1.7]`, the time too)? A determinant that is a non-zero function vanishes only on
 /// a set of measure zero, so three misses in a row mean it is identically zero (up to
 /// rounding: `|e| < 1e-12` relative to the size of its terms is taken as zero).
-pub fn is_singular(ctx: &Context, e: ExprId) -> bool {
+pub(crate) fn is_singular(ctx: &Context, e: ExprId) -> bool {
     if ctx.is_zero(e) {
         return true;
     }
@@ -400,7 +400,7 @@ fn term_scale(ctx: &Context, e: ExprId) -> f64 {
 }
 
 /// Does `e` contain any of `atoms`?
-pub fn contains_any(ctx: &Context, e: ExprId, atoms: &FxHashSet<ExprId>) -> bool {
+pub(crate) fn contains_any(ctx: &Context, e: ExprId, atoms: &FxHashSet<ExprId>) -> bool {
     ctx.topo_order(&[e]).iter().any(|n| atoms.contains(n))
 }
 

@@ -5,19 +5,19 @@
 use crate::expr::{Context, ExprId};
 
 /// A 3 × 3 matrix of expressions, row-major: `m[i][j]` is row `i`, column `j`.
-pub type Mat3 = [[ExprId; 3]; 3];
+pub(crate) type Mat3 = [[ExprId; 3]; 3];
 
 /// Component triple of a vector in one frame.
-pub type Vec3 = [ExprId; 3];
+pub(crate) type Vec3 = [ExprId; 3];
 
 /// The identity.
-pub fn identity(ctx: &Context) -> Mat3 {
+pub(crate) fn identity(ctx: &Context) -> Mat3 {
     let (z, o) = (ctx.zero(), ctx.one());
     [[o, z, z], [z, o, z], [z, z, o]]
 }
 
 /// `a b`.
-pub fn matmul(ctx: &mut Context, a: &Mat3, b: &Mat3) -> Mat3 {
+pub(crate) fn matmul(ctx: &mut Context, a: &Mat3, b: &Mat3) -> Mat3 {
     let mut out = identity(ctx);
     for i in 0..3 {
         for j in 0..3 {
@@ -29,7 +29,7 @@ pub fn matmul(ctx: &mut Context, a: &Mat3, b: &Mat3) -> Mat3 {
 }
 
 /// `aᵀ`.
-pub fn transpose(a: &Mat3) -> Mat3 {
+pub(crate) fn transpose(a: &Mat3) -> Mat3 {
     let mut t = *a;
     for (i, row) in a.iter().enumerate() {
         for (j, &v) in row.iter().enumerate() {
@@ -40,7 +40,7 @@ pub fn transpose(a: &Mat3) -> Mat3 {
 }
 
 /// `a v`.
-pub fn matvec(ctx: &mut Context, a: &Mat3, v: Vec3) -> Vec3 {
+pub(crate) fn matvec(ctx: &mut Context, a: &Mat3, v: Vec3) -> Vec3 {
     let mut out = [ctx.zero(); 3];
     for (i, row) in a.iter().enumerate() {
         let terms: Vec<ExprId> = (0..3).map(|k| ctx.mul(row[k], v[k])).collect();
@@ -50,7 +50,7 @@ pub fn matvec(ctx: &mut Context, a: &Mat3, v: Vec3) -> Vec3 {
 }
 
 /// `a ± b` entry-wise (`sign` = 1 or −1).
-pub fn add(ctx: &mut Context, a: &Mat3, b: &Mat3, sign: i128) -> Mat3 {
+pub(crate) fn add(ctx: &mut Context, a: &Mat3, b: &Mat3, sign: i128) -> Mat3 {
     let mut out = *a;
     for i in 0..3 {
         for j in 0..3 {
@@ -62,7 +62,7 @@ pub fn add(ctx: &mut Context, a: &Mat3, b: &Mat3, sign: i128) -> Mat3 {
 }
 
 /// `a × b` for component triples in the same frame.
-pub fn cross3(ctx: &mut Context, a: Vec3, b: Vec3) -> Vec3 {
+pub(crate) fn cross3(ctx: &mut Context, a: Vec3, b: Vec3) -> Vec3 {
     let mut comp = |i: usize, j: usize| {
         let p = ctx.mul(a[i], b[j]);
         let q = ctx.mul(a[j], b[i]);
@@ -72,14 +72,14 @@ pub fn cross3(ctx: &mut Context, a: Vec3, b: Vec3) -> Vec3 {
 }
 
 /// `[k]ₓ`, the cross-product matrix: `[k]ₓ v = k × v`.
-pub fn cross_matrix(ctx: &mut Context, k: Vec3) -> Mat3 {
+pub(crate) fn cross_matrix(ctx: &mut Context, k: Vec3) -> Mat3 {
     let z = ctx.zero();
     let nk = k.map(|e| ctx.neg(e));
     [[z, nk[2], k[1]], [k[2], z, nk[0]], [nk[1], k[0], z]]
 }
 
 /// The non-zero products `aᵢ bᵢ` (their sum is `a · b`).
-pub fn dot3_terms(ctx: &mut Context, a: Vec3, b: Vec3) -> Vec<ExprId> {
+pub(crate) fn dot3_terms(ctx: &mut Context, a: Vec3, b: Vec3) -> Vec<ExprId> {
     let mut out = Vec::new();
     for i in 0..3 {
         if !ctx.is_zero(a[i]) && !ctx.is_zero(b[i]) {
@@ -90,7 +90,7 @@ pub fn dot3_terms(ctx: &mut Context, a: Vec3, b: Vec3) -> Vec<ExprId> {
 }
 
 /// `a · b`.
-pub fn dot3(ctx: &mut Context, a: Vec3, b: Vec3) -> ExprId {
+pub(crate) fn dot3(ctx: &mut Context, a: Vec3, b: Vec3) -> ExprId {
     let t = dot3_terms(ctx, a, b);
     ctx.sum(t)
 }
@@ -98,7 +98,7 @@ pub fn dot3(ctx: &mut Context, a: Vec3, b: Vec3) -> ExprId {
 /// The rotation by `angle` about the unit axis `k` (components in the parent), as the
 /// direction cosine matrix `ᴾR_B = cos θ · 1 + sin θ · [k]ₓ + (1 − cos θ) k kᵀ` (Rodrigues):
 /// its columns are the rotated frame's unit vectors in the parent's basis.
-pub fn rodrigues(ctx: &mut Context, angle: ExprId, k: Vec3) -> Mat3 {
+pub(crate) fn rodrigues(ctx: &mut Context, angle: ExprId, k: Vec3) -> Mat3 {
     let (c, s) = (ctx.cos(angle), ctx.sin(angle));
     let one = ctx.one();
     let omc = ctx.sub(one, c);
