@@ -6,12 +6,77 @@
 
 use super::visual::{Shape, ShapeKind};
 
-/// Segments around a round shape's axis.
-const AROUND: usize = 32;
-/// Segments along a sphere's meridian and around a torus's tube.
-const ALONG: usize = 12;
-/// Segments around a torus's ring.
-const RING: usize = 48;
+/// How finely round shapes are cut into segments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Tessellation {
+    /// Segments around a sphere's, cylinder's or cone's axis (a full circle).
+    pub around: usize,
+    /// Segments along a sphere's meridian (a half circle).
+    pub meridian: usize,
+    /// Segments around a torus's tube (a full circle).
+    pub tube: usize,
+    /// Segments around a torus's ring (a full circle).
+    pub ring: usize,
+}
+
+/// The fewest segments of a full circle [`Tessellation::for_scale`] uses.
+const MIN_SEGMENTS: usize = 8;
+
+/// How far, in pixels, a chord of [`Tessellation::for_scale`]'s cut may lie inside the circle.
+const CHORD_TOLERANCE: f64 = 0.5;
+
+impl Tessellation {
+    /// The finest cut, and what a scene's meshes use (the HTML viewer zooms).
+    pub const FINE: Tessellation = Tessellation {
+        around: 32,
+        meridian: 12,
+        tube: 12,
+        ring: 48,
+    };
+
+    /// The coarsest cut of `kind` drawn at `scale` pixels per unit whose outline stays within
+    /// half a pixel of the true one, and never finer than [`Tessellation::FINE`].
+    ///
+    /// A circle of radius `r` cut into `n` equal chords lies at most the sagitta
+    /// `s = r (1 − cos(π/n))` outside them, so `n ≥ π / acos(1 − s/r)` segments keep the
+    /// error below `s`. Small shapes get at least [`MIN_SEGMENTS`].
+    pub fn for_scale(kind: &ShapeKind, scale: f64) -> Tessellation {
+        let segments = |r: f64, most: usize| {
+            let r_px = r.abs() * scale;
+            let n = if r_px > CHORD_TOLERANCE && r_px.is_finite() {
+                (std::f64::consts::PI / (1.0 - CHORD_TOLERANCE / r_px).acos()).ceil()
+            } else {
+                0.0
+            };
+            (n.min(most as f64) as usize).max(MIN_SEGMENTS).min(most)
+        };
+        let fine = Tessellation::FINE;
+        match *kind {
+            ShapeKind::Sphere { radius } => {
+                let around = segments(radius, fine.around);
+                Tessellation {
+                    around,
+                    meridian: (around / 2).min(fine.meridian),
+                    ..fine
+                }
+            }
+            ShapeKind::Cylinder { radius, .. } | ShapeKind::Cone { radius, .. } => Tessellation {
+                around: segments(radius, fine.around),
+                ..fine
+            },
+            ShapeKind::Torus {
+                radius,
+                tube_radius,
+            } => Tessellation {
+                tube: segments(tube_radius, fine.tube),
+                ring: segments(radius.abs() + tube_radius.abs(), fine.ring),
+                ..fine
+            },
+            ShapeKind::Box { .. } | ShapeKind::Plane { .. } => fine,
+        }
+    }
+}
+
 /// Cells along a plane's longer side.
 const PLANE_CELLS: usize = 12;
 
@@ -84,8 +149,19 @@ fn fan(triangles: &mut Vec<[u32; 3]>, centre: usize, first: usize, n: usize) {
     }
 }
 
-/// The mesh of `kind` in its own axes.
+/// The mesh of `kind` in its own axes, cut [`Tessellation::FINE`].
 pub fn shape_mesh(kind: &ShapeKind) -> Mesh {
+    shape_mesh_cut(kind, Tessellation::FINE)
+}
+
+/// The mesh of `kind` in its own axes, cut as `cut` says.
+pub fn shape_mesh_cut(kind: &ShapeKind, cut: Tessellation) -> Mesh {
+    let Tessellation {
+        around,
+        meridian,
+        tube,
+        ring,
+    } = cut;
     let (mut v, mut t) = (Vec::new(), Vec::new());
     let angle = |k: usize, n: usize| 2.0 * std::f64::consts::PI * k as f64 / n as f64;
     // The point that decides which way a triangle faces: outward is away from it.
@@ -94,17 +170,17 @@ pub fn shape_mesh(kind: &ShapeKind) -> Mesh {
     match *kind {
         ShapeKind::Sphere { radius } => {
             v.push([0.0, radius, 0.0]);
-            for i in 1..ALONG {
-                let (s, c) = (std::f64::consts::PI * i as f64 / ALONG as f64).sin_cos();
-                for k in 0..AROUND {
-                    let (sk, ck) = angle(k, AROUND).sin_cos();
+            for i in 1..meridian {
+                let (s, c) = (std::f64::consts::PI * i as f64 / meridian as f64).sin_cos();
+                for k in 0..around {
+                    let (sk, ck) = angle(k, around).sin_cos();
                     v.push([radius * s * ck, radius * c, radius * s * sk]);
                 }
             }
             v.push([0.0, -radius, 0.0]);
-            fan(&mut t, 0, 1, AROUND);
-            grid(&mut t, 1, ALONG - 1, AROUND, false);
-            fan(&mut t, v.len() - 1, v.len() - 1 - AROUND, AROUND);
+            fan(&mut t, 0, 1, around);
+            grid(&mut t, 1, meridian - 1, around, false);
+            fan(&mut t, v.len() - 1, v.len() - 1 - around, around);
             inside = Box::new(|_| [0.0; 3]);
         }
         ShapeKind::Cylinder { radius, length } | ShapeKind::Cone { radius, length } => {
@@ -112,17 +188,17 @@ pub fn shape_mesh(kind: &ShapeKind) -> Mesh {
             let h = 0.5 * length;
             let top = if cone { 0.0 } else { radius };
             for (y, r) in [(-h, radius), (h, top)] {
-                for k in 0..AROUND {
-                    let (s, c) = angle(k, AROUND).sin_cos();
+                for k in 0..around {
+                    let (s, c) = angle(k, around).sin_cos();
                     v.push([r * c, y, r * s]);
                 }
             }
-            grid(&mut t, 0, 2, AROUND, false);
+            grid(&mut t, 0, 2, around, false);
             v.push([0.0, -h, 0.0]);
-            fan(&mut t, v.len() - 1, 0, AROUND);
+            fan(&mut t, v.len() - 1, 0, around);
             v.push([0.0, h, 0.0]);
             if !cone {
-                fan(&mut t, v.len() - 1, AROUND, AROUND);
+                fan(&mut t, v.len() - 1, around, around);
             }
             inside = Box::new(move |p| [0.0, p[1].clamp(-0.5 * h, 0.5 * h), 0.0]);
         }
@@ -153,15 +229,15 @@ pub fn shape_mesh(kind: &ShapeKind) -> Mesh {
             radius,
             tube_radius,
         } => {
-            for i in 0..RING {
-                let (su, cu) = angle(i, RING).sin_cos();
-                for k in 0..ALONG {
-                    let (sv, cv) = angle(k, ALONG).sin_cos();
+            for i in 0..ring {
+                let (su, cu) = angle(i, ring).sin_cos();
+                for k in 0..tube {
+                    let (sv, cv) = angle(k, tube).sin_cos();
                     let r = radius + tube_radius * cv;
                     v.push([r * cu, r * su, tube_radius * sv]);
                 }
             }
-            grid(&mut t, 0, RING, ALONG, true);
+            grid(&mut t, 0, ring, tube, true);
             inside = Box::new(move |p| {
                 let d = p[0].hypot(p[1]).max(f64::MIN_POSITIVE);
                 [radius * p[0] / d, radius * p[1] / d, 0.0]
@@ -207,9 +283,15 @@ pub fn shape_mesh(kind: &ShapeKind) -> Mesh {
 }
 
 impl Mesh {
-    /// The mesh of `shape` in its frame's axes, relative to its point.
+    /// The mesh of `shape` in its frame's axes, relative to its point, cut
+    /// [`Tessellation::FINE`].
     pub fn of_shape(shape: &Shape) -> Mesh {
-        let mut m = shape_mesh(&shape.kind);
+        Mesh::of_shape_cut(shape, Tessellation::FINE)
+    }
+
+    /// [`Mesh::of_shape`], cut as `cut` says.
+    pub fn of_shape_cut(shape: &Shape, cut: Tessellation) -> Mesh {
+        let mut m = shape_mesh_cut(&shape.kind, cut);
         let r = rotation_xyz(shape.rotation);
         for p in &mut m.vertices {
             let q = [0, 1, 2].map(|i| dot(r[i], *p) + shape.offset[i]);
@@ -308,5 +390,52 @@ mod tests {
         let y = [0.0, 1.0, 0.0];
         let ry = [0, 1, 2].map(|i| dot(r[i], y));
         assert!((ry[2] - 1.0).abs() < 1e-15 && ry[0].abs() < 1e-15 && ry[1].abs() < 1e-15);
+    }
+
+    /// The cut for a scale keeps every chord within half a pixel of its circle (sagitta
+    /// `r (1 − cos(π/n))`), uses no more segments than needed for that (one fewer would
+    /// break it) unless held at the floor of 8, and is never finer than `FINE`.
+    #[test]
+    fn cut_for_scale_keeps_chords_within_half_a_pixel() {
+        let sagitta = |r_px: f64, n: usize| r_px * (1.0 - (std::f64::consts::PI / n as f64).cos());
+        for scale in [1.0, 50.0, 250.0, 1000.0, 1e5] {
+            for r in [0.001, 0.02, 0.3, 1.0] {
+                let cut = Tessellation::for_scale(
+                    &ShapeKind::Cylinder {
+                        radius: r,
+                        length: 1.0,
+                    },
+                    scale,
+                );
+                let n = cut.around;
+                assert!((MIN_SEGMENTS..=Tessellation::FINE.around).contains(&n));
+                if n < Tessellation::FINE.around {
+                    assert!(
+                        sagitta(r * scale, n) <= CHORD_TOLERANCE,
+                        "r {r} scale {scale}: {n}"
+                    );
+                }
+                if n > MIN_SEGMENTS {
+                    assert!(
+                        sagitta(r * scale, n - 1) > CHORD_TOLERANCE,
+                        "r {r} scale {scale}: {n}"
+                    );
+                }
+                let torus = ShapeKind::Torus {
+                    radius: r,
+                    tube_radius: 0.1 * r,
+                };
+                let t = Tessellation::for_scale(&torus, scale);
+                assert!(t.ring <= Tessellation::FINE.ring && t.tube <= Tessellation::FINE.tube);
+                assert!(t.ring >= MIN_SEGMENTS && t.tube >= MIN_SEGMENTS);
+            }
+        }
+        // A wheel 0.3 m across drawn at 170 px/m (the bicycle's GIF) needs far fewer than 48.
+        let wheel = ShapeKind::Torus {
+            radius: 0.28,
+            tube_radius: 0.02,
+        };
+        let t = Tessellation::for_scale(&wheel, 170.0);
+        assert!(t.ring < 32 && t.tube == MIN_SEGMENTS, "{t:?}");
     }
 }

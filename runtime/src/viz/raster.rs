@@ -7,6 +7,28 @@
 //! `round((1 − a)·old + a·colour)`. Every shape grows the canvas's dirty rectangle, so that a
 //! frame is restored, quantized and compared only where something was drawn.
 
+/// `⌊x⌋`, inlined: the target's baseline has no rounding instruction, so `f64::floor` is a
+/// library call, and the rasterizer takes two per triangle row and edge. Below `2^52` in
+/// magnitude the conversion to `i64` truncates toward zero exactly, and one step down corrects
+/// negative non-integers; from `2^52` on every `f64` is an integer (and NaN and the infinities
+/// are their own floor). Equal to `f64::floor` for every input except that `-0.0` may become
+/// `+0.0`, which no caller can tell apart (they clamp and convert to integers).
+#[inline(always)]
+fn floor(x: f64) -> f64 {
+    if x.abs() < 4_503_599_627_370_496.0 {
+        let t = x as i64 as f64;
+        if t > x { t - 1.0 } else { t }
+    } else {
+        x
+    }
+}
+
+/// `⌈x⌉ = −⌊−x⌋`, inlined like [`floor`].
+#[inline(always)]
+fn ceil(x: f64) -> f64 {
+    -floor(-x)
+}
+
 /// An RGB colour.
 pub(crate) type Rgb = [u8; 3];
 
@@ -90,10 +112,10 @@ impl Canvas {
     fn region(&mut self, x0: f64, y0: f64, x1: f64, y1: f64) -> Rect {
         let clip = |v: f64, n: usize| v.clamp(0.0, n as f64) as usize;
         let r = Rect {
-            x0: clip(x0.floor(), self.width),
-            y0: clip(y0.floor(), self.height),
-            x1: clip(x1.ceil() + 1.0, self.width),
-            y1: clip(y1.ceil() + 1.0, self.height),
+            x0: clip(floor(x0), self.width),
+            y0: clip(floor(y0), self.height),
+            x1: clip(ceil(x1) + 1.0, self.width),
+            y1: clip(ceil(y1) + 1.0, self.height),
         };
         if !r.is_empty() {
             self.dirty = self.dirty.union(r);
@@ -207,10 +229,10 @@ impl Canvas {
                 // Pixel i's centre is i + 1/2; the edge passes through x = c / dy.
                 let xb = k / dy - 0.5;
                 if dy > 0.0 {
-                    let last = if o { xb.floor() } else { xb.ceil() - 1.0 };
+                    let last = if o { floor(xb) } else { ceil(xb) - 1.0 };
                     hi = hi.min(last.max(-1.0).min(i64::MAX as f64 / 2.0) as i64);
                 } else {
-                    let first = if o { xb.ceil() } else { xb.floor() + 1.0 };
+                    let first = if o { ceil(xb) } else { floor(xb) + 1.0 };
                     lo = lo.max(first.min(i64::MAX as f64 / 2.0).max(-1.0) as i64);
                 }
             }
@@ -268,5 +290,48 @@ impl Canvas {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{ceil, floor};
+
+    /// The inlined `floor` and `ceil` equal the library's on integers, halves, values next to
+    /// integers, the `2^52` boundary, huge values, infinities and NaN (zero's sign aside).
+    #[test]
+    fn inlined_floor_and_ceil_equal_the_library_ones() {
+        let big = 4_503_599_627_370_496.0_f64;
+        let mut xs = vec![
+            0.0,
+            0.5,
+            1.0,
+            1.5,
+            2.0 - f64::EPSILON,
+            1e-300,
+            123.456,
+            7e15,
+        ];
+        xs.extend([
+            big,
+            big - 0.5,
+            big + 1.0,
+            2.0 * big,
+            f64::MAX,
+            f64::INFINITY,
+        ]);
+        xs.extend([
+            f64::MIN_POSITIVE,
+            0.999_999_999_999_999_9,
+            1.0 + f64::EPSILON,
+        ]);
+        for &x in &xs.clone() {
+            xs.push(-x);
+        }
+        for x in xs {
+            assert_eq!(floor(x), x.floor(), "floor({x})");
+            assert_eq!(ceil(x), x.ceil(), "ceil({x})");
+        }
+        assert!(floor(f64::NAN).is_nan() && ceil(f64::NAN).is_nan());
     }
 }

@@ -1,6 +1,8 @@
 //! Drawing one frame of a [`Scene`]: the static picture once (with plotters, at
 //! [`SUPERSAMPLE`] times the size and averaged down), then per frame only the moving shapes,
-//! straight at output size with the antialiased [`raster`](super::raster) primitives.
+//! straight at output size with the antialiased [`raster`](super::raster) primitives. Shapes
+//! are cut as finely as the picture's scale needs ([`Tessellation::for_scale`]: chords within
+//! half a pixel of the outline), not as finely as the HTML viewer's zoom does.
 //!
 //! Picture coordinates (the projection's `(right, up)`) map to pixels with one scale for both
 //! axes; shapes are painted far to near by depth (a segment at its farther end's depth), ties in
@@ -8,6 +10,7 @@
 
 use super::VizError;
 use super::animate::AnimationOptions;
+use super::mesh::{Mesh, Tessellation};
 use super::plot::{SUPERSAMPLE, check_size, downsample};
 use super::raster::{Canvas, Rgb};
 use super::register_fonts;
@@ -52,6 +55,9 @@ pub(crate) struct Renderer<'a> {
     origin: [f64; 2],
     scale: f64,
     label_at: (usize, usize),
+    /// Every shape's mesh cut for this picture's scale ([`Tessellation::for_scale`]): at
+    /// output size a finer cut only adds triangles too small to change a pixel's colour.
+    meshes: Vec<Mesh>,
 }
 
 /// Something painted in a frame, by point index (a triangle by its index in the frame's
@@ -131,7 +137,14 @@ impl<'a> Renderer<'a> {
             }
             root.present().map_err(VizError::draw)?;
         }
+        let meshes = scene
+            .visual
+            .shapes
+            .iter()
+            .map(|sh| Mesh::of_shape_cut(sh, Tessellation::for_scale(&sh.kind, scale)))
+            .collect();
         Ok(Renderer {
+            meshes,
             scene,
             width: opts.width as usize,
             height: opts.height as usize,
@@ -228,7 +241,7 @@ impl<'a> Renderer<'a> {
         let light = light.map(|v| v / ln);
         let mut out = Vec::new();
         let mut world: Vec<[f64; 3]> = Vec::new();
-        for (shape, mesh) in self.scene.visual.shapes.iter().zip(&self.scene.meshes) {
+        for (shape, mesh) in self.scene.visual.shapes.iter().zip(&self.meshes) {
             let o = frame.points[shape.point];
             let r = shape
                 .frame
