@@ -9,7 +9,7 @@ mod support;
 use support::cargo;
 
 use pydy_codegen::expr::Context;
-use pydy_codegen::{CrateOptions, FnKind, RuntimeDependency, compile, write_crate};
+use pydy_codegen::{CrateOptions, FnKind, RuntimeDependency, write_crate};
 use std::path::Path;
 use std::process::Command;
 
@@ -17,7 +17,10 @@ fn model(n: usize, name: &str) -> pydy_codegen::CompiledModel {
     let mut ctx = Context::new();
     let mut eom = pydy_codegen::systems::cart_pendulum(&mut ctx, n).unwrap();
     eom.name = name.to_string();
-    compile(&mut ctx, &eom).unwrap()
+    // The order-n `rhs` on request (at 3 links `auto` is dense): this test pins its
+    // interpreter against its compiled code, Jacobians included.
+    let solve = pydy_codegen::compile::RhsSolve::OrderN;
+    pydy_codegen::compile::compile_only_with_rhs(&mut ctx, &eom, &FnKind::ALL, solve).unwrap()
 }
 
 const X: [f64; 8] = [0.1, -0.7, 1.3, 0.4, 0.5, -1.1, 0.9, 0.2];
@@ -190,7 +193,7 @@ fn hostile_names_are_rejected() {
         let mut ctx = Context::new();
         let mut eom = pydy_codegen::systems::cart_pendulum(&mut ctx, 1).unwrap();
         eom.name = bad.to_string();
-        let r = compile(&mut ctx, &eom);
+        let r = pydy_codegen::compile(&mut ctx, &eom);
         assert!(r.is_err(), "{bad:?} accepted");
     }
 }

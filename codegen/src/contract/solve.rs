@@ -34,9 +34,12 @@ pub const LDLT_KERNEL_MIN_SPEEDS: usize = 31;
 
 /// From this many speeds on, a model with an order-n `u̇` (a kinematic tree whose speeds
 /// are joint rates) gets the order-n `rhs` ([`RhsSolve::OrderN`]); below, the dense path.
-/// Measured on the seed (`benches/order_n/run.sh`, README "The rhs solve"): equal within
-/// noise at 6 speeds, order-n faster from 11 on (2× at 21, 7.7× at 51), so always.
-pub const ORDER_N_MIN_SPEEDS: usize = 1;
+/// Measured on the seed (`benches/order_n/run.sh`, criterion medians, docs/benchmarks.md
+/// "Order-n"): the order-n `rhs` is 15–27 % slower at 6 speeds (n = 5: 226 against 197 ns
+/// on a quiet machine), 28 % slower at 9, equal to 6 % slower at 11 (455 against 458 ns;
+/// 435 against 409 ns), and faster from 13 speeds on (504 against 591 ns at 13, 713
+/// against 1 055 ns at 16, 2.4× at 21, 7.9× at 51). So the dense path up to 10 links.
+pub const ORDER_N_MIN_SPEEDS: usize = 12;
 
 /// From this many speeds on, `mass_matrix_full` and `forcing_full` call `mass_matrix` and
 /// `forcing` for the blocks that are those outputs node for node ([`FnKind::embeddable`]),

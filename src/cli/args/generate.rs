@@ -53,7 +53,8 @@ pub struct GenerateArgs {
     pub functions: Option<FunctionList>,
     /// How `rhs` computes `ẋ`: `order-n` (the articulated-body algorithm, for kinematic
     /// trees whose speeds are joint rates), `dense` (solve `M_full ẋ = F_full`), or `auto`
-    /// (order-n for trees, the default). Example: `pydy-gen --links 50 --rhs dense`.
+    /// (order-n for trees large enough for it to be faster, which `pydy-gen stats` shows; the
+    /// default). Example: `pydy-gen --links 50 --rhs dense`.
     #[arg(long, value_enum, default_value_t = RhsArg::Auto)]
     pub rhs: RhsArg,
 }

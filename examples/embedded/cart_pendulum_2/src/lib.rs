@@ -286,7 +286,7 @@ pub fn mass_matrix_full_times_jacobian_x(
 ///
 /// Arguments: time `t`, `x` (`[q; u]`), `r` ([`INPUTS`]), `p` ([`PARAMETERS`]).
 ///
-/// The system is a kinematic tree whose speeds are joint rates: `u̇` is computed in `O(n)` by the articulated-body algorithm (Featherstone 2008, ch. 7) on Kane's per-body quantities, unrolled into straight-line code (no mass matrix, no allocation, no loops); it equals `M⁻¹ f`.
+/// The solve is a square-root-free Cholesky (`L D Lᵀ`) factorization written out in the code (no allocation, no loops); `M_full` must be positive definite (positive masses and lengths).
 #[allow(
     clippy::too_many_lines,
     clippy::excessive_precision,
@@ -299,46 +299,27 @@ pub fn rhs(_t: f64, x: &[f64; NX], r: &[f64; NR], p: &[f64; NP]) -> [f64; NX] {
     let &[_, x1, x2, x3, x4, x5, ..] = x;
     let &[r0, ..] = r;
     let &[p0, p1, p2, p3, p4, p5, ..] = p;
-    let (w8, w9) = libm::sincos(x2);
-    let w10 = p4 * p4;
-    let w11 = p5 * w10;
-    let w14 = w10 * (p5 * p5);
-    let (w19, w20) = libm::sincos(x1);
-    let w21 = p3 + p5;
-    let w22 = w21 - w8 * w8 * w14 / w11;
-    let w29 = p2 * (w19 * w22 - w8 * (w9 * (w14 * w20)) / w11);
-    let w44 = p2
-        * (w19 * w29
-            - w20
-                * (p2
-                    * (w8 * (w9 * (w14 * w19)) / w11
-                        - w20 * (w21 - w14 * (w9 * w9) / w11))));
-    let w51 = p2 * (x4 * x4);
-    let w52 = w20 * w51;
-    let w55 = p4 * (x5 * x5);
-    let w57 = w52 + w9 * w55;
-    let w60 = w19 * w51;
-    let w62 = w60 + w8 * w55;
-    let w68 = w9 * (p5 * p0 - p5 * w62) + w8 * (p5 * w57);
-    let w69 = p4 * w68;
-    let w75 = p3 * w52 + p5 * (w57 - w69 * (p4 * w8) / w11);
-    let w88 = p2
-        * (w20 * (w21 * p0 - (p3 * w60 + p5 * (w62 + w69 * (p4 * w9) / w11)))
-            + w19 * w75);
-    let w93 = (r0 + w75 - w29 * w88 / w44) / (p1 + w22 - w29 * w29 / w44);
-    let w95 = w88 - w29 * w93;
-    [
-        x3,
-        x4,
-        x5,
-        w93,
-        -(w95 / w44),
-        -(p4
-            * (w68
-                - p5
-                    * (w8 * (w93 + w95 * (p2 * w19) / w44)
-                        + w95 * (w9 * (p2 * w20)) / w44)) / w11),
-    ]
+    let (w6, w7) = libm::sincos(x1);
+    let w10 = p3 + p5;
+    let w12 = p2 * (x4 * x4);
+    let (w18, w19) = libm::sincos(x2);
+    let w21 = p5 * p4;
+    let w22 = x5 * x5 * w21;
+    let w25 = w19 * w22 + (r0 + w10 * (w7 * w12));
+    let w29 = w7 * w18 - w6 * w19;
+    let w43 = w10 * (p2 * w6);
+    let w46 = w18 * w21;
+    let w55 = 1f64 / (w10 + p1);
+    let w56 = w43 * w55;
+    let w57 = w46 * w55;
+    let w60 = 1f64 / (w10 * (p2 * p2) - w43 * w56);
+    let w62 = (w7 * w19 + w6 * w18) * (p5 * (p2 * p4)) - w46 * w56;
+    let w63 = w60 * w62;
+    let w70 = p2 * (w22 * w29 - w10 * (w7 * p0)) + w25 * w56;
+    let w75 = 1f64 / (p5 * (p4 * p4) - w46 * w57 - w62 * w63)
+        * (w25 * w57 - p5 * (p4 * (w19 * p0 + w12 * w29)) - w63 * w70);
+    let w78 = w60 * w70 - w63 * w75;
+    [x3, x4, x5, w25 * w55 + w56 * w78 + w57 * w75, w78, w75]
 }
 /// The total mechanical energy `T + V` of `cart_pendulum_2` at `x = [q; u]`.
 ///
