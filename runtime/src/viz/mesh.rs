@@ -39,7 +39,7 @@ impl Tessellation {
     ///
     /// A circle of radius `r` cut into `n` equal chords lies at most the sagitta
     /// `s = r (1 − cos(π/n))` outside them, so `n ≥ π / acos(1 − s/r)` segments keep the
-    /// error below `s`. Small shapes get at least [`MIN_SEGMENTS`].
+    /// error below `s`. Small shapes get at least eight (`MIN_SEGMENTS`).
     pub fn for_scale(kind: &ShapeKind, scale: f64) -> Tessellation {
         let segments = |r: f64, most: usize| {
             let r_px = r.abs() * scale;
