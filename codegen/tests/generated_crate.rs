@@ -19,8 +19,8 @@ fn model(n: usize, name: &str) -> pydy_codegen::CompiledModel {
     eom.name = name.to_string();
     // The order-n `rhs` on request (at 3 links `auto` is dense): this test pins its
     // interpreter against its compiled code, Jacobians included.
-    let solve = pydy_codegen::compile::RhsSolve::OrderN;
-    pydy_codegen::compile::compile_only_with_rhs(&mut ctx, &eom, &FnKind::ALL, solve).unwrap()
+    let solve = pydy_codegen::RhsSolve::OrderN;
+    pydy_codegen::compile_only_with_rhs(&mut ctx, &eom, &FnKind::ALL, solve).unwrap()
 }
 
 const X: [f64; 8] = [0.1, -0.7, 1.3, 0.4, 0.5, -1.1, 0.9, 0.2];
