@@ -32,6 +32,7 @@
 //! same values bit for bit), which `CompiledModel` evaluates with.
 
 mod builder;
+pub mod common_args;
 pub mod cse;
 pub mod dce;
 pub mod diff;
@@ -48,6 +49,7 @@ pub mod partial_sums;
 #[cfg(test)]
 mod pass_tests;
 pub mod powers;
+pub mod radicals;
 pub mod repeated;
 pub mod sin_cos;
 mod stats;
@@ -318,9 +320,11 @@ pub type Pass = fn(&Program) -> Program;
 
 /// The n-ary stage: the passes that share structure before anything is made binary
 /// (what [`diff::jacobian`] differentiates).
-const NARY: [(&str, Pass); 3] = [
+const NARY: [(&str, Pass); 5] = [
+    ("radicals", radicals::run),
     ("partial_sums", partial_sums::run),
     ("factor", factor::run),
+    ("common_args", common_args::run),
     ("dce", dce::run),
 ];
 
