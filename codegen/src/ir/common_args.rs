@@ -57,6 +57,8 @@ struct Set {
     /// Constant part zero (sums) or coefficient one (products): the instruction equals the
     /// combination of its items, so it can itself be the common part.
     pure: bool,
+    /// A sum with a positive constant part (it absorbs a negation: `c − t`).
+    positive_constant: bool,
     changed: bool,
 }
 
@@ -153,6 +155,31 @@ fn contains(s: &Set, common: &[Item]) -> Option<bool> {
     rel
 }
 
+/// Should a new common sum be `−common` (its users then carry the opposite sign)? A sum
+/// whose terms are all negative costs a negation once it is binary: choose the orientation
+/// that leaves fewer such sums among the part and its users (`(set, relative sign)`), then
+/// the one with fewer negative terms in the part.
+fn orient(sets: &[Set], common: &[Item], users: &[(u32, bool)]) -> bool {
+    let in_common = |it: &Item| common.binary_search_by_key(&it.key, |c| c.key).is_ok();
+    let negative_rest: Vec<bool> = users
+        .iter()
+        .map(|&(u, _)| {
+            let s = &sets[u as usize];
+            !s.positive_constant && s.items.iter().filter(|it| !in_common(it)).all(|it| it.neg)
+        })
+        .collect();
+    let cost = |flip: bool| {
+        let negs = common.iter().filter(|c| c.neg != flip).count();
+        let users = users
+            .iter()
+            .zip(&negative_rest)
+            .filter(|&(&(_, r), &rest)| rest && (r != flip))
+            .count();
+        (usize::from(negs == common.len()) + users, negs)
+    };
+    cost(true) < cost(false)
+}
+
 /// The sets of one kind, fewest items first.
 fn sets_of(p: &Program, live: &[bool], is_prod: bool) -> Vec<Set> {
     let mut sets: Vec<Set> = Vec::new();
@@ -160,6 +187,7 @@ fn sets_of(p: &Program, live: &[bool], is_prod: bool) -> Vec<Set> {
         if !live[i] {
             continue;
         }
+        let positive_constant = matches!(inst, Inst::Sum { constant, .. } if constant.0 > 0.0);
         let (items, pure): (Vec<Item>, bool) = match (inst, is_prod) {
             (Inst::Sum { constant, terms }, false) if terms.len() >= 2 => (
                 terms
@@ -195,6 +223,7 @@ fn sets_of(p: &Program, live: &[bool], is_prod: bool) -> Vec<Set> {
             inst: i as Val,
             items,
             pure,
+            positive_constant,
             changed: false,
         });
     }
@@ -262,26 +291,22 @@ fn share(p: &Program, live: &[bool], is_prod: bool, next: Val) -> Shared {
                 continue;
             }
             let whole = com.len() == sets[i].items.len() && sets[i].pure;
-            let (part, flip) = if whole {
-                (sets[i].inst, false)
-            } else {
-                // Orient a common sum so that most of its terms are positive.
-                let negs = com.iter().filter(|c| c.neg).count();
-                let flip = 2 * negs > com.len();
-                let items = com.iter().map(|c| Item { neg: c.neg != flip, ..*c }).collect();
-                parts.push((items, is_prod));
-                let v = next + parts.len() as Val - 1;
-                sets[i].replace(&com, v, unit, flip, is_prod);
-                (v, flip)
-            };
-            let key = Key { op: part, w: unit };
-            let mut users = vec![(j, rel)];
+            let mut users = if whole { vec![] } else { vec![(i as u32, false)] };
+            users.push((j, rel));
             for &k in &cands[n + 1..] {
                 if let Some(r) = contains(&sets[k as usize], &com) {
                     users.push((k, r));
                 }
             }
-            let list = index.entry(key).or_default();
+            let flip = !whole && !is_prod && orient(&sets, &com, &users);
+            let part = if whole {
+                sets[i].inst
+            } else {
+                let items = com.iter().map(|c| Item { neg: c.neg != flip, ..*c }).collect();
+                parts.push((items, is_prod));
+                next + parts.len() as Val - 1
+            };
+            let list = index.entry(Key { op: part, w: unit }).or_default();
             for (k, r) in users {
                 sets[k as usize].replace(&com, part, unit, r != flip, is_prod);
                 list.push(k);
@@ -369,6 +394,31 @@ impl Emitter<'_> {
         }
     }
 
+    /// Push `inst`, merging operands that became one value (two instructions rewritten to
+    /// the same one), so that it names each operand once.
+    fn push_merged(&mut self, inst: Inst) -> Val {
+        match inst {
+            Inst::Sum {
+                constant,
+                mut terms,
+            } => {
+                merge_terms(&mut terms);
+                if terms.is_empty() {
+                    return self.b.constant(constant.0);
+                }
+                self.b.push(Inst::Sum { constant, terms })
+            }
+            Inst::Prod { coeff, mut factors } => {
+                merge_factors(&mut factors);
+                if factors.is_empty() {
+                    return self.b.constant(coeff.0);
+                }
+                self.b.push(Inst::Prod { coeff, factors })
+            }
+            other => self.b.push(other),
+        }
+    }
+
     fn emit(&mut self, old: Val) -> Val {
         if let Some(v) = self.map[old as usize] {
             return v;
@@ -395,7 +445,7 @@ impl Emitter<'_> {
                         self.emit(a);
                     });
                     let m = inst.map(|a| self.map[a as usize].expect("operand emitted"));
-                    self.b.push(m)
+                    self.push_merged(m)
                 }
             },
         };
