@@ -73,14 +73,18 @@ impl Set {
     /// Remove `common` (known to be contained with the relative sign `rel`) and add `part`
     /// with the sign `sign`, merging with an item on the same operand.
     fn replace(&mut self, common: &[Item], part: Val, w: u64, sign: bool, is_prod: bool) {
-        self.items.retain(|it| common.binary_search_by_key(&it.key, |c| c.key).is_err());
+        self.items
+            .retain(|it| common.binary_search_by_key(&it.key, |c| c.key).is_err());
         self.changed = true;
         if let Some(pos) = self.items.iter().position(|it| it.key.op == part) {
             let old = self.items.remove(pos);
             let merged = if is_prod {
                 let e = old.key.w as i64 + w as i64;
                 (e != 0).then_some(Item {
-                    key: Key { op: part, w: e as u64 },
+                    key: Key {
+                        op: part,
+                        w: e as u64,
+                    },
                     neg: false,
                 })
             } else {
@@ -291,7 +295,11 @@ fn share(p: &Program, live: &[bool], is_prod: bool, next: Val) -> Shared {
                 continue;
             }
             let whole = com.len() == sets[i].items.len() && sets[i].pure;
-            let mut users = if whole { vec![] } else { vec![(i as u32, false)] };
+            let mut users = if whole {
+                vec![]
+            } else {
+                vec![(i as u32, false)]
+            };
             users.push((j, rel));
             for &k in &cands[n + 1..] {
                 if let Some(r) = contains(&sets[k as usize], &com) {
@@ -302,7 +310,13 @@ fn share(p: &Program, live: &[bool], is_prod: bool, next: Val) -> Shared {
             let part = if whole {
                 sets[i].inst
             } else {
-                let items = com.iter().map(|c| Item { neg: c.neg != flip, ..*c }).collect();
+                let items = com
+                    .iter()
+                    .map(|c| Item {
+                        neg: c.neg != flip,
+                        ..*c
+                    })
+                    .collect();
                 parts.push((items, is_prod));
                 next + parts.len() as Val - 1
             };
@@ -478,7 +492,11 @@ pub fn run(p: &Program) -> Program {
     for i in 0..p.insts.len() {
         e.emit(i as Val);
     }
-    let map: Vec<Val> = e.map.iter().map(|v| v.expect("every value emitted")).collect();
+    let map: Vec<Val> = e
+        .map
+        .iter()
+        .map(|v| v.expect("every value emitted"))
+        .collect();
     let outputs = remap_outputs(&p.outputs, &map);
     e.b.finish(outputs)
 }

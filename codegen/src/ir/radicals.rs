@@ -38,7 +38,10 @@ pub fn rewrite(b: &mut Builder, inst: Inst) -> Val {
         };
         let k = e / 2;
         match b.inst(arg).clone() {
-            Inst::Prod { coeff: c, factors: inner } => match coeff_power(c.0, k) {
+            Inst::Prod {
+                coeff: c,
+                factors: inner,
+            } => match coeff_power(c.0, k) {
                 Some(ck) if inner.iter().all(|f| f.1.checked_mul(k).is_some()) => {
                     coeff *= ck;
                     out.extend(inner.iter().map(|&(v, j)| (v, j * k)));

@@ -16,6 +16,8 @@
 //! it has components in, with the transport term (Kane & Levinson, eq. 2.6.2):
 //! `ᴺd/dt (c_F) = ᶠd/dt (c_F) + ᴺω_F × c_F`.
 
+mod path;
+
 use std::collections::VecDeque;
 
 use super::MechanicsError;
@@ -192,9 +194,13 @@ impl World {
             (Some((p, r)), _) if *p == a => *r,
             (_, Some((p, r))) if *p == b => transpose(r),
             _ => {
-                let ra = self.dcm_root(ctx, a);
-                let rb = self.dcm_root(ctx, b);
-                matmul(ctx, &transpose(&ra), &rb)
+                if let Some(m) = self.dcm_below_root(ctx, a, b)? {
+                    m
+                } else {
+                    let ra = self.dcm_root(ctx, a);
+                    let rb = self.dcm_root(ctx, b);
+                    matmul(ctx, &transpose(&ra), &rb)
+                }
             }
         };
         self.pair_dcm.insert((a, b), m);
