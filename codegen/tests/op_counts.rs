@@ -9,65 +9,56 @@
 //! `cse` output the same way, not by SymPy's `count_ops`, which also counts `q1(t)` as a call
 //! and a Rational as a division).
 //!
-//! Where we stand: at most SymPy's count on every pinned model but the ones in
-//! [`ABOVE_SYMPY`] (the target is none); the bicycle also stays below PyDy's
-//! published 2367.
+//! Where we stand: at most SymPy's count on every pinned model ([`ABOVE_SYMPY`] is empty);
+//! the bicycle also stays below PyDy's published 2367.
 
 use pydy_codegen::expr::Context;
 use pydy_codegen::model::Model;
 
 /// Our joint count per model, as measured when pinned (upper bounds).
 const PINNED: [(&str, usize); 36] = [
-    ("belt_friction", 37),
-    ("cart_pendulum_1", 16),
-    ("cart_pendulum_10", 569),
-    ("cart_pendulum_10_balanced", 569),
-    ("cart_pendulum_2", 45),
-    ("cart_pendulum_2_general", 45),
-    ("cart_pendulum_5", 184),
-    ("cart_pendulum_6_balanced", 245),
-    ("cart_pendulum_8_balanced", 391),
-    ("cart_pendulum_joints", 45),
-    ("double_pendulum_spring_damper", 20),
+    ("belt_friction", 36),
+    ("cart_pendulum_1", 14),
+    ("cart_pendulum_10", 505),
+    ("cart_pendulum_10_balanced", 505),
+    ("cart_pendulum_2", 44),
+    ("cart_pendulum_2_general", 44),
+    ("cart_pendulum_5", 175),
+    ("cart_pendulum_6_balanced", 229),
+    ("cart_pendulum_8_balanced", 355),
+    ("cart_pendulum_joints", 44),
+    ("double_pendulum_spring_damper", 18),
     ("forced_oscillator", 4),
-    ("four_bar", 238),
-    ("gimbal_rate_slip", 367),
+    ("four_bar", 237),
+    ("gimbal_rate_slip", 349),
     ("gimbal_zxy", 55),
-    ("joints_chaos_pendulum", 39),
+    ("joints_chaos_pendulum", 37),
     ("joints_cylindrical_collar", 12),
     ("joints_double_pendulum", 32),
-    ("joints_four_bar", 236),
-    ("joints_planar_puck", 77),
-    ("joints_spherical_pendulum", 133),
-    ("joints_spring_damper", 29),
+    ("joints_four_bar", 233),
+    ("joints_planar_puck", 73),
+    ("joints_spherical_pendulum", 131),
+    ("joints_spring_damper", 23),
     ("joints_welded_pendulum", 22),
-    ("keyword_names", 189),
-    ("multi_mass_spring_damper", 23),
+    ("keyword_names", 185),
+    ("multi_mass_spring_damper", 22),
     ("one_dof", 4),
-    ("parallel_axis", 15),
+    ("parallel_axis", 13),
     ("pendulum", 7),
     ("pendulum_rotor", 8),
-    ("rolling_disc", 34),
-    ("rolling_disc_dependent", 98),
-    ("rolling_disc_nonminimal", 240),
-    ("system_cart_pendulum", 16),
+    ("rolling_disc", 31),
+    ("rolling_disc_dependent", 85),
+    ("rolling_disc_nonminimal", 149),
+    ("system_cart_pendulum", 14),
     ("two_dof", 9),
-    ("two_wheeled_cart_incline", 40),
-    ("whipple_bicycle", 2127),
+    ("two_wheeled_cart_incline", 39),
+    ("whipple_bicycle", 1532),
 ];
 
 /// The pinned models where we still take more operations than SymPy (the target
-/// is none). A ratchet: any other model above SymPy's count fails, and so does a model
-/// listed here that is no longer above it (remove it from the list).
-const ABOVE_SYMPY: [&str; 7] = [
-    "cart_pendulum_1",
-    "double_pendulum_spring_damper",
-    "joints_spring_damper",
-    "parallel_axis",
-    "rolling_disc",
-    "rolling_disc_nonminimal",
-    "system_cart_pendulum",
-];
+/// is none, and none is left). A ratchet: any other model above SymPy's count fails, and so
+/// does a model listed here that is no longer above it (remove it from the list).
+const ABOVE_SYMPY: [&str; 0] = [];
 
 /// Shipped models without a pin, and why.
 const NOT_PINNED: [(&str, &str); 3] = [

@@ -1,9 +1,9 @@
 //! Linearization: n-ary sums and products become binary instructions.
 //!
 //! `c₀ + Σ cᵢtᵢ` becomes a left-to-right chain of additions of `cᵢ·tᵢ` (a term with
-//! coefficient 1 is added as it is, one with a negative coefficient subtracted), positive
-//! coefficients first so the chain starts with a positive term, and the constant last.
-//! `c · Π bᵢ^eᵢ` becomes `c · (Π_{e>0} bᵢ^eᵢ) / (Π_{e<0} bᵢ^−eᵢ)`: one division at most, powers as [`Inst::Powi`]. The result is naive on
+//! coefficient 1 is added as it is), positive coefficients first so the chain starts with a
+//! positive term, and the constant last. `c · Π bᵢ^eᵢ` becomes `c · (Π_{e>0} bᵢ^eᵢ) /
+//! (Π_{e<0} bᵢ^−eᵢ)`: one division at most, powers as [`Inst::Powi`]. The result is naive on
 //! purpose (`1·x`, `(−1)·x`, `x^2`); [`super::fold`], [`super::negation`] and
 //! [`super::powers`] clean it up.
 
@@ -31,19 +31,6 @@ pub fn expand(b: &mut Builder, inst: Inst) -> Val {
             ordered.extend(terms.iter().filter(|t| t.1.0 <= 0.0));
             let mut acc: Option<Val> = None;
             for &&(t, c) in &ordered {
-                // `a + c·t` with `c < 0` is `a − |c|·t` (what fold and negation would make
-                // of it, bit for bit), written directly so that a subtraction `t` is not
-                // first turned around by `−(x − y) = y − x`.
-                if let (Some(a), true) = (acc, c.0 < 0.0) {
-                    let term = if c.0 == -1.0 {
-                        t
-                    } else {
-                        let k = b.constant(-c.0);
-                        b.push(Inst::Mul(k, t))
-                    };
-                    acc = Some(b.push(Inst::Sub(a, term)));
-                    continue;
-                }
                 let term = if c.0 == 1.0 {
                     t
                 } else {

@@ -36,6 +36,7 @@ pub mod common_args;
 pub mod cse;
 pub mod dce;
 pub mod diff;
+pub mod differences;
 pub mod factor;
 pub mod fold;
 pub mod interp;
@@ -329,7 +330,7 @@ const NARY: [(&str, Pass); 5] = [
 ];
 
 /// The binary stage, after the n-ary one.
-const BINARY: [(&str, Pass); 9] = [
+const BINARY: [(&str, Pass); 10] = [
     ("linearize", linearize::run),
     ("fold", fold::run),
     ("negation", negation::run),
@@ -337,6 +338,7 @@ const BINARY: [(&str, Pass); 9] = [
     ("fold", fold::run),
     ("sin_cos", sin_cos::run),
     ("cse", cse::run),
+    ("differences", differences::run),
     // CSE can make the operands of a subtraction equal (`x − x`): fold them away again.
     ("fold", fold::run),
     ("dce", dce::run),

@@ -60,6 +60,9 @@ pub struct World {
     omega: FxHashMap<(FrameId, FrameId), Vector>,
     /// `v2pt_theory` may put `ω × r` in `ω`'s frames (see [`World::set_rates_consistent`]).
     pub(super) rates_consistent: bool,
+    /// Direction cosines through the root even below a common ancestor
+    /// ([`World::set_dcm_through_root`]).
+    dcm_through_root: bool,
 }
 
 impl World {

@@ -3,7 +3,7 @@
 use super::ang_vel::ModelWarning;
 use super::derive::{Extras, derive};
 use super::expressions::Defs;
-use super::lower::{Names, build};
+use super::lower::{FrameChoice, Names, build};
 use super::schema::{Doc, Ordered};
 use super::sections::{self, Constants};
 use super::source::Src;
@@ -136,42 +136,59 @@ impl Model {
     /// Derive the equations of motion (Kane's method) with the current parameter values as
     /// defaults.
     ///
-    /// When every set rate is its orientation's, the two-point theorem may write `ω × r` in
-    /// `ω`'s frames or in `r`'s (SymPy's): the same vectors, so the same equations. Both are
-    /// derived and the one whose `M_full` and `F_full` cost fewer operations
-    /// (optimized as one program, what `pydy-gen stats` reports as "joint") is kept:
-    /// inertial-frame sums suit absolute angles (the seed), link frames relative ones (the
-    /// double pendulum). Above [`FRAME_CHOICE_MAX_SPEEDS`] speeds only `ω`'s frames are
-    /// derived: the second derivation and the two optimizations would cost more than the
-    /// choice saves (at 61 speeds they made the seed's derivation 2.8× slower).
+    /// The lowering can write the same vectors in different frames, which gives the same
+    /// equations at different costs: when every set rate is its orientation's, the
+    /// two-point theorem may write `ω × r` in `ω`'s frames or in `r`'s (SymPy's), and
+    /// direction cosines between frames may go through their common ancestor (SymPy's) or
+    /// through the root. Each choice is derived and the one whose `M_full` and `F_full`
+    /// cost fewest operations (optimized as one program, what `pydy-gen stats` reports as
+    /// "joint") is kept, ties to the first: inertial-frame sums suit absolute angles (the
+    /// seed), link frames relative ones (the double pendulum), the common ancestor a frame
+    /// two rotations below another (the rolling disc), the root a chain whose points are
+    /// written in the inertial frame anyway (the joints four-bar). Above
+    /// [`FRAME_CHOICE_MAX_SPEEDS`] speeds only the first choice is derived: the other
+    /// derivations and optimizations would cost more than the choice saves (at 61 speeds
+    /// a second one made the seed's derivation 2.8× slower).
     pub fn derive(&self, ctx: &mut Context) -> Result<EquationsOfMotion, MechanicsError> {
-        if !self.rates_consistent {
-            return self.derive_in(ctx, false);
+        let rates = if self.rates_consistent {
+            &[true, false][..]
+        } else {
+            &[false][..]
+        };
+        let mut choices = Vec::new();
+        for through_root in [true, false] {
+            for &rates_consistent in rates {
+                choices.push(FrameChoice {
+                    rates_consistent,
+                    through_root,
+                });
+            }
         }
         if self.nu() > FRAME_CHOICE_MAX_SPEEDS {
-            return self.derive_in(ctx, true);
+            return self.derive_in(ctx, choices[0]);
         }
-        let in_w = self.derive_in(ctx, true)?;
-        let in_r = self.derive_in(ctx, false)?;
-        Ok(if joint_ops(ctx, &in_r) < joint_ops(ctx, &in_w) {
-            in_r
-        } else {
-            in_w
-        })
+        let mut best: Option<(usize, EquationsOfMotion)> = None;
+        for c in choices {
+            let eom = self.derive_in(ctx, c)?;
+            let ops = joint_ops(ctx, &eom);
+            if best.as_ref().is_none_or(|b| ops < b.0) {
+                best = Some((ops, eom));
+            }
+        }
+        Ok(best.expect("at least one choice").1)
     }
 
-    /// [`Model::derive`] with `ω × r` of the two-point theorem in `ω`'s frames (`in_w`, only
-    /// when every set rate is its orientation's) or in `r`'s.
+    /// [`Model::derive`] with the vectors written as `frames` says.
     fn derive_in(
         &self,
         ctx: &mut Context,
-        in_w: bool,
+        frames: FrameChoice,
     ) -> Result<EquationsOfMotion, MechanicsError> {
         let src = Src {
             path: &self.path,
             text: &self.text,
         };
-        let b = build(ctx, src, &self.doc, in_w)
+        let b = build(ctx, src, &self.doc, frames)
             .map_err(|e| MechanicsError::Unsupported(e.to_string()))?;
         let v = &self.visual;
         let drawn = v

@@ -70,7 +70,7 @@ impl Model {
             });
         }
         let mut ctx = Context::new();
-        let b = build(&mut ctx, src, &self.doc, self.rates_consistent)?;
+        let b = build(&mut ctx, src, &self.doc, self.rates_consistent.into())?;
         let exprs = lower_entries(&mut ctx, &b, &self.names, &entries)?;
         compile(&ctx, &b, exprs).map_err(|e| {
             ModelError::whole_file(

@@ -199,14 +199,19 @@ impl Model {
             })
             .collect();
         let mut ctx = Context::new();
-        let b = build_with(&mut ctx, src, &self.doc, self.rates_consistent, &extras).map_err(
-            |mut err| {
-                if extra.iter().any(|e| e.label == err.path) && err.column > 1 {
-                    err.column -= 1; // the opening quote added above
-                }
-                err
-            },
-        )?;
+        let b = build_with(
+            &mut ctx,
+            src,
+            &self.doc,
+            self.rates_consistent.into(),
+            &extras,
+        )
+        .map_err(|mut err| {
+            if extra.iter().any(|e| e.label == err.path) && err.column > 1 {
+                err.column -= 1; // the opening quote added above
+            }
+            err
+        })?;
         let sig = Signature::new(&b.q, &b.u, &b.inputs, &b.params, &[]);
         let mut names: Vec<String> = self.events().into_iter().map(|e| e.name).collect();
         names.extend(extra.iter().map(|e| e.name.clone()));

@@ -67,7 +67,7 @@ pub(super) fn validate_doc(
     };
     check_masses(&c, doc)?;
     let mut ctx = Context::new();
-    let mut b = build(&mut ctx, *src, doc, false)?;
+    let mut b = build(&mut ctx, *src, doc, false.into())?;
     super::check::check(&mut ctx, src, doc, &b, values)?;
     let frame_names: Vec<String> = doc
         .frames

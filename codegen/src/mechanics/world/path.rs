@@ -7,6 +7,14 @@ use crate::mechanics::ids::FrameId;
 use crate::mechanics::mat3::{Mat3, matmul, transpose};
 
 impl World {
+    /// Take `ᵃR_b` through the orientation tree's root, `(ᴺR_a)ᵀ ᴺR_b`, even when the frames
+    /// have a common ancestor below it. The same matrix; it can cost fewer operations when
+    /// the root's direction cosines are needed anyway (relative angles of a chain whose
+    /// points are written in the inertial frame). Default: through the ancestor (SymPy's).
+    pub fn set_dcm_through_root(&mut self, yes: bool) {
+        self.dcm_through_root = yes;
+    }
+
     /// The lowest common ancestor of `a` and `b` in the orientation tree (each frame is its
     /// own ancestor); `None` when they are in different trees.
     fn common_ancestor(&self, a: FrameId, b: FrameId) -> Option<FrameId> {
@@ -36,6 +44,9 @@ impl World {
         a: FrameId,
         b: FrameId,
     ) -> Result<Option<Mat3>, MechanicsError> {
+        if self.dcm_through_root {
+            return Ok(None);
+        }
         let Some(l) = self.common_ancestor(a, b) else {
             return Ok(None);
         };

@@ -94,7 +94,7 @@ pub(crate) fn build_aux(
     ctx: &mut Context,
     src: Src<'_>,
     doc: &Doc,
-    rates_consistent: bool,
+    frames: super::FrameChoice,
 ) -> Result<Option<AuxWorld>, ModelError> {
     let Some(cf) = &doc.constraint_forces else {
         return Ok(None);
@@ -166,14 +166,7 @@ pub(crate) fn build_aux(
         });
     }
     let mut dirs = Vec::new();
-    let b = build_pass(
-        ctx,
-        src,
-        doc,
-        rates_consistent,
-        Some((&plan, &mut dirs)),
-        &[],
-    )?;
+    let b = build_pass(ctx, src, doc, frames, Some((&plan, &mut dirs)), &[])?;
     // The directions come back in point order; hand each force its own.
     let mut order: Vec<usize> = (0..plan.len()).collect();
     order.sort_by_key(|&i| plan[i].0);

@@ -260,17 +260,37 @@ impl Lowering<'_, '_> {
     }
 }
 
+/// Which of two equal ways the lowering writes vectors (both right; each saves operations
+/// on some models, so [`super::Model::derive`] may try them).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct FrameChoice {
+    /// Every set `ang_vel` is known to be its orientation's rate
+    /// ([`World::set_rates_consistent`]; `false` is always right, `true` saves operations).
+    pub rates_consistent: bool,
+    /// Direction cosines always through the orientation tree's root
+    /// ([`World::set_dcm_through_root`]; `false`: through the frames' common ancestor).
+    pub through_root: bool,
+}
+
+impl From<bool> for FrameChoice {
+    /// `rates_consistent`, with SymPy's direction cosines (along the path between frames).
+    fn from(rates_consistent: bool) -> FrameChoice {
+        FrameChoice {
+            rates_consistent,
+            through_root: false,
+        }
+    }
+}
+
 /// Build the whole system of `doc` in `ctx`, and with `[constraint_forces]` the same system
-/// again with their auxiliary speeds ([`auxiliary`]). `rates_consistent`: every set
-/// `ang_vel` is known to be its orientation's rate ([`World::set_rates_consistent`]; `false`
-/// is always right, `true` saves operations).
+/// again with their auxiliary speeds ([`auxiliary`]), writing vectors as `frames` says.
 pub(crate) fn build(
     ctx: &mut Context,
     src: Src<'_>,
     doc: &Doc,
-    rates_consistent: bool,
+    frames: FrameChoice,
 ) -> Result<Built, ModelError> {
-    build_with(ctx, src, doc, rates_consistent, &[])
+    build_with(ctx, src, doc, frames, &[])
 }
 
 /// [`build`], with more event expressions (each read against its own text, `what` naming
@@ -279,11 +299,11 @@ pub(crate) fn build_with(
     ctx: &mut Context,
     src: Src<'_>,
     doc: &Doc,
-    rates_consistent: bool,
+    frames: FrameChoice,
     extra_events: &[(Src<'_>, Expr, String)],
 ) -> Result<Built, ModelError> {
-    let mut b = build_pass(ctx, src, doc, rates_consistent, None, extra_events)?;
-    b.aux = auxiliary::build_aux(ctx, src, doc, rates_consistent)?;
+    let mut b = build_pass(ctx, src, doc, frames, None, extra_events)?;
+    b.aux = auxiliary::build_aux(ctx, src, doc, frames)?;
     Ok(b)
 }
 
@@ -299,7 +319,7 @@ fn build_pass(
     ctx: &mut Context,
     src: Src<'_>,
     doc: &Doc,
-    rates_consistent: bool,
+    frames: FrameChoice,
     aux: Option<(&AuxPlan<'_>, &mut Vec<Vector>)>,
     extra_events: &[(Src<'_>, Expr, String)],
 ) -> Result<Built, ModelError> {
@@ -309,7 +329,8 @@ fn build_pass(
     let (c, s) = (doc.coordinates.get_ref(), doc.speeds.get_ref());
     let (frame_name, origin_name) = frame_and_origin(doc);
     let mut world = World::new();
-    world.set_rates_consistent(rates_consistent);
+    world.set_rates_consistent(frames.rates_consistent);
+    world.set_dcm_through_root(frames.through_root);
     let inertial = world.frame(frame_name.get_ref());
     let origin = world.point(origin_name.get_ref());
     world.set_vel(origin, inertial, Vector::zero());
