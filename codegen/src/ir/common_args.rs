@@ -26,8 +26,9 @@
 //! ([`super::repeated`]), and an instruction defined after its new user is moved before it
 //! (its operands are the user's, so they are defined earlier).
 
-use super::repeated::{merge_factors, merge_terms};
-use super::{Builder, F64, Inst, Program, Val, remap_outputs};
+mod emit;
+
+use super::{Builder, Inst, Program, Val, remap_outputs};
 use crate::expr::hash::FxHashMap;
 
 /// Posting-list entries scanned per instruction.
@@ -332,145 +333,9 @@ fn share(p: &Program, live: &[bool], is_prod: bool, next: Val) -> Shared {
     Shared { sets, parts }
 }
 
-fn live_of(p: &Program) -> Vec<bool> {
-    let mut live = vec![false; p.insts.len()];
-    for o in &p.outputs {
-        for &v in &o.data {
-            live[v as usize] = true;
-        }
-    }
-    for i in (0..p.insts.len()).rev() {
-        if live[i] {
-            p.insts[i].for_each_operand(|a| live[a as usize] = true);
-        }
-    }
-    live
-}
-
-struct Emitter<'a> {
-    p: &'a Program,
-    b: Builder,
-    map: Vec<Option<Val>>,
-    /// The new item sets of the changed instructions.
-    rewritten: FxHashMap<Val, Vec<Item>>,
-    parts: Vec<(Vec<Item>, bool)>,
-    part_map: Vec<Option<Val>>,
-}
-
-impl Emitter<'_> {
-    fn value(&mut self, v: Val) -> Val {
-        let n = self.p.insts.len() as Val;
-        if v < n {
-            return self.emit(v);
-        }
-        let k = (v - n) as usize;
-        if let Some(x) = self.part_map[k] {
-            return x;
-        }
-        let (items, is_prod) = self.parts[k].clone();
-        let x = self.assemble(&items, is_prod, 0.0, 1.0);
-        self.part_map[k] = Some(x);
-        x
-    }
-
-    /// `constant + Σ ±w·op` or `coeff · Π op^w` from `items`.
-    fn assemble(&mut self, items: &[Item], is_prod: bool, constant: f64, coeff: f64) -> Val {
-        if is_prod {
-            let mut factors: Vec<(Val, i32)> = items
-                .iter()
-                .map(|it| (self.value(it.key.op), it.key.w as i64 as i32))
-                .collect();
-            merge_factors(&mut factors);
-            return match factors.as_slice() {
-                [] => self.b.constant(coeff),
-                [(v, 1)] if coeff == 1.0 => *v,
-                _ => self.b.push(Inst::Prod {
-                    coeff: F64(coeff),
-                    factors,
-                }),
-            };
-        }
-        let mut terms: Vec<(Val, F64)> = items
-            .iter()
-            .map(|it| {
-                let c = f64::from_bits(it.key.w);
-                (self.value(it.key.op), F64(if it.neg { -c } else { c }))
-            })
-            .collect();
-        merge_terms(&mut terms);
-        match terms.as_slice() {
-            [] => self.b.constant(constant),
-            [(v, c)] if c.0 == 1.0 && constant == 0.0 => *v,
-            _ => self.b.push(Inst::Sum {
-                constant: F64(constant),
-                terms,
-            }),
-        }
-    }
-
-    /// Push `inst`, merging operands that became one value (two instructions rewritten to
-    /// the same one), so that it names each operand once.
-    fn push_merged(&mut self, inst: Inst) -> Val {
-        match inst {
-            Inst::Sum {
-                constant,
-                mut terms,
-            } => {
-                merge_terms(&mut terms);
-                if terms.is_empty() {
-                    return self.b.constant(constant.0);
-                }
-                self.b.push(Inst::Sum { constant, terms })
-            }
-            Inst::Prod { coeff, mut factors } => {
-                merge_factors(&mut factors);
-                if factors.is_empty() {
-                    return self.b.constant(coeff.0);
-                }
-                self.b.push(Inst::Prod { coeff, factors })
-            }
-            other => self.b.push(other),
-        }
-    }
-
-    fn emit(&mut self, old: Val) -> Val {
-        if let Some(v) = self.map[old as usize] {
-            return v;
-        }
-        let p = self.p;
-        let new = match &p.insts[old as usize] {
-            Inst::SinCos(a) => {
-                let a = self.emit(*a);
-                let (s, c) = self.b.sin_cos(a);
-                self.map[old as usize + 1] = Some(c);
-                s
-            }
-            Inst::CosOf(s) => self.emit(*s) + 1,
-            inst => match self.rewritten.remove(&old) {
-                Some(items) => match inst {
-                    Inst::Sum { constant, .. } => self.assemble(&items, false, constant.0, 1.0),
-                    Inst::Prod { coeff, .. } => self.assemble(&items, true, 0.0, coeff.0),
-                    _ => unreachable!("only n-ary instructions are rewritten"),
-                },
-                None => {
-                    // An instruction emitted early for a user defined before it: its
-                    // operands may not be emitted yet.
-                    inst.for_each_operand(|a| {
-                        self.emit(a);
-                    });
-                    let m = inst.map(|a| self.map[a as usize].expect("operand emitted"));
-                    self.push_merged(m)
-                }
-            },
-        };
-        self.map[old as usize] = Some(new);
-        new
-    }
-}
-
 /// Run the pass.
 pub fn run(p: &Program) -> Program {
-    let live = live_of(p);
+    let live = super::dce::live(p);
     let n = p.insts.len() as Val;
     let prods = share(p, &live, true, n);
     let sums = share(p, &live, false, n + prods.parts.len() as Val);
@@ -481,7 +346,7 @@ pub fn run(p: &Program) -> Program {
         }
     }
     let parts: Vec<(Vec<Item>, bool)> = prods.parts.into_iter().chain(sums.parts).collect();
-    let mut e = Emitter {
+    let mut e = emit::Emitter {
         p,
         b: Builder::with_capacity(p.insts.len()),
         map: vec![None; p.insts.len()],

@@ -9,10 +9,12 @@
 //! 1. [`lower`]: the expression DAG (n-ary sums and products, exact coefficients) becomes
 //!    n-ary [`Inst::Sum`]/[`Inst::Prod`] instructions, one per DAG node reachable from the
 //!    outputs (the DAG's own sharing is kept); the `rhs` program appends an `LDLᵀ` solve.
-//! 2. [`partial_sums`]: common partial sums and products: a sum (product) that contains all
+//! 2. [`radicals`]: `(√a)^(2k) = a^k` inside products.
+//!    [`partial_sums`]: common partial sums and products: a sum (product) that contains all
 //!    terms (factors) of another one is rewritten to reuse it (suffix sums of masses become
 //!    an incremental chain).
-//!    Then [`factor`]: common factors pulled out of sums (greedy multivariate Horner).
+//!    Then [`factor`]: common factors pulled out of sums (greedy multivariate Horner), and
+//!    [`common_args`]: what two sums (up to sign) or products have in common, shared.
 //!    The Jacobians branch off here: [`diff`] differentiates the shared n-ary program
 //!    (forward mode, one sweep per input over the values that depend on it) and the
 //!    derivative program runs the whole pipeline again from step 2.
@@ -21,7 +23,8 @@
 //! 5. [`negation`]: negations pushed outward and folded into subtractions.
 //! 6. [`powers`]: small integer powers as multiplications.
 //! 7. [`sin_cos`]: `sin a` and `cos a` of the same `a` computed by one `sin_cos`.
-//! 8. [`cse`]: value numbering with commutative operands (`a+b = b+a`).
+//! 8. [`cse`]: value numbering with commutative operands (`a+b = b+a`); then
+//!    [`differences`]: `y − x` dropped for `−(x − y)` where every use absorbs the sign.
 //! 9. [`dce`]: instructions no output depends on are removed.
 //!
 //! Every pass rebuilds the program through a [`Builder`], which interns instructions, so
@@ -52,6 +55,8 @@ mod pass_tests;
 pub mod powers;
 pub mod radicals;
 pub mod repeated;
+#[cfg(test)]
+mod sharing_tests;
 pub mod sin_cos;
 mod stats;
 pub mod tape;

@@ -27,7 +27,7 @@ fn run_at(p: &Program, x: &[f64; 3]) -> Vec<Vec<f64>> {
 /// Run `pass` on `input`; the result must print as `expected`, verify in `stage`, and
 /// compute what `input` computes (`exact`: bit for bit; otherwise to 1e-14 relative, the
 /// rounding of a few reassociated operations on values of order one).
-fn check(pass: Pass, input: &str, expected: &str, stage: Stage, exact: bool) {
+pub(super) fn check(pass: Pass, input: &str, expected: &str, stage: Stage, exact: bool) {
     let before = parse(input).expect("input parses");
     verify(&before, Stage::Nary).expect("input verifies");
     let after = pass(&before);
