@@ -32,9 +32,9 @@ use super::{Builder, Inst, Program, Val, remap_outputs};
 use crate::expr::hash::FxHashMap;
 
 /// Posting-list entries scanned per instruction.
-const SCAN_BUDGET: usize = 2_000;
+const SCAN_BUDGET: usize = 256;
 /// Candidates (instructions sharing two operands or more) tried per instruction.
-const CANDIDATE_BUDGET: usize = 64;
+const CANDIDATE_BUDGET: usize = 16;
 
 /// An operand with its weight: the exponent (products) or the coefficient's magnitude
 /// (sums, as bits).
@@ -333,8 +333,16 @@ fn share(p: &Program, live: &[bool], is_prod: bool, next: Val) -> Shared {
     Shared { sets, parts }
 }
 
+/// Programs with more instructions are left as they are: on the seed's large Jacobians at
+/// 100 links the search made the whole derivation about 1.6× slower, for programs whose
+/// cost is dominated by their size, not by shared factors.
+const MAX_INSTRUCTIONS: usize = 20_000;
+
 /// Run the pass.
 pub fn run(p: &Program) -> Program {
+    if p.insts.len() > MAX_INSTRUCTIONS {
+        return p.clone();
+    }
     let live = super::dce::live(p);
     let n = p.insts.len() as Val;
     let prods = share(p, &live, true, n);
