@@ -74,7 +74,11 @@ pub fn rewrite(b: &mut Builder, inst: Inst) -> Val {
 
 /// Run the pass (a program without a square root is returned as it is).
 pub fn run(p: &Program) -> Program {
-    if !p.insts.iter().any(|i| matches!(i, Inst::Call(Func::Sqrt, _))) {
+    if !p
+        .insts
+        .iter()
+        .any(|i| matches!(i, Inst::Call(Func::Sqrt, _)))
+    {
         return p.clone();
     }
     rebuild(p, rewrite)

@@ -71,9 +71,10 @@ pub fn mass_matrix(q: &[f64; NQ], p: &[f64; NP]) -> [[f64; NU]; NU] {
     let (w7, w8) = libm::sincos(q1);
     let w11 = -(w3 * (p2 * w7));
     let (w14, w15) = libm::sincos(q2);
-    let w18 = -(w14 * (p5 * p4));
-    let w26 = (w8 * w15 + w7 * w14) * (p5 * (p2 * p4));
-    [[p1 + w3, w11, w18], [w11, w3 * (p2 * p2), w26], [w18, w26, p5 * (p4 * p4)]]
+    let w16 = p5 * p4;
+    let w18 = -(w14 * w16);
+    let w25 = w16 * (p2 * (w8 * w15 + w7 * w14));
+    [[p1 + w3, w11, w18], [w11, w3 * (p2 * p2), w25], [w18, w25, p5 * (p4 * p4)]]
 }
 /// The forcing vector `f(q, u, r, t)` of `cart_pendulum_2` (length `NU`), from `M u̇ = f`.
 ///
@@ -98,15 +99,15 @@ pub fn forcing(
     let &[r0, ..] = r;
     let &[p0, _, p2, p3, p4, p5, ..] = p;
     let (w4, w5) = libm::sincos(q1);
-    let w8 = p3 + p5;
-    let w10 = p2 * (u1 * u1);
+    let w9 = w5 * (p3 + p5);
+    let w11 = p2 * (u1 * u1);
     let (w16, w17) = libm::sincos(q2);
     let w20 = u2 * u2 * (p5 * p4);
     let w27 = w5 * w16 - w4 * w17;
     [
-        w17 * w20 + (r0 + w8 * (w5 * w10)),
-        p2 * (w20 * w27 - w8 * (w5 * p0)),
-        -(p5 * (p4 * (w17 * p0 + w10 * w27))),
+        w17 * w20 + (r0 + w9 * w11),
+        p2 * (w20 * w27 - w9 * p0),
+        -(p5 * (p4 * (w17 * p0 + w11 * w27))),
     ]
 }
 /// The full mass matrix `M_full(x)` of `cart_pendulum_2` (`NX × NX`, row-major) over the state `x = [q; u]`, from `M_full ẋ = F_full`.
@@ -127,15 +128,16 @@ pub fn mass_matrix_full(x: &[f64; NX], p: &[f64; NP]) -> [[f64; NX]; NX] {
     let (w9, w10) = libm::sincos(x1);
     let w13 = -(w5 * (p2 * w9));
     let (w16, w17) = libm::sincos(x2);
-    let w20 = -(w16 * (p5 * p4));
-    let w28 = (w10 * w17 + w9 * w16) * (p5 * (p2 * p4));
+    let w18 = p5 * p4;
+    let w20 = -(w16 * w18);
+    let w27 = w18 * (p2 * (w10 * w17 + w9 * w16));
     [
         [1f64, 0f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 1f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 0f64, 1f64, 0f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, p1 + w5, w13, w20],
-        [0f64, 0f64, 0f64, w13, w5 * (p2 * p2), w28],
-        [0f64, 0f64, 0f64, w20, w28, p5 * (p4 * p4)],
+        [0f64, 0f64, 0f64, w13, w5 * (p2 * p2), w27],
+        [0f64, 0f64, 0f64, w20, w27, p5 * (p4 * p4)],
     ]
 }
 /// The full forcing vector `F_full(x, r, t)` of `cart_pendulum_2` (length `NX`), from `M_full ẋ = F_full`.
@@ -154,18 +156,18 @@ pub fn forcing_full(x: &[f64; NX], r: &[f64; NR], _t: f64, p: &[f64; NP]) -> [f6
     let &[r0, ..] = r;
     let &[p0, _, p2, p3, p4, p5, ..] = p;
     let (w6, w7) = libm::sincos(x1);
-    let w10 = p3 + p5;
-    let w12 = p2 * (x4 * x4);
+    let w11 = w7 * (p3 + p5);
+    let w13 = p2 * (x4 * x4);
     let (w17, w18) = libm::sincos(x2);
-    let w21 = x5 * x5 * (p5 * p4);
+    let w21 = p4 * (p5 * (x5 * x5));
     let w28 = w7 * w17 - w6 * w18;
     [
         x3,
         x4,
         x5,
-        w18 * w21 + (r0 + w10 * (w7 * w12)),
-        p2 * (w21 * w28 - w10 * (w7 * p0)),
-        -(p5 * (p4 * (w18 * p0 + w12 * w28))),
+        w18 * w21 + (r0 + w11 * w13),
+        p2 * (w21 * w28 - w11 * p0),
+        -(p5 * (p4 * (w18 * p0 + w13 * w28))),
     ]
 }
 /// The Jacobian `∂F_full/∂x` of `cart_pendulum_2` (`NX × NX`, row-major: `out[i][j] = ∂F_full[i]/∂x[j]`), by symbolic differentiation.
@@ -189,41 +191,29 @@ pub fn forcing_full_jacobian_x(
     let &[p0, _, p2, p3, p4, p5, ..] = p;
     let (w4, w5) = libm::sincos(x1);
     let w8 = p3 + p5;
-    let (w12, w13) = libm::sincos(x2);
-    let w18 = w5 * w12 - w4 * w13;
-    let w20 = p2 * (x4 * x4);
-    let w26 = w5 * w13 + w4 * w12;
-    let w31 = p4 * (p5 * (x5 * x5));
-    let w32 = w26 * w31;
-    let w35 = w20 * w26;
-    let w46 = x4 * p2;
-    let w57 = p4 * (x5 * p5);
+    let w13 = p2 * (x4 * x4);
+    let (w16, w17) = libm::sincos(x2);
+    let w18 = p5 * p4;
+    let w20 = w18 * (x5 * x5);
+    let w24 = w5 * w16 - w4 * w17;
+    let w25 = w4 * w8;
+    let w30 = w5 * w17 + w4 * w16;
+    let w32 = w20 * w30;
+    let w36 = w13 * w30;
+    let w49 = x4 * p2 * 2f64;
+    let w56 = 2f64 * (x5 * w18);
     [
         [0f64, 0f64, 0f64, 1f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 1f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 0f64, 1f64],
+        [0f64, -(w13 * w25), -(w16 * w20), 0f64, w5 * w8 * w49, w17 * w56],
+        [0f64, -(p2 * (w32 - p0 * w25)), p2 * w32, 0f64, 0f64, p2 * (w24 * w56)],
         [
             0f64,
-            -(w4 * (w8 * w20)),
-            -(w12 * w31),
+            p5 * (p4 * w36),
+            -(p5 * (p4 * (w36 - w16 * p0))),
             0f64,
-            w8 * (w5 * w46) * 2f64,
-            2f64 * (w13 * w57),
-        ],
-        [
-            0f64,
-            p2 * (w4 * (w8 * p0) - w32),
-            p2 * w32,
-            0f64,
-            0f64,
-            2f64 * (p2 * (w18 * w57)),
-        ],
-        [
-            0f64,
-            p5 * (p4 * w35),
-            -(p5 * (p4 * (w35 - w12 * p0))),
-            0f64,
-            -(p5 * (2f64 * (p4 * (w18 * w46)))),
+            -(p5 * (p4 * (w24 * w49))),
             0f64,
         ],
     ]
@@ -269,17 +259,18 @@ pub fn mass_matrix_full_times_jacobian_x(
     let w2 = p3 + p5;
     let (w7, w8) = libm::sincos(x1);
     let (w12, w13) = libm::sincos(x2);
-    let w21 = w8 * w12 - w7 * w13;
-    let w24 = v5 * (p5 * p4);
-    let w25 = w21 * w24;
-    let w30 = w21 * (p2 * v4);
+    let w15 = p2 * v4;
+    let w17 = p5 * (p4 * v5);
+    let w23 = w8 * w12 - w7 * w13;
+    let w25 = w17 * w23;
+    let w29 = w15 * w23;
     [
         [0f64, 0f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 0f64, 0f64],
         [0f64, 0f64, 0f64, 0f64, 0f64, 0f64],
-        [0f64, -(w8 * (v4 * (w2 * p2))), -(w13 * w24), 0f64, 0f64, 0f64],
+        [0f64, -(w8 * (w2 * w15)), -(w13 * w17), 0f64, 0f64, 0f64],
         [0f64, p2 * (w25 - w2 * (v3 * w8)), -(p2 * w25), 0f64, 0f64, 0f64],
-        [0f64, p5 * (p4 * w30), -(p5 * (p4 * (w30 + v3 * w13))), 0f64, 0f64, 0f64],
+        [0f64, p5 * (p4 * w29), -(p5 * (p4 * (w29 + v3 * w13))), 0f64, 0f64, 0f64],
     ]
 }
 /// The state derivative `ẋ` of `cart_pendulum_2` (length `NX`): solves `M_full(x) ẋ = F_full(x, r, t)`.
@@ -301,25 +292,26 @@ pub fn rhs(_t: f64, x: &[f64; NX], r: &[f64; NR], p: &[f64; NP]) -> [f64; NX] {
     let &[p0, p1, p2, p3, p4, p5, ..] = p;
     let (w6, w7) = libm::sincos(x1);
     let w10 = p3 + p5;
-    let w12 = p2 * (x4 * x4);
+    let w11 = w7 * w10;
+    let w14 = p2 * (x4 * x4);
     let (w18, w19) = libm::sincos(x2);
-    let w21 = p5 * p4;
-    let w22 = x5 * x5 * w21;
-    let w25 = w19 * w22 + (r0 + w10 * (w7 * w12));
+    let w20 = p5 * p4;
+    let w22 = w20 * (x5 * x5);
+    let w25 = w19 * w22 + (r0 + w11 * w14);
     let w29 = w7 * w18 - w6 * w19;
-    let w43 = w10 * (p2 * w6);
-    let w46 = w18 * w21;
-    let w55 = 1f64 / (w10 + p1);
-    let w56 = w43 * w55;
-    let w57 = w46 * w55;
-    let w60 = 1f64 / (w10 * (p2 * p2) - w43 * w56);
-    let w62 = (w7 * w19 + w6 * w18) * (p5 * (p2 * p4)) - w46 * w56;
-    let w63 = w60 * w62;
-    let w70 = p2 * (w22 * w29 - w10 * (w7 * p0)) + w25 * w56;
-    let w75 = 1f64 / (p5 * (p4 * p4) - w46 * w57 - w62 * w63)
-        * (w25 * w57 - p5 * (p4 * (w19 * p0 + w12 * w29)) - w63 * w70);
-    let w78 = w60 * w70 - w63 * w75;
-    [x3, x4, x5, w25 * w55 + w56 * w78 + w57 * w75, w78, w75]
+    let w42 = w10 * (p2 * w6);
+    let w45 = w18 * w20;
+    let w53 = 1f64 / (w10 + p1);
+    let w54 = w42 * w53;
+    let w55 = w45 * w53;
+    let w58 = 1f64 / (w10 * (p2 * p2) - w42 * w54);
+    let w60 = w20 * (p2 * (w7 * w19 + w6 * w18)) - w45 * w54;
+    let w61 = w58 * w60;
+    let w68 = p2 * (w22 * w29 - w11 * p0) + w25 * w54;
+    let w73 = 1f64 / (p5 * (p4 * p4) - w45 * w55 - w60 * w61)
+        * (w25 * w55 - p5 * (p4 * (w19 * p0 + w14 * w29)) - w61 * w68);
+    let w76 = w58 * w68 - w61 * w73;
+    [x3, x4, x5, w25 * w53 + w54 * w76 + w55 * w73, w76, w73]
 }
 /// The total mechanical energy `T + V` of `cart_pendulum_2` at `x = [q; u]`.
 ///
@@ -336,18 +328,19 @@ pub fn total_energy(x: &[f64; NX], p: &[f64; NP]) -> f64 {
     let &[_, x1, x2, x3, x4, x5, ..] = x;
     let &[p0, p1, p2, p3, p4, p5, ..] = p;
     let (w4, w5) = libm::sincos(x1);
+    let w6 = p2 * w4;
     let (w11, w12) = libm::sincos(x2);
-    let w19 = x3 * x3;
-    let w23 = p2 * x4;
-    let w29 = w19 + p2 * (x4 * (w23 - w4 * x3 * 2f64));
-    p3 * (w4 * (p0 * p2) + w29 * 0.5f64)
+    let w18 = x3 * x3;
+    let w22 = p2 * x4;
+    let w28 = w18 + p2 * (x4 * (w22 - w4 * x3 * 2f64));
+    p3 * (p0 * w6 + w28 * 0.5f64)
         + (p5
-            * (p0 * (p2 * w4 + p4 * w11)
-                + (w29
+            * (p0 * (w6 + p4 * w11)
+                + (w28
                     + p4
                         * (x5
-                            * (p4 * x5 + 2f64 * (w23 * (w5 * w12 + w4 * w11))
-                                - 2f64 * (w11 * x3)))) * 0.5f64) + p1 * w19 * 0.5f64)
+                            * (p4 * x5 + 2f64 * (w22 * (w5 * w12 + w4 * w11))
+                                - 2f64 * (w11 * x3)))) * 0.5f64) + p1 * w18 * 0.5f64)
 }
 /// The positions of the drawn points of `cart_pendulum_2` (`NVP × 3`: row k is point [`VISUAL_POINTS`]`[k]`, its x, y, z in the inertial frame).
 ///
@@ -390,8 +383,8 @@ pub fn outputs_at(
     let &[_, x1, x2, x3, x4, x5, ..] = x;
     let &[p0, p1, p2, p3, p4, p5, ..] = p;
     let (w8, w9) = libm::sincos(x1);
-    let w13 = p2 * x4;
-    let w19 = p2 * p2 * (x4 * x4) + x3 * (x3 - w8 * w13 * 2f64);
+    let w13 = p2 * w8;
+    let w19 = p2 * p2 * (x4 * x4) + x3 * (x3 - x4 * w13 * 2f64);
     let (w25, w26) = libm::sincos(x2);
     [
         p1 * (x3 * x3) * 0.5f64 + p3 * w19 * 0.5f64
@@ -399,9 +392,9 @@ pub fn outputs_at(
                 * (w19
                     + p4
                         * (x5
-                            * (p4 * x5 + 2f64 * (w13 * (w9 * w26 + w8 * w25))
+                            * (p4 * x5 + 2f64 * ((w9 * w26 + w8 * w25) * (p2 * x4))
                                 - 2f64 * (x3 * w25)))) * 0.5f64,
-        p3 * (w8 * (p2 * p0)) + p5 * (p0 * (p2 * w8 + p4 * w25)),
+        p3 * (w13 * p0) + p5 * (p0 * (w13 + p4 * w25)),
     ]
 }
 /// The outputs of `cart_pendulum_2` (length `NO`, order of [`OUTPUTS`]) along the motion: [`outputs_at`] at `v = rhs(t, x, r, p)`, so that accelerations and constraint forces are those of the solved dynamics.
