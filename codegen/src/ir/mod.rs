@@ -10,10 +10,12 @@
 //! 1. `lower`: the expression DAG (n-ary sums and products, exact coefficients) becomes
 //!    n-ary [`Inst::Sum`]/[`Inst::Prod`] instructions, one per DAG node reachable from the
 //!    outputs (the DAG's own sharing is kept); the `rhs` program appends an `LDLᵀ` solve.
-//! 2. `partial_sums`: common partial sums and products: a sum (product) that contains all
+//! 2. `radicals`: `(√a)^(2k) = a^k` inside products.
+//!    `partial_sums`: common partial sums and products: a sum (product) that contains all
 //!    terms (factors) of another one is rewritten to reuse it (suffix sums of masses become
 //!    an incremental chain).
-//!    Then `factor`: common factors pulled out of sums (greedy multivariate Horner).
+//!    Then `factor`: common factors pulled out of sums (greedy multivariate Horner), and
+//!    `common_args`: what two sums (up to sign) or products have in common, shared.
 //!    The Jacobians branch off here: `diff` differentiates the shared n-ary program
 //!    (forward mode, one sweep per input over the values that depend on it) and the
 //!    derivative program runs the whole pipeline again from step 2.
@@ -22,7 +24,8 @@
 //! 5. `negation`: negations pushed outward and folded into subtractions.
 //! 6. `powers`: small integer powers as multiplications.
 //! 7. `sin_cos`: `sin a` and `cos a` of the same `a` computed by one `sin_cos`.
-//! 8. `cse`: value numbering with commutative operands (`a+b = b+a`).
+//! 8. `cse`: value numbering with commutative operands (`a+b = b+a`); then
+//!    `differences`: `y − x` dropped for `−(x − y)` where every use absorbs the sign.
 //! 9. `dce`: instructions no output depends on are removed.
 //!
 //! Every pass rebuilds the program through a `Builder`, which interns instructions, so
@@ -34,9 +37,11 @@
 
 pub(crate) mod binarize;
 mod builder;
+pub(crate) mod common_args;
 pub(crate) mod cse;
 pub(crate) mod dce;
 pub(crate) mod diff;
+pub(crate) mod differences;
 pub(crate) mod factor;
 pub(crate) mod fold;
 pub(crate) mod interp;
@@ -46,7 +51,10 @@ pub(crate) mod partial_sums;
 #[cfg(test)]
 mod pass_tests;
 pub(crate) mod powers;
+pub(crate) mod radicals;
 pub(crate) mod repeated;
+#[cfg(test)]
+mod sharing_tests;
 pub(crate) mod sin_cos;
 mod stats;
 pub(crate) mod tape;
@@ -317,14 +325,16 @@ pub(crate) type Pass = fn(&Program) -> Program;
 
 /// The n-ary stage: the passes that share structure before anything is made binary
 /// (what [`diff::jacobian`] differentiates).
-const NARY: [(&str, Pass); 3] = [
+const NARY: [(&str, Pass); 5] = [
+    ("radicals", radicals::run),
     ("partial_sums", partial_sums::run),
     ("factor", factor::run),
+    ("common_args", common_args::run),
     ("dce", dce::run),
 ];
 
 /// The binary stage, after the n-ary one.
-const BINARY: [(&str, Pass); 9] = [
+const BINARY: [(&str, Pass); 10] = [
     ("linearize", binarize::run),
     ("fold", fold::run),
     ("negation", negation::run),
@@ -332,6 +342,7 @@ const BINARY: [(&str, Pass); 9] = [
     ("fold", fold::run),
     ("sin_cos", sin_cos::run),
     ("cse", cse::run),
+    ("differences", differences::run),
     // CSE can make the operands of a subtraction equal (`x − x`): fold them away again.
     ("fold", fold::run),
     ("dce", dce::run),

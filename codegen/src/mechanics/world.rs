@@ -16,6 +16,8 @@
 //! it has components in, with the transport term (Kane & Levinson, eq. 2.6.2):
 //! `ᴺd/dt (c_F) = ᶠd/dt (c_F) + ᴺω_F × c_F`.
 
+mod path;
+
 use std::collections::VecDeque;
 
 use super::MechanicsError;
@@ -58,6 +60,9 @@ pub struct World {
     omega: FxHashMap<(FrameId, FrameId), Vector>,
     /// `v2pt_theory` may put `ω × r` in `ω`'s frames (see [`World::set_rates_consistent`]).
     pub(super) rates_consistent: bool,
+    /// Direction cosines through the root even below a common ancestor
+    /// ([`World::set_dcm_through_root`]).
+    dcm_through_root: bool,
 }
 
 impl World {
@@ -192,9 +197,13 @@ impl World {
             (Some((p, r)), _) if *p == a => *r,
             (_, Some((p, r))) if *p == b => transpose(r),
             _ => {
-                let ra = self.dcm_root(ctx, a);
-                let rb = self.dcm_root(ctx, b);
-                matmul(ctx, &transpose(&ra), &rb)
+                if let Some(m) = self.dcm_below_root(ctx, a, b)? {
+                    m
+                } else {
+                    let ra = self.dcm_root(ctx, a);
+                    let rb = self.dcm_root(ctx, b);
+                    matmul(ctx, &transpose(&ra), &rb)
+                }
             }
         };
         self.pair_dcm.insert((a, b), m);
