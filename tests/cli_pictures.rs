@@ -71,7 +71,8 @@ fn report_on_every_shipped_model_and_without_visual() {
     }
 }
 
-/// The bicycle's page: the equations (1.5 MB in full) folded, with the counts and the link;
+/// The bicycle's page: the equations (370 kB in full since the direction cosines go through
+/// the frames' common ancestor; 1.5 MB before) folded, with the counts and the link;
 /// the sweep drawn (`sweep.svg`, an SVG with the shaded stable range) and the stable range
 /// listed with the benchmark's ends (Meijaard et al. 2007, Table 2: weave speed 4.292 m/s,
 /// capsize speed 6.024 m/s; the sweep's ends are refined by bisection, and the page prints
@@ -83,7 +84,12 @@ fn bicycle_report_folds_the_equations_and_sweeps_the_speed() {
     let out = dir.path().join("r");
     assert!(page.contains("The equations are large"), "not folded");
     assert!(page.contains("distinct operations"));
-    assert!(std::fs::metadata(out.join("equations.txt")).unwrap().len() > 500_000);
+    // The full text is beside the page, not in it: many times the page's size (7 kB).
+    let full = std::fs::metadata(out.join("equations.txt")).unwrap().len();
+    assert!(
+        full > 100_000 && full > 20 * page.len() as u64,
+        "{full} bytes"
+    );
     let svg = std::fs::read_to_string(out.join("sweep.svg")).unwrap();
     assert!(svg.contains("<svg"));
     assert!(page.contains("Eigenvalues against v"), "no sweep section");
