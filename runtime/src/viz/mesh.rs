@@ -48,7 +48,8 @@ impl Tessellation {
             } else {
                 0.0
             };
-            (n.min(most as f64) as usize).max(MIN_SEGMENTS).min(most)
+            // `as` saturates, so a huge count becomes `usize::MAX` before the clamp.
+            (n as usize).clamp(MIN_SEGMENTS, most)
         };
         let fine = Tessellation::FINE;
         match *kind {
